@@ -1,0 +1,62 @@
+#pragma once
+// sabci-cli's command tree and argument parsing (the contract is ../shared/design/CLI.md).
+#include <functional>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace sabci::cli {
+
+// Exit statuses (CLI.md).
+enum Exit : int { kOk = 0, kRuntime = 1, kUsage = 2, kRefused = 3, kVisionFailed = 4 };
+
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Option {
+  std::string name;        // without "--"
+  std::string value_name;  // empty: a flag
+  std::string help;
+};
+
+class Args {
+ public:
+  bool has(const std::string& name) const { return values_.count(name) != 0; }
+  std::optional<std::string> get(const std::string& name) const;
+  std::string get(const std::string& name, const std::string& fallback) const;
+  double number(const std::string& name, double fallback) const;
+  const std::vector<std::string>& positional() const { return positional_; }
+  bool json() const { return has("json"); }
+
+ private:
+  friend struct Command;
+  std::map<std::string, std::string> values_;
+  std::vector<std::string> positional_;
+};
+
+struct Command {
+  std::string name;
+  std::string summary;
+  std::string usage;  // e.g. "X Y Z [--urdf F] [--json]"
+  std::vector<Option> options;
+  std::vector<Command> subcommands;
+  std::function<int(const Args&)> run;
+  int minPositional = 0;
+  int maxPositional = 0;  // -1: any
+
+  // Dispatch: argv[0] is this command's name. Returns the exit status.
+  int dispatch(const std::vector<std::string>& argv, const std::string& path) const;
+  std::string help(const std::string& path) const;
+};
+
+double parseNumber(const std::string& text, const std::string& what);  // throws UsageError
+std::vector<double> parseList(const std::string& text, const std::string& what, std::size_t n);
+
+// Command groups, one file each.
+Command kinematicsIk();
+Command kinematicsFk();
+
+}  // namespace sabci::cli

@@ -1,0 +1,5 @@
+# Warnings for sabci's own targets (not for third-party headers).
+function(sabci_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                                           -Wno-missing-field-initializers -Wno-restrict)
+endfunction()

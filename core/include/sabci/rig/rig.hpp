@@ -1,0 +1,53 @@
+#pragma once
+// The rig file (resources/rigs/*.yaml): which EEG source, robot and camera a session uses,
+// the montage, the arm model and servo map, and the participant's screen.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace sabci::rig {
+
+// "sim", "file:PATH", "lsl:NAME", "dynamixel:/dev/ttyUSB0@1000000", "v4l2:0".
+struct DeviceSpec {
+  std::string kind;  // sim | file | lsl | dynamixel | v4l2
+  std::string arg;   // what follows "kind:" (empty for sim)
+  std::string text;  // as written in the file
+  bool isSimulated() const { return kind == "sim"; }
+};
+
+// One servo of the arm: which URDF joint it drives and how its ticks relate to the joint angle:
+// ticks = 512 + direction * (angle_deg + offset_deg) / (300 / 1024).
+struct Servo {
+  std::string joint;  // URDF joint name
+  int id = 0;         // Dynamixel ID
+  int direction = 1;  // +1 or -1
+  double offset_deg = 0.0;
+};
+
+struct Rig {
+  std::filesystem::path file;  // where it was loaded from (empty for defaults)
+  std::string name;
+  DeviceSpec eeg{"sim", "", "sim"};
+  DeviceSpec robot{"sim", "", "sim"};
+  DeviceSpec camera{"sim", "", "sim"};
+  int robot_baud = 1000000;           // from "dynamixel:DEV@BAUD"
+  std::vector<std::string> montage;   // channel labels in recording order
+  std::filesystem::path urdf;         // resolved path of the arm's URDF
+  std::vector<Servo> servos;
+  int participant_screen = 0;         // screen index for the stimulus window
+  std::string sim_profile = "default";  // resources/participants/NAME.yaml
+  std::uint64_t seed = 1;
+
+  const Servo* servoForJoint(const std::string& joint) const;
+};
+
+// The paper's 19-channel cap (section 3.2), the default montage.
+const std::vector<std::string>& paperMontage();
+
+// Throws LoadError "file:line: field: problem" on any bad entry; nothing half-loaded escapes.
+Rig loadRig(const std::filesystem::path& file);
+Rig parseRig(const std::string& yaml_text, const std::string& name, const std::filesystem::path& base_dir);
+DeviceSpec parseDeviceSpec(const std::string& text);
+
+}  // namespace sabci::rig

@@ -1,0 +1,108 @@
+#pragma once
+// All protocol timing goes through a Clock: a discrete-event scheduler whose time either
+// jumps (VirtualClock: simulation and tests, as fast as the CPU allows, deterministic) or
+// follows the wall clock (SystemClock: real sessions on real devices).
+//
+// Events scheduled for the same instant run in the order they were scheduled. Callbacks
+// run on the thread that calls runUntil()/runAll() and may schedule or cancel events.
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <queue>
+#include <unordered_set>
+#include <vector>
+
+namespace sabci::time {
+
+using Nanos = std::chrono::nanoseconds;
+using EventId = std::uint64_t;
+using Callback = std::function<void()>;
+
+constexpr Nanos fromSeconds(double s) { return Nanos(static_cast<std::int64_t>(s * 1e9 + (s >= 0 ? 0.5 : -0.5))); }
+constexpr double toSeconds(Nanos t) { return static_cast<double>(t.count()) * 1e-9; }
+
+class Clock {
+ public:
+  virtual ~Clock() = default;
+  Clock() = default;
+  Clock(const Clock&) = delete;
+  Clock& operator=(const Clock&) = delete;
+
+  // Time since this clock's start (a session starts at 0).
+  virtual Nanos now() const = 0;
+  double nowSeconds() const { return toSeconds(now()); }
+
+  // Thread-safe. An event scheduled in the past runs at the next run call, in order.
+  EventId schedule(Nanos at, Callback fn);
+  EventId scheduleIn(Nanos delay, Callback fn) { return schedule(now() + delay, std::move(fn)); }
+  bool cancel(EventId id);  // false if it already ran or never existed
+
+  // Run every event due at or before t, in time order, then leave the clock at t.
+  // Returns the number of events run. Returns early (clock not advanced past the
+  // last event run) when interrupt() is called; an interrupt() made while no run is going
+  // on ends the next run at once.
+  std::size_t runUntil(Nanos t);
+  // Run until no event is left (or interrupt()).
+  std::size_t runAll();
+  void interrupt();  // thread-safe; also wakes a SystemClock that is waiting
+
+  std::size_t pending() const;
+  bool empty() const { return pending() == 0; }
+  std::uint64_t eventsRun() const { return events_run_; }
+
+ protected:
+  // Advance to time t (VirtualClock: jump; SystemClock: sleep, releasing the lock).
+  // Returns false if woken before t (a new event or interrupt()); the caller re-evaluates.
+  virtual bool advanceTo(Nanos t, std::unique_lock<std::mutex>& lock) = 0;
+  std::condition_variable wake_;
+
+ private:
+  struct Event {
+    Nanos at;
+    std::uint64_t seq;
+    EventId id;
+    Callback fn;
+  };
+  struct Later {
+    bool operator()(const Event& a, const Event& b) const { return a.at != b.at ? a.at > b.at : a.seq > b.seq; }
+  };
+  std::size_t runLoop(const Nanos* limit);
+  void dropCancelledHead();  // lock held
+
+  mutable std::mutex mutex_;
+  std::priority_queue<Event, std::vector<Event>, Later> queue_;
+  std::unordered_set<EventId> live_;  // scheduled, not yet run, not cancelled
+  std::uint64_t seq_ = 0;
+  std::uint64_t events_run_ = 0;
+  bool interrupted_ = false;
+};
+
+// Discrete-event time: now() only moves when events run.
+class VirtualClock final : public Clock {
+ public:
+  Nanos now() const override;
+
+ protected:
+  bool advanceTo(Nanos t, std::unique_lock<std::mutex>& lock) override;
+
+ private:
+  std::atomic<std::int64_t> now_ns_{0};
+};
+
+// Wall-clock time (steady), measured from construction. runUntil() sleeps between events.
+class SystemClock final : public Clock {
+ public:
+  SystemClock();
+  Nanos now() const override;
+
+ protected:
+  bool advanceTo(Nanos t, std::unique_lock<std::mutex>& lock) override;
+
+ private:
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace sabci::time

@@ -1,0 +1,134 @@
+#include "sabci/rig/rig.hpp"
+
+#include <set>
+
+#include "common/yaml_file.hpp"
+#include "sabci/common/paths.hpp"
+
+namespace sabci::rig {
+
+const std::vector<std::string>& paperMontage() {
+  static const std::vector<std::string> m{"FP1", "FP2", "F3", "F4", "C3", "C4", "P3", "P4", "O1", "O2",
+                                          "F7",  "F8",  "T3", "T4", "T5", "T6", "Cz", "Fz", "Pz"};
+  return m;
+}
+
+const Servo* Rig::servoForJoint(const std::string& joint) const {
+  for (const auto& s : servos)
+    if (s.joint == joint) return &s;
+  return nullptr;
+}
+
+DeviceSpec parseDeviceSpec(const std::string& text) {
+  DeviceSpec d;
+  d.text = text;
+  const auto colon = text.find(':');
+  d.kind = text.substr(0, colon);
+  d.arg = colon == std::string::npos ? "" : text.substr(colon + 1);
+  return d;
+}
+
+namespace {
+
+std::vector<Servo> defaultServos() {
+  return {{"J0", 1, 1, 0.0}, {"J2", 2, 1, 0.0}, {"J3", 3, 1, 0.0}, {"J4", 4, 1, 0.0}, {"J5", 5, 1, 0.0}};
+}
+
+DeviceSpec device(const YamlFile& f, const YAML::Node& root, const std::string& key,
+                  std::initializer_list<std::string_view> kinds, DeviceSpec fallback) {
+  const YAML::Node n = root[key];
+  if (!n) return fallback;
+  const DeviceSpec d = parseDeviceSpec(f.as<std::string>(n, key));
+  bool known = false;
+  std::string list;
+  for (auto k : kinds) {
+    known = known || d.kind == k;
+    list += (list.empty() ? "" : ", ") + std::string(k);
+  }
+  if (!known) f.fail(n, key, "unknown device '" + d.text + "' (expected one of: " + list + ")");
+  if (d.kind != "sim" && d.arg.empty()) f.fail(n, key, "'" + d.kind + ":' needs a value after the colon");
+  return d;
+}
+
+}  // namespace
+
+Rig parseRig(const std::string& yaml_text, const std::string& name, const std::filesystem::path& base_dir) {
+  const YamlFile f = YamlFile::parse(yaml_text, name);
+  const YAML::Node& root = f.root();
+  f.allowOnly(root, {"name", "eeg", "robot", "camera", "montage", "urdf", "servos", "participant_screen",
+                     "sim_profile", "seed", "vision"},
+              "");
+  Rig r;
+  r.file = name;
+  r.name = f.get<std::string>(root, "name", "name", "unnamed rig");
+  r.eeg = device(f, root, "eeg", {"sim", "file", "lsl"}, r.eeg);
+  r.robot = device(f, root, "robot", {"sim", "dynamixel"}, r.robot);
+  r.camera = device(f, root, "camera", {"sim", "v4l2", "file"}, r.camera);
+  if (r.robot.kind == "dynamixel") {
+    const auto at = r.robot.arg.find('@');
+    if (at != std::string::npos) {
+      try {
+        r.robot_baud = std::stoi(r.robot.arg.substr(at + 1));
+      } catch (const std::exception&) {
+        f.fail(root["robot"], "robot", "baud rate after '@' is not a number");
+      }
+      if (r.robot_baud <= 0) f.fail(root["robot"], "robot", "baud rate must be positive");
+      r.robot.arg = r.robot.arg.substr(0, at);
+    }
+  }
+  if (r.eeg.kind == "file") r.eeg.arg = paths::resolve(r.eeg.arg, base_dir).string();
+  if (r.camera.kind == "file") r.camera.arg = paths::resolve(r.camera.arg, base_dir).string();
+
+  if (const YAML::Node m = root["montage"]) {
+    if (!m.IsSequence() || m.size() == 0) f.fail(m, "montage", "expected a list of channel labels");
+    std::set<std::string> seen;
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      const std::string field = "montage[" + std::to_string(i) + "]";
+      const auto label = f.as<std::string>(m[i], field);
+      if (!seen.insert(label).second) f.fail(m[i], field, "channel '" + label + "' listed twice");
+      r.montage.push_back(label);
+    }
+  } else {
+    r.montage = paperMontage();
+  }
+
+  const auto urdf_text = f.get<std::string>(root, "urdf", "urdf", "robot/ax18a_arm.urdf");
+  r.urdf = paths::resolve(urdf_text, base_dir);
+  {
+    std::error_code ec;
+    if (!std::filesystem::exists(r.urdf, ec)) f.fail(root["urdf"] ? root["urdf"] : root, "urdf", "file not found: " + urdf_text);
+  }
+
+  if (const YAML::Node s = root["servos"]) {
+    f.requireMap(s, "servos");
+    std::set<int> ids;
+    for (const auto& kv : s) {
+      const std::string joint = kv.first.Scalar();
+      const std::string field = "servos." + joint;
+      f.allowOnly(kv.second, {"id", "direction", "offset_deg"}, field);
+      Servo sv;
+      sv.joint = joint;
+      sv.id = f.get<int>(kv.second, "id", field + ".id");
+      sv.direction = f.get<int>(kv.second, "direction", field + ".direction", 1);
+      sv.offset_deg = f.get<double>(kv.second, "offset_deg", field + ".offset_deg", 0.0);
+      if (sv.id < 0 || sv.id > 252) f.fail(kv.second["id"], field + ".id", "Dynamixel IDs are 0..252");
+      if (sv.direction != 1 && sv.direction != -1) f.fail(kv.second["direction"], field + ".direction", "must be 1 or -1");
+      if (!ids.insert(sv.id).second) f.fail(kv.second["id"], field + ".id", "ID " + std::to_string(sv.id) + " used twice");
+      r.servos.push_back(sv);
+    }
+  } else {
+    r.servos = defaultServos();
+  }
+
+  r.participant_screen = f.get<int>(root, "participant_screen", "participant_screen", 0);
+  if (r.participant_screen < 0) f.fail(root["participant_screen"], "participant_screen", "must be 0 or more");
+  r.sim_profile = f.get<std::string>(root, "sim_profile", "sim_profile", "default");
+  r.seed = f.get<std::uint64_t>(root, "seed", "seed", 1);
+  return r;
+}
+
+Rig loadRig(const std::filesystem::path& file) {
+  return parseRig(YamlFile::readText(file), file.string(), file.parent_path());
+}
+
+}  // namespace sabci::rig

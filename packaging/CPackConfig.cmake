@@ -1,0 +1,18 @@
+# cpack -G DEB: a .deb with sabci, sabci-cli, resources, protocols, a .desktop entry and an icon.
+set(CPACK_PACKAGE_NAME "sabci")
+set(CPACK_PACKAGE_VENDOR "sabci developers")
+set(CPACK_PACKAGE_CONTACT "sabci developers <sabci@localhost>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Semi-autonomous motor-imagery BCI experiment console")
+set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
+set(CPACK_GENERATOR "DEB")
+set(CPACK_DEBIAN_PACKAGE_SECTION "science")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
+set(CPACK_STRIP_FILES ON)
+if(SABCI_BUILD_GUI)
+  install(FILES ${CMAKE_CURRENT_LIST_DIR}/sabci.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
+  install(FILES ${PROJECT_SOURCE_DIR}/resources/icons/sabci.svg
+          DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
+endif()
+include(CPack)

@@ -1,0 +1,72 @@
+<?xml version="1.0"?>
+<!-- The 5-DOF Dynamixel AX-18A arm of the paper (section 2.2, Figure 3), in metres and radians.
+     Robot frame: origin at J0 (centre of the rotating base), z up, the arm points along +y at
+     J0 = 0; the table surface is 49 mm below the origin.
+     Chain: J0 base rotation -> J1 fixed (36 mm above J0) -> J2 shoulder pitch -> J3 elbow pitch
+            -> J4 wrist rotation (about the forearm) -> tool_point (between the fingertips);
+            J5 is the gripper.
+     Zero pose: arm straight up. Lengths: J2 12 mm ahead of and 40 mm above J1 (La = 12 mm,
+     Lb = 76 mm from J0), J2-J3 220 mm, J3-tool point 240 mm. Limits: the AX-18A's 300 degree
+     range, less where the links would hit the base. This file is the only place the arm's
+     geometry is written down; sabci derives the CGA model's L_a, L_b, L_2..L_4 from it. -->
+<robot name="ax18a_arm">
+  <material name="dark"><color rgba="0.15 0.15 0.17 1"/></material>
+  <material name="bracket"><color rgba="0.75 0.75 0.78 1"/></material>
+
+  <link name="base_link">
+    <visual><origin xyz="0 0 -0.0245"/><geometry><box size="0.08 0.08 0.049"/></geometry><material name="dark"/></visual>
+  </link>
+  <link name="turntable">
+    <visual><origin xyz="0 0 0.018"/><geometry><cylinder radius="0.03" length="0.036"/></geometry><material name="dark"/></visual>
+  </link>
+  <link name="shoulder_bracket">
+    <visual><origin xyz="0 0.006 0.02"/><geometry><box size="0.05 0.032 0.04"/></geometry><material name="bracket"/></visual>
+  </link>
+  <link name="upper_arm">
+    <visual><origin xyz="0 0 0.11"/><geometry><box size="0.036 0.03 0.22"/></geometry><material name="bracket"/></visual>
+  </link>
+  <link name="forearm">
+    <visual><origin xyz="0 0 0.05"/><geometry><box size="0.036 0.03 0.10"/></geometry><material name="bracket"/></visual>
+  </link>
+  <link name="wrist">
+    <visual><origin xyz="0 0 0.05"/><geometry><box size="0.04 0.03 0.10"/></geometry><material name="dark"/></visual>
+  </link>
+  <link name="gripper_finger">
+    <visual><origin xyz="0 0 0.03"/><geometry><box size="0.01 0.02 0.06"/></geometry><material name="bracket"/></visual>
+  </link>
+  <link name="tool_point"/>
+
+  <joint name="J0" type="revolute">
+    <parent link="base_link"/><child link="turntable"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-2.6" upper="2.6" effort="1.8" velocity="10.0"/>
+  </joint>
+  <joint name="J1" type="fixed">
+    <parent link="turntable"/><child link="shoulder_bracket"/>
+    <origin xyz="0 0 0.036" rpy="0 0 0"/>
+  </joint>
+  <joint name="J2" type="revolute">
+    <parent link="shoulder_bracket"/><child link="upper_arm"/>
+    <origin xyz="0 0.012 0.040" rpy="0 0 0"/><axis xyz="-1 0 0"/>
+    <limit lower="-2.00713" upper="2.00713" effort="1.8" velocity="10.0"/>
+  </joint>
+  <joint name="J3" type="revolute">
+    <parent link="upper_arm"/><child link="forearm"/>
+    <origin xyz="0 0 0.220" rpy="0 0 0"/><axis xyz="-1 0 0"/>
+    <limit lower="-2.6" upper="2.6" effort="1.8" velocity="10.0"/>
+  </joint>
+  <joint name="J4" type="revolute">
+    <parent link="forearm"/><child link="wrist"/>
+    <origin xyz="0 0 0.100" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-2.6" upper="2.6" effort="1.8" velocity="10.0"/>
+  </joint>
+  <joint name="J5" type="revolute">
+    <parent link="wrist"/><child link="gripper_finger"/>
+    <origin xyz="0 0.012 0.100" rpy="0 0 0"/><axis xyz="1 0 0"/>
+    <limit lower="0.0" upper="1.0" effort="1.8" velocity="10.0"/>
+  </joint>
+  <joint name="tool" type="fixed">
+    <parent link="wrist"/><child link="tool_point"/>
+    <origin xyz="0 0 0.140" rpy="0 0 0"/>
+  </joint>
+</robot>

@@ -1,0 +1,28 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Core tests: one binary over tests/<module>/ (mirrors core/src/<module>/).
+file(GLOB_RECURSE SABCI_CORE_TEST_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/time/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/rig/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cga/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/kinematics/*.cpp)
+add_executable(sabci_core_tests ${SABCI_CORE_TEST_SOURCES})
+target_link_libraries(sabci_core_tests PRIVATE sabci::core GTest::gtest_main GTest::gmock yaml-cpp
+                      nlohmann_json::nlohmann_json)
+target_include_directories(sabci_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(sabci_core_tests PRIVATE SABCI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(sabci_core_tests DISCOVERY_TIMEOUT 60)
+
+# CLI tests: run the real sabci-cli binary and check exit statuses and JSON (CLI.md).
+file(GLOB SABCI_CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
+add_executable(sabci_cli_tests ${SABCI_CLI_TEST_SOURCES})
+target_link_libraries(sabci_cli_tests PRIVATE sabci::core GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(sabci_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(sabci_cli_tests PRIVATE SABCI_CLI="$<TARGET_FILE:sabci-cli>"
+                                                   SABCI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(sabci_cli_tests sabci-cli)
+gtest_discover_tests(sabci_cli_tests DISCOVERY_TIMEOUT 60)
+
+if(SABCI_BUILD_GUI)
+  add_subdirectory(ui)
+endif()

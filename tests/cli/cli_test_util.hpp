@@ -1,0 +1,46 @@
+#pragma once
+// Run the real sabci-cli binary and capture its exit status and output.
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <sys/wait.h>
+
+struct CliRun {
+  int status = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+inline CliRun runCli(const std::string& args, const std::string& stdin_text = "") {
+  static int counter = 0;
+  const std::string base = "/tmp/sabci_cli_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
+  std::string cmd = std::string(SABCI_CLI) + " " + args + " >" + base + ".out 2>" + base + ".err";
+  if (!stdin_text.empty()) {
+    FILE* in = std::fopen((base + ".in").c_str(), "w");
+    std::fputs(stdin_text.c_str(), in);
+    std::fclose(in);
+    cmd += " <" + base + ".in";
+  } else {
+    cmd += " </dev/null";
+  }
+  CliRun r;
+  const int raw = std::system(cmd.c_str());
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  auto slurp = [](const std::string& path) {
+    std::string s;
+    if (FILE* f = std::fopen(path.c_str(), "r")) {
+      std::array<char, 4096> buf;
+      size_t n;
+      while ((n = std::fread(buf.data(), 1, buf.size(), f)) > 0) s.append(buf.data(), n);
+      std::fclose(f);
+    }
+    return s;
+  };
+  r.out = slurp(base + ".out");
+  r.err = slurp(base + ".err");
+  std::remove((base + ".out").c_str());
+  std::remove((base + ".err").c_str());
+  std::remove((base + ".in").c_str());
+  return r;
+}

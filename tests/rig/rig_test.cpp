@@ -1,0 +1,54 @@
+#include <gtest/gtest.h>
+
+#include "sabci/common/load_error.hpp"
+#include "sabci/common/paths.hpp"
+#include "sabci/rig/rig.hpp"
+
+using namespace sabci;
+
+TEST(Rig, TheDefaultSimulatedRigLoads) {
+  const rig::Rig r = rig::loadRig(paths::defaultRig());
+  EXPECT_EQ(r.eeg.kind, "sim");
+  EXPECT_EQ(r.robot.kind, "sim");
+  EXPECT_EQ(r.camera.kind, "sim");
+  EXPECT_EQ(r.montage, rig::paperMontage());
+  EXPECT_EQ(r.montage.size(), 19u);
+  EXPECT_TRUE(std::filesystem::exists(r.urdf));
+  ASSERT_NE(r.servoForJoint("J0"), nullptr);
+  EXPECT_EQ(r.servoForJoint("J0")->id, 1);
+  EXPECT_EQ(r.servoForJoint("J5")->id, 5);
+}
+
+TEST(Rig, DeviceSpecsAndBaud) {
+  const rig::Rig r = rig::parseRig("eeg: lsl:Mobita\nrobot: dynamixel:/dev/ttyUSB0@57600\ncamera: v4l2:0\n", "x.yaml",
+                                   paths::resourcesDir() / "rigs");
+  EXPECT_EQ(r.eeg.kind, "lsl");
+  EXPECT_EQ(r.eeg.arg, "Mobita");
+  EXPECT_EQ(r.robot.arg, "/dev/ttyUSB0");
+  EXPECT_EQ(r.robot_baud, 57600);
+  EXPECT_EQ(r.camera.arg, "0");
+}
+
+namespace {
+std::string errorOf(const std::string& yaml) {
+  try {
+    rig::parseRig(yaml, "bad.yaml", paths::resourcesDir() / "rigs");
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(Rig, BadEntriesNameFileLineAndField) {
+  EXPECT_EQ(errorOf("name: x\nrobto: sim\n"), "bad.yaml:2: robto: unknown field (known: name, eeg, robot, camera, "
+                                              "montage, urdf, servos, participant_screen, sim_profile, seed, vision)");
+  EXPECT_EQ(errorOf("name: x\neeg: bluetooth:cap\n"),
+            "bad.yaml:2: eeg: unknown device 'bluetooth:cap' (expected one of: sim, file, lsl)");
+  EXPECT_EQ(errorOf("servos:\n  J0: {id: 1}\n  J2: {id: 1}\n"), "bad.yaml:3: servos.J2.id: ID 1 used twice");
+  EXPECT_EQ(errorOf("servos:\n  J0: {id: 1, direction: 2}\n"), "bad.yaml:2: servos.J0.direction: must be 1 or -1");
+  EXPECT_EQ(errorOf("seed: abc\n"), "bad.yaml:1: seed: expected an integer, got 'abc'");
+  EXPECT_EQ(errorOf("montage: [C3, C3]\n"), "bad.yaml:1: montage[1]: channel 'C3' listed twice");
+  EXPECT_EQ(errorOf("robot: [1, 2\n").rfind("bad.yaml:", 0), 0u);  // not YAML at all
+  EXPECT_EQ(errorOf("urdf: nowhere.urdf\n"), "bad.yaml:1: urdf: file not found: nowhere.urdf");
+}
