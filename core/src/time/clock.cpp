@@ -4,22 +4,40 @@ namespace sabci::time {
 
 EventId Clock::schedule(Nanos at, Callback fn) {
   std::lock_guard lock(mutex_);
-  const std::uint64_t seq = seq_++;
-  const EventId id = seq + 1;
-  queue_.push(Event{at, seq, id, std::move(fn)});
-  live_.insert(id);
+  std::uint32_t slot;
+  if (!free_slots_.empty()) {
+    slot = free_slots_.back();
+    free_slots_.pop_back();
+    callbacks_[slot] = std::move(fn);
+  } else {
+    slot = static_cast<std::uint32_t>(callbacks_.size());
+    callbacks_.push_back(std::move(fn));
+    generation_.push_back(0);
+  }
+  ++live_count_;
+  const std::uint32_t gen = generation_[slot];
+  queue_.push(Entry{at.count(), seq_++, slot, gen});
   wake_.notify_all();
-  return id;
+  return (static_cast<EventId>(gen) << 32) | (static_cast<EventId>(slot) + 1);
 }
+
+void Clock::release(std::uint32_t slot) { free_slots_.push_back(slot); }
 
 bool Clock::cancel(EventId id) {
   std::lock_guard lock(mutex_);
-  return live_.erase(id) != 0;
+  const std::uint64_t low = id & 0xFFFFFFFFu;
+  if (low == 0 || low > callbacks_.size()) return false;
+  const auto slot = static_cast<std::uint32_t>(low - 1);
+  if (generation_[slot] != static_cast<std::uint32_t>(id >> 32)) return false;
+  ++generation_[slot];  // the heap entry is now stale; its slot is freed when it reaches the top
+  callbacks_[slot] = nullptr;
+  --live_count_;
+  return true;
 }
 
 std::size_t Clock::pending() const {
   std::lock_guard lock(mutex_);
-  return live_.size();
+  return live_count_;
 }
 
 void Clock::interrupt() {
@@ -29,7 +47,10 @@ void Clock::interrupt() {
 }
 
 void Clock::dropCancelledHead() {
-  while (!queue_.empty() && live_.count(queue_.top().id) == 0) queue_.pop();
+  while (!queue_.empty() && !live(queue_.top())) {
+    release(queue_.top().slot);
+    queue_.pop();
+  }
 }
 
 std::size_t Clock::runLoop(const Nanos* limit) {
@@ -42,20 +63,22 @@ std::size_t Clock::runLoop(const Nanos* limit) {
       return n;
     }
     if (queue_.empty() && limit == nullptr) return n;
-    Nanos next = queue_.empty() ? *limit : queue_.top().at;
+    Nanos next = queue_.empty() ? *limit : Nanos(queue_.top().at);
     if (limit != nullptr && next > *limit) next = *limit;
     if (!advanceTo(next, lock)) continue;  // woken early: a new event or interrupt()
     dropCancelledHead();
-    if (queue_.empty() || queue_.top().at > next) {
+    if (queue_.empty() || Nanos(queue_.top().at) > next) {
       if (limit != nullptr && next >= *limit) return n;
       continue;
     }
-    // priority_queue::top is const; the event is moved out right before pop.
-    Event ev = std::move(const_cast<Event&>(queue_.top()));
+    const std::uint32_t slot = queue_.top().slot;
     queue_.pop();
-    live_.erase(ev.id);
+    Callback fn = std::move(callbacks_[slot]);
+    ++generation_[slot];
+    --live_count_;
+    release(slot);
     lock.unlock();
-    ev.fn();
+    fn();
     ++n;
     lock.lock();
     ++events_run_;

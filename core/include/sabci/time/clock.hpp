@@ -11,9 +11,9 @@
 #include <cstdint>
 #include <functional>
 #include <mutex>
-#include <queue>
-#include <unordered_set>
 #include <vector>
+
+#include "sabci/time/event_heap.hpp"
 
 namespace sabci::time {
 
@@ -60,21 +60,28 @@ class Clock {
   std::condition_variable wake_;
 
  private:
-  struct Event {
-    Nanos at;
+  // The heap holds small entries; callbacks live in reusable slots. An EventId packs the
+  // slot and its generation, so a stale id (event already run or cancelled) is recognised.
+  struct Entry {
+    std::int64_t at;
     std::uint64_t seq;
-    EventId id;
-    Callback fn;
+    std::uint32_t slot;
+    std::uint32_t generation;  // the slot's generation when scheduled; stale once it moved on
   };
-  struct Later {
-    bool operator()(const Event& a, const Event& b) const { return a.at != b.at ? a.at > b.at : a.seq > b.seq; }
+  struct Earlier {
+    bool operator()(const Entry& a, const Entry& b) const { return a.at != b.at ? a.at < b.at : a.seq < b.seq; }
   };
   std::size_t runLoop(const Nanos* limit);
   void dropCancelledHead();  // lock held
+  void release(std::uint32_t slot);
+  bool live(const Entry& e) const { return generation_[e.slot] == e.generation; }
 
   mutable std::mutex mutex_;
-  std::priority_queue<Event, std::vector<Event>, Later> queue_;
-  std::unordered_set<EventId> live_;  // scheduled, not yet run, not cancelled
+  QuaternaryHeap<Entry, Earlier> queue_;
+  std::vector<Callback> callbacks_;       // by slot
+  std::vector<std::uint32_t> generation_;  // by slot; bumped when its event runs or is cancelled
+  std::vector<std::uint32_t> free_slots_;
+  std::size_t live_count_ = 0;
   std::uint64_t seq_ = 0;
   std::uint64_t events_run_ = 0;
   bool interrupted_ = false;
