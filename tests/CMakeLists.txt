@@ -26,3 +26,6 @@ gtest_discover_tests(sabci_cli_tests DISCOVERY_TIMEOUT 60)
 if(SABCI_BUILD_GUI)
   add_subdirectory(ui)
 endif()
+
+# The CLI is headless: it must not link any Qt library, whatever the build.
+add_test(NAME Cli.DoesNotLinkQt COMMAND sh -c "ldd '$<TARGET_FILE:sabci-cli>' | grep -i -q 'libqt' && exit 1 || exit 0")

@@ -88,7 +88,7 @@ int Command::dispatch(const std::vector<std::string>& argv, const std::string& p
         return asked ? kOk : kUsage;
       }
       if (argv[1] == "--version" && path == "sabci-cli") {
-        std::cout << "sabci-cli " << paths::version() << "\n";
+        std::cout << "sabci-cli " << paths::version() << "\ndata: " << paths::dataDir().string() << "\n";
         return kOk;
       }
       for (const auto& c : subcommands)

@@ -58,5 +58,6 @@ std::vector<double> parseList(const std::string& text, const std::string& what, 
 // Command groups, one file each.
 Command kinematicsIk();
 Command kinematicsFk();
+Command kinematicsWorkspace();
 
 }  // namespace sabci::cli

@@ -10,6 +10,8 @@
 #include "cli.hpp"
 #include "sabci/kinematics/cga_ik.hpp"
 #include "sabci/kinematics/servo_ticks.hpp"
+#include "sabci/kinematics/workspace.hpp"
+#include <fstream>
 
 namespace sabci::cli {
 namespace {
@@ -143,7 +145,48 @@ int runFk(const Args& a) {
   return kOk;
 }
 
+int runWorkspace(const Args& a) {
+  const ArmSetup setup = loadArmSetup(a);
+  const CgaIk ik(setup.model);
+  const double step = a.number("step", 5.0);
+  if (!(step > 0)) throw UsageError("--step must be positive");
+  const WorkspaceGrid g = sampleWorkspace(ik, a.number("z", -49.0), step);
+  if (const auto svg = a.get("svg")) {
+    std::ofstream out(*svg);
+    out << workspaceSvg(g, "Reachable part of the table square (" + setup.model.name() + ")");
+    if (!out) {
+      std::cerr << "cannot write " << *svg << "\n";
+      return kRuntime;
+    }
+  }
+  if (a.json()) {
+    std::cout << json{{"z_mm", g.z_mm}, {"step_mm", g.step_mm}, {"nx", g.nx}, {"ny", g.ny},
+                      {"reachable_fraction", g.fraction()}}
+                     .dump(2)
+              << "\n";
+  } else {
+    std::printf("%.1f %% of the %gx%g mm square at z = %g mm is reachable (%dx%d grid)\n", 100 * g.fraction(),
+                g.x_max_mm - g.x_min_mm, g.y_max_mm - g.y_min_mm, g.z_mm, g.nx, g.ny);
+  }
+  return kOk;
+}
+
 }  // namespace
+
+Command kinematicsWorkspace() {
+  Command c;
+  c.name = "workspace";
+  c.summary = "which part of the 400 x 400 mm table square the arm reaches (IK on a grid)";
+  c.usage = "[--z MM] [--step MM] [--svg OUT.svg] [--json]";
+  c.options = {{"z", "MM", "height of the square (default -49, the table)"},
+               {"step", "MM", "grid step (default 5)"},
+               {"svg", "OUT.svg", "write a top-view figure"},
+               {"urdf", "F", "arm model (default: the rig's URDF)"},
+               {"rig", "R.yaml", "rig file (default: resources/rigs/sim.yaml)"},
+               {"json", "", "JSON output"}};
+  c.run = runWorkspace;
+  return c;
+}
 
 Command kinematicsIk() {
   Command c;

@@ -1,0 +1,11 @@
+# GUI tests: offscreen, test-mode settings, their own main (ui_test_main.cpp).
+file(GLOB SABCI_UI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(sabci_ui_tests ${SABCI_UI_TEST_SOURCES})
+target_link_libraries(sabci_ui_tests PRIVATE sabci::ui Qt6::Test GTest::gtest)
+gtest_discover_tests(sabci_ui_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+
+# The console itself: --quit-after and --screenshot write both windows.
+add_test(NAME Console.QuitsAfterAndWritesBothScreenshots
+         COMMAND ${CMAKE_COMMAND} -DSABCI=$<TARGET_FILE:sabci> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/shot.png
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/console_screenshot.cmake)
+set_tests_properties(Console.QuitsAfterAndWritesBothScreenshots PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")

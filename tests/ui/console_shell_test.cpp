@@ -1,0 +1,90 @@
+#include <gtest/gtest.h>
+
+#include <QApplication>
+#include <QImage>
+#include <QTemporaryDir>
+#include <fstream>
+
+#include "sabci/common/paths.hpp"
+#include "sabci/ui/device_status_panel.hpp"
+#include "sabci/ui/experimenter_window.hpp"
+#include "sabci/ui/participant_window.hpp"
+#include "sabci/ui/session_setup_form.hpp"
+
+using namespace sabci::ui;
+
+TEST(ExperimenterWindow, SimulatedRigFillsTheDevicePanel) {
+  ExperimenterWindow w;
+  ASSERT_TRUE(w.loadRig(QString::fromStdString(sabci::paths::defaultRig().string()), true));
+  EXPECT_EQ(w.devices()->state("Rig"), DeviceState::kOk);
+  EXPECT_EQ(w.devices()->state("Arm model"), DeviceState::kOk);
+  EXPECT_TRUE(w.devices()->detail("Arm model").contains("reach 460 mm"));
+  EXPECT_TRUE(w.devices()->detail("EEG").contains("19 channels"));
+  EXPECT_EQ(w.devices()->state("Robot"), DeviceState::kIdle);
+  const QStringList protocols = w.setupForm()->protocolNames();
+  for (const char* p : {"training", "process-cued", "process-uncued", "goal-cued", "goal-uncued"})
+    EXPECT_TRUE(protocols.contains(p)) << p;
+}
+
+TEST(ExperimenterWindow, BadRigIsAReadableErrorAndChangesNothing) {
+  QTemporaryDir dir;
+  const QString bad = dir.filePath("bad.yaml");
+  std::ofstream(bad.toStdString()) << "name: broken\nrobot: telepathy\n";
+  ExperimenterWindow w;
+  ASSERT_TRUE(w.loadRig(QString::fromStdString(sabci::paths::defaultRig().string()), true));
+  EXPECT_FALSE(w.loadRig(bad, true));
+  EXPECT_TRUE(w.lastError().endsWith("bad.yaml:2: robot: unknown device 'telepathy' (expected one of: sim, dynamixel)"))
+      << w.lastError().toStdString();
+  ASSERT_TRUE(w.rig().has_value());
+  EXPECT_EQ(w.rig()->name, "Simulated rig");  // the rig in use stays
+}
+
+TEST(ExperimenterWindow, MissingDeviceIsShownRed) {
+  QTemporaryDir dir;
+  const QString rig = dir.filePath("real.yaml");
+  std::ofstream(rig.toStdString()) << "name: lab\nrobot: dynamixel:/dev/ttyUSB_sabci_absent@1000000\n";
+  ExperimenterWindow w;
+  ASSERT_TRUE(w.loadRig(rig, true));
+  EXPECT_EQ(w.devices()->state("Robot"), DeviceState::kError);
+  EXPECT_TRUE(w.devices()->detail("Robot").contains("not found"));
+}
+
+namespace {
+QColor centreOf(StimulusView& v, int dx = 0) {
+  v.resize(400, 300);
+  const QImage img = v.grab().toImage();
+  return img.pixelColor(img.width() / 2 + dx, img.height() / 2);
+}
+}  // namespace
+
+TEST(StimulusView, DrawsTheCuesOfThePaper) {
+  StimulusView v;
+  v.setCue(StimulusView::Cue::kCross);
+  const QColor cross = centreOf(v);
+  EXPECT_GT(cross.green(), 150);
+  EXPECT_LT(cross.red(), 50);
+  v.setCue(StimulusView::Cue::kBlack);
+  EXPECT_EQ(centreOf(v), QColor(Qt::black));
+  v.setCue(StimulusView::Cue::kArrowRight);
+  const QColor right_tip = centreOf(v, 60), left_tail = centreOf(v, -60);
+  EXPECT_GT(right_tip.red(), 150);
+  EXPECT_GT(left_tail.red(), 150);  // the shaft
+  v.setCue(StimulusView::Cue::kArrowLeft);
+  EXPECT_GT(centreOf(v, -60).red(), 150);
+  // above the shaft, only the head is red: right of centre for the right arrow, left for the left
+  v.resize(400, 300);
+  const QImage left = v.grab().toImage();
+  v.setCue(StimulusView::Cue::kArrowRight);
+  const QImage right = v.grab().toImage();
+  EXPECT_GT(right.pixelColor(200 + 25, 150 - 25).red(), 150);
+  EXPECT_LT(right.pixelColor(200 - 25, 150 - 25).red(), 50);
+  EXPECT_GT(left.pixelColor(200 - 25, 150 - 25).red(), 150);
+}
+
+TEST(ParticipantWindow, IsItsOwnTopLevelWindowShowingTheCross) {
+  ParticipantWindow p;
+  p.showOnScreen(0);
+  EXPECT_TRUE(p.isWindow());
+  EXPECT_TRUE(p.isVisible());
+  EXPECT_EQ(p.stimulus()->cue(), StimulusView::Cue::kCross);
+}

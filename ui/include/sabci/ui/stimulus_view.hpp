@@ -1,0 +1,23 @@
+#pragma once
+// What the participant sees (paper sections 3.1-3.5, Figure 9): a black screen, the green
+// fixation cross, a red arrow to the left or right, or the word "Imagine".
+#include <QWidget>
+
+namespace sabci::ui {
+
+class StimulusView : public QWidget {
+  Q_OBJECT
+ public:
+  enum class Cue { kBlack, kCross, kArrowLeft, kArrowRight, kImagine };
+  explicit StimulusView(QWidget* parent = nullptr);
+  Cue cue() const { return cue_; }
+  void setCue(Cue cue);
+
+ protected:
+  void paintEvent(QPaintEvent* event) override;
+
+ private:
+  Cue cue_ = Cue::kCross;
+};
+
+}  // namespace sabci::ui
