@@ -1,5 +1,7 @@
 #include "sabci/time/clock.hpp"
 
+#include <stdexcept>
+
 namespace sabci::time {
 
 EventId Clock::schedule(Nanos at, Callback fn) {
@@ -11,25 +13,31 @@ EventId Clock::schedule(Nanos at, Callback fn) {
     callbacks_[slot] = std::move(fn);
   } else {
     slot = static_cast<std::uint32_t>(callbacks_.size());
+    if (slot > 0xFFFFFFu) throw std::length_error("Clock: more than 16.7 million pending events");
     callbacks_.push_back(std::move(fn));
     generation_.push_back(0);
+    cancelled_.push_back(false);
   }
   ++live_count_;
   const std::uint32_t gen = generation_[slot];
-  queue_.push(Entry{at.count(), seq_++, slot, gen});
+  queue_.push(Entry{at.count(), (seq_++ << 24) | slot});
   wake_.notify_all();
   return (static_cast<EventId>(gen) << 32) | (static_cast<EventId>(slot) + 1);
 }
 
-void Clock::release(std::uint32_t slot) { free_slots_.push_back(slot); }
+void Clock::release(std::uint32_t slot) {
+  cancelled_[slot] = false;
+  free_slots_.push_back(slot);
+}
 
 bool Clock::cancel(EventId id) {
   std::lock_guard lock(mutex_);
   const std::uint64_t low = id & 0xFFFFFFFFu;
   if (low == 0 || low > callbacks_.size()) return false;
   const auto slot = static_cast<std::uint32_t>(low - 1);
-  if (generation_[slot] != static_cast<std::uint32_t>(id >> 32)) return false;
-  ++generation_[slot];  // the heap entry is now stale; its slot is freed when it reaches the top
+  if (generation_[slot] != static_cast<std::uint32_t>(id >> 32) || cancelled_[slot]) return false;
+  ++generation_[slot];
+  cancelled_[slot] = true;  // the heap entry is now stale; its slot is freed when it reaches the top
   callbacks_[slot] = nullptr;
   --live_count_;
   return true;
@@ -48,7 +56,7 @@ void Clock::interrupt() {
 
 void Clock::dropCancelledHead() {
   while (!queue_.empty() && !live(queue_.top())) {
-    release(queue_.top().slot);
+    release(queue_.top().slot());
     queue_.pop();
   }
 }
@@ -71,7 +79,7 @@ std::size_t Clock::runLoop(const Nanos* limit) {
       if (limit != nullptr && next >= *limit) return n;
       continue;
     }
-    const std::uint32_t slot = queue_.top().slot;
+    const std::uint32_t slot = queue_.top().slot();
     queue_.pop();
     Callback fn = std::move(callbacks_[slot]);
     ++generation_[slot];

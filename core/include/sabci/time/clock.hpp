@@ -62,24 +62,29 @@ class Clock {
  private:
   // The heap holds small entries; callbacks live in reusable slots. An EventId packs the
   // slot and its generation, so a stale id (event already run or cancelled) is recognised.
+  // 16 bytes, so a node's four children share one cache line: the time, then the schedule
+  // order (upper 40 bits) and the slot (lower 24 bits). A slot is owned by its heap entry
+  // until that entry is popped, so no generation is needed here.
   struct Entry {
     std::int64_t at;
-    std::uint64_t seq;
-    std::uint32_t slot;
-    std::uint32_t generation;  // the slot's generation when scheduled; stale once it moved on
+    std::uint64_t order_slot;
+    std::uint32_t slot() const { return static_cast<std::uint32_t>(order_slot & 0xFFFFFFu); }
   };
   struct Earlier {
-    bool operator()(const Entry& a, const Entry& b) const { return a.at != b.at ? a.at < b.at : a.seq < b.seq; }
+    bool operator()(const Entry& a, const Entry& b) const {
+      return a.at != b.at ? a.at < b.at : a.order_slot < b.order_slot;
+    }
   };
   std::size_t runLoop(const Nanos* limit);
   void dropCancelledHead();  // lock held
   void release(std::uint32_t slot);
-  bool live(const Entry& e) const { return generation_[e.slot] == e.generation; }
+  bool live(const Entry& e) const { return !cancelled_[e.slot()]; }
 
   mutable std::mutex mutex_;
   QuaternaryHeap<Entry, Earlier> queue_;
   std::vector<Callback> callbacks_;       // by slot
   std::vector<std::uint32_t> generation_;  // by slot; bumped when its event runs or is cancelled
+  std::vector<bool> cancelled_;            // by slot; until its heap entry is popped
   std::vector<std::uint32_t> free_slots_;
   std::size_t live_count_ = 0;
   std::uint64_t seq_ = 0;
