@@ -59,5 +59,6 @@ std::vector<double> parseList(const std::string& text, const std::string& what, 
 Command kinematicsIk();
 Command kinematicsFk();
 Command kinematicsWorkspace();
+Command robotCommands();
 
 }  // namespace sabci::cli

@@ -1,0 +1,238 @@
+// sabci-cli robot scan | move | home | pick-place | sim-bus (CLI.md, "Robot and kinematics").
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "arm_setup.hpp"
+#include "cli.hpp"
+#include "sabci/robot/arm.hpp"
+#include "sabci/robot/ax18a.hpp"
+#include "sabci/robot/dynamixel_bus.hpp"
+#include "sabci/robot/pick_place.hpp"
+#include "sabci/robot/pty_server.hpp"
+#include "sabci/robot/serial_port.hpp"
+#include "sabci/robot/simulated_servo_bus.hpp"
+
+namespace sabci::cli {
+namespace {
+
+using nlohmann::json;
+using namespace sabci::robot;
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+std::vector<std::uint8_t> servoIds(const rig::Rig& r) {
+  std::vector<std::uint8_t> ids;
+  for (const auto& s : r.servos) ids.push_back(static_cast<std::uint8_t>(s.id));
+  return ids;
+}
+
+int exitFor(const Error& e) {
+  return e.code == ErrorCode::kRefused || e.code == ErrorCode::kUnreachable ? kRefused
+         : e.code == ErrorCode::kBadInput                                    ? kUsage
+                                                                             : kRuntime;
+}
+
+// --port DEV (a serial device), --port sim (in-process simulated servos), else the rig's robot.
+std::unique_ptr<ServoBus> openBus(const Args& a, const rig::Rig& r, time::Clock& clock) {
+  std::string port = a.get("port", r.robot.kind == "dynamixel" ? r.robot.arg : "sim");
+  const int baud = static_cast<int>(a.number("baud", r.robot_baud));
+  if (port == "sim") return std::make_unique<SimulatedServoBus>(clock, servoIds(r));
+  auto serial = SerialPort::open(port, baud);
+  if (!serial) throw std::runtime_error(serial.error().message);
+  return std::make_unique<DynamixelBus>(std::move(serial.value()));
+}
+
+const std::vector<Option> kBusOptions = {
+    {"port", "DEV", "serial device of the servo bus, or 'sim' (default: the rig's robot)"},
+    {"baud", "B", "baud rate (default 1000000)"},
+    {"rig", "R.yaml", "rig file: servo IDs and directions (default: resources/rigs/sim.yaml)"},
+    {"urdf", "F", "arm model (default: the rig's URDF)"},
+    {"json", "", "JSON output"}};
+
+int report(const Args& a, const Status& s, json j) {
+  j["ok"] = s.ok();
+  if (!s.ok()) j["error"] = s.error().message;
+  if (a.json()) std::cout << j.dump(2) << "\n";
+  if (!s.ok()) {
+    std::cerr << "robot: " << s.error().message << "\n";
+    return exitFor(s.error());
+  }
+  if (!a.json()) std::cout << "ok\n";
+  return kOk;
+}
+
+int runScan(const Args& a) {
+  const ArmSetup setup = loadArmSetup(a);
+  time::SystemClock clock;
+  auto bus = openBus(a, setup.rig, clock);
+  json found = json::array();
+  const int max_id = static_cast<int>(a.number("max-id", 20));
+  for (int id = 0; id <= std::min(max_id, 253); ++id) {
+    const auto pong = bus->ping(static_cast<std::uint8_t>(id));
+    if (!pong) continue;
+    const auto model = bus->read(static_cast<std::uint8_t>(id), ax18a::kModelNumberAddr, 2);
+    const auto pos = bus->read(static_cast<std::uint8_t>(id), ax18a::kPresentPosition, 2);
+    json s{{"id", id},
+           {"model", model ? json(protocol1::word(model->params)) : json(nullptr)},
+           {"position", pos ? json(protocol1::word(pos->params)) : json(nullptr)}};
+    if (pong->error) s["error"] = protocol1::describeErrors(pong->error);
+    found.push_back(s);
+  }
+  if (a.json()) {
+    std::cout << found.dump(2) << "\n";
+  } else {
+    for (const auto& s : found)
+      std::printf("id %3d  model %s  position %s\n", s["id"].get<int>(), s["model"].dump().c_str(),
+                  s["position"].dump().c_str());
+    std::printf("%zu servo(s) on %s\n", found.size(), bus->describe().c_str());
+  }
+  return found.empty() ? kRuntime : kOk;
+}
+
+struct Session {
+  ArmSetup setup;
+  time::SystemClock clock;
+  std::unique_ptr<ServoBus> bus;
+  std::unique_ptr<Arm> arm;
+  explicit Session(const Args& a) : setup(loadArmSetup(a)) {
+    bus = openBus(a, setup.rig, clock);
+    arm = std::make_unique<Arm>(*bus, setup.model, setup.rig, clock);
+  }
+};
+
+Arm* g_arm = nullptr;  // for the emergency stop on SIGINT/SIGTERM during a move
+extern "C" void stopArm(int) {
+  if (g_arm) g_arm->releaseStop(), g_arm->emergencyStop();
+}
+
+int runMove(const Args& a) {
+  if (a.positional().size() != 3) throw UsageError("expected X Y Z (mm)");
+  const Eigen::Vector3d t(parseNumber(a.positional()[0], "X"), parseNumber(a.positional()[1], "Y"),
+                          parseNumber(a.positional()[2], "Z"));
+  Session s(a);
+  const kinematics::CgaIk ik(s.setup.model);
+  const auto sol = ik.solveAny(t);
+  json j{{"target_mm", json::array({t.x(), t.y(), t.z()})}};
+  if (!sol) return report(a, sol.error(), j);  // refused before the bus is touched
+  j["joints_deg"] = json{{"J0", sol->theta[0] * kDeg}, {"J2", sol->theta[1] * kDeg}, {"J3", sol->theta[2] * kDeg}};
+  Status st = s.arm->connect();
+  if (st) st = s.arm->setTorque(true);
+  if (st) st = s.arm->moveJoints(sol->urdf_q, 0.0, a.number("speed", 0.0));
+  g_arm = s.arm.get();
+  std::signal(SIGINT, stopArm);
+  if (st && !a.has("no-wait")) st = s.arm->waitUntilReached();
+  g_arm = nullptr;
+  return report(a, st, j);
+}
+
+int runHome(const Args& a) {
+  Session s(a);
+  Status st = s.arm->connect();
+  if (st) st = s.arm->setTorque(true);
+  if (st) st = s.arm->home(a.number("speed", 0.0));
+  if (st) st = s.arm->waitUntilReached();
+  return report(a, st, json{{"target_mm", json::array({0.0, 155.5, 284.3})}});
+}
+
+int runPickPlace(const Args& a) {
+  const auto from = parseList(a.get("from", ""), "--from", 2), to = parseList(a.get("to", ""), "--to", 2);
+  Session s(a);
+  const kinematics::CgaIk ik(s.setup.model);
+  const auto plan = planPickPlace(ik, *s.arm, Arm::homeMm(), {from[0], from[1]}, {to[0], to[1]});
+  json j{{"from_mm", from}, {"to_mm", to}};
+  if (!plan) return report(a, plan.error(), j);  // checked whole before the first command
+  j["waypoints"] = plan->moves();
+  Status st = s.arm->connect();
+  if (st) st = s.arm->setTorque(true);
+  if (st) st = s.arm->home();
+  if (st) st = s.arm->waitUntilReached();
+  g_arm = s.arm.get();
+  std::signal(SIGINT, stopArm);
+  if (st) st = executePlan(*s.arm, *plan, a.number("speed", 0.0));
+  g_arm = nullptr;
+  return report(a, st, j);
+}
+
+PtyServoServer* g_server = nullptr;
+extern "C" void stopServer(int) {
+  if (g_server) g_server->stop();
+}
+
+int runSimBus(const Args& a) {
+  if (!a.has("pty")) throw UsageError("only --pty is supported: serve the simulated servos on a pseudo-terminal");
+  const ArmSetup setup = loadArmSetup(a);
+  time::SystemClock clock;
+  SimulatedServoChain chain(clock, servoIds(setup.rig));
+  if (const auto f = a.get("fault")) {  // ID:KIND, e.g. 3:silent
+    const auto colon = f->find(':');
+    if (colon == std::string::npos) throw UsageError("--fault: expected ID:KIND");
+    const int id = static_cast<int>(parseNumber(f->substr(0, colon), "--fault ID"));
+    const std::string kind = f->substr(colon + 1);
+    const ServoFault fault = kind == "silent"     ? ServoFault::kSilent
+                             : kind == "checksum" ? ServoFault::kCorruptChecksum
+                             : kind == "overload" ? ServoFault::kOverload
+                             : kind == "overheat" ? ServoFault::kOverheat
+                                                  : throw UsageError("--fault: KIND is silent, checksum, overload or overheat");
+    chain.setFault(static_cast<std::uint8_t>(id), fault);
+  }
+  auto server = PtyServoServer::open(chain);
+  if (!server) {
+    std::cerr << "robot sim-bus: " << server.error().message << "\n";
+    return kRuntime;
+  }
+  std::cout << server.value()->path() << std::endl;  // first line: the pty path
+  std::cerr << "serving " << chain.ids().size() << " simulated AX-18A servos on " << server.value()->path()
+            << " (Ctrl-C to stop)\n";
+  g_server = server.value().get();
+  std::signal(SIGINT, stopServer);
+  std::signal(SIGTERM, stopServer);
+  server.value()->serve();
+  g_server = nullptr;
+  return kOk;
+}
+
+Command leaf(std::string name, std::string summary, std::string usage, std::vector<Option> extra,
+             std::function<int(const Args&)> run, int min_pos = 0, int max_pos = 0) {
+  Command c;
+  c.name = std::move(name);
+  c.summary = std::move(summary);
+  c.usage = std::move(usage);
+  c.options = std::move(extra);
+  c.options.insert(c.options.end(), kBusOptions.begin(), kBusOptions.end());
+  c.run = std::move(run);
+  c.minPositional = min_pos;
+  c.maxPositional = max_pos;
+  return c;
+}
+
+}  // namespace
+
+Command robotCommands() {
+  Command c;
+  c.name = "robot";
+  c.summary = "the AX-18A arm on a Dynamixel Protocol 1.0 bus (real, or simulated)";
+  c.subcommands = {
+      leaf("scan", "find the servos on the bus", "--port DEV [--baud 1000000] [--json]",
+           {{"max-id", "N", "highest ID to ping (default 20)"}}, runScan),
+      leaf("move", "move the effector to X Y Z mm (CGA IK, then one SYNC_WRITE)",
+           "X Y Z --port DEV [--speed S] [--json]",
+           {{"speed", "DEG_S", "speed of the joint that moves furthest (default 60 °/s)"},
+            {"no-wait", "", "return once the goal is sent"}},
+           runMove, 3, 3),
+      leaf("home", "move to the paper's home [0, 155.5, 284.3] mm", "--port DEV",
+           {{"speed", "DEG_S", "joint speed (default 60 °/s)"}}, runHome),
+      leaf("pick-place", "pick the disk at --from and place it at --to (checked whole first)",
+           "--from X,Y --to X,Y --port DEV",
+           {{"from", "X,Y", "disk position, mm"}, {"to", "X,Y", "target position, mm"},
+            {"speed", "DEG_S", "joint speed (default 60 °/s)"}},
+           runPickPlace),
+      leaf("sim-bus", "serve simulated AX-18A servos on a pseudo-terminal (first stdout line: its path)", "--pty",
+           {{"pty", "", "serve on a new pseudo-terminal"}, {"fault", "ID:KIND", "inject silent|checksum|overload|overheat"}},
+           runSimBus),
+  };
+  return c;
+}
+
+}  // namespace sabci::cli

@@ -1,0 +1,99 @@
+#pragma once
+// The arm on a servo bus: joint goals -> ticks within limits, one SYNC_WRITE of goal position
+// and moving speed for all joints, wait-until-reached by polling present positions, gripper,
+// torque, and an emergency stop that halts motion at once from any thread. Nothing leaves for
+// a goal outside the joint limits, the servo range, or the workspace (effector and elbow above
+// the table).
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sabci/common/result.hpp"
+#include "sabci/kinematics/arm_model.hpp"
+#include "sabci/kinematics/cga_ik.hpp"
+#include "sabci/rig/rig.hpp"
+#include "sabci/robot/servo_bus.hpp"
+#include "sabci/time/clock.hpp"
+
+namespace sabci::robot {
+
+struct ArmSettings {
+  double table_z_mm = -49.0;     // workspace floor: the table surface, in the robot frame
+  double speed_dps = 60.0;       // joint speed of the joint that moves furthest
+  int tolerance_ticks = 4;       // "reached"
+  time::Nanos poll_period = std::chrono::milliseconds(20);
+  time::Nanos move_timeout = std::chrono::seconds(10);
+};
+
+struct ServoState {
+  int id = 0;
+  std::string joint;
+  int position = 0;  // ticks
+  int goal = 0;
+  int speed = 0;
+  int load = 0;  // signed, 0.1 % of max torque
+  int voltage_dv = 0;
+  int temperature_c = 0;
+  bool torque = false;
+  bool moving = false;
+  std::uint8_t error = 0;
+};
+
+// One command sent (for the robot log).
+struct ArmCommand {
+  double time_s;
+  std::string what;       // "move", "gripper", "torque", "stop"
+  kinematics::ArmAngles urdf_q{};
+  std::vector<std::pair<int, int>> goal_ticks;  // (id, ticks)
+};
+
+class Arm {
+ public:
+  Arm(ServoBus& bus, const kinematics::ArmModel& model, const rig::Rig& rig, time::Clock& clock, ArmSettings s = {});
+
+  // Ping every servo and check it is an AX-18A; servos in alarm shutdown are recovered.
+  Status connect();
+  Result<std::vector<ServoState>> readState();
+  Result<kinematics::ArmAngles> readJoints();  // present positions as URDF angles of J0, J2, J3
+
+  Status setTorque(bool on);
+  // Refused (kRefused) before any byte is sent if a joint is out of its limits, a tick value out
+  // of range, or the effector/elbow below the table.
+  Status moveJoints(const kinematics::ArmAngles& urdf_q, double wrist_rad = 0.0, double speed_dps = 0.0);
+  Status moveTo(const Eigen::Vector3d& target_mm, double speed_dps = 0.0);
+  Status home(double speed_dps = 0.0);  // the paper's home [0, 155.5, 284.3] mm
+  Status gripper(bool close);
+  Status waitUntilReached(time::Nanos timeout = time::Nanos::zero(), int tolerance_ticks = 0);
+  // Rewrite the torque limit of servos in alarm shutdown (overload, overheating).
+  Status recover();
+
+  // Thread-safe. Sets the stop (every later command is refused until releaseStop()), then holds
+  // every servo where it is (goal = present position), or turns its torque off if it cannot be read.
+  void emergencyStop();
+  void releaseStop() { stop_.store(false); }
+  bool stopEngaged() const { return stop_.load(); }
+
+  const std::vector<rig::Servo>& servos() const { return servos_; }
+  const kinematics::ArmModel& model() const { return model_; }
+  const ArmSettings& settings() const { return settings_; }
+  std::function<void(const ArmCommand&)> on_command;  // robot log
+
+  // Checks a goal without sending it (the planner uses this for every waypoint).
+  Status checkGoal(const kinematics::ArmAngles& urdf_q, double wrist_rad) const;
+  static Eigen::Vector3d homeMm() { return {0.0, 155.5, 284.3}; }
+
+ private:
+  Status deviceError(const rig::Servo& s, std::uint8_t error) const;
+  const rig::Servo* servo(const std::string& joint) const;
+  ServoBus& bus_;
+  const kinematics::ArmModel& model_;
+  kinematics::CgaIk ik_;
+  time::Clock& clock_;
+  ArmSettings settings_;
+  std::vector<rig::Servo> servos_;
+  std::vector<std::pair<int, int>> goals_;  // last commanded (id, ticks)
+  std::atomic<bool> stop_{false};
+};
+
+}  // namespace sabci::robot

@@ -1,0 +1,46 @@
+#pragma once
+// The Protocol 1.0 master: sends instruction packets over a ByteTransport and waits for the
+// matching status packet with a per-request timeout and a bounded number of retries.
+// Thread-safe: one transaction at a time (an emergency stop from another thread waits for
+// the transaction on the wire, at most one timeout).
+#include <chrono>
+#include <memory>
+#include <mutex>
+
+#include "sabci/robot/byte_transport.hpp"
+#include "sabci/robot/servo_bus.hpp"
+
+namespace sabci::robot {
+
+struct BusTiming {
+  std::chrono::microseconds reply_timeout{20000};  // per attempt
+  int retries = 2;                                 // extra attempts after a timeout or corrupt reply
+};
+
+class DynamixelBus final : public ServoBus {
+ public:
+  explicit DynamixelBus(std::unique_ptr<ByteTransport> transport, BusTiming timing = {});
+
+  Result<ServoReply> ping(std::uint8_t id) override;
+  Result<ServoReply> read(std::uint8_t id, std::uint8_t address, std::uint8_t length) override;
+  Result<ServoReply> write(std::uint8_t id, std::uint8_t address, std::span<const std::uint8_t> data) override;
+  Result<ServoReply> regWrite(std::uint8_t id, std::uint8_t address, std::span<const std::uint8_t> data) override;
+  Status action() override;
+  Result<ServoReply> reset(std::uint8_t id) override;
+  Status syncWrite(std::uint8_t address, std::uint8_t length,
+                   const std::vector<protocol1::SyncEntry>& entries) override;
+  BusCounters counters() const override;
+  std::string describe() const override { return transport_->describe(); }
+
+ private:
+  Result<ServoReply> transact(std::uint8_t id, const protocol1::Bytes& packet, std::size_t expected_params);
+  Status broadcast(const protocol1::Bytes& packet);
+
+  std::unique_ptr<ByteTransport> transport_;
+  BusTiming timing_;
+  mutable std::mutex mutex_;
+  protocol1::PacketParser parser_;
+  BusCounters counters_;
+};
+
+}  // namespace sabci::robot

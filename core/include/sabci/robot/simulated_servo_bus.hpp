@@ -1,0 +1,40 @@
+#pragma once
+// The simulated servo bus selected by `robot: sim` in a rig: a DynamixelBus whose bytes go
+// straight to simulated AX-18A servos, so the simulator exercises the same codec, parser,
+// timeouts and retries as the real bus.
+#include <memory>
+
+#include "sabci/robot/dynamixel_bus.hpp"
+#include "sabci/robot/simulated_servos.hpp"
+
+namespace sabci::robot {
+
+class SimulatedServoBus final : public ServoBus {
+ public:
+  SimulatedServoBus(time::Clock& clock, const std::vector<std::uint8_t>& ids, int initial_ticks = 512,
+                    BusTiming timing = {std::chrono::microseconds(2000), 2});
+
+  SimulatedServoChain& servos() { return *chain_; }
+
+  Result<ServoReply> ping(std::uint8_t id) override { return bus_->ping(id); }
+  Result<ServoReply> read(std::uint8_t id, std::uint8_t a, std::uint8_t n) override { return bus_->read(id, a, n); }
+  Result<ServoReply> write(std::uint8_t id, std::uint8_t a, std::span<const std::uint8_t> d) override {
+    return bus_->write(id, a, d);
+  }
+  Result<ServoReply> regWrite(std::uint8_t id, std::uint8_t a, std::span<const std::uint8_t> d) override {
+    return bus_->regWrite(id, a, d);
+  }
+  Status action() override { return bus_->action(); }
+  Result<ServoReply> reset(std::uint8_t id) override { return bus_->reset(id); }
+  Status syncWrite(std::uint8_t a, std::uint8_t n, const std::vector<protocol1::SyncEntry>& e) override {
+    return bus_->syncWrite(a, n, e);
+  }
+  BusCounters counters() const override { return bus_->counters(); }
+  std::string describe() const override { return "simulated AX-18A bus"; }
+
+ private:
+  std::shared_ptr<SimulatedServoChain> chain_;
+  std::unique_ptr<DynamixelBus> bus_;
+};
+
+}  // namespace sabci::robot

@@ -1,0 +1,268 @@
+#include "sabci/robot/arm.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "sabci/common/log.hpp"
+#include "sabci/kinematics/servo_ticks.hpp"
+#include "sabci/robot/ax18a.hpp"
+
+namespace sabci::robot {
+
+namespace p1 = protocol1;
+using kinematics::ArmAngles;
+using kinematics::JointIndex;
+
+namespace {
+constexpr double kDeg = 180.0 / std::numbers::pi;
+std::uint8_t u8(int id) { return static_cast<std::uint8_t>(id); }
+}  // namespace
+
+Arm::Arm(ServoBus& bus, const kinematics::ArmModel& model, const rig::Rig& rig, time::Clock& clock, ArmSettings s)
+    : bus_(bus), model_(model), ik_(model), clock_(clock), settings_(s) {
+  std::vector<std::string> joints{model.jointName(kinematics::kJ0), model.jointName(kinematics::kJ2),
+                                  model.jointName(kinematics::kJ3)};
+  if (!model.wristJoint().empty()) joints.push_back(model.wristJoint());
+  if (!model.gripperJoint().empty()) joints.push_back(model.gripperJoint());
+  for (const auto& j : joints)
+    if (const rig::Servo* sv = rig.servoForJoint(j)) servos_.push_back(*sv);
+}
+
+const rig::Servo* Arm::servo(const std::string& joint) const {
+  for (const auto& s : servos_)
+    if (s.joint == joint) return &s;
+  return nullptr;
+}
+
+Status Arm::deviceError(const rig::Servo& s, std::uint8_t error) const {
+  return makeError(ErrorCode::kDevice, "servo " + std::to_string(s.id) + " (" + s.joint + "): " + p1::describeErrors(error));
+}
+
+Status Arm::connect() {
+  for (const auto& s : servos_) {
+    auto pong = bus_.ping(u8(s.id));
+    if (!pong) return makeError(pong.error().code, pong.error().message + " (" + s.joint + ")");
+    auto model = bus_.read(u8(s.id), ax18a::kModelNumberAddr, 2);
+    if (!model) return model.error();
+    const int number = p1::word(model->params);
+    if (number != ax18a::kModelNumber)
+      return makeError(ErrorCode::kDevice, "servo " + std::to_string(s.id) + " (" + s.joint + ") is model " +
+                                               std::to_string(number) + ", not an AX-18A (" +
+                                               std::to_string(ax18a::kModelNumber) + ")");
+    if (pong->error & p1::kShutdownErrors) {
+      log::warn("robot", "servo ", s.id, " (", s.joint, ") in alarm shutdown (", p1::describeErrors(pong->error),
+                "): recovering");
+      if (Status r = recover(); !r) return r;
+    }
+  }
+  log::info("robot", "arm connected on ", bus_.describe(), ": ", servos_.size(), " servos");
+  return {};
+}
+
+Result<std::vector<ServoState>> Arm::readState() {
+  std::vector<ServoState> out;
+  for (const auto& s : servos_) {
+    // One READ of addresses 24..47: torque enable through moving.
+    auto r = bus_.read(u8(s.id), ax18a::kTorqueEnable, 24);
+    if (!r) return r.error();
+    const auto& b = r->params;
+    auto at = [&](int address) { return b[address - ax18a::kTorqueEnable]; };
+    auto word = [&](int address) { return p1::word(b, address - ax18a::kTorqueEnable); };
+    ServoState st;
+    st.id = s.id;
+    st.joint = s.joint;
+    st.torque = at(ax18a::kTorqueEnable) != 0;
+    st.goal = word(ax18a::kGoalPosition);
+    st.position = word(ax18a::kPresentPosition);
+    const int speed = word(ax18a::kPresentSpeed), load = word(ax18a::kPresentLoad);
+    st.speed = (speed & ax18a::kLoadDirectionBit) ? -(speed & 0x3FF) : (speed & 0x3FF);
+    st.load = (load & ax18a::kLoadDirectionBit) ? -(load & 0x3FF) : (load & 0x3FF);
+    st.voltage_dv = at(ax18a::kPresentVoltage);
+    st.temperature_c = at(ax18a::kPresentTemperature);
+    st.moving = at(ax18a::kMoving) != 0;
+    st.error = r->error;
+    out.push_back(st);
+  }
+  return out;
+}
+
+Result<ArmAngles> Arm::readJoints() {
+  ArmAngles q{};
+  for (int k = 0; k < 3; ++k) {
+    const rig::Servo* s = servo(model_.jointName(static_cast<JointIndex>(k)));
+    if (!s) return makeError(ErrorCode::kBadInput, "no servo for joint " + model_.jointName(static_cast<JointIndex>(k)));
+    auto r = bus_.read(u8(s->id), ax18a::kPresentPosition, 2);
+    if (!r) return r.error();
+    q[k] = kinematics::ticksToAngle(p1::word(r->params), *s);
+  }
+  return q;
+}
+
+Status Arm::setTorque(bool on) {
+  if (on && stop_.load()) return makeError(ErrorCode::kRefused, "emergency stop engaged");
+  const std::uint8_t v = on ? 1 : 0;
+  for (const auto& s : servos_) {
+    auto r = bus_.write(u8(s.id), ax18a::kTorqueEnable, std::span(&v, 1));
+    if (!r) return r.error();
+    if (r->error) return deviceError(s, r->error);
+  }
+  if (on_command) on_command({clock_.nowSeconds(), on ? "torque on" : "torque off", {}, {}});
+  return {};
+}
+
+Status Arm::checkGoal(const ArmAngles& q, double wrist) const {
+  for (int k = 0; k < 3; ++k) {
+    const auto& j = model_.solvedJoint(static_cast<JointIndex>(k));
+    if (!(q[k] >= j.lower_rad - 1e-9 && q[k] <= j.upper_rad + 1e-9)) {
+      char b[160];
+      std::snprintf(b, sizeof b, "%s = %.1f° is outside its limits [%.1f, %.1f]°", j.name.c_str(), q[k] * kDeg,
+                    j.lower_rad * kDeg, j.upper_rad * kDeg);
+      return makeError(ErrorCode::kRefused, b);
+    }
+    const rig::Servo* s = servo(j.name);
+    if (!s) return makeError(ErrorCode::kBadInput, "the rig has no servo for joint " + j.name);
+    if (!kinematics::angleToTicks(q[k], *s))
+      return makeError(ErrorCode::kRefused, j.name + " goal is outside servo " + std::to_string(s->id) + "'s range");
+  }
+  if (!std::isfinite(wrist)) return makeError(ErrorCode::kRefused, "wrist angle is not finite");
+  const kinematics::ArmPoints p = model_.points(q, wrist);
+  if (p.e.z() < settings_.table_z_mm - 1e-6 || p.j3.z() < settings_.table_z_mm - 1e-6) {
+    char b[160];
+    std::snprintf(b, sizeof b, "goal puts the %s at z = %.1f mm, below the table (z = %.1f mm)",
+                  p.e.z() < settings_.table_z_mm ? "effector" : "elbow", std::min(p.e.z(), p.j3.z()),
+                  settings_.table_z_mm);
+    return makeError(ErrorCode::kRefused, b);
+  }
+  return {};
+}
+
+Status Arm::moveJoints(const ArmAngles& q, double wrist, double speed_dps) {
+  if (stop_.load()) return makeError(ErrorCode::kRefused, "emergency stop engaged");
+  if (Status ok = checkGoal(q, wrist); !ok) return ok;
+  if (speed_dps <= 0) speed_dps = settings_.speed_dps;
+  struct Goal {
+    const rig::Servo* servo;
+    int ticks;
+    int from;
+  };
+  std::vector<Goal> goals;
+  for (int k = 0; k < 4; ++k) {
+    const std::string& name = k < 3 ? model_.jointName(static_cast<JointIndex>(k)) : model_.wristJoint();
+    const rig::Servo* s = name.empty() ? nullptr : servo(name);
+    if (!s) continue;
+    const auto t = kinematics::angleToTicks(k < 3 ? q[k] : wrist, *s);
+    if (!t) return makeError(ErrorCode::kRefused, name + " goal is outside servo " + std::to_string(s->id) + "'s range");
+    auto now = bus_.read(u8(s->id), ax18a::kPresentPosition, 2);  // never command before a valid state was read
+    if (!now) return now.error();
+    if (now->error & p1::kShutdownErrors) return deviceError(*s, now->error);
+    goals.push_back({s, *t, p1::word(now->params)});
+  }
+  // Coordinated motion: every joint arrives at once; the one moving furthest at speed_dps.
+  int longest = 1;
+  for (const auto& g : goals) longest = std::max(longest, std::abs(g.ticks - g.from));
+  const double units_max = speed_dps / 6.0 / ax18a::kRpmPerSpeedUnit;
+  std::vector<p1::SyncEntry> entries;
+  for (const auto& g : goals) {
+    const int units = std::clamp(static_cast<int>(std::lround(units_max * std::abs(g.ticks - g.from) / longest)), 1,
+                                 ax18a::kMaxWord);
+    p1::Bytes data;
+    p1::putWord(data, g.ticks);
+    p1::putWord(data, units);
+    entries.push_back({u8(g.servo->id), data});
+  }
+  if (stop_.load()) return makeError(ErrorCode::kRefused, "emergency stop engaged");
+  if (Status s = bus_.syncWrite(ax18a::kGoalPosition, 4, entries); !s) return s;
+  goals_.clear();
+  for (const auto& g : goals) goals_.emplace_back(g.servo->id, g.ticks);
+  if (on_command) on_command({clock_.nowSeconds(), "move", q, goals_});
+  return {};
+}
+
+Status Arm::moveTo(const Eigen::Vector3d& target, double speed_dps) {
+  const auto sol = ik_.solveAny(target);
+  if (!sol) return sol.error();
+  return moveJoints(sol->urdf_q, 0.0, speed_dps);
+}
+
+Status Arm::home(double speed_dps) { return moveTo(homeMm(), speed_dps); }
+
+Status Arm::gripper(bool close) {
+  if (stop_.load()) return makeError(ErrorCode::kRefused, "emergency stop engaged");
+  const rig::Servo* s = model_.gripperJoint().empty() ? nullptr : servo(model_.gripperJoint());
+  if (!s) return makeError(ErrorCode::kBadInput, "the arm has no gripper servo");
+  const double angle = close ? model_.gripperUpper() : model_.gripperLower();
+  const auto ticks = kinematics::angleToTicks(angle, *s);
+  if (!ticks) return makeError(ErrorCode::kRefused, "gripper goal outside the servo's range");
+  p1::Bytes data;
+  p1::putWord(data, *ticks);
+  auto r = bus_.write(u8(s->id), ax18a::kGoalPosition, data);
+  if (!r) return r.error();
+  if (r->error) return deviceError(*s, r->error);
+  goals_.assign(1, {s->id, *ticks});
+  if (on_command) on_command({clock_.nowSeconds(), close ? "gripper close" : "gripper open", {}, goals_});
+  return {};
+}
+
+Status Arm::waitUntilReached(time::Nanos timeout, int tolerance) {
+  if (timeout <= time::Nanos::zero()) timeout = settings_.move_timeout;
+  if (tolerance <= 0) tolerance = settings_.tolerance_ticks;
+  const time::Nanos deadline = clock_.now() + timeout;
+  for (;;) {
+    if (stop_.load()) return makeError(ErrorCode::kAborted, "emergency stop");
+    bool all = true;
+    std::string lagging;
+    for (const auto& [id, goal] : goals_) {
+      auto r = bus_.read(u8(id), ax18a::kPresentPosition, 2);
+      if (!r) return r.error();
+      for (const auto& s : servos_)
+        if (s.id == id && (r->error & p1::kShutdownErrors)) return deviceError(s, r->error);
+      const int at = p1::word(r->params);
+      if (std::abs(at - goal) > tolerance) {
+        all = false;
+        lagging = "servo " + std::to_string(id) + " at " + std::to_string(at) + " ticks, goal " + std::to_string(goal);
+      }
+    }
+    if (all) return {};
+    if (clock_.now() >= deadline)
+      return makeError(ErrorCode::kTimeout, "goal not reached in " + std::to_string(time::toSeconds(timeout)) +
+                                                " s: " + lagging);
+    clock_.runUntil(clock_.now() + settings_.poll_period);  // sleeps (SystemClock) or advances (VirtualClock)
+  }
+}
+
+Status Arm::recover() {
+  for (const auto& s : servos_) {
+    auto state = bus_.read(u8(s.id), ax18a::kMaxTorque, 2);
+    if (!state) return state.error();
+    if (!(state->error & p1::kShutdownErrors)) continue;
+    // The shutdown set the torque limit to 0; writing it back re-arms the servo.
+    auto w = bus_.write(u8(s.id), ax18a::kTorqueLimit, state->params);
+    if (!w) return w.error();
+    auto check = bus_.ping(u8(s.id));
+    if (!check) return check.error();
+    if (check->error & p1::kShutdownErrors) return deviceError(s, check->error);
+    log::info("robot", "servo ", s.id, " (", s.joint, ") recovered: torque limit rewritten");
+  }
+  return {};
+}
+
+void Arm::emergencyStop() {
+  stop_.store(true);
+  clock_.interrupt();  // end a wait at once
+  std::vector<p1::SyncEntry> hold;
+  for (const auto& s : servos_) {
+    auto r = bus_.read(u8(s.id), ax18a::kPresentPosition, 2);
+    if (r) {
+      hold.push_back({u8(s.id), r->params});
+    } else {
+      const std::uint8_t off = 0;
+      (void)bus_.write(u8(s.id), ax18a::kTorqueEnable, std::span(&off, 1));
+    }
+  }
+  (void)bus_.syncWrite(ax18a::kGoalPosition, 2, hold);
+  log::warn("robot", "EMERGENCY STOP: ", hold.size(), " servos held in place");
+  if (on_command) on_command({clock_.nowSeconds(), "emergency stop", {}, {}});
+}
+
+}  // namespace sabci::robot

@@ -1,0 +1,92 @@
+#include "sabci/robot/dynamixel_bus.hpp"
+
+#include <array>
+
+namespace sabci::robot {
+
+namespace p1 = protocol1;
+using Clock = std::chrono::steady_clock;
+
+DynamixelBus::DynamixelBus(std::unique_ptr<ByteTransport> transport, BusTiming timing)
+    : transport_(std::move(transport)), timing_(timing) {}
+
+Result<ServoReply> DynamixelBus::transact(std::uint8_t id, const p1::Bytes& packet, std::size_t expected_params) {
+  std::lock_guard lock(mutex_);
+  ++counters_.requests;
+  std::string last_problem = "no reply";
+  for (int attempt = 0; attempt <= timing_.retries; ++attempt) {
+    if (attempt > 0) ++counters_.retries;
+    transport_->discardInput();
+    parser_.clear();
+    if (Status s = transport_->write(packet); !s) return s.error();
+    const auto deadline = Clock::now() + timing_.reply_timeout;
+    const auto checksum_before = parser_.checksumErrors();
+    bool got = false;
+    ServoReply reply;
+    while (!got) {
+      const auto now = Clock::now();
+      if (now >= deadline) break;
+      std::array<std::uint8_t, 256> buf;
+      auto n = transport_->read(buf, std::chrono::duration_cast<std::chrono::microseconds>(deadline - now));
+      if (!n) return n.error();
+      if (*n == 0) break;  // timeout (a loopback transport answers at once or never)
+      parser_.feed(std::span(buf.data(), *n));
+      while (auto pkt = parser_.next()) {
+        if (pkt->id != id) continue;  // an echo or another servo's late reply
+        reply.error = pkt->code;
+        reply.params = std::move(pkt->params);
+        got = true;
+        break;
+      }
+    }
+    counters_.checksum_errors += parser_.checksumErrors() - checksum_before;
+    counters_.discarded_bytes = parser_.discardedBytes();
+    if (got && reply.params.size() == expected_params) {
+      ++counters_.replies;
+      if (reply.error != 0) ++counters_.servo_errors;
+      return reply;
+    }
+    if (got) {
+      last_problem = "reply with " + std::to_string(reply.params.size()) + " parameters, expected " +
+                     std::to_string(expected_params);
+    } else {
+      ++counters_.timeouts;
+      last_problem = parser_.checksumErrors() > checksum_before ? "corrupt reply (bad checksum)" : "no reply";
+    }
+  }
+  const ErrorCode code = last_problem == "no reply" ? ErrorCode::kTimeout : ErrorCode::kProtocol;
+  return makeError(code, "servo " + std::to_string(id) + ": " + last_problem + " after " +
+                             std::to_string(timing_.retries + 1) + " attempts of " +
+                             std::to_string(timing_.reply_timeout.count() / 1000) + " ms");
+}
+
+Status DynamixelBus::broadcast(const p1::Bytes& packet) {
+  std::lock_guard lock(mutex_);
+  ++counters_.requests;
+  return transport_->write(packet);
+}
+
+Result<ServoReply> DynamixelBus::ping(std::uint8_t id) { return transact(id, p1::ping(id), 0); }
+Result<ServoReply> DynamixelBus::read(std::uint8_t id, std::uint8_t address, std::uint8_t length) {
+  return transact(id, p1::read(id, address, length), length);
+}
+Result<ServoReply> DynamixelBus::write(std::uint8_t id, std::uint8_t address, std::span<const std::uint8_t> data) {
+  return transact(id, p1::write(id, address, data), 0);
+}
+Result<ServoReply> DynamixelBus::regWrite(std::uint8_t id, std::uint8_t address, std::span<const std::uint8_t> data) {
+  return transact(id, p1::regWrite(id, address, data), 0);
+}
+Status DynamixelBus::action() { return broadcast(p1::action()); }
+Result<ServoReply> DynamixelBus::reset(std::uint8_t id) { return transact(id, p1::reset(id), 0); }
+Status DynamixelBus::syncWrite(std::uint8_t address, std::uint8_t length, const std::vector<p1::SyncEntry>& entries) {
+  const auto packet = p1::syncWrite(address, length, entries);
+  if (!packet) return makeError(ErrorCode::kBadInput, "SYNC_WRITE: entry data length does not match");
+  return broadcast(*packet);
+}
+
+BusCounters DynamixelBus::counters() const {
+  std::lock_guard lock(mutex_);
+  return counters_;
+}
+
+}  // namespace sabci::robot

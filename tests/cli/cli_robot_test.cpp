@@ -1,0 +1,68 @@
+// sabci-cli robot against `sabci-cli robot sim-bus --pty` (two processes, a real pty between them).
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/cli_test_util.hpp"
+
+using nlohmann::json;
+
+namespace {
+struct SimBusProcess {
+  pid_t pid = -1;
+  std::string path;
+  explicit SimBusProcess(const std::string& extra = "") {
+    int out[2];
+    EXPECT_EQ(pipe(out), 0);
+    pid = fork();
+    if (pid == 0) {
+      dup2(out[1], 1);
+      close(out[0]);
+      const std::string cmd = std::string(SABCI_CLI) + " robot sim-bus --pty " + extra + " 2>/dev/null";
+      execl("/bin/sh", "sh", "-c", ("exec " + cmd).c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    close(out[1]);
+    char c;
+    while (read(out[0], &c, 1) == 1 && c != '\n') path += c;  // the first line is the pty path
+    close(out[0]);
+  }
+  ~SimBusProcess() {
+    kill(pid, SIGTERM);
+    int status = 0;
+    waitpid(pid, &status, 0);
+  }
+};
+}  // namespace
+
+TEST(CliRobot, ScanMoveAndRefuseOverAPty) {
+  SimBusProcess sim;
+  ASSERT_EQ(sim.path.rfind("/dev/pts/", 0), 0u) << sim.path;
+  const CliRun scan = runCli("robot scan --max-id 8 --json --port " + sim.path);
+  ASSERT_EQ(scan.status, 0) << scan.err;
+  const json servos = json::parse(scan.out);
+  ASSERT_EQ(servos.size(), 5u);
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_EQ(servos[i]["id"], i + 1);
+    EXPECT_EQ(servos[i]["model"], 18);  // AX-18A
+    EXPECT_TRUE(servos[i].contains("position"));
+  }
+  const CliRun move = runCli("robot move 0 300 -49 --speed 400 --json --port " + sim.path);
+  EXPECT_EQ(move.status, 0) << move.err;
+  EXPECT_TRUE(json::parse(move.out)["ok"].get<bool>());
+  const CliRun far = runCli("robot move 0 900 0 --port " + sim.path);
+  EXPECT_EQ(far.status, 3);
+  EXPECT_NE(far.err.find("out of reach"), std::string::npos);
+  const CliRun bad_place = runCli("robot pick-place --from -80,250 --to 0,-350 --port " + sim.path);
+  EXPECT_EQ(bad_place.status, 3);
+}
+
+TEST(CliRobot, AFaultyServoIsARuntimeErrorNamingIt) {
+  SimBusProcess sim("--fault 2:silent");
+  const CliRun move = runCli("robot move 0 300 -49 --port " + sim.path);
+  EXPECT_EQ(move.status, 1);
+  EXPECT_NE(move.err.find("servo 2: no reply"), std::string::npos) << move.err;
+}

@@ -1,0 +1,223 @@
+// The arm over a real serial transport (a pty) and over the in-process simulated bus.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <thread>
+
+#include "sabci/common/paths.hpp"
+#include "sabci/kinematics/servo_ticks.hpp"
+#include "sabci/robot/ax18a.hpp"
+#include "sabci/robot/dynamixel_bus.hpp"
+#include "sabci/robot/pick_place.hpp"
+#include "sabci/robot/pty_server.hpp"
+#include "sabci/robot/serial_port.hpp"
+#include "sabci/robot/simulated_servo_bus.hpp"
+
+using namespace sabci;
+using namespace sabci::robot;
+using namespace std::chrono_literals;
+namespace p1 = protocol1;
+
+namespace {
+const kinematics::ArmModel& model() {
+  static const auto m = kinematics::ArmModel::fromUrdfFile(paths::resourcesDir() / "robot" / "ax18a_arm.urdf");
+  return m;
+}
+const rig::Rig& simRig() {
+  static const rig::Rig r = rig::loadRig(paths::defaultRig());
+  return r;
+}
+std::vector<std::uint8_t> rigIds() {
+  std::vector<std::uint8_t> ids;
+  for (const auto& s : simRig().servos) ids.push_back(static_cast<std::uint8_t>(s.id));
+  return ids;
+}
+
+// The real driver on one end of a pty, the simulated servos on the other.
+struct PtyRig {
+  time::SystemClock clock;
+  SimulatedServoChain chain{clock, rigIds()};
+  std::unique_ptr<PtyServoServer> server;
+  std::thread thread;
+  std::unique_ptr<DynamixelBus> bus;
+  PtyRig() {
+    auto s = PtyServoServer::open(chain);
+    EXPECT_TRUE(s.ok());
+    server = std::move(s.value());
+    thread = std::thread([this] { server->serve(); });
+    auto port = SerialPort::open(server->path(), 1000000);
+    EXPECT_TRUE(port.ok()) << (port.ok() ? "" : port.error().message);
+    bus = std::make_unique<DynamixelBus>(std::move(port.value()), BusTiming{std::chrono::microseconds(30000), 1});
+  }
+  ~PtyRig() {
+    server->stop();
+    thread.join();
+  }
+};
+}  // namespace
+
+TEST(ArmOverPty, ScanMoveAndConverge) {
+  PtyRig rig;
+  // scan: the five servos answer, an absent ID times out
+  for (std::uint8_t id = 1; id <= 5; ++id) {
+    const auto r = rig.bus->ping(id);
+    ASSERT_TRUE(r.ok()) << "servo " << int(id) << ": " << r.error().message;
+  }
+  EXPECT_FALSE(rig.bus->ping(6).ok());
+
+  Arm arm(*rig.bus, model(), simRig(), rig.clock, ArmSettings{.speed_dps = 400});
+  ASSERT_TRUE(arm.connect().ok());
+  std::vector<std::pair<int, int>> arrived;
+  rig.chain.onGoal([&](std::uint8_t id, int ticks) { arrived.emplace_back(id, ticks); });
+  const Eigen::Vector3d target(0, 300, -49);
+  const auto sol = kinematics::CgaIk(model()).solveAny(target);
+  ASSERT_TRUE(sol.ok());
+  ASSERT_TRUE(arm.moveTo(target).ok());
+  ASSERT_TRUE(rig.bus->ping(1).ok());  // a round trip: the broadcast before it has been applied
+  // one SYNC_WRITE: the goals of J0, J2, J3, J4 arrive as the IK's ticks
+  ASSERT_EQ(arrived.size(), 4u);
+  for (int k = 0; k < 3; ++k) {
+    const rig::Servo* s = simRig().servoForJoint(model().jointName(static_cast<kinematics::JointIndex>(k)));
+    EXPECT_EQ(arrived[k].first, s->id);
+    EXPECT_EQ(arrived[k].second, *kinematics::angleToTicks(sol->urdf_q[k], *s));
+  }
+  const Status reached = arm.waitUntilReached(5s);
+  ASSERT_TRUE(reached.ok()) << reached.error().message;
+  const auto q = arm.readJoints();
+  ASSERT_TRUE(q.ok());
+  EXPECT_LT((model().effector(*q) - target).norm(), 3.0);  // within servo resolution (0.29°)
+  EXPECT_EQ(rig.bus->counters().timeouts, 2u);             // only the absent ID 6, twice
+}
+
+TEST(ArmOverPty, FaultsAreClearErrorsNamingTheServo) {
+  PtyRig rig;
+  Arm arm(*rig.bus, model(), simRig(), rig.clock, ArmSettings{.speed_dps = 200});
+  ASSERT_TRUE(arm.connect().ok());
+
+  rig.chain.setFault(3, ServoFault::kSilent);
+  auto t0 = std::chrono::steady_clock::now();
+  Status s = arm.moveTo({0, 250, 0});
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().code, ErrorCode::kTimeout);
+  EXPECT_NE(s.error().message.find("servo 3: no reply"), std::string::npos) << s.error().message;
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 1s);  // bounded: 2 attempts x 30 ms
+
+  rig.chain.setFault(3, ServoFault::kCorruptChecksum);
+  s = arm.moveTo({0, 250, 0});
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("servo 3: corrupt reply"), std::string::npos) << s.error().message;
+
+  rig.chain.setFault(3, ServoFault::kNone);
+  ASSERT_TRUE(arm.moveTo({0, 250, 0}).ok());
+  rig.chain.setFault(3, ServoFault::kOverload);
+  s = arm.waitUntilReached(3s);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().code, ErrorCode::kDevice);
+  EXPECT_EQ(s.error().message, "servo 3 (J3): overload");
+  arm.emergencyStop();  // the arm stops: every servo holds where it is
+  EXPECT_FALSE(arm.moveTo({0, 250, 0}).ok());
+  std::this_thread::sleep_for(100ms);
+  for (std::uint8_t id : {1, 2, 4}) {
+    const auto a = rig.bus->read(id, ax18a::kPresentPosition, 2), b = rig.bus->read(id, ax18a::kGoalPosition, 2);
+    EXPECT_NEAR(p1::word(a->params), p1::word(b->params), 1) << int(id);
+  }
+  // recovery after the shutdown: torque limit rewritten
+  arm.releaseStop();
+  ASSERT_TRUE(arm.recover().ok());
+  EXPECT_EQ(rig.bus->ping(3)->error, 0);
+}
+
+TEST(Arm, NoCommandEverLeavesForAGoalOutsideLimitsOrWorkspace) {
+  time::VirtualClock clock;
+  SimulatedServoBus bus(clock, rigIds());
+  Arm arm(bus, model(), simRig(), clock);
+  ASSERT_TRUE(arm.connect().ok());
+  std::vector<std::pair<int, int>> sent;
+  bus.servos().onGoal([&](std::uint8_t id, int ticks) { sent.emplace_back(id, ticks); });
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-700, 700);
+  int refused = 0, moved = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const Eigen::Vector3d t(u(rng), u(rng), u(rng) * 0.6);
+    const std::size_t before = sent.size();
+    const Status s = arm.moveTo(t);
+    if (!s.ok()) {
+      ++refused;
+      EXPECT_EQ(sent.size(), before) << "a refused target sent bytes: " << t.transpose();
+      continue;
+    }
+    ++moved;
+    // every goal that reached the servos: within joint limits and above the table
+    kinematics::ArmAngles q{};
+    for (std::size_t k = before; k < sent.size(); ++k)
+      for (int j = 0; j < 3; ++j) {
+        const rig::Servo* sv = simRig().servoForJoint(model().jointName(static_cast<kinematics::JointIndex>(j)));
+        if (sv->id == sent[k].first) q[j] = kinematics::ticksToAngle(sent[k].second, *sv);
+      }
+    EXPECT_TRUE(model().withinLimits(q));
+    EXPECT_GE(model().effector(q).z(), -49.0 - 3.0);  // tick rounding only
+  }
+  EXPECT_GT(refused, 500);
+  EXPECT_GT(moved, 100);
+  // joint goals directly: out of limits or into the table are refused before any byte
+  const std::size_t before = sent.size();
+  EXPECT_EQ(arm.moveJoints({0, 2.5, 0}).error().code, ErrorCode::kRefused);   // J2 beyond 115°
+  EXPECT_EQ(arm.moveJoints({0, 1.9, 1.0}).error().code, ErrorCode::kRefused);  // effector through the table
+  EXPECT_EQ(sent.size(), before);
+}
+
+TEST(Arm, EmergencyStopFromAnotherThreadHaltsAMoveAtOnce) {
+  time::SystemClock clock;
+  SimulatedServoBus bus(clock, rigIds());
+  Arm arm(bus, model(), simRig(), clock, ArmSettings{.speed_dps = 30});
+  ASSERT_TRUE(arm.connect().ok());
+  ASSERT_TRUE(arm.moveTo({0, 300, -49}).ok());  // a few seconds at 30°/s
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(300ms);
+    arm.emergencyStop();
+  });
+  const Status s = arm.waitUntilReached(10s);
+  stopper.join();
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().code, ErrorCode::kAborted);
+  const auto state1 = arm.readState();
+  std::this_thread::sleep_for(200ms);
+  const auto state2 = arm.readState();
+  ASSERT_TRUE(state1.ok() && state2.ok());
+  for (std::size_t i = 0; i < state1->size(); ++i) {
+    EXPECT_EQ((*state1)[i].position, (*state2)[i].position) << (*state1)[i].joint;  // not moving any more
+    EXPECT_NEAR((*state2)[i].goal, (*state2)[i].position, 1);
+  }
+  EXPECT_EQ(arm.moveTo({0, 250, 0}).error().code, ErrorCode::kRefused);
+}
+
+TEST(PickPlace, WholePlanIsCheckedAndExecuted) {
+  time::VirtualClock clock;
+  SimulatedServoBus bus(clock, rigIds());
+  Arm arm(bus, model(), simRig(), clock, ArmSettings{.speed_dps = 90});
+  ASSERT_TRUE(arm.connect().ok());
+  const kinematics::CgaIk ik(model());
+  ASSERT_TRUE(arm.home().ok());
+  ASSERT_TRUE(arm.waitUntilReached().ok());
+  const auto plan = planPickPlace(ik, arm, Arm::homeMm(), {-80, 250}, {120, 300});
+  ASSERT_TRUE(plan.ok()) << plan.error().message;
+  EXPECT_GT(plan->moves(), 30u);
+  int grips = 0;
+  for (const auto& s : plan->steps) grips += s.kind != PlanStep::Kind::kMove;
+  EXPECT_EQ(grips, 3);  // open, close, open
+  // every planned waypoint is on the straight lines at the planned heights
+  for (const auto& s : plan->steps)
+    if (s.kind == PlanStep::Kind::kMove) EXPECT_LT((model().effector(s.urdf_q) - s.target_mm).norm(), 1e-6);
+  int gripper_goals = 0;
+  bus.servos().onGoal([&](std::uint8_t id, int) { gripper_goals += id == 5; });
+  const Status run = executePlan(arm, *plan);
+  ASSERT_TRUE(run.ok()) << run.error().message;
+  EXPECT_EQ(gripper_goals, 3);
+  const auto q = arm.readJoints();
+  EXPECT_LT((model().effector(*q) - Arm::homeMm()).norm(), 3.0);
+
+  // a target the arm cannot reach: refused before anything moves, naming the step
+  const auto bad = planPickPlace(ik, arm, Arm::homeMm(), {-80, 250}, {0, -350});
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("move above target"), std::string::npos) << bad.error().message;
+}
