@@ -5,9 +5,13 @@ add_library(sabci::core ALIAS sabci_core)
 target_include_directories(sabci_core
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# libbiosig (EDF/BDF/GDF/BCI2000 reading): its pkg-config Cflags are not usable, link it directly.
+find_library(BIOSIG_LIBRARY biosig REQUIRED)
+find_path(BIOSIG_INCLUDE_DIR biosig.h REQUIRED)
 target_link_libraries(sabci_core
   PUBLIC Eigen3::Eigen Threads::Threads
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::URDFDOM)
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::URDFDOM ${BIOSIG_LIBRARY})
+target_include_directories(sabci_core SYSTEM PRIVATE ${BIOSIG_INCLUDE_DIR})
 target_compile_definitions(sabci_core PRIVATE
   SABCI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SABCI_INSTALL_DATADIR="${SABCI_INSTALL_DATADIR}"

@@ -1,16 +1,20 @@
 find_package(GTest REQUIRED)
+# The real recordings shared with the project (../shared/data/eeg, see its README).
+set(SABCI_SHARED_EEG_DIR "${PROJECT_SOURCE_DIR}/../shared/data/eeg" CACHE PATH "Shared real EEG recordings")
 include(GoogleTest)
 
 # Core tests: one binary over tests/<module>/ (mirrors core/src/<module>/).
 file(GLOB_RECURSE SABCI_CORE_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/time/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/rig/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cga/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/kinematics/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/robot/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/kinematics/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/robot/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/eeg/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/dsp/*.cpp)
 add_executable(sabci_core_tests ${SABCI_CORE_TEST_SOURCES})
 target_link_libraries(sabci_core_tests PRIVATE sabci::core GTest::gtest_main GTest::gmock yaml-cpp
                       nlohmann_json::nlohmann_json)
 target_include_directories(sabci_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(sabci_core_tests PRIVATE SABCI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+target_compile_definitions(sabci_core_tests PRIVATE SABCI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                          SABCI_SHARED_EEG="${SABCI_SHARED_EEG_DIR}")
 gtest_discover_tests(sabci_core_tests DISCOVERY_TIMEOUT 60)
 
 # CLI tests: run the real sabci-cli binary and check exit statuses and JSON (CLI.md).

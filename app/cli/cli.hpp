@@ -60,5 +60,6 @@ Command kinematicsIk();
 Command kinematicsFk();
 Command kinematicsWorkspace();
 Command robotCommands();
+Command eegCommands();
 
 }  // namespace sabci::cli

@@ -1,0 +1,40 @@
+#pragma once
+// A simulated participant's profile (resources/participants/NAME.yaml): motor-imagery skill,
+// individual rhythms, the P300 and its mental-fatigue trend, artefacts.
+#include <filesystem>
+#include <string>
+
+namespace sabci::eeg {
+
+struct ParticipantProfile {
+  std::string name = "default";
+  // Motor imagery: event-related desynchronisation over the contralateral sensorimotor cortex.
+  double erd_depth = 0.5;     // fraction of mu/beta-band power lost at C3 (RHIM) or C4 (LHIM)
+  double consistency = 0.8;   // probability that a trial of imagery shows the ERD at all
+  double erd_onset_s = 0.5;   // after the cue
+  double mu_hz = 11.0, beta_hz = 22.0, alpha_hz = 10.0;  // individual reactive bands
+  double background_uv = 10.0;  // 1/f background, RMS per channel
+  double mu_uv = 8.0, beta_uv = 4.0, alpha_uv = 12.0;   // RMS of each rhythm at its strongest site
+  // P300 after each stimulus, parietal/occipital; fatigue: over trial repetitions (runs 1..5)
+  // the amplitude falls and the latency rises.
+  double p300_uv = 8.0;
+  double p300_latency_ms = 320.0;
+  double p300_width_ms = 90.0;
+  double fatigue_amplitude_per_repetition = 0.0;  // fraction of the first run's amplitude lost per run
+  double fatigue_latency_ms_per_repetition = 0.0;
+  double p300_jitter_ms = 20.0;  // trial-to-trial latency jitter (SD)
+  // Artefacts.
+  double blink_rate_hz = 0.15;
+  double blink_uv = 120.0;
+  double emg_rate_hz = 0.05;
+  double emg_uv = 15.0;
+  double line_hz = 60.0;  // the paper's lab (Mexico): 60 Hz mains
+  double line_uv = 2.0;
+  double drift_uv = 15.0;
+};
+
+ParticipantProfile loadProfile(const std::filesystem::path& file);  // throws LoadError
+// resources/participants/NAME.yaml
+ParticipantProfile loadProfileByName(const std::string& name);
+
+}  // namespace sabci::eeg

@@ -1,0 +1,46 @@
+#pragma once
+// A recording file read whole: EDF, EDF+, BDF, GDF and BCI2000 .dat through libbiosig, with
+// events: EDF+ annotations, the GDF event table (labelled by code, e.g. "769"), and BCI2000
+// states (each StimulusCode onset gives "StimulusCode=<k>" and "StimulusType=<0|1>").
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "sabci/common/result.hpp"
+#include "sabci/eeg/eeg_source.hpp"
+
+namespace sabci::eeg {
+
+struct Recording {
+  std::filesystem::path file;
+  std::string format;             // "EDF+", "GDF", "BCI2000", ...
+  StreamInfo info;                // labels normalised
+  std::vector<std::string> raw_labels;
+  std::int64_t samples = 0;
+  std::vector<float> data;        // sample-major, µV
+  std::vector<EegEvent> events;   // onset_s from the start of the recording
+  double durationS() const { return info.sampling_rate_hz > 0 ? samples / info.sampling_rate_hz : 0; }
+  std::map<std::string, int> eventCounts() const;
+  float at(std::int64_t sample, std::size_t channel) const { return data[sample * info.channelCount() + channel]; }
+};
+
+Result<Recording> loadRecording(const std::filesystem::path& file);
+
+// BCI2000 .dat state vector (the format's own header; libbiosig gives the samples).
+struct Bci2000Header {
+  int header_len = 0, source_ch = 0, state_vector_len = 0;
+  std::string data_format = "int16";
+  struct State {
+    std::string name;
+    int length = 0, byte = 0, bit = 0;
+  };
+  std::vector<State> states;
+  std::vector<std::string> channel_names;  // the ChannelNames parameter, if present
+};
+Result<Bci2000Header> readBci2000Header(const std::filesystem::path& file);
+// Values of one state for every sample.
+Result<std::vector<std::uint32_t>> readBci2000State(const std::filesystem::path& file, const Bci2000Header& h,
+                                                    const std::string& state);
+
+}  // namespace sabci::eeg

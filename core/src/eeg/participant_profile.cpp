@@ -1,0 +1,68 @@
+#include "sabci/eeg/participant_profile.hpp"
+
+#include "common/yaml_file.hpp"
+#include "sabci/common/paths.hpp"
+
+namespace sabci::eeg {
+
+ParticipantProfile loadProfile(const std::filesystem::path& file) {
+  const YamlFile f = YamlFile::load(file);
+  const YAML::Node& r = f.root();
+  f.allowOnly(r, {"name", "motor_imagery", "rhythms", "p300", "artefacts"}, "");
+  ParticipantProfile p;
+  p.name = f.get<std::string>(r, "name", "name", file.stem().string());
+  auto num = [&](const YAML::Node& map, const char* key, const std::string& prefix, double fallback, double lo,
+                 double hi) {
+    const std::string field = prefix + "." + key;
+    const double v = f.get<double>(map, key, field, fallback);
+    if (!(v >= lo && v <= hi))
+      f.fail(map[key] ? map[key] : map, field, "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
+    return v;
+  };
+  if (const YAML::Node m = r["motor_imagery"]) {
+    f.allowOnly(m, {"erd_depth", "consistency", "erd_onset_s"}, "motor_imagery");
+    p.erd_depth = num(m, "erd_depth", "motor_imagery", p.erd_depth, 0, 1);
+    p.consistency = num(m, "consistency", "motor_imagery", p.consistency, 0, 1);
+    p.erd_onset_s = num(m, "erd_onset_s", "motor_imagery", p.erd_onset_s, 0, 3);
+  }
+  if (const YAML::Node m = r["rhythms"]) {
+    f.allowOnly(m, {"mu_hz", "beta_hz", "alpha_hz", "background_uv", "mu_uv", "beta_uv", "alpha_uv"}, "rhythms");
+    p.mu_hz = num(m, "mu_hz", "rhythms", p.mu_hz, 6, 15);
+    p.beta_hz = num(m, "beta_hz", "rhythms", p.beta_hz, 14, 35);
+    p.alpha_hz = num(m, "alpha_hz", "rhythms", p.alpha_hz, 7, 13);
+    p.background_uv = num(m, "background_uv", "rhythms", p.background_uv, 0, 200);
+    p.mu_uv = num(m, "mu_uv", "rhythms", p.mu_uv, 0, 200);
+    p.beta_uv = num(m, "beta_uv", "rhythms", p.beta_uv, 0, 200);
+    p.alpha_uv = num(m, "alpha_uv", "rhythms", p.alpha_uv, 0, 200);
+  }
+  if (const YAML::Node m = r["p300"]) {
+    f.allowOnly(m, {"amplitude_uv", "latency_ms", "width_ms", "jitter_ms", "fatigue_amplitude_per_repetition",
+                    "fatigue_latency_ms_per_repetition"},
+                "p300");
+    p.p300_uv = num(m, "amplitude_uv", "p300", p.p300_uv, 0, 100);
+    p.p300_latency_ms = num(m, "latency_ms", "p300", p.p300_latency_ms, 150, 700);
+    p.p300_width_ms = num(m, "width_ms", "p300", p.p300_width_ms, 20, 300);
+    p.p300_jitter_ms = num(m, "jitter_ms", "p300", p.p300_jitter_ms, 0, 200);
+    p.fatigue_amplitude_per_repetition = num(m, "fatigue_amplitude_per_repetition", "p300", 0.0, 0, 0.25);
+    p.fatigue_latency_ms_per_repetition = num(m, "fatigue_latency_ms_per_repetition", "p300", 0.0, -50, 100);
+  }
+  if (const YAML::Node m = r["artefacts"]) {
+    f.allowOnly(m, {"blink_rate_hz", "blink_uv", "emg_rate_hz", "emg_uv", "line_hz", "line_uv", "drift_uv"},
+                "artefacts");
+    p.blink_rate_hz = num(m, "blink_rate_hz", "artefacts", p.blink_rate_hz, 0, 2);
+    p.blink_uv = num(m, "blink_uv", "artefacts", p.blink_uv, 0, 500);
+    p.emg_rate_hz = num(m, "emg_rate_hz", "artefacts", p.emg_rate_hz, 0, 2);
+    p.emg_uv = num(m, "emg_uv", "artefacts", p.emg_uv, 0, 200);
+    p.line_hz = num(m, "line_hz", "artefacts", p.line_hz, 0, 70);
+    if (p.line_hz != 0 && p.line_hz != 50 && p.line_hz != 60) f.fail(m["line_hz"], "artefacts.line_hz", "must be 50 or 60 (or 0: none)");
+    p.line_uv = num(m, "line_uv", "artefacts", p.line_uv, 0, 200);
+    p.drift_uv = num(m, "drift_uv", "artefacts", p.drift_uv, 0, 500);
+  }
+  return p;
+}
+
+ParticipantProfile loadProfileByName(const std::string& name) {
+  return loadProfile(paths::resourcesDir() / "participants" / (name + ".yaml"));
+}
+
+}  // namespace sabci::eeg

@@ -1,0 +1,303 @@
+#include "sabci/eeg/simulated_participant.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include "sabci/eeg/montage.hpp"
+
+namespace sabci::eeg {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+double gauss(double angle_deg, double sigma_deg) {
+  if (!std::isfinite(angle_deg)) return 0.0;
+  return std::exp(-(angle_deg / sigma_deg) * (angle_deg / sigma_deg));
+}
+
+double siteAngle(const std::string& label, const char* site) { return montage::angleDeg(label, site); }
+
+}  // namespace
+
+SimulatedParticipant::Resonator SimulatedParticipant::makeResonator(double f0, double bw) const {
+  Resonator r;
+  const double w0 = 2 * kPi * f0 / rate_;
+  const double alpha = std::sin(w0) / (2 * (f0 / bw));
+  const double a0 = 1 + alpha;
+  r.b0 = alpha / a0;
+  r.a1 = -2 * std::cos(w0) / a0;
+  r.a2 = (1 - alpha) / a0;
+  // Unit output variance for unit-variance white input: 1 / sqrt(energy of the impulse response).
+  Resonator probe = r;
+  double energy = 0;
+  for (int i = 0; i < 40 * static_cast<int>(rate_); ++i) {
+    const double y = probe.step(i == 0 ? 1.0 : 0.0);
+    energy += y * y;
+  }
+  r.gain = 1.0 / std::sqrt(energy);
+  return r;
+}
+
+SimulatedParticipant::SimulatedParticipant(ParticipantProfile profile, std::vector<std::string> labels, double rate,
+                                           std::uint64_t seed)
+    : profile_(std::move(profile)), rate_(rate), n_(labels.size()), rng_(seed), event_rng_(seed * 7919 + 17) {
+  info_.name = "sabci simulated participant (" + profile_.name + ")";
+  for (auto& l : labels) info_.labels.push_back(montage::normalise(l));
+  info_.sampling_rate_hz = rate;
+  const auto& L = info_.labels;
+
+  // Volume conduction: a Gaussian kernel over the scalp, rows normalised to keep each site's variance.
+  mix_.assign(n_ * n_, 0.0);
+  for (std::size_t i = 0; i < n_; ++i) {
+    double norm = 0;
+    for (std::size_t j = 0; j < n_; ++j) {
+      const double a = i == j ? 0.0 : montage::angleDeg(L[i], L[j]);
+      const double w = i == j ? 1.0 : gauss(a, 22.0);
+      mix_[i * n_ + j] = w;
+      norm += w * w;
+    }
+    for (std::size_t j = 0; j < n_; ++j) mix_[i * n_ + j] /= std::sqrt(norm);
+  }
+  // 1/f background: three AR(1) processes with corners at 1, 6 and 36 Hz, equal variance each.
+  const double corners[3] = {1.0, 6.0, 36.0};
+  for (int k = 0; k < 3; ++k) {
+    ar_pole_[k] = std::exp(-2 * kPi * corners[k] / rate_);
+    ar_gain_[k] = std::sqrt((1 - ar_pole_[k] * ar_pole_[k]) / 3.0);
+  }
+  ar_.assign(n_, {0, 0, 0});
+  const Resonator mu = makeResonator(profile_.mu_hz, 2.0), beta = makeResonator(profile_.beta_hz, 4.0),
+                  alpha = makeResonator(profile_.alpha_hz, 2.0);
+  mu_.assign(n_, mu);
+  beta_.assign(n_, beta);
+  alpha_.assign(n_, alpha);
+  std::uniform_real_distribution<double> u(0.6, 1.4);
+  const double fp1 = std::max(gauss(montage::angleDeg("Fp1", "Fpz"), 30.0), 1e-6);
+  for (const auto& l : L) {
+    w_left_.push_back(gauss(siteAngle(l, "C3"), 25.0));
+    w_right_.push_back(gauss(siteAngle(l, "C4"), 25.0));
+    w_mu_.push_back(std::max(w_left_.back(), w_right_.back()));
+    w_alpha_.push_back(gauss(siteAngle(l, "Oz"), 35.0));
+    w_p300_.push_back(gauss(siteAngle(l, "POz"), 40.0));
+    w_blink_.push_back(std::min(1.0, gauss(siteAngle(l, "Fpz"), 30.0) / fp1));
+    w_emg_.push_back(std::max(gauss(siteAngle(l, "T7"), 25.0), gauss(siteAngle(l, "T8"), 25.0)));
+    w_line_.push_back(u(event_rng_));
+  }
+  drift_.assign(n_, 0.0);
+  src_.assign(n_, 0.0);
+  if (profile_.line_hz > 0) {
+    line_cos_ = std::cos(2 * kPi * profile_.line_hz / rate_);
+    line_sin_ = std::sin(2 * kPi * profile_.line_hz / rate_);
+  }
+  calibrate();
+  std::exponential_distribution<double> blink(std::max(profile_.blink_rate_hz, 1e-9)),
+      emg(std::max(profile_.emg_rate_hz, 1e-9));
+  next_blink_s_ = profile_.blink_rate_hz > 0 ? blink(event_rng_) : 1e300;
+  next_emg_s_ = profile_.emg_rate_hz > 0 ? emg(event_rng_) : 1e300;
+}
+
+// The source-level ERD depth that gives the profile's erd_depth as the drop of mu-band power
+// measured at C3, from the model's closed-form spectra: the AR(1) background, the resonators'
+// responses, and the volume-conduction weights.
+void SimulatedParticipant::calibrate() {
+  const auto& L = info_.labels;
+  std::size_t e = n_;
+  for (std::size_t i = 0; i < n_; ++i)
+    if (montage::sameSite(L[i], "C3")) e = i;
+  if (e == n_ || profile_.erd_depth <= 0) {
+    source_depth_ = profile_.erd_depth;
+    return;
+  }
+  const double lo = profile_.mu_hz - 2, hi = profile_.mu_hz + 2;
+  auto bandFraction = [&](auto psd) {  // ∫ over the band (both signs of frequency) / 2π
+    double s = 0;
+    const int k = 400;
+    for (int i = 0; i < k; ++i) {
+      const double f = lo + (hi - lo) * (i + 0.5) / k;
+      s += psd(2 * kPi * f / rate_);
+    }
+    return s * (2 * kPi * (hi - lo) / rate_ / k) / kPi;
+  };
+  auto arPsd = [&](double w) {
+    double s = 0;
+    for (int k = 0; k < 3; ++k) s += ar_gain_[k] * ar_gain_[k] / (1 + ar_pole_[k] * ar_pole_[k] - 2 * ar_pole_[k] * std::cos(w));
+    return s;
+  };
+  auto resPsd = [](const Resonator& r) {
+    return [r](double w) {
+      const std::complex<double> z1 = std::polar(1.0, -w), z2 = z1 * z1;
+      const std::complex<double> h = r.gain * r.b0 * (1.0 - z2) / (1.0 + r.a1 * z1 + r.a2 * z2);
+      return std::norm(h);
+    };
+  };
+  const double bg = profile_.background_uv * profile_.background_uv * bandFraction(arPsd);
+  const double fmu = bandFraction(resPsd(mu_[0])), fbeta = bandFraction(resPsd(beta_[0])),
+               falpha = bandFraction(resPsd(alpha_[0]));
+  auto power = [&](double d) {
+    double p = 0;
+    for (std::size_t j = 0; j < n_; ++j) {
+      const double m = mix_[e * n_ + j];
+      const double a = 1 - (1 - std::sqrt(1 - d)) * w_left_[j];
+      const double rhythm = (std::pow(profile_.mu_uv * w_mu_[j], 2) * fmu + std::pow(profile_.beta_uv * w_mu_[j], 2) * fbeta) * a * a +
+                            std::pow(profile_.alpha_uv * w_alpha_[j], 2) * falpha;
+      p += m * m * (bg + rhythm);
+    }
+    return p;
+  };
+  const double rest = power(0);
+  double a = 0, b = 1;
+  if (1 - power(1) / rest < profile_.erd_depth) {
+    source_depth_ = 1;
+    return;
+  }
+  for (int i = 0; i < 60; ++i) {
+    const double m = 0.5 * (a + b);
+    (1 - power(m) / rest < profile_.erd_depth ? a : b) = m;
+  }
+  source_depth_ = 0.5 * (a + b);
+}
+
+double SimulatedParticipant::normal() {
+  // Marsaglia polar method on the 64-bit Mersenne Twister: two normals per accepted pair.
+  if (have_spare_) {
+    have_spare_ = false;
+    return spare_;
+  }
+  constexpr double kScale = 1.0 / 9007199254740992.0;  // 2^-53
+  double x, y, s;
+  do {
+    x = 2.0 * static_cast<double>(rng_() >> 11) * kScale - 1.0;
+    y = 2.0 * static_cast<double>(rng_() >> 11) * kScale - 1.0;
+    s = x * x + y * y;
+  } while (s >= 1.0 || s == 0.0);
+  const double f = std::sqrt(-2.0 * std::log(s) / s);
+  spare_ = y * f;
+  have_spare_ = true;
+  return x * f;
+}
+
+Status SimulatedParticipant::start(time::Nanos now) {
+  t0_ = now;
+  running_ = true;
+  return {};
+}
+
+void SimulatedParticipant::imagine(Intent intent, double onset_s, double duration_s) {
+  if (intent == Intent::kRest) return;
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> n(0, 1);
+  const bool shows = u(event_rng_) < profile_.consistency;
+  const double depth = shows ? std::clamp(source_depth_ * (1 + 0.15 * n(event_rng_)), 0.0, 1.0) : 0.0;
+  erd_.push_back({onset_s, onset_s + duration_s, intent == Intent::kRightHand ? -1 : 1, depth, 0, 0});
+}
+
+void SimulatedParticipant::stimulus(double onset_s) {
+  std::normal_distribution<double> n(0, 1);
+  const int k = std::max(0, repetition_ - 1);
+  const double amp = profile_.p300_uv * std::max(0.0, 1.0 - k * profile_.fatigue_amplitude_per_repetition);
+  const double lat = (profile_.p300_latency_ms + k * profile_.fatigue_latency_ms_per_repetition +
+                      profile_.p300_jitter_ms * n(event_rng_)) / 1000.0;
+  p300_.push_back({onset_s, onset_s + 1.0, 0, 0, amp, std::max(0.15, lat)});
+}
+
+double SimulatedParticipant::erdGain(int site, double t) const {
+  double g = 1.0;
+  for (const Window& w : erd_) {
+    const double on = w.start_s + profile_.erd_onset_s;
+    if (t < on || t > w.end_s + 0.5 || w.depth <= 0) continue;
+    double env = std::min(1.0, (t - on) / 0.3);
+    if (t > w.end_s) env *= 1.0 - (t - w.end_s) / 0.5;
+    const double focal = std::sqrt(1.0 - w.depth * env);
+    const double weight = w.side < 0 ? w_left_[site] : w_right_[site];
+    g *= 1.0 - (1.0 - focal) * weight;
+  }
+  return g;
+}
+
+void SimulatedParticipant::sampleOnce(float* out) {
+  const double t = time::toSeconds(t0_) + static_cast<double>(next_) / rate_;
+  while (!erd_.empty() && erd_.front().end_s + 1.0 < t) erd_.pop_front();
+  while (!p300_.empty() && p300_.front().end_s < t) p300_.pop_front();
+  // The P300 (with a small N1) as a function of time since each stimulus.
+  double erp = 0;
+  for (const Window& w : p300_) {
+    const double tau = t - w.start_s;
+    if (tau < 0) continue;
+    const double sigma = profile_.p300_width_ms / 2355.0;
+    erp += w.amplitude_uv * (std::exp(-0.5 * std::pow((tau - w.latency_s) / sigma, 2)) -
+                             0.35 * std::exp(-0.5 * std::pow((tau - 0.1) / 0.025, 2)));
+  }
+  const bool any_erd = !erd_.empty();
+  for (std::size_t j = 0; j < n_; ++j) {
+    double bg = 0;
+    for (int k = 0; k < 3; ++k) {
+      ar_[j][k] = ar_pole_[k] * ar_[j][k] + ar_gain_[k] * normal();
+      bg += ar_[j][k];
+    }
+    double s = profile_.background_uv * bg;
+    if (w_mu_[j] > 1e-3) {
+      const double rhythm = profile_.mu_uv * mu_[j].step(normal()) + profile_.beta_uv * beta_[j].step(normal());
+      s += w_mu_[j] * rhythm * (any_erd ? erdGain(static_cast<int>(j), t) : 1.0);
+    }
+    if (w_alpha_[j] > 1e-3) s += w_alpha_[j] * profile_.alpha_uv * alpha_[j].step(normal());
+    s += w_p300_[j] * erp;
+    src_[j] = s;
+  }
+  // artefact timing
+  std::uniform_real_distribution<double> u(0, 1);
+  if (t >= next_blink_s_) {
+    blink_start_ = t;
+    next_blink_s_ = t + 0.4 - std::log(std::max(1e-12, u(event_rng_))) / profile_.blink_rate_hz;
+  }
+  if (t >= next_emg_s_) {
+    emg_start_ = t;
+    emg_end_ = t + 0.2 + 0.8 * u(event_rng_);
+    next_emg_s_ = emg_end_ - std::log(std::max(1e-12, u(event_rng_))) / profile_.emg_rate_hz;
+  }
+  const double bt = t - blink_start_;
+  const double blink = (blink_start_ >= 0 && bt < 0.3) ? profile_.blink_uv * std::pow(std::sin(kPi * bt / 0.3), 2) : 0.0;
+  const bool emg = t >= emg_start_ && t < emg_end_;
+  // mains: a rotating phasor (no sin() per sample)
+  const double c = line_c_ * line_cos_ - line_s_ * line_sin_, s = line_s_ * line_cos_ + line_c_ * line_sin_;
+  const double renorm = 1.0 / std::sqrt(c * c + s * s);
+  line_c_ = c * renorm;
+  line_s_ = s * renorm;
+  const double drift_pole = std::exp(-2 * kPi * 0.05 / rate_);
+  const double drift_gain = std::sqrt(1 - drift_pole * drift_pole);
+  for (std::size_t i = 0; i < n_; ++i) {
+    double x = 0;
+    const double* row = &mix_[i * n_];
+    for (std::size_t j = 0; j < n_; ++j) x += row[j] * src_[j];
+    drift_[i] = drift_pole * drift_[i] + drift_gain * normal();
+    x += profile_.drift_uv * drift_[i];
+    x += profile_.line_uv * w_line_[i] * line_s_;
+    if (blink != 0) x += blink * w_blink_[i];
+    if (emg && w_emg_[i] > 0.05) x += profile_.emg_uv * w_emg_[i] * normal();
+    out[i] = static_cast<float>(x);
+  }
+  ++next_;
+}
+
+void SimulatedParticipant::generate(std::size_t n, EegChunk& out) {
+  if (out.data.empty()) {
+    out.first_index = next_;
+    out.first_time_s = time::toSeconds(t0_) + static_cast<double>(next_) / rate_;
+    out.channels = n_;
+  }
+  const std::size_t at = out.data.size();
+  out.data.resize(at + n * n_);
+  for (std::size_t k = 0; k < n; ++k) sampleOnce(&out.data[at + k * n_]);
+}
+
+Result<std::size_t> SimulatedParticipant::read(time::Nanos now, EegChunk& out) {
+  if (!running_) return makeError(ErrorCode::kRefused, "simulated participant not started");
+  const double elapsed = time::toSeconds(now - t0_);
+  const auto due = static_cast<std::int64_t>(std::floor(elapsed * rate_ + 1e-9)) + 1;  // samples 0..floor(t*fs)
+  if (due <= next_) return std::size_t{0};
+  const auto n = static_cast<std::size_t>(due - next_);
+  generate(n, out);
+  return n;
+}
+
+}  // namespace sabci::eeg
