@@ -9,9 +9,10 @@ target_include_directories(sabci_core
 find_library(BIOSIG_LIBRARY biosig REQUIRED)
 find_path(BIOSIG_INCLUDE_DIR biosig.h REQUIRED)
 target_link_libraries(sabci_core
-  PUBLIC Eigen3::Eigen Threads::Threads
+  PUBLIC Eigen3::Eigen Threads::Threads ${OpenCV_LIBS}
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json PkgConfig::URDFDOM ${BIOSIG_LIBRARY})
 target_include_directories(sabci_core SYSTEM PRIVATE ${BIOSIG_INCLUDE_DIR})
+target_include_directories(sabci_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(sabci_core PRIVATE
   SABCI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SABCI_INSTALL_DATADIR="${SABCI_INSTALL_DATADIR}"

@@ -8,7 +8,8 @@ file(GLOB_RECURSE SABCI_CORE_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/time/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/rig/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cga/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/kinematics/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/robot/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/eeg/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/dsp/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/eeg/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/dsp/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/vision/*.cpp)
 add_executable(sabci_core_tests ${SABCI_CORE_TEST_SOURCES})
 target_link_libraries(sabci_core_tests PRIVATE sabci::core GTest::gtest_main GTest::gmock yaml-cpp
                       nlohmann_json::nlohmann_json)
@@ -20,7 +21,7 @@ gtest_discover_tests(sabci_core_tests DISCOVERY_TIMEOUT 60)
 # CLI tests: run the real sabci-cli binary and check exit statuses and JSON (CLI.md).
 file(GLOB SABCI_CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(sabci_cli_tests ${SABCI_CLI_TEST_SOURCES})
-target_link_libraries(sabci_cli_tests PRIVATE sabci::core GTest::gtest_main nlohmann_json::nlohmann_json)
+target_link_libraries(sabci_cli_tests PRIVATE sabci::core GTest::gtest_main nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 target_include_directories(sabci_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sabci_cli_tests PRIVATE SABCI_CLI="$<TARGET_FILE:sabci-cli>"
                                                    SABCI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

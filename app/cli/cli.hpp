@@ -61,5 +61,7 @@ Command kinematicsFk();
 Command kinematicsWorkspace();
 Command robotCommands();
 Command eegCommands();
+Command visionLocate();
+Command visionRenderScene();
 
 }  // namespace sabci::cli

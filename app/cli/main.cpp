@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
   root.name = "sabci-cli";
   root.summary = "sabci's core from the command line: kinematics, robot, vision, EEG, training, sessions";
   root.options = {{"version", "", "print the version and exit"}};
-  root.subcommands = {kinematicsIk(), kinematicsFk(), kinematicsWorkspace(), robotCommands(), eegCommands()};
+  root.subcommands = {kinematicsIk(), kinematicsFk(), kinematicsWorkspace(), robotCommands(), eegCommands(),
+                      visionLocate(), visionRenderScene()};
   std::vector<std::string> args(argv, argv + argc);
   args[0] = "sabci-cli";
   try {

@@ -17,3 +17,9 @@ servos:
   J3: {id: 3}   # elbow pitch
   J4: {id: 4}   # wrist rotation
   J5: {id: 5}   # gripper
+# Vision: the camera's calibration (OpenCV YAML from cv::calibrateCamera), the simulated
+# camera's pose (overhead | paper | tilt45 | side), and colour thresholds to override the
+# defaults, e.g.  thresholds: {red: {h: [172, 7], s_min: 120, v_min: 60}}
+vision:
+  calibration: vision/sim_camera.yaml
+  sim_camera: paper

@@ -124,6 +124,40 @@ Rig parseRig(const std::string& yaml_text, const std::string& name, const std::f
   if (r.participant_screen < 0) f.fail(root["participant_screen"], "participant_screen", "must be 0 or more");
   r.sim_profile = f.get<std::string>(root, "sim_profile", "sim_profile", "default");
   r.seed = f.get<std::uint64_t>(root, "seed", "seed", 1);
+  if (const YAML::Node v = root["vision"]) {
+    f.allowOnly(v, {"calibration", "sim_camera", "thresholds"}, "vision");
+    if (v["calibration"]) {
+      const auto cal = f.get<std::string>(v, "calibration", "vision.calibration");
+      r.camera_calibration = paths::resolve(cal, base_dir);
+      std::error_code ec;
+      if (!std::filesystem::exists(r.camera_calibration, ec)) f.fail(v["calibration"], "vision.calibration", "file not found: " + cal);
+    }
+    r.sim_camera = f.get<std::string>(v, "sim_camera", "vision.sim_camera", r.sim_camera);
+    if (r.sim_camera != "overhead" && r.sim_camera != "paper" && r.sim_camera != "tilt45" && r.sim_camera != "side")
+      f.fail(v["sim_camera"], "vision.sim_camera", "unknown preset (overhead, paper, tilt45, side)");
+    if (const YAML::Node t = v["thresholds"]) {
+      f.requireMap(t, "vision.thresholds");
+      for (const auto& kv : t) {
+        const std::string colour = kv.first.Scalar();
+        const std::string field = "vision.thresholds." + colour;
+        static const std::set<std::string> known{"cyan", "orange", "magenta", "yellow", "disk", "red", "green"};
+        if (!known.count(colour)) f.fail(kv.first, field, "unknown colour (cyan, orange, magenta, yellow, disk, red, green)");
+        f.allowOnly(kv.second, {"h", "s_min", "v_min"}, field);
+        const YAML::Node h = f.require(kv.second, "h", field + ".h");
+        if (!h.IsSequence() || h.size() != 2) f.fail(h, field + ".h", "expected [low, high] hue (0..179)");
+        HsvThreshold th;
+        th.h_lo = f.as<int>(h[0], field + ".h");
+        th.h_hi = f.as<int>(h[1], field + ".h");
+        th.s_min = f.get<int>(kv.second, "s_min", field + ".s_min", 0);
+        th.v_min = f.get<int>(kv.second, "v_min", field + ".v_min", 0);
+        for (int x : {th.h_lo, th.h_hi})
+          if (x < 0 || x > 179) f.fail(h, field + ".h", "hue must be 0..179");
+        if (th.s_min < 0 || th.s_min > 255) f.fail(kv.second["s_min"], field + ".s_min", "must be 0..255");
+        if (th.v_min < 0 || th.v_min > 255) f.fail(kv.second["v_min"], field + ".v_min", "must be 0..255");
+        r.colour_thresholds[colour] = th;
+      }
+    }
+  }
   return r;
 }
 

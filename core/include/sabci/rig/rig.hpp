@@ -3,6 +3,7 @@
 // the montage, the arm model and servo map, and the participant's screen.
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -25,6 +26,11 @@ struct Servo {
   double offset_deg = 0.0;
 };
 
+// HSV thresholds of one colour (OpenCV scale: H 0..179; h_lo > h_hi wraps around red).
+struct HsvThreshold {
+  int h_lo = 0, h_hi = 179, s_min = 0, v_min = 0;
+};
+
 struct Rig {
   std::filesystem::path file;  // where it was loaded from (empty for defaults)
   std::string name;
@@ -38,6 +44,11 @@ struct Rig {
   int participant_screen = 0;         // screen index for the stimulus window
   std::string sim_profile = "default";  // resources/participants/NAME.yaml
   std::uint64_t seed = 1;
+  // vision: the camera's calibration (OpenCV YAML), the simulated camera's pose preset, and
+  // colour thresholds overriding the defaults (cyan, orange, magenta, yellow, disk, red, green).
+  std::filesystem::path camera_calibration;
+  std::string sim_camera = "paper";
+  std::map<std::string, HsvThreshold> colour_thresholds;
 
   const Servo* servoForJoint(const std::string& joint) const;
 };

@@ -1,0 +1,339 @@
+#include "sabci/vision/locator.hpp"
+
+#include "sabci/vision/scene_renderer.hpp"
+
+#include <Eigen/SVD>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cmath>
+
+namespace sabci::vision {
+namespace {
+
+Eigen::Matrix3d toEigen(const cv::Mat& m) {
+  Eigen::Matrix3d e;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) e(r, c) = m.at<double>(r, c);
+  return e;
+}
+cv::Mat toCv(const Eigen::Matrix3d& e) {
+  cv::Mat m(3, 3, CV_64F);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m.at<double>(r, c) = e(r, c);
+  return m;
+}
+Eigen::Vector2d apply(const Eigen::Matrix3d& H, const Eigen::Vector2d& p) {
+  const Eigen::Vector3d q = H * Eigen::Vector3d(p.x(), p.y(), 1.0);
+  return q.head<2>() / q.z();
+}
+
+struct Blob {
+  std::vector<cv::Point> contour;
+  double area;
+  Eigen::Vector2d centroid;
+};
+
+std::vector<Blob> blobs(const cv::Mat& mask, double min_area) {
+  std::vector<std::vector<cv::Point>> contours;
+  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  std::vector<Blob> out;
+  for (auto& c : contours) {
+    const cv::Moments m = cv::moments(c);  // of the filled contour: holes (a disk on a target) do not bias it
+    if (m.m00 < min_area) continue;
+    out.push_back({c, m.m00, {m.m10 / m.m00, m.m01 / m.m00}});
+  }
+  std::sort(out.begin(), out.end(), [](const Blob& a, const Blob& b) { return a.area > b.area; });
+  return out;
+}
+
+// Area and centroid of a polygon (shoelace).
+std::pair<double, Eigen::Vector2d> polygonMoments(const std::vector<Eigen::Vector2d>& p) {
+  double a = 0, cx = 0, cy = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const auto& u = p[i];
+    const auto& w = p[(i + 1) % p.size()];
+    const double cross = u.x() * w.y() - w.x() * u.y();
+    a += cross;
+    cx += (u.x() + w.x()) * cross;
+    cy += (u.y() + w.y()) * cross;
+  }
+  a *= 0.5;
+  if (std::abs(a) < 1e-12) return {0.0, p.empty() ? Eigen::Vector2d::Zero() : p[0]};
+  return {std::abs(a), Eigen::Vector2d(cx / (6 * a), cy / (6 * a))};
+}
+
+// Four sub-pixel corners of a quadrilateral blob: lines fitted to each side's contour points.
+std::optional<std::array<Eigen::Vector2d, 4>> quadCorners(const std::vector<cv::Point>& contour) {
+  std::vector<cv::Point> approx;
+  cv::approxPolyDP(contour, approx, 0.06 * cv::arcLength(contour, true), true);
+  if (approx.size() != 4 || !cv::isContourConvex(approx)) return std::nullopt;
+  // Assign contour points to the side they are nearest to (ignoring points near the corners).
+  std::array<std::vector<cv::Point2f>, 4> side;
+  for (const cv::Point& p : contour) {
+    double best = 1e18;
+    int bi = -1;
+    for (int s = 0; s < 4; ++s) {
+      const Eigen::Vector2d a(approx[s].x, approx[s].y), b(approx[(s + 1) % 4].x, approx[(s + 1) % 4].y);
+      const Eigen::Vector2d ab = b - a, ap = Eigen::Vector2d(p.x, p.y) - a;
+      const double f = ap.dot(ab) / ab.squaredNorm();
+      if (f < 0.15 || f > 0.85) continue;
+      const double d = std::abs(ab.x() * ap.y() - ab.y() * ap.x()) / ab.norm();
+      if (d < best) best = d, bi = s;
+    }
+    if (bi >= 0 && best < 3.0) side[bi].emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
+  }
+  std::array<Eigen::Vector3d, 4> lines;  // homogeneous lines
+  for (int s = 0; s < 4; ++s) {
+    if (side[s].size() < 2) return std::nullopt;
+    cv::Vec4f l;
+    cv::fitLine(side[s], l, cv::DIST_HUBER, 0, 0.01, 0.01);
+    const Eigen::Vector3d p0(l[2], l[3], 1), p1(l[2] + l[0], l[3] + l[1], 1);
+    lines[s] = p0.cross(p1);
+  }
+  std::array<Eigen::Vector2d, 4> corners;
+  for (int s = 0; s < 4; ++s) {  // corner s: between side s-1 and side s
+    const Eigen::Vector3d c = lines[(s + 3) % 4].cross(lines[s]);
+    if (std::abs(c.z()) < 1e-12) return std::nullopt;
+    // contour pixels are pixel centres of the mask: the edge lies half a pixel further out on
+    // average, which the symmetric fit of all four markers cancels.
+    corners[s] = c.head<2>() / c.z();
+  }
+  return corners;
+}
+
+}  // namespace
+
+CameraPose poseFromHomography(const Eigen::Matrix3d& H, const Eigen::Matrix3d& K) {
+  const Eigen::Matrix3d M = K.inverse() * H;
+  double lambda = 2.0 / (M.col(0).norm() + M.col(1).norm());
+  if ((lambda * M.col(2)).z() < 0) lambda = -lambda;  // the table is in front of the camera
+  Eigen::Matrix3d R;
+  R.col(0) = lambda * M.col(0);
+  R.col(1) = lambda * M.col(1);
+  R.col(2) = R.col(0).cross(R.col(1));
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  CameraPose pose;
+  pose.R = svd.matrixU() * svd.matrixV().transpose();
+  pose.t = lambda * M.col(2);
+  return pose;
+}
+
+Locator::Locator(VisionSettings s) : settings_(std::move(s)) {
+  if (settings_.calibration) {
+    intrinsics_ = *settings_.calibration;
+    dist_ = (cv::Mat_<double>(1, 5) << intrinsics_.k1, intrinsics_.k2, intrinsics_.p1, intrinsics_.p2, intrinsics_.k3);
+  } else {
+    intrinsics_ = Intrinsics{};  // 560 px focal length at 640 x 480: about 60° across
+    intrinsics_.k1 = intrinsics_.k2 = 0;
+  }
+  K_ = toCv(intrinsics_.K());
+  // Colour classes for every 6-bit BGR cube, through the HSV thresholds.
+  lut_.assign(1u << 18, 0);
+  cv::Mat cube(1, 1 << 18, CV_8UC3), hsv;
+  for (int i = 0; i < (1 << 18); ++i)
+    cube.at<cv::Vec3b>(0, i) = cv::Vec3b(static_cast<uchar>(((i >> 12) & 63) << 2 | 2),
+                                         static_cast<uchar>(((i >> 6) & 63) << 2 | 2), static_cast<uchar>((i & 63) << 2 | 2));
+  cv::cvtColor(cube, hsv, cv::COLOR_BGR2HSV);
+  for (int i = 0; i < (1 << 18); ++i)
+    for (const auto& [colour, range] : settings_.thresholds.ranges)
+      if (range.contains(hsv.at<cv::Vec3b>(0, i))) lut_[i] = static_cast<std::uint8_t>(static_cast<int>(colour) + 1);
+}
+
+cv::Mat Locator::labels(const cv::Mat& bgr) const {
+  cv::Mat out(bgr.size(), CV_8U);
+  for (int y = 0; y < bgr.rows; ++y) {
+    const auto* in = bgr.ptr<cv::Vec3b>(y);
+    auto* o = out.ptr<std::uint8_t>(y);
+    for (int x = 0; x < bgr.cols; ++x) o[x] = lut_[(in[x][0] >> 2) << 12 | (in[x][1] >> 2) << 6 | (in[x][2] >> 2)];
+  }
+  return out;
+}
+
+std::vector<cv::Point2d> Locator::undistortPoints(const std::vector<cv::Point2d>& px) const {
+  if (dist_.empty() || px.empty()) return px;
+  std::vector<cv::Point2d> out;
+  cv::undistortPoints(px, out, K_, dist_, cv::noArray(), K_);
+  return out;
+}
+
+LocateResult Locator::locate(const cv::Mat& bgr, bool want_top_view) const {
+  LocateResult r;
+  if (bgr.empty() || bgr.type() != CV_8UC3) {
+    r.error = "not a colour image";
+    return r;
+  }
+  const cv::Mat lab = labels(bgr);
+  // Markers (found in the camera image, their corners then undistorted).
+  std::vector<std::string> missing;
+  for (Colour m : kMarkers) {
+    const auto found = blobs(lab == static_cast<int>(m) + 1, settings_.min_marker_area_px);
+    std::vector<std::pair<Blob, std::array<Eigen::Vector2d, 4>>> quads;
+    for (const auto& b : found)
+      if (auto q = quadCorners(b.contour)) quads.emplace_back(b, *q);
+    if (quads.empty()) {
+      missing.push_back(std::string("marker ") + colourName(m) + " not found");
+      continue;
+    }
+    if (quads.size() > 1 && quads[1].first.area > 0.5 * quads[0].first.area) {
+      missing.push_back(std::string("marker ") + colourName(m) + " ambiguous (" + std::to_string(quads.size()) +
+                        " candidates)");
+      continue;
+    }
+    MarkerDetection d;
+    std::vector<cv::Point2d> pts{{quads[0].first.centroid.x(), quads[0].first.centroid.y()}};
+    for (const auto& c : quads[0].second) pts.emplace_back(c.x(), c.y());
+    pts = undistortPoints(pts);
+    d.centroid_px = {pts[0].x, pts[0].y};
+    for (int k = 0; k < 4; ++k) d.corners_px[k] = {pts[k + 1].x, pts[k + 1].y};
+    d.area_px = quads[0].first.area;
+    r.markers[m] = d;
+  }
+  if (!missing.empty()) {
+    for (const auto& s : missing) r.error += (r.error.empty() ? "" : "; ") + s;
+    return r;
+  }
+  // A first homography from the four centroids orders each marker's corners; the final one uses
+  // all 16 corners (least squares), so its residual says how well the markers agree.
+  std::vector<cv::Point2f> img_c, tab_c;
+  for (Colour m : kMarkers) {
+    img_c.emplace_back(static_cast<float>(r.markers[m].centroid_px.x()), static_cast<float>(r.markers[m].centroid_px.y()));
+    tab_c.emplace_back(static_cast<float>(markerCentre(m).x()), static_cast<float>(markerCentre(m).y()));
+  }
+  const Eigen::Matrix3d H0 = toEigen(cv::getPerspectiveTransform(img_c, tab_c));
+  std::vector<cv::Point2d> img_pts, tab_pts;
+  for (Colour m : kMarkers) {
+    auto& d = r.markers[m];
+    const auto expected = markerCorners(m);
+    std::array<Eigen::Vector2d, 4> ordered;
+    for (int k = 0; k < 4; ++k) {
+      int best = 0;
+      for (int j = 1; j < 4; ++j)
+        if ((apply(H0, d.corners_px[j]) - expected[k]).norm() < (apply(H0, d.corners_px[best]) - expected[k]).norm())
+          best = j;
+      ordered[k] = d.corners_px[best];
+      img_pts.emplace_back(ordered[k].x(), ordered[k].y());
+      tab_pts.emplace_back(expected[k].x(), expected[k].y());
+    }
+    d.corners_px = ordered;
+  }
+  const cv::Mat Hcv = cv::findHomography(img_pts, tab_pts, 0);
+  if (Hcv.empty()) {
+    r.error = "the markers do not define a homography";
+    return r;
+  }
+  r.homography = toEigen(Hcv);
+  const Eigen::Matrix3d Hinv = r.homography.inverse();
+  double sq = 0;
+  for (std::size_t i = 0; i < img_pts.size(); ++i)
+    sq += (apply(Hinv, {tab_pts[i].x, tab_pts[i].y}) - Eigen::Vector2d(img_pts[i].x, img_pts[i].y)).squaredNorm();
+  r.reprojection_error_px = std::sqrt(sq / static_cast<double>(img_pts.size()));
+  r.ok = true;
+  locateItems(bgr, lab, r, want_top_view);
+  return r;
+}
+
+void Locator::locateItems(const cv::Mat& bgr, const cv::Mat& lab, LocateResult& r, bool want_top_view) const {
+  // Items: blobs in the camera image whose outlines, undistorted and mapped through the
+  // homography, are polygons in the table frame: their area-weighted centroids are those of the
+  // top view (1 px = 1 mm) without warping a single pixel.
+  auto find = [&](Colour c, double expected_area_mm2, ItemDetection& out) {
+    double best_area = 0;
+    for (const Blob& b : blobs(lab == static_cast<int>(c) + 1, 4.0)) {
+      std::vector<cv::Point2d> pts;
+      pts.reserve(b.contour.size());
+      for (const auto& p : b.contour) pts.emplace_back(p.x, p.y);
+      pts = undistortPoints(pts);
+      std::vector<Eigen::Vector2d> poly;
+      poly.reserve(pts.size());
+      for (const auto& p : pts) poly.push_back(apply(r.homography, {p.x, p.y}));
+      const auto [area, centroid] = polygonMoments(poly);
+      if (area < 0.25 * expected_area_mm2 || area > 3.0 * expected_area_mm2 || area <= best_area) continue;
+      best_area = area;
+      out.found = true;
+      out.area_mm2 = area;
+      out.table_mm = centroid;
+    }
+    if (!out.found) out.problem = std::string(colourName(c)) + " not found";
+  };
+  find(Colour::kRed, M_PI * kTargetRadiusMm * kTargetRadiusMm, r.red);
+  find(Colour::kGreen, M_PI * kTargetRadiusMm * kTargetRadiusMm, r.green);
+  find(Colour::kBlue, M_PI * kDiskRadiusMm * kDiskRadiusMm, r.disk);
+  if (r.disk.found && settings_.correct_disk_height) {
+    // The disk's blob is its top (6 mm up) and the side wall facing the camera, seen through the
+    // z = 0 homography: on the table it is the convex hull of the disk's base and of its top
+    // projected from the camera centre. Move the estimate until that hull's centroid is the
+    // observed one.
+    const CameraPose pose = poseFromHomography(r.homography.inverse(), intrinsics_.K());
+    const Eigen::Vector3d cam = pose.centre();
+    const Eigen::Vector2d observed = r.disk.table_mm;
+    auto modelCentroid = [&](const Eigen::Vector2d& c) {
+      const double k = cam.z() / (cam.z() - kDiskHeightMm);
+      const Eigen::Vector2d top = cam.head<2>() + (c - cam.head<2>()) * k;
+      std::vector<cv::Point2f> pts, hull;
+      for (int i = 0; i < 72; ++i) {
+        const double a = 2 * M_PI * i / 72;
+        const Eigen::Vector2d d(std::cos(a), std::sin(a));
+        const Eigen::Vector2d p0 = c + kDiskRadiusMm * d, p1 = top + kDiskRadiusMm * k * d;
+        pts.emplace_back(static_cast<float>(p0.x()), static_cast<float>(p0.y()));
+        pts.emplace_back(static_cast<float>(p1.x()), static_cast<float>(p1.y()));
+      }
+      cv::convexHull(pts, hull);
+      std::vector<Eigen::Vector2d> poly;
+      for (const auto& p : hull) poly.emplace_back(p.x, p.y);
+      return polygonMoments(poly).second;
+    };
+    if (cam.z() > kDiskHeightMm) {
+      Eigen::Vector2d est = observed;
+      for (int it = 0; it < 5; ++it) est += observed - modelCentroid(est);
+      r.disk.table_mm = est;
+    }
+  }
+  for (ItemDetection* d : {&r.disk, &r.red, &r.green})
+    if (d->found) d->robot_mm = tableToRobot(d->table_mm);
+  if (r.red.found && r.green.found) {
+    const bool red_left = r.red.robot_mm.x() < r.green.robot_mm.x();
+    r.left_target = red_left ? "red" : "green";
+    r.right_target = red_left ? "green" : "red";
+  }
+  if (want_top_view) {
+    // The 400 x 400 top view: each pixel (u, v) mm mapped to the camera image (homography, then
+    // the lens distortion).
+    const Eigen::Matrix3d Hinv = r.homography.inverse();
+    cv::Mat mapx(400, 400, CV_32F), mapy(400, 400, CV_32F);
+    const Intrinsics& in = intrinsics_;
+    for (int v = 0; v < 400; ++v)
+      for (int u = 0; u < 400; ++u) {
+        const Eigen::Vector2d p = apply(Hinv, {u + 0.5, v + 0.5});
+        double x = (p.x() - in.cx) / in.fx, y = (p.y() - in.cy) / in.fy;
+        const double r2 = x * x + y * y, radial = 1 + in.k1 * r2 + in.k2 * r2 * r2 + in.k3 * r2 * r2 * r2;
+        const double xd = x * radial + 2 * in.p1 * x * y + in.p2 * (r2 + 2 * x * x);
+        const double yd = y * radial + in.p1 * (r2 + 2 * y * y) + 2 * in.p2 * x * y;
+        mapx.at<float>(v, u) = static_cast<float>(in.fx * xd + in.cx);
+        mapy.at<float>(v, u) = static_cast<float>(in.fy * yd + in.cy);
+      }
+    cv::remap(bgr, r.top_view, mapx, mapy, cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(90, 90, 95));
+  }
+}
+
+LocateResult TrackedLocator::update(const cv::Mat& bgr, bool want_top_view) {
+  LocateResult r = locator_.locate(bgr, want_top_view);
+  if (r.ok) {
+    have_ = true;
+    last_ = r;
+    return r;
+  }
+  if (!have_) return r;
+  // Markers covered (an arm over them, a hand): keep the last good homography, flagged stale.
+  LocateResult s;
+  s.ok = true;
+  s.stale = true;
+  s.error = r.error;
+  s.markers = last_.markers;
+  s.homography = last_.homography;
+  s.reprojection_error_px = last_.reprojection_error_px;
+  locator_.locateItems(bgr, locator_.labelImage(bgr), s, want_top_view);
+  return s;
+}
+
+}  // namespace sabci::vision
