@@ -63,5 +63,7 @@ Command robotCommands();
 Command eegCommands();
 Command visionLocate();
 Command visionRenderScene();
+Command decodeR2();
+Command decodeTrain();
 
 }  // namespace sabci::cli

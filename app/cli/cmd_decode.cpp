@@ -1,0 +1,182 @@
+// sabci-cli r2 / train (CLI.md, "EEG, training, sessions").
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "cli.hpp"
+#include "sabci/common/paths.hpp"
+#include "sabci/decode/classifier.hpp"
+
+namespace sabci::cli {
+namespace {
+
+using nlohmann::json;
+using namespace sabci::decode;
+
+struct Loaded {
+  EpochSet epochs;
+  std::vector<std::string> files;
+};
+
+Loaded loadEpochs(const Args& a, const std::vector<std::string>& only_classes) {
+  std::vector<eeg::Recording> recs;
+  Loaded out;
+  for (const auto& f : a.positional()) {
+    auto r = eeg::loadRecording(f);
+    if (!r) throw UsageError(r.error().message);
+    recs.push_back(std::move(r.value()));
+    out.files.push_back(f);
+  }
+  auto map = parseEventMap(a.get("events", "T1=LHIM,T2=RHIM,T0=REST,769=LHIM,770=RHIM,LHIM=LHIM,RHIM=RHIM,REST=REST"));
+  if (!map) throw UsageError("--events: " + map.error().message);
+  const auto w = parseList(a.get("window", "0.5,3.5"), "--window", 2);
+  auto e = makeEpochs(recs, *map, w[0], w[1], 2.0, only_classes);
+  if (!e) throw UsageError(e.error().message);
+  out.epochs = std::move(e.value());
+  return out;
+}
+
+int runR2(const Args& a) {
+  const auto classes = a.get("classes");
+  if (!classes) throw UsageError("--classes A,B is required");
+  const auto comma = classes->find(',');
+  if (comma == std::string::npos) throw UsageError("--classes: expected two class names A,B");
+  const std::string ca = classes->substr(0, comma), cb = classes->substr(comma + 1);
+  const auto out = a.get("out");
+  if (!out) throw UsageError("--out r2.csv is required");
+  const Loaded l = loadEpochs(a, {ca, cb});
+  const auto& e = l.epochs;
+  const auto ia = std::find(e.classes.begin(), e.classes.end(), ca), ib = std::find(e.classes.begin(), e.classes.end(), cb);
+  if (ia == e.classes.end() || ib == e.classes.end()) throw UsageError("--classes: no trials of " + ca + " or " + cb);
+  R2Options o;
+  o.laplacian = !a.has("no-laplacian");
+  const R2Map m = r2Map(e, static_cast<int>(ia - e.classes.begin()), static_cast<int>(ib - e.classes.begin()), o);
+  std::ofstream csv(*out);
+  csv << "channel";
+  for (double f : m.freqs_hz) csv << "," << f;
+  csv << "\n";
+  for (std::size_t c = 0; c < m.channels.size(); ++c) {
+    csv << m.channels[c];
+    for (Eigen::Index f = 0; f < m.r2.cols(); ++f) csv << "," << m.r2(static_cast<Eigen::Index>(c), f);
+    csv << "\n";
+  }
+  if (!csv) {
+    std::cerr << "r2: cannot write " << *out << "\n";
+    return kRuntime;
+  }
+  if (const auto png = a.get("png")) {
+    // channels x frequencies, 8 px per cell, the colour map BCI2000's offline analysis uses (jet-like)
+    const double top = std::max(1e-9, m.r2.maxCoeff());
+    cv::Mat img(static_cast<int>(m.channels.size()) * 12, static_cast<int>(m.freqs_hz.size()) * 8, CV_8UC1);
+    for (int c = 0; c < img.rows / 12; ++c)
+      for (int f = 0; f < img.cols / 8; ++f)
+        img(cv::Rect(f * 8, c * 12, 8, 12)).setTo(static_cast<int>(255 * m.r2(c, f) / top));
+    cv::Mat colour;
+    cv::applyColorMap(img, colour, cv::COLORMAP_JET);
+    if (!cv::imwrite(*png, colour)) {
+      std::cerr << "r2: cannot write " << *png << "\n";
+      return kRuntime;
+    }
+  }
+  Eigen::Index bc = 0, bf = 0;
+  const double best = m.r2.maxCoeff(&bc, &bf);
+  std::fprintf(stderr, "r2 %s vs %s over %zu trials: max %.3f at %s %.0f Hz\n", ca.c_str(), cb.c_str(), e.size(), best,
+               m.channels[static_cast<std::size_t>(bc)].c_str(), m.freqs_hz[static_cast<std::size_t>(bf)]);
+  return kOk;
+}
+
+int runTrain(const Args& a) {
+  const std::string pipeline = a.get("pipeline", "paper");
+  if (!makePipeline(pipeline)) {
+    std::string names;
+    for (const auto& n : pipelineNames()) names += (names.empty() ? "" : ", ") + n;
+    throw UsageError("--pipeline: unknown '" + pipeline + "' (" + names + ")");
+  }
+  const Loaded l = loadEpochs(a, {});
+  const auto& e = l.epochs;
+  const int folds = static_cast<int>(a.number("cv", 5)), repeats = static_cast<int>(a.number("repeats", 10));
+  const auto seed = static_cast<std::uint64_t>(a.number("seed", 0));
+  if (folds < 2) throw UsageError("--cv must be at least 2");
+  PipelineOptions o;
+  if (a.has("paper-sub-epochs")) o.sub_epochs.anchor = SubEpochs::Anchor::kEnding;
+  const CvResult cv = crossValidate(e, pipeline, folds, repeats, seed, o);
+  PairwiseClassifier clf(pipeline, o);
+  std::vector<std::size_t> all(e.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  clf.fit(e, all);
+  json features = json::array();
+  for (const auto& f : clf.features()) features.push_back({{"channel", e.channels[f.channel]}, {"band_hz", {f.lo_hz, f.hi_hz}}});
+  json model = clf.toJson(e);
+  const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  model["provenance"] = {{"inputs", l.files}, {"events", a.get("events", "")}, {"created", stamp},
+                         {"sabci_version", paths::version()}, {"n_trials", e.size()}};
+  model["cv"] = {{"accuracy", cv.mean_accuracy}, {"sd", cv.sd_accuracy}, {"folds", folds}, {"repeats", repeats},
+                 {"seed", seed}, {"confusion", cv.confusion}};
+  if (const auto out = a.get("out")) {
+    std::ofstream f(*out);
+    f << model.dump(2) << "\n";
+    if (!f) {
+      std::cerr << "train: cannot write " << *out << "\n";
+      return kRuntime;
+    }
+  }
+  const json summary{{"pipeline", pipeline},   {"n_trials", e.size()},       {"classes", e.classes},
+                     {"cv_accuracy", cv.mean_accuracy}, {"cv_sd", cv.sd_accuracy}, {"cv_folds", folds},
+                     {"cv_repeats", repeats},  {"features", features},       {"confusion", cv.confusion},
+                     {"model", a.get("out") ? json(*a.get("out")) : model}};
+  if (a.json()) {
+    std::cout << summary.dump(2) << "\n";
+  } else {
+    std::printf("%s: %zu trials (%s), %d x %d-fold CV accuracy %.3f ± %.3f\n", pipeline.c_str(), e.size(),
+                json(e.classes).dump().c_str(), repeats, folds, cv.mean_accuracy, cv.sd_accuracy);
+  }
+  return kOk;
+}
+
+}  // namespace
+
+Command decodeR2() {
+  Command c;
+  c.name = "r2";
+  c.summary = "r² map (channels x 1-70 Hz) of two classes, as BCI2000's offline analysis";
+  c.usage = "INPUT... --classes A,B [--events MAP] [--window T0,T1] --out r2.csv [--png r2.png]";
+  c.options = {{"classes", "A,B", "the two classes"},
+               {"events", "MAP", "event label -> class, e.g. T1=LHIM,T2=RHIM or 769=LHIM,770=RHIM"},
+               {"window", "T0,T1", "seconds after the cue (default 0.5,3.5)"},
+               {"out", "r2.csv", "CSV: channel, then one column per frequency"},
+               {"png", "r2.png", "heat map"},
+               {"no-laplacian", "", "no spatial filter"}};
+  c.minPositional = 1;
+  c.maxPositional = -1;
+  c.run = runR2;
+  return c;
+}
+
+Command decodeTrain() {
+  Command c;
+  c.name = "train";
+  c.summary = "train and cross-validate a decoder (paper, csp, fbcsp, riemann)";
+  c.usage = "INPUT... --pipeline NAME [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--out model.json] [--json]";
+  c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann (default paper)"},
+               {"events", "MAP", "event label -> class"},
+               {"window", "T0,T1", "seconds after the cue (default 0.5,3.5)"},
+               {"cv", "K", "folds (default 5)"},
+               {"repeats", "N", "repeats of the k-fold split (default 10)"},
+               {"seed", "S", "seed of the splits (default 0)"},
+               {"paper-sub-epochs", "", "the paper's 64 sub-epochs ending every 62.5 ms in the epoch"},
+               {"out", "model.json", "write the model trained on all trials"},
+               {"json", "", "JSON output"}};
+  c.minPositional = 1;
+  c.maxPositional = -1;
+  c.run = runTrain;
+  return c;
+}
+
+}  // namespace sabci::cli

@@ -1,0 +1,45 @@
+#pragma once
+// The paper's general classifier (section 3.3): one pipeline per pair of classes; with three
+// classes (LHIM, REST, RHIM) the epoch gets the class two of the three pairwise classifiers
+// agree on, and NONE when they all disagree (each class one vote; the controllers then do
+// nothing). With two classes, the single pair decides. Plus stratified k-fold
+// cross-validation with repeats, and model files.
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "sabci/decode/pipeline.hpp"
+
+namespace sabci::decode {
+
+constexpr int kNone = -1;
+
+class PairwiseClassifier {
+ public:
+  PairwiseClassifier(std::string pipeline, PipelineOptions o = {}) : name_(std::move(pipeline)), options_(o) {}
+  void fit(const EpochSet& e, const std::vector<std::size_t>& train);
+  int predict(const EpochSet& e, std::size_t trial) const;  // class index or kNone
+  // Each pair's vote for an epoch: (class a, class b, winner).
+  std::vector<std::tuple<int, int, int>> votes(const EpochSet& e, std::size_t trial) const;
+  nlohmann::json toJson(const EpochSet& e) const;
+  std::vector<Feature> features() const;
+
+ private:
+  std::string name_;
+  PipelineOptions options_;
+  std::vector<std::pair<int, int>> pairs_;
+  std::vector<std::unique_ptr<PairPipeline>> pipelines_;
+};
+
+struct CvResult {
+  double mean_accuracy = 0, sd_accuracy = 0;  // over folds and repeats
+  int folds = 0, repeats = 0;
+  std::vector<double> fold_accuracy;
+  std::vector<std::vector<int>> confusion;  // [true class][predicted class, last column NONE]
+};
+
+// Stratified: every fold keeps the class proportions. Deterministic for a seed.
+std::vector<std::vector<std::size_t>> stratifiedFolds(const std::vector<int>& labels, int k, std::mt19937_64& rng);
+CvResult crossValidate(const EpochSet& e, const std::string& pipeline, int folds, int repeats, std::uint64_t seed,
+                       const PipelineOptions& o = {});
+
+}  // namespace sabci::decode

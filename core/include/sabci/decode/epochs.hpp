@@ -1,0 +1,37 @@
+#pragma once
+// Trials for training and cross-validation: epochs cut from recordings at labelled events.
+#include <Eigen/Core>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "sabci/common/result.hpp"
+#include "sabci/eeg/recording.hpp"
+
+namespace sabci::decode {
+
+// "T1=LHIM,T2=RHIM,T0=REST" or "769=LHIM,770=RHIM": event label -> class name.
+using EventMap = std::map<std::string, std::string>;
+Result<EventMap> parseEventMap(const std::string& text);
+
+struct EpochSet {
+  std::vector<std::string> channels;
+  double fs = 0;
+  std::vector<std::string> classes;     // LHIM, REST, RHIM first (the paper's I = 1, 2, 3), then others
+  double window_start_s = 0, window_end_s = 0;  // relative to the cue
+  double margin_s = 0;                  // data before the window kept for filter settling
+  std::vector<Eigen::MatrixXd> data;    // per trial: channels x (margin + window) samples, µV
+  std::vector<int> label;               // index into classes
+  std::vector<std::string> source;      // file of each trial
+  std::size_t windowOffset() const { return static_cast<std::size_t>(margin_s * fs + 0.5); }
+  std::size_t windowSamples() const { return static_cast<std::size_t>((window_end_s - window_start_s) * fs + 0.5); }
+  std::size_t size() const { return data.size(); }
+  std::vector<int> countPerClass() const;
+};
+
+// Epochs of every mapped event in the recordings (all with the same channels and rate), from
+// cue + t0 to cue + t1, with `margin_s` of signal before (trials too close to the start skipped).
+Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recordings, const EventMap& map, double t0_s,
+                            double t1_s, double margin_s = 2.0, const std::vector<std::string>& only_classes = {});
+
+}  // namespace sabci::decode

@@ -1,0 +1,53 @@
+#pragma once
+// Decoding pipelines for one pair of classes. All share the epochs (with their pre-margin for
+// filter settling) and the cross-validation; the pairwise combination and vote are in
+// classifier.hpp.
+//   paper:    the paper's section 3.3: features from the pair's r² map, Laplacian, 4th-order
+//             Butterworth band-pass per feature, band power of 2 s sub-epochs 62.5 ms apart,
+//             LDA; the epoch's label is the mode of its sub-epochs' labels.
+//   csp:      8-30 Hz, common spatial patterns (3 pairs), log-variance, shrinkage LDA.
+//   fbcsp:    filter bank 4-40 Hz in 4 Hz bands, CSP (2 pairs) per band, shrinkage LDA.
+//   riemann:  8-30 Hz covariances, tangent space at their log-Euclidean mean, shrinkage LDA.
+#include <Eigen/Core>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sabci/decode/epochs.hpp"
+#include "sabci/decode/r2_map.hpp"
+
+namespace sabci::decode {
+
+// Where the sub-epochs of an epoch sit. kInside: windows of length_s starting at the window's
+// start, every step_s, as many as fit (at most count): for the 4 s stimulus, 33 windows from 0
+// to 2 s. kEnding: the paper's 64 windows ending every step_s within the epoch (the first ones
+// reach back into the pre-stimulus by up to length_s; the epochs' margin holds that signal).
+struct SubEpochs {
+  enum class Anchor { kInside, kEnding } anchor = Anchor::kInside;
+  double length_s = 2.0, step_s = 0.0625;
+  int count = 64;
+  // (start sample, length) of each window, relative to the trial's first sample (margin included).
+  std::vector<std::pair<std::size_t, std::size_t>> windows(const EpochSet& e) const;
+};
+
+struct PipelineOptions {
+  int paper_features = 4;
+  SubEpochs sub_epochs;
+  bool paper_shrinkage = false;  // the paper's LDA is plain
+};
+
+class PairPipeline {
+ public:
+  virtual ~PairPipeline() = default;
+  // Trials `train` of e with classes a (0) and b (1).
+  virtual void fit(const EpochSet& e, const std::vector<std::size_t>& train, int a, int b) = 0;
+  virtual int predict(const EpochSet& e, std::size_t trial) const = 0;  // 0: class a, 1: class b
+  virtual nlohmann::json toJson(const EpochSet& e) const = 0;
+  virtual std::vector<Feature> features() const { return {}; }
+};
+
+std::unique_ptr<PairPipeline> makePipeline(const std::string& name, const PipelineOptions& o = {});
+const std::vector<std::string>& pipelineNames();
+
+}  // namespace sabci::decode

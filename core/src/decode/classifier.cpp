@@ -1,0 +1,111 @@
+#include "sabci/decode/classifier.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+namespace sabci::decode {
+
+void PairwiseClassifier::fit(const EpochSet& e, const std::vector<std::size_t>& train) {
+  pairs_.clear();
+  pipelines_.clear();
+  const int n = static_cast<int>(e.classes.size());
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) {
+      auto p = makePipeline(name_, options_);
+      if (!p) throw std::invalid_argument("unknown pipeline " + name_);
+      p->fit(e, train, a, b);
+      pairs_.emplace_back(a, b);
+      pipelines_.push_back(std::move(p));
+    }
+}
+
+std::vector<std::tuple<int, int, int>> PairwiseClassifier::votes(const EpochSet& e, std::size_t t) const {
+  std::vector<std::tuple<int, int, int>> v;
+  for (std::size_t i = 0; i < pairs_.size(); ++i) {
+    const auto [a, b] = pairs_[i];
+    v.emplace_back(a, b, pipelines_[i]->predict(e, t) ? b : a);
+  }
+  return v;
+}
+
+int PairwiseClassifier::predict(const EpochSet& e, std::size_t t) const {
+  const auto v = votes(e, t);
+  if (v.size() == 1) return std::get<2>(v[0]);
+  std::vector<int> count(e.classes.size(), 0);
+  for (const auto& [a, b, w] : v) ++count[static_cast<std::size_t>(w)];
+  // two of three agree (with more classes: the class with most votes, if unique)
+  const int best = static_cast<int>(std::max_element(count.begin(), count.end()) - count.begin());
+  if (std::count(count.begin(), count.end(), count[static_cast<std::size_t>(best)]) > 1) return kNone;
+  return count[static_cast<std::size_t>(best)] >= 2 || v.size() == 1 ? best : kNone;
+}
+
+nlohmann::json PairwiseClassifier::toJson(const EpochSet& e) const {
+  nlohmann::json pairs = nlohmann::json::array();
+  for (std::size_t i = 0; i < pairs_.size(); ++i) {
+    nlohmann::json p = pipelines_[i]->toJson(e);
+    p["classes"] = {e.classes[static_cast<std::size_t>(pairs_[i].first)], e.classes[static_cast<std::size_t>(pairs_[i].second)]};
+    pairs.push_back(p);
+  }
+  return {{"pipeline", name_}, {"classes", e.classes}, {"channels", e.channels}, {"sampling_rate_hz", e.fs},
+          {"window_s", {e.window_start_s, e.window_end_s}}, {"pairs", pairs},
+          {"vote", e.classes.size() == 3 ? "two of three pairwise classifiers agree, else NONE" : "the single pair decides"}};
+}
+
+std::vector<Feature> PairwiseClassifier::features() const {
+  std::vector<Feature> f;
+  for (const auto& p : pipelines_) {
+    const auto pf = p->features();
+    f.insert(f.end(), pf.begin(), pf.end());
+  }
+  return f;
+}
+
+std::vector<std::vector<std::size_t>> stratifiedFolds(const std::vector<int>& labels, int k, std::mt19937_64& rng) {
+  std::vector<std::vector<std::size_t>> folds(static_cast<std::size_t>(k));
+  const int classes = labels.empty() ? 0 : *std::max_element(labels.begin(), labels.end()) + 1;
+  int next = 0;
+  for (int c = 0; c < classes; ++c) {
+    std::vector<std::size_t> idx;
+    for (std::size_t i = 0; i < labels.size(); ++i)
+      if (labels[i] == c) idx.push_back(i);
+    std::shuffle(idx.begin(), idx.end(), rng);
+    for (auto i : idx) folds[static_cast<std::size_t>(next++ % k)].push_back(i);
+  }
+  return folds;
+}
+
+CvResult crossValidate(const EpochSet& e, const std::string& pipeline, int folds, int repeats, std::uint64_t seed,
+                       const PipelineOptions& o) {
+  CvResult r;
+  r.folds = folds;
+  r.repeats = repeats;
+  r.confusion.assign(e.classes.size(), std::vector<int>(e.classes.size() + 1, 0));
+  std::mt19937_64 rng(seed);
+  for (int rep = 0; rep < repeats; ++rep) {
+    const auto f = stratifiedFolds(e.label, folds, rng);
+    for (int k = 0; k < folds; ++k) {
+      std::vector<std::size_t> train;
+      for (int j = 0; j < folds; ++j)
+        if (j != k) train.insert(train.end(), f[static_cast<std::size_t>(j)].begin(), f[static_cast<std::size_t>(j)].end());
+      PairwiseClassifier clf(pipeline, o);
+      clf.fit(e, train);
+      int correct = 0;
+      for (auto t : f[static_cast<std::size_t>(k)]) {
+        const int p = clf.predict(e, t);
+        correct += p == e.label[t];
+        ++r.confusion[static_cast<std::size_t>(e.label[t])][p == kNone ? e.classes.size() : static_cast<std::size_t>(p)];
+      }
+      r.fold_accuracy.push_back(f[static_cast<std::size_t>(k)].empty() ? 0.0 : double(correct) / f[static_cast<std::size_t>(k)].size());
+    }
+  }
+  const double n = static_cast<double>(r.fold_accuracy.size());
+  r.mean_accuracy = std::accumulate(r.fold_accuracy.begin(), r.fold_accuracy.end(), 0.0) / n;
+  double ss = 0;
+  for (double a : r.fold_accuracy) ss += (a - r.mean_accuracy) * (a - r.mean_accuracy);
+  r.sd_accuracy = n > 1 ? std::sqrt(ss / (n - 1)) : 0.0;
+  return r;
+}
+
+}  // namespace sabci::decode

@@ -1,0 +1,73 @@
+#include "sabci/decode/epochs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <sstream>
+
+namespace sabci::decode {
+
+Result<EventMap> parseEventMap(const std::string& text) {
+  EventMap m;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == item.size())
+      return makeError(ErrorCode::kBadInput, "event map: '" + item + "' is not LABEL=CLASS");
+    m[item.substr(0, eq)] = item.substr(eq + 1);
+  }
+  if (m.empty()) return makeError(ErrorCode::kBadInput, "event map is empty");
+  return m;
+}
+
+std::vector<int> EpochSet::countPerClass() const {
+  std::vector<int> c(classes.size(), 0);
+  for (int l : label) ++c[static_cast<std::size_t>(l)];
+  return c;
+}
+
+Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recs, const EventMap& map, double t0, double t1,
+                            double margin, const std::vector<std::string>& only) {
+  if (recs.empty()) return makeError(ErrorCode::kBadInput, "no recordings");
+  if (!(t1 > t0)) return makeError(ErrorCode::kBadInput, "window: the end must come after the start");
+  EpochSet e;
+  e.channels = recs[0].info.labels;
+  e.fs = recs[0].info.sampling_rate_hz;
+  e.window_start_s = t0;
+  e.window_end_s = t1;
+  e.margin_s = margin;
+  std::set<std::string> names;
+  for (const auto& [label, cls] : map)
+    if (only.empty() || std::find(only.begin(), only.end(), cls) != only.end()) names.insert(cls);
+  for (const char* c : {"LHIM", "REST", "RHIM"})
+    if (names.erase(c)) e.classes.push_back(c);
+  e.classes.insert(e.classes.end(), names.begin(), names.end());
+  const auto before = static_cast<std::int64_t>(std::llround((margin - t0) * e.fs));
+  const auto length = static_cast<std::int64_t>(std::llround((margin + t1 - t0) * e.fs));
+  for (const auto& r : recs) {
+    if (r.info.labels != e.channels || r.info.sampling_rate_hz != e.fs)
+      return makeError(ErrorCode::kBadInput, r.file.string() + ": channels or sampling rate differ from the first file");
+    const auto nc = static_cast<Eigen::Index>(e.channels.size());
+    for (const auto& ev : r.events) {
+      const auto it = map.find(ev.label);
+      if (it == map.end()) continue;
+      const auto cls = std::find(e.classes.begin(), e.classes.end(), it->second);
+      if (cls == e.classes.end()) continue;
+      const std::int64_t start = ev.sample - before;
+      if (start < 0 || start + length > r.samples) continue;
+      Eigen::MatrixXd m(nc, length);
+      for (std::int64_t s = 0; s < length; ++s)
+        for (Eigen::Index c = 0; c < nc; ++c) m(c, s) = r.at(start + s, static_cast<std::size_t>(c));
+      e.data.push_back(std::move(m));
+      e.label.push_back(static_cast<int>(cls - e.classes.begin()));
+      e.source.push_back(r.file.string());
+    }
+  }
+  if (e.classes.size() < 2) return makeError(ErrorCode::kBadInput, "need at least two classes in the event map");
+  for (std::size_t c = 0; c < e.classes.size(); ++c)
+    if (e.countPerClass()[c] < 2) return makeError(ErrorCode::kBadInput, "class " + e.classes[c] + " has fewer than 2 trials");
+  return e;
+}
+
+}  // namespace sabci::decode

@@ -1,0 +1,138 @@
+// Decoding: LDA and r² against hand-computed cases, the vote, cross-validation on real and
+// simulated data.
+#include <gtest/gtest.h>
+
+#include <Eigen/Cholesky>
+#include <random>
+
+#include "sabci/decode/classifier.hpp"
+#include "sabci/decode/lda.hpp"
+#include "sabci/decode/r2_map.hpp"
+#include "sabci/eeg/simulated_participant.hpp"
+#include "sabci/rig/rig.hpp"
+
+using namespace sabci;
+using namespace sabci::decode;
+
+TEST(Lda, HandComputedTwoByTwo) {
+  // class 0: (1,2), (2,3), (3,3); class 1: (6,5), (7,8), (8,8)
+  // means (2, 8/3) and (7, 7); scatter S0 = [[2, 1], [1, 2/3]], S1 = [[2, 3], [3, 6]];
+  // pooled S = (S0 + S1) / (n - 2) = [[1, 1], [1, 5/3]], S⁻¹ = [[5/2, -3/2], [-3/2, 3/2]];
+  // w = S⁻¹ (5, 13/3) = (6, -1), b = -w·(μ0 + μ1)/2 = -(54 - 29/3)/2 = -133/6
+  Eigen::MatrixXd X(6, 2);
+  X << 1, 2, 2, 3, 3, 3, 6, 5, 7, 8, 8, 8;
+  const std::vector<int> y{0, 0, 0, 1, 1, 1};
+  const Lda m = fitLda(X, y, false);
+  EXPECT_NEAR(m.w(0), 6.0, 1e-6);
+  EXPECT_NEAR(m.w(1), -1.0, 1e-6);
+  EXPECT_NEAR(m.b, -133.0 / 6.0, 1e-6);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(m.predict(X.row(i).transpose()), y[static_cast<std::size_t>(i)]);
+}
+
+TEST(Lda, ShrinkageWithMoreFeaturesThanTrialsMatchesTheDirectFormula) {
+  std::mt19937 rng(2);
+  std::normal_distribution<double> n(0, 1);
+  const int rows = 12, p = 40;
+  Eigen::MatrixXd X(rows, p);
+  std::vector<int> y(rows);
+  for (int i = 0; i < rows; ++i) {
+    y[static_cast<std::size_t>(i)] = i % 2;
+    for (int j = 0; j < p; ++j) X(i, j) = n(rng) + (i % 2) * (j < 3 ? 1.5 : 0.0);
+  }
+  const Lda dual = fitLda(X, y, true);  // p > n: through the Gram matrix
+  // direct: means, centred data, Ledoit-Wolf γ, Σ = (1-γ) S + γ ν I, w = Σ⁻¹ Δμ
+  Eigen::VectorXd mu0 = Eigen::VectorXd::Zero(p), mu1 = Eigen::VectorXd::Zero(p);
+  for (int i = 0; i < rows; ++i) (y[static_cast<std::size_t>(i)] ? mu1 : mu0) += X.row(i).transpose() / (rows / 2.0);
+  Eigen::MatrixXd Xc = X;
+  for (int i = 0; i < rows; ++i) Xc.row(i) -= (y[static_cast<std::size_t>(i)] ? mu1 : mu0).transpose();
+  const double g = ledoitWolfShrinkage(Xc);
+  EXPECT_NEAR(dual.shrinkage, g, 1e-9);
+  Eigen::MatrixXd S = Xc.transpose() * Xc / (rows - 2);
+  const double nu = S.trace() / p;
+  S = (1 - g) * S + g * nu * Eigen::MatrixXd::Identity(p, p);
+  const Eigen::VectorXd w = S.ldlt().solve(mu1 - mu0);
+  EXPECT_LT((dual.w - w).norm(), 1e-8 * w.norm());
+}
+
+TEST(R2, PointBiserialByHand) {
+  // values 1, 2, 3 (class 0) and 4, 5, 6 (class 1): r = 0.8783 (Pearson with the 0/1 labels)
+  const double r = std::sqrt(r2({1, 2, 3, 4, 5, 6}, {0, 0, 0, 1, 1, 1}));
+  // by hand: mean 3.5, sxx = 17.5, sxy = 1.5 * 3 * 0.5 * 2 = 4.5, syy = 1.5: r = 4.5 / sqrt(26.25)
+  EXPECT_NEAR(r, 4.5 / std::sqrt(17.5 * 1.5), 1e-12);
+  EXPECT_TRUE(std::isnan(r2({1, 1, 1, 1}, {0, 1, 0, 1})));
+}
+
+namespace {
+// A simulated training session: trials of LHIM / RHIM / REST cued every 7 s.
+eeg::Recording simulatedRecording(const std::string& profile, int trials_per_class, std::uint64_t seed) {
+  eeg::SimulatedParticipant p(eeg::loadProfileByName(profile), rig::paperMontage(), 250.0, seed);
+  (void)p.start(time::Nanos(0));
+  eeg::Recording r;
+  r.info = p.info();
+  const char* names[] = {"REST", "LHIM", "RHIM"};
+  for (int k = 0; k < 3 * trials_per_class; ++k) {
+    const double onset = 3.0 + 7.0 * k;
+    p.imagine(static_cast<eeg::Intent>(k % 3), onset, 4.0);
+    r.events.push_back({onset, 4.0, names[k % 3], static_cast<std::int64_t>(onset * 250.0)});
+  }
+  eeg::EegChunk c;
+  p.generate(static_cast<std::size_t>((3.0 + 7.0 * 3 * trials_per_class + 2) * 250.0), c);
+  r.data = c.data;
+  r.samples = static_cast<std::int64_t>(c.samples());
+  return r;
+}
+}  // namespace
+
+TEST(Decode, AccuracyFollowsTheSimulatedParticipantsSkill) {
+  const EventMap map{{"LHIM", "LHIM"}, {"RHIM", "RHIM"}, {"REST", "REST"}};
+  for (const char* pipeline : {"paper", "csp"}) {
+    const auto skilled = makeEpochs({simulatedRecording("skilled", 20, 1)}, map, 0.5, 4.0, 2.0);
+    const auto unskilled = makeEpochs({simulatedRecording("unskilled", 20, 1)}, map, 0.5, 4.0, 2.0);
+    ASSERT_TRUE(skilled.ok() && unskilled.ok());
+    ASSERT_EQ(skilled->classes, (std::vector<std::string>{"LHIM", "REST", "RHIM"}));
+    const CvResult a = crossValidate(*skilled, pipeline, 5, 1, 0);
+    const CvResult b = crossValidate(*unskilled, pipeline, 5, 1, 0);
+    std::printf("%s: skilled %.2f, unskilled %.2f (chance 0.33)\n", pipeline, a.mean_accuracy, b.mean_accuracy);
+    EXPECT_GT(a.mean_accuracy, 0.6) << pipeline;
+    EXPECT_LT(b.mean_accuracy, 0.5) << pipeline;
+    int total = 0;
+    for (const auto& row : a.confusion)
+      for (int v : row) total += v;
+    EXPECT_EQ(total, 60);
+  }
+}
+
+TEST(Decode, StratifiedFoldsKeepProportionsAndAreSeeded) {
+  std::vector<int> labels;
+  for (int i = 0; i < 30; ++i) labels.push_back(i % 3);
+  std::mt19937_64 r1(5), r2(5), r3(6);
+  const auto f1 = stratifiedFolds(labels, 5, r1), f2 = stratifiedFolds(labels, 5, r2), f3 = stratifiedFolds(labels, 5, r3);
+  EXPECT_EQ(f1, f2);
+  EXPECT_NE(f1, f3);
+  for (const auto& f : f1) {
+    int count[3] = {0, 0, 0};
+    for (auto i : f) ++count[labels[i]];
+    EXPECT_EQ(count[0], 2);
+    EXPECT_EQ(count[1], 2);
+    EXPECT_EQ(count[2], 2);
+  }
+}
+
+TEST(Decode, SubEpochsSitWhereDocumented) {
+  EpochSet e;
+  e.fs = 1000;
+  e.window_start_s = 0;
+  e.window_end_s = 4;
+  e.margin_s = 2;
+  SubEpochs inside;
+  const auto w = inside.windows(e);
+  ASSERT_EQ(w.size(), 33u);  // 2 s windows from 0 to 2 s after the cue, every 62.5 ms
+  EXPECT_EQ(w.front().first, 2000u);
+  EXPECT_EQ(w.back().first, 4000u);
+  SubEpochs ending;
+  ending.anchor = SubEpochs::Anchor::kEnding;
+  const auto v = ending.windows(e);
+  ASSERT_EQ(v.size(), 64u);  // the paper's 64, ending every 62.5 ms up to the end of the 4 s epoch
+  EXPECT_EQ(v.front().first + v.front().second, 2000u + 63u);  // ends 62.5 ms after the cue (rounded)
+  EXPECT_EQ(v.back().first + v.back().second, 6000u);
+}
