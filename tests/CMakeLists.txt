@@ -1,6 +1,20 @@
 find_package(GTest REQUIRED)
-# The real recordings shared with the project (../shared/data/eeg, see its README).
-set(SABCI_SHARED_EEG_DIR "${PROJECT_SOURCE_DIR}/../shared/data/eeg" CACHE PATH "Shared real EEG recordings")
+# The real recordings shared with the project (../shared/data/eeg, see its README): next to
+# the checkout, or the workplace's /work/shared, unless given.
+if(NOT SABCI_SHARED_EEG_DIR)
+  foreach(candidate "${PROJECT_SOURCE_DIR}/../shared/data/eeg" "/work/shared/data/eeg")
+    if(EXISTS "${candidate}/SHA256SUMS")
+      get_filename_component(SABCI_SHARED_EEG_DIR "${candidate}" ABSOLUTE)
+      break()
+    endif()
+  endforeach()
+endif()
+if(NOT SABCI_SHARED_EEG_DIR)
+  message(WARNING "The shared EEG recordings were not found; the tests that read them will fail. "
+                  "Set -DSABCI_SHARED_EEG_DIR=/path/to/shared/data/eeg")
+  set(SABCI_SHARED_EEG_DIR "${PROJECT_SOURCE_DIR}/../shared/data/eeg")
+endif()
+set(SABCI_SHARED_EEG_DIR "${SABCI_SHARED_EEG_DIR}" CACHE PATH "Shared real EEG recordings" FORCE)
 include(GoogleTest)
 
 # Core tests: one binary over tests/<module>/ (mirrors core/src/<module>/).
@@ -24,7 +38,8 @@ add_executable(sabci_cli_tests ${SABCI_CLI_TEST_SOURCES})
 target_link_libraries(sabci_cli_tests PRIVATE sabci::core GTest::gtest_main nlohmann_json::nlohmann_json ${OpenCV_LIBS})
 target_include_directories(sabci_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sabci_cli_tests PRIVATE SABCI_CLI="$<TARGET_FILE:sabci-cli>"
-                                                   SABCI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+                                                   SABCI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                   SABCI_SHARED_EEG="${SABCI_SHARED_EEG_DIR}")
 add_dependencies(sabci_cli_tests sabci-cli)
 gtest_discover_tests(sabci_cli_tests DISCOVERY_TIMEOUT 60)
 

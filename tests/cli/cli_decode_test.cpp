@@ -8,7 +8,7 @@
 using nlohmann::json;
 
 namespace {
-const std::string kGraz = std::string(SABCI_SOURCE_DIR) + "/../shared/data/eeg/graz/erds_sample.gdf";
+const std::string kGraz = std::string(SABCI_SHARED_EEG) + "/graz/erds_sample.gdf";
 }
 
 TEST(CliDecode, TrainJsonHasTheContractKeysAndWritesAModel) {

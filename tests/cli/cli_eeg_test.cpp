@@ -7,7 +7,7 @@
 using nlohmann::json;
 
 TEST(CliEeg, InfoJsonOfARealRecording) {
-  const CliRun r = runCli(std::string("eeg info --json ") + SABCI_SOURCE_DIR + "/../shared/data/eeg/graz/erds_sample.gdf");
+  const CliRun r = runCli(std::string("eeg info --json ") + SABCI_SHARED_EEG + "/graz/erds_sample.gdf");
   ASSERT_EQ(r.status, 0) << r.err;
   const json j = json::parse(r.out);
   EXPECT_EQ(j["channels"].size(), 4u);
