@@ -79,19 +79,33 @@ Result<IkSolution> CgaIk::solveImpl(const Eigen::Vector3d& x_e, Elbow elbow, boo
   const bool plus_is_up = (j3s.plus - j2).dot(up_side) >= (j3s.minus - j2).dot(up_side);
   const Eigen::Vector3d normal = planeNormal(pi_e).normalized();  // eq. (18), orients Table II's angles
 
-  // Table II angles and limits for one choice of J3; returns the index of a joint out of limits, or -1.
+  // Table II angles and limits for one choice of J3; returns the index of a joint out of limits,
+  // or -1. θ0 does not depend on the elbow; θ3 (the one most often out of limits) comes first.
   IkSolution s;
   s.target_mm = x_e;
+  const auto& ref = model_->cga();
+  auto urdfAngle = [&](int k) { return ref.sign[k] * wrapAngle(s.theta[k] - ref.theta_ref[k]); };
+  auto outside = [&](int k) {
+    const auto& j = model_->solvedJoint(static_cast<JointIndex>(k));
+    return !(s.urdf_q[k] >= j.lower_rad - 1e-12 && s.urdf_q[k] <= j.upper_rad + 1e-12);
+  };
+  s.theta[kJ0] = angle(Eigen::Vector3d::UnitY(), normal, Eigen::Vector3d::UnitZ());  // Table II, k = 0
+  s.urdf_q[kJ0] = urdfAngle(kJ0);
+  const Point p1 = point(g.x1_mm), p2 = point(j2), pe = xe;
+  const Eigen::Vector3d d12 = lineDirection(line(p1, p2));  // eqs. (14), (17)
   auto finish = [&](Elbow which) {
     s.elbow = which;
     s.points = ArmPoints{g.x1_mm, j2, (plus_is_up == (which == Elbow::kUp)) ? j3s.plus : j3s.minus, x_e};
-    s.theta = table2Angles(s.points, normal);
-    s.urdf_q = model_->toUrdf(s.theta);
-    for (int k = 0; k < 3; ++k) {
-      const auto& j = model_->solvedJoint(static_cast<JointIndex>(k));
-      if (!(s.urdf_q[k] >= j.lower_rad - 1e-12 && s.urdf_q[k] <= j.upper_rad + 1e-12)) return k;
-    }
-    return -1;
+    if (outside(kJ0)) return static_cast<int>(kJ0);
+    const Point p3 = point(s.points.j3);
+    const Eigen::Vector3d d23 = lineDirection(line(p2, p3));  // eqs. (15), (17)
+    const Eigen::Vector3d d3e = lineDirection(line(p3, pe));  // eqs. (16), (17)
+    s.theta[kJ3] = angle(d23, d3e, normal);                    // Table II, k = 3
+    s.urdf_q[kJ3] = urdfAngle(kJ3);
+    if (outside(kJ3)) return static_cast<int>(kJ3);
+    s.theta[kJ2] = angle(d12, d23, normal);  // Table II, k = 2
+    s.urdf_q[kJ2] = urdfAngle(kJ2);
+    return outside(kJ2) ? static_cast<int>(kJ2) : -1;
   };
   const int bad = finish(elbow);
   if (bad < 0) return s;
