@@ -5,7 +5,8 @@ bci: goal-selection
 baseline_s: 15
 runs_per_session: 5
 stimuli:
-  classes: {LHIM: 5, RHIM: 5, REST: 5}      # 15 stimuli
+  total: 15
+  classes: {LHIM: 5, RHIM: 5, REST: 5}
   order: seeded-random
 pre_stimulus:
   cross_s: 2

@@ -5,6 +5,7 @@ bci: goal-selection
 baseline_s: 15
 runs_per_session: 5
 stimuli:
+  total: 15
   classes: {IMAGINE: 15}
   order: fixed
 pre_stimulus:

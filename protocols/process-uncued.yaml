@@ -5,6 +5,7 @@ bci: process-control
 baseline_s: 15
 runs_per_session: 5
 stimuli:
+  total: 20
   classes: {IMAGINE: 20}
   order: fixed
 pre_stimulus:

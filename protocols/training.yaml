@@ -5,7 +5,8 @@ bci: any
 baseline_s: 15
 runs_per_session: 5
 stimuli:
-  classes: {LHIM: 10, RHIM: 10, REST: 10}   # 30 stimuli
+  total: 30
+  classes: {LHIM: 10, RHIM: 10, REST: 10}
   order: seeded-random
 pre_stimulus:
   cross_s: 2          # green fixation cross

@@ -23,7 +23,8 @@ file(GLOB_RECURSE SABCI_CORE_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/rig/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/cga/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/kinematics/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/robot/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/eeg/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/dsp/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/vision/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/decode/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/vision/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/decode/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/protocol/*.cpp)
 add_executable(sabci_core_tests ${SABCI_CORE_TEST_SOURCES})
 target_link_libraries(sabci_core_tests PRIVATE sabci::core GTest::gtest_main GTest::gmock yaml-cpp
                       nlohmann_json::nlohmann_json)

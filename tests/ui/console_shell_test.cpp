@@ -88,3 +88,14 @@ TEST(ParticipantWindow, IsItsOwnTopLevelWindowShowingTheCross) {
   EXPECT_TRUE(p.isVisible());
   EXPECT_EQ(p.stimulus()->cue(), StimulusView::Cue::kCross);
 }
+
+TEST(SessionSetupForm, ShowsWhatTheProtocolHolds) {
+  SessionSetupForm form;
+  form.selectProtocol("training");
+  EXPECT_TRUE(form.protocolValid());
+  EXPECT_TRUE(form.protocolSummary().startsWith("30 stimuli (LHIM 10, RHIM 10, REST 10), 5 runs per session"))
+      << form.protocolSummary().toStdString();
+  form.selectProtocol("goal-uncued");
+  EXPECT_TRUE(form.protocolSummary().contains("IMAGINE 15"));
+  EXPECT_TRUE(form.protocolSummary().contains("goal selection"));
+}

@@ -12,7 +12,9 @@
 #include <QRegularExpressionValidator>
 #include <QSpinBox>
 
+#include "sabci/common/load_error.hpp"
 #include "sabci/common/paths.hpp"
+#include "sabci/protocol/protocol.hpp"
 
 namespace sabci::ui {
 
@@ -21,7 +23,8 @@ SessionSetupForm::SessionSetupForm(QWidget* parent)
       participant_(new QLineEdit("01", this)),
       session_(new QSpinBox(this)),
       protocol_(new QComboBox(this)),
-      rig_(new QLabel(this)) {
+      rig_(new QLabel(this)),
+      summary_(new QLabel(this)) {
   auto* form = new QFormLayout(this);
   // BIDS labels are alphanumeric (sub-<label>).
   participant_->setValidator(new QRegularExpressionValidator(QRegularExpression("[A-Za-z0-9]+"), this));
@@ -43,6 +46,10 @@ SessionSetupForm::SessionSetupForm(QWidget* parent)
   });
   for (const QFileInfo& f : files) protocol_->addItem(f.completeBaseName(), f.absoluteFilePath());
   form->addRow(tr("Protocol"), protocol_);
+  summary_->setWordWrap(true);
+  form->addRow(QString(), summary_);
+  connect(protocol_, &QComboBox::currentIndexChanged, this, [this] { showProtocol(); });
+  showProtocol();
 
   auto* rig_row = new QWidget(this);
   auto* h = new QHBoxLayout(rig_row);
@@ -58,6 +65,36 @@ SessionSetupForm::SessionSetupForm(QWidget* parent)
     if (!f.isEmpty()) emit rigChosen(f);
   });
 }
+
+void SessionSetupForm::showProtocol() {
+  try {
+    const protocol::Protocol p = protocol::loadProtocol(protocolPath().toStdString());
+    QStringList parts;
+    for (const auto& [c, n] : p.classes) parts << QString("%1 %2").arg(QString::fromStdString(c)).arg(n);
+    const char* bci = p.bci == protocol::Bci::kProcessControl ? "process control"
+                      : p.bci == protocol::Bci::kGoalSelection ? "goal selection" : "both BCIs";
+    summary_->setText(tr("%1 stimuli (%2), %3 runs per session, %4 s baseline, %5 s stimuli; %6")
+                          .arg(p.stimulusCount())
+                          .arg(parts.join(", "))
+                          .arg(p.runs_per_session)
+                          .arg(p.baseline_s)
+                          .arg(p.stimulus_s)
+                          .arg(bci));
+    summary_->setStyleSheet(QString());
+    protocol_ok_ = true;
+  } catch (const LoadError& e) {
+    summary_->setText(QString::fromStdString(e.what()));
+    summary_->setStyleSheet("color: #c62828");
+    protocol_ok_ = false;
+  }
+}
+
+void SessionSetupForm::selectProtocol(const QString& name) {
+  const int i = protocol_->findText(name);
+  if (i >= 0) protocol_->setCurrentIndex(i);
+}
+
+QString SessionSetupForm::protocolSummary() const { return summary_->text(); }
 
 QString SessionSetupForm::participant() const { return participant_->text(); }
 int SessionSetupForm::session() const { return session_->value(); }

@@ -18,6 +18,10 @@ class SessionSetupForm : public QGroupBox {
   QString protocolPath() const;  // absolute path of the chosen protocol file
   QStringList protocolNames() const;
   void setRigPath(const QString& path);
+  void selectProtocol(const QString& name);
+  // What the chosen protocol file holds, or its loading error (file:line: field: problem).
+  QString protocolSummary() const;
+  bool protocolValid() const { return protocol_ok_; }
 
  signals:
   void rigChosen(const QString& path);
@@ -27,6 +31,9 @@ class SessionSetupForm : public QGroupBox {
   QSpinBox* session_;
   QComboBox* protocol_;
   QLabel* rig_;
+  QLabel* summary_;
+  bool protocol_ok_ = false;
+  void showProtocol();
 };
 
 }  // namespace sabci::ui

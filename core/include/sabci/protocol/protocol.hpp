@@ -1,0 +1,41 @@
+#pragma once
+// A protocol file (protocols/*.yaml): the timeline of one run of the paper's training, cued or
+// uncued stimuli (sections 3.1-3.5), validated on loading.
+#include <Eigen/Core>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace sabci::protocol {
+
+enum class Bci { kAny, kProcessControl, kGoalSelection };
+enum class Order { kSeededRandom, kFixed };
+
+struct Protocol {
+  std::filesystem::path file;
+  std::string name;
+  Bci bci = Bci::kAny;
+  double baseline_s = 15;
+  int runs_per_session = 1;
+  std::vector<std::pair<std::string, int>> classes;  // LHIM, RHIM, REST or IMAGINE, with counts
+  Order order = Order::kSeededRandom;
+  double cross_s = 2, beep_s = 0, stimulus_s = 4;
+  double inter_stimulus_min_s = 2, inter_stimulus_max_s = 4;
+  bool classify = false;
+  bool ask_intent = false;
+  std::optional<Eigen::Vector3d> home_mm, target_mm;
+
+  int stimulusCount() const;
+  bool cued() const;  // stimuli name the class (arrows / black screen), not "Imagine"
+};
+
+// Throws LoadError "file:line: field: problem"; nothing half-loaded escapes.
+Protocol loadProtocol(const std::filesystem::path& file);
+Protocol parseProtocol(const std::string& yaml_text, const std::string& name);
+
+// The stimuli of one run in presentation order: seeded random (same seed, same order) or as listed.
+std::vector<std::string> stimulusOrder(const Protocol& p, std::uint64_t seed);
+
+}  // namespace sabci::protocol

@@ -1,0 +1,76 @@
+#include <gtest/gtest.h>
+
+#include "sabci/common/load_error.hpp"
+#include "sabci/common/paths.hpp"
+#include "sabci/protocol/protocol.hpp"
+
+using namespace sabci;
+using namespace sabci::protocol;
+
+TEST(Protocol, ThePapersFiveProtocolsLoad) {
+  const auto dir = paths::protocolsDir();
+  const Protocol t = loadProtocol(dir / "training.yaml");
+  EXPECT_EQ(t.stimulusCount(), 30);
+  EXPECT_EQ(t.runs_per_session, 5);
+  EXPECT_DOUBLE_EQ(t.baseline_s, 15);
+  EXPECT_DOUBLE_EQ(t.cross_s, 2);
+  EXPECT_DOUBLE_EQ(t.stimulus_s, 4);
+  EXPECT_DOUBLE_EQ(t.inter_stimulus_min_s, 2);
+  EXPECT_DOUBLE_EQ(t.inter_stimulus_max_s, 4);
+  EXPECT_TRUE(t.cued());
+  const Protocol pc = loadProtocol(dir / "process-cued.yaml");
+  EXPECT_EQ(pc.stimulusCount(), 15);
+  EXPECT_EQ(pc.runs_per_session, 3);
+  EXPECT_EQ(pc.bci, Bci::kProcessControl);
+  const Protocol pu = loadProtocol(dir / "process-uncued.yaml");
+  EXPECT_EQ(pu.stimulusCount(), 20);
+  EXPECT_FALSE(pu.cued());
+  ASSERT_TRUE(pu.home_mm && pu.target_mm);
+  EXPECT_DOUBLE_EQ(pu.home_mm->z(), 284.3);
+  EXPECT_DOUBLE_EQ(pu.target_mm->y(), 300);
+  const Protocol gc = loadProtocol(dir / "goal-cued.yaml");
+  EXPECT_DOUBLE_EQ(gc.beep_s, 1);
+  EXPECT_DOUBLE_EQ(gc.inter_stimulus_min_s, 27);
+  EXPECT_DOUBLE_EQ(gc.inter_stimulus_max_s, 29);
+  const Protocol gu = loadProtocol(dir / "goal-uncued.yaml");
+  EXPECT_TRUE(gu.ask_intent);
+  EXPECT_EQ(gu.stimulusCount(), 15);
+}
+
+TEST(Protocol, SeededOrderHas10OfEachClass) {
+  const Protocol t = loadProtocol(paths::protocolsDir() / "training.yaml");
+  const auto a = stimulusOrder(t, 3), b = stimulusOrder(t, 3), c = stimulusOrder(t, 4);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  for (const char* k : {"LHIM", "RHIM", "REST"}) EXPECT_EQ(std::count(a.begin(), a.end(), k), 10);
+}
+
+namespace {
+std::string errorOf(const std::string& yaml) {
+  try {
+    parseProtocol(yaml, "bad.yaml");
+  } catch (const LoadError& e) {
+    return e.what();
+  }
+  return "";
+}
+const std::string kHead = "name: x\nbci: any\n";
+}  // namespace
+
+TEST(Protocol, BadFilesAreRefusedWithFileLineField) {
+  EXPECT_EQ(errorOf(kHead + "stimuli: {classes: {LHIM: 2}}\nstimulus_len: 4\n"),
+            "bad.yaml:4: stimulus_len: unknown field (known: name, bci, baseline_s, runs_per_session, stimuli, "
+            "pre_stimulus, stimulus_s, inter_stimulus_s, classify, ask_intent, home_mm, target_mm)");
+  EXPECT_EQ(errorOf(kHead + "baseline_s: -3\nstimuli: {classes: {LHIM: 2}}\n"), "bad.yaml:3: baseline_s: must not be negative");
+  EXPECT_EQ(errorOf(kHead + "stimuli:\n  total: 30\n  classes: {LHIM: 10, RHIM: 10, REST: 5}\n"),
+            "bad.yaml:4: stimuli.total: is 30 but the classes add up to 25");
+  EXPECT_EQ(errorOf(kHead + "stimuli: {classes: {LHIM: 2}}\ninter_stimulus_s: [4, 2]\n"),
+            "bad.yaml:4: inter_stimulus_s: max is below min");
+  EXPECT_EQ(errorOf(kHead + "stimuli: {classes: {FOOT: 2}}\n"),
+            "bad.yaml:3: stimuli.classes.FOOT: unknown class (LHIM, RHIM, REST, IMAGINE)");
+  EXPECT_EQ(errorOf("name: x\nbci: mind-control\nstimuli: {classes: {LHIM: 2}}\n"),
+            "bad.yaml:2: bci: expected any, process-control or goal-selection");
+  EXPECT_EQ(errorOf(kHead + "stimuli: {classes: {IMAGINE: 3, LHIM: 2}}\n"),
+            "bad.yaml:3: stimuli.classes: IMAGINE (uncued) cannot be mixed with cued classes");
+  EXPECT_EQ(errorOf("bci: any\nstimuli: {classes: {LHIM: 2}}\n"), "bad.yaml:1: name: missing");
+}
