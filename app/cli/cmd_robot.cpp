@@ -41,12 +41,16 @@ std::unique_ptr<ServoBus> openBus(const Args& a, const rig::Rig& r, time::Clock&
   if (port == "sim") return std::make_unique<SimulatedServoBus>(clock, servoIds(r));
   auto serial = SerialPort::open(port, baud);
   if (!serial) throw std::runtime_error(serial.error().message);
-  return std::make_unique<DynamixelBus>(std::move(serial.value()));
+  BusTiming timing;
+  timing.reply_timeout = std::chrono::microseconds(static_cast<long>(a.number("timeout", 20) * 1000));
+  if (timing.reply_timeout.count() <= 0) throw UsageError("--timeout must be positive");
+  return std::make_unique<DynamixelBus>(std::move(serial.value()), timing);
 }
 
 const std::vector<Option> kBusOptions = {
     {"port", "DEV", "serial device of the servo bus, or 'sim' (default: the rig's robot)"},
     {"baud", "B", "baud rate (default 1000000)"},
+    {"timeout", "MS", "reply timeout per attempt (default 20 ms; 2 retries)"},
     {"rig", "R.yaml", "rig file: servo IDs and directions (default: resources/rigs/sim.yaml)"},
     {"urdf", "F", "arm model (default: the rig's URDF)"},
     {"json", "", "JSON output"}};

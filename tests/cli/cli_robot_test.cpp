@@ -41,7 +41,7 @@ struct SimBusProcess {
 TEST(CliRobot, ScanMoveAndRefuseOverAPty) {
   SimBusProcess sim;
   ASSERT_EQ(sim.path.rfind("/dev/pts/", 0), 0u) << sim.path;
-  const CliRun scan = runCli("robot scan --max-id 8 --json --port " + sim.path);
+  const CliRun scan = runCli("robot scan --max-id 8 --timeout 100 --json --port " + sim.path);
   ASSERT_EQ(scan.status, 0) << scan.err;
   const json servos = json::parse(scan.out);
   ASSERT_EQ(servos.size(), 5u);
@@ -50,7 +50,7 @@ TEST(CliRobot, ScanMoveAndRefuseOverAPty) {
     EXPECT_EQ(servos[i]["model"], 18);  // AX-18A
     EXPECT_TRUE(servos[i].contains("position"));
   }
-  const CliRun move = runCli("robot move 0 300 -49 --speed 400 --json --port " + sim.path);
+  const CliRun move = runCli("robot move 0 300 -49 --speed 400 --timeout 100 --json --port " + sim.path);
   EXPECT_EQ(move.status, 0) << move.err;
   EXPECT_TRUE(json::parse(move.out)["ok"].get<bool>());
   const CliRun far = runCli("robot move 0 900 0 --port " + sim.path);
@@ -62,7 +62,7 @@ TEST(CliRobot, ScanMoveAndRefuseOverAPty) {
 
 TEST(CliRobot, AFaultyServoIsARuntimeErrorNamingIt) {
   SimBusProcess sim("--fault 2:silent");
-  const CliRun move = runCli("robot move 0 300 -49 --port " + sim.path);
+  const CliRun move = runCli("robot move 0 300 -49 --timeout 100 --port " + sim.path);
   EXPECT_EQ(move.status, 1);
   EXPECT_NE(move.err.find("servo 2: no reply"), std::string::npos) << move.err;
 }
