@@ -1,5 +1,6 @@
 // sabci-cli r2 / train (CLI.md, "EEG, training, sessions").
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
@@ -70,15 +71,44 @@ int runR2(const Args& a) {
     return kRuntime;
   }
   if (const auto png = a.get("png")) {
-    // channels x frequencies, 8 px per cell, the colour map BCI2000's offline analysis uses (jet-like)
-    const double top = std::max(1e-9, m.r2.maxCoeff());
-    cv::Mat img(static_cast<int>(m.channels.size()) * 12, static_cast<int>(m.freqs_hz.size()) * 8, CV_8UC1);
-    for (int c = 0; c < img.rows / 12; ++c)
-      for (int f = 0; f < img.cols / 8; ++f)
-        img(cv::Rect(f * 8, c * 12, 8, 12)).setTo(static_cast<int>(255 * m.r2(c, f) / top));
-    cv::Mat colour;
-    cv::applyColorMap(img, colour, cv::COLORMAP_JET);
-    if (!cv::imwrite(*png, colour)) {
+    // channels x frequencies, the jet colour map of BCI2000's offline analysis, with the channel
+    // names, a frequency axis and a colour bar
+    const int cw = 8, ch = 12, left = 48, top = 24, bottom = 36, right = 70;
+    const int nc = static_cast<int>(m.channels.size()), nf = static_cast<int>(m.freqs_hz.size());
+    const double peak = std::max(1e-9, m.r2.maxCoeff());
+    cv::Mat grey(nc * ch, nf * cw, CV_8UC1);
+    for (int c = 0; c < nc; ++c)
+      for (int f = 0; f < nf; ++f) grey(cv::Rect(f * cw, c * ch, cw, ch)).setTo(static_cast<int>(255 * m.r2(c, f) / peak));
+    cv::Mat cells;
+    cv::applyColorMap(grey, cells, cv::COLORMAP_JET);
+    cv::Mat img(top + nc * ch + bottom, left + nf * cw + right, CV_8UC3, cv::Scalar(255, 255, 255));
+    cells.copyTo(img(cv::Rect(left, top, nf * cw, nc * ch)));
+    const auto font = cv::FONT_HERSHEY_SIMPLEX;
+    const cv::Scalar ink(30, 30, 30);
+    cv::putText(img, "r2 " + ca + " vs " + cb + " (" + std::to_string(e.size()) + " trials)", {left, 16}, font, 0.45, ink, 1,
+                cv::LINE_AA);
+    for (int c = 0; c < nc; ++c)
+      cv::putText(img, m.channels[static_cast<std::size_t>(c)], {2, top + c * ch + ch - 2}, font, 0.3, ink, 1, cv::LINE_AA);
+    for (int f = 0; f < nf; ++f) {
+      const double hz = m.freqs_hz[static_cast<std::size_t>(f)];
+      if (std::fmod(hz, 10.0) != 0.0) continue;
+      const int x = left + f * cw + cw / 2;
+      cv::line(img, {x, top + nc * ch}, {x, top + nc * ch + 4}, ink);
+      cv::putText(img, std::to_string(static_cast<int>(hz)), {x - 6, top + nc * ch + 16}, font, 0.35, ink, 1, cv::LINE_AA);
+    }
+    cv::putText(img, "Hz", {left + nf * cw / 2 - 6, top + nc * ch + 30}, font, 0.35, ink, 1, cv::LINE_AA);
+    // colour bar 0 .. peak
+    const int bx = left + nf * cw + 12, bh = nc * ch;
+    for (int y = 0; y < bh; ++y) {
+      cv::Mat one(1, 1, CV_8UC1, cv::Scalar(255 - 255 * y / std::max(1, bh - 1))), rgb;
+      cv::applyColorMap(one, rgb, cv::COLORMAP_JET);
+      cv::line(img, {bx, top + y}, {bx + 12, top + y}, cv::Scalar(rgb.at<cv::Vec3b>(0, 0)));
+    }
+    char label[32];
+    std::snprintf(label, sizeof label, "%.2f", peak);
+    cv::putText(img, label, {bx + 16, top + 8}, font, 0.35, ink, 1, cv::LINE_AA);
+    cv::putText(img, "0", {bx + 16, top + bh}, font, 0.35, ink, 1, cv::LINE_AA);
+    if (!cv::imwrite(*png, img)) {
       std::cerr << "r2: cannot write " << *png << "\n";
       return kRuntime;
     }
