@@ -85,6 +85,8 @@ SimulatedParticipant::SimulatedParticipant(ParticipantProfile profile, std::vect
     w_line_.push_back(u(event_rng_));
   }
   drift_.assign(n_, 0.0);
+  drift_pole_ = std::exp(-2 * kPi * 0.05 / rate_);  // slow drift: AR(1) with a 0.05 Hz corner
+  drift_gain_ = std::sqrt(1 - drift_pole_ * drift_pole_);
   src_.assign(n_, 0.0);
   if (profile_.line_hz > 0) {
     line_cos_ = std::cos(2 * kPi * profile_.line_hz / rate_);
@@ -263,13 +265,11 @@ void SimulatedParticipant::sampleOnce(float* out) {
   const double renorm = 1.0 / std::sqrt(c * c + s * s);
   line_c_ = c * renorm;
   line_s_ = s * renorm;
-  const double drift_pole = std::exp(-2 * kPi * 0.05 / rate_);
-  const double drift_gain = std::sqrt(1 - drift_pole * drift_pole);
   for (std::size_t i = 0; i < n_; ++i) {
     double x = 0;
     const double* row = &mix_[i * n_];
     for (std::size_t j = 0; j < n_; ++j) x += row[j] * src_[j];
-    drift_[i] = drift_pole * drift_[i] + drift_gain * normal();
+    drift_[i] = drift_pole_ * drift_[i] + drift_gain_ * normal();
     x += profile_.drift_uv * drift_[i];
     x += profile_.line_uv * w_line_[i] * line_s_;
     if (blink != 0) x += blink * w_blink_[i];

@@ -93,6 +93,7 @@ class SimulatedParticipant final : public EegSource {
   std::vector<double> w_mu_, w_alpha_, w_p300_, w_blink_, w_emg_, w_line_;
   std::vector<double> w_left_, w_right_;  // proximity to C3 / C4 (ERD spatial extent)
   std::vector<double> drift_;
+  double drift_pole_ = 0, drift_gain_ = 0;
   std::vector<double> src_;  // scratch
   double line_c_ = 1, line_s_ = 0, line_cos_ = 1, line_sin_ = 0;
   std::deque<Window> erd_, p300_;
