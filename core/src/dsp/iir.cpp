@@ -55,8 +55,6 @@ Sos zpkToSos(Zpk d) {
     zused[best] = true;
     const auto [z1, z2] = zz[best];
     Biquad q;
-    const bool first_order = std::abs(p2) == 0.0 && std::abs(z2) == 0.0 && false;
-    (void)first_order;
     q.b0 = 1;
     q.b1 = -(z1 + z2).real();
     q.b2 = (z1 * z2).real();

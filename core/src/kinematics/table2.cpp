@@ -11,10 +11,6 @@ Eigen::Vector3d armPlaneNormal(const Eigen::Vector3d& x_mm) {
   return planeNormal(pi_e);                                          // eq. (18)
 }
 
-double table2Angle(JointIndex k, const ArmPoints& p, const Eigen::Vector3d& unit_normal) {
-  return table2Angles(p, unit_normal)[k];
-}
-
 ArmAngles table2Angles(const ArmPoints& p, const Eigen::Vector3d& plane_normal) {
   const Eigen::Vector3d n = plane_normal.normalized();
   const Point j1 = point(p.j1), j2 = point(p.j2), j3 = point(p.j3), je = point(p.e);

@@ -13,6 +13,5 @@ Eigen::Vector3d armPlaneNormal(const Eigen::Vector3d& x_mm);
 // θ2: from α2 = (L12·e0)·e∞ to β2 = (L23·e0)·e∞; θ3: from (L23·e0)·e∞ to (L3e·e0)·e∞;
 // both counter-clockwise about N̂ = n I3, n = armPlaneNormal(x_e) the normal of π_e. Radians.
 ArmAngles table2Angles(const ArmPoints& p, const Eigen::Vector3d& plane_normal);
-double table2Angle(JointIndex k, const ArmPoints& p, const Eigen::Vector3d& plane_normal);
 
 }  // namespace sabci::kinematics
