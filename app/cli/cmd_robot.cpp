@@ -1,4 +1,5 @@
 // sabci-cli robot scan | move | home | pick-place | sim-bus (CLI.md, "Robot and kinematics").
+#include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
@@ -106,9 +107,21 @@ struct Session {
   }
 };
 
-Arm* g_arm = nullptr;  // for the emergency stop on SIGINT/SIGTERM during a move
+// Ctrl-C during a move: the handler may only touch an atomic (no bus I/O, no locks), so it
+// engages the stop; once the wait returns, the arm is held where it is.
+std::atomic<Arm*> g_arm{nullptr};
 extern "C" void stopArm(int) {
-  if (g_arm) g_arm->releaseStop(), g_arm->emergencyStop();
+  if (Arm* arm = g_arm.load()) arm->requestStop();
+}
+
+Status stoppable(Arm& arm, const std::function<Status()>& motion) {
+  g_arm.store(&arm);
+  std::signal(SIGINT, stopArm);
+  Status st = motion();
+  std::signal(SIGINT, SIG_DFL);
+  g_arm.store(nullptr);
+  if (arm.stopEngaged()) arm.emergencyStop();
+  return st;
 }
 
 int runMove(const Args& a) {
@@ -124,10 +137,7 @@ int runMove(const Args& a) {
   Status st = s.arm->connect();
   if (st) st = s.arm->setTorque(true);
   if (st) st = s.arm->moveJoints(sol->urdf_q, 0.0, a.number("speed", 0.0));
-  g_arm = s.arm.get();
-  std::signal(SIGINT, stopArm);
-  if (st && !a.has("no-wait")) st = s.arm->waitUntilReached();
-  g_arm = nullptr;
+  if (st && !a.has("no-wait")) st = stoppable(*s.arm, [&] { return s.arm->waitUntilReached(); });
   return report(a, st, j);
 }
 
@@ -152,10 +162,7 @@ int runPickPlace(const Args& a) {
   if (st) st = s.arm->setTorque(true);
   if (st) st = s.arm->home();
   if (st) st = s.arm->waitUntilReached();
-  g_arm = s.arm.get();
-  std::signal(SIGINT, stopArm);
-  if (st) st = executePlan(*s.arm, *plan, a.number("speed", 0.0));
-  g_arm = nullptr;
+  if (st) st = stoppable(*s.arm, [&] { return executePlan(*s.arm, *plan, a.number("speed", 0.0)); });
   return report(a, st, j);
 }
 

@@ -71,6 +71,10 @@ class Arm {
   // Thread-safe. Sets the stop (every later command is refused until releaseStop()), then holds
   // every servo where it is (goal = present position), or turns its torque off if it cannot be read.
   void emergencyStop();
+  // Async-signal-safe (a SIGINT handler may call it): only engages the stop, so every later
+  // command is refused and a wait ends within one poll period; the caller then holds the arm
+  // with emergencyStop() from normal code.
+  void requestStop() { stop_.store(true); }
   void releaseStop() { stop_.store(false); }
   bool stopEngaged() const { return stop_.load(); }
 
