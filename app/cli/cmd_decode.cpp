@@ -1,8 +1,6 @@
 // sabci-cli r2 / train (CLI.md, "EEG, training, sessions").
-#include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -19,29 +17,11 @@ namespace {
 using nlohmann::json;
 using namespace sabci::decode;
 
-struct Loaded {
-  EpochSet epochs;
-  std::vector<std::string> files;
-};
-
-Loaded loadEpochs(const Args& a, const std::vector<std::string>& only_classes) {
-  std::vector<eeg::Recording> recs;
-  Loaded out;
-  auto inputs = eeg::expandInputs(a.positional());  // recorded session folders -> their runs
-  if (!inputs) throw UsageError(inputs.error().message);
-  for (const auto& f : *inputs) {
-    auto r = eeg::loadRecording(f);
-    if (!r) throw UsageError(r.error().message);
-    recs.push_back(std::move(r.value()));
-    out.files.push_back(f.string());
-  }
-  auto map = parseEventMap(a.get("events", "T1=LHIM,T2=RHIM,T0=REST,769=LHIM,770=RHIM,LHIM=LHIM,RHIM=RHIM,REST=REST"));
-  if (!map) throw UsageError("--events: " + map.error().message);
+LoadedEpochs loadEpochs(const Args& a, const std::vector<std::string>& only_classes) {
   const auto w = parseList(a.get("window", "0.5,3.5"), "--window", 2);
-  auto e = makeEpochs(recs, *map, w[0], w[1], 2.0, only_classes);
-  if (!e) throw UsageError(e.error().message);
-  out.epochs = std::move(e.value());
-  return out;
+  auto l = decode::loadEpochs(a.positional(), a.get("events", kDefaultEventMap), w[0], w[1], only_classes);
+  if (!l) throw UsageError(l.error().message);
+  return std::move(*l);
 }
 
 int runR2(const Args& a) {
@@ -52,9 +32,10 @@ int runR2(const Args& a) {
   const std::string ca = classes->substr(0, comma), cb = classes->substr(comma + 1);
   const auto out = a.get("out");
   if (!out) throw UsageError("--out r2.csv is required");
-  const Loaded l = loadEpochs(a, {ca, cb});
+  const LoadedEpochs l = loadEpochs(a, {ca, cb});
   const auto& e = l.epochs;
-  const auto ia = std::find(e.classes.begin(), e.classes.end(), ca), ib = std::find(e.classes.begin(), e.classes.end(), cb);
+  const auto ia = std::find(e.classes.begin(), e.classes.end(), ca),
+             ib = std::find(e.classes.begin(), e.classes.end(), cb);
   if (ia == e.classes.end() || ib == e.classes.end()) throw UsageError("--classes: no trials of " + ca + " or " + cb);
   R2Options o;
   o.laplacian = !a.has("no-laplacian");
@@ -80,23 +61,26 @@ int runR2(const Args& a) {
     const double peak = std::max(1e-9, m.r2.maxCoeff());
     cv::Mat grey(nc * ch, nf * cw, CV_8UC1);
     for (int c = 0; c < nc; ++c)
-      for (int f = 0; f < nf; ++f) grey(cv::Rect(f * cw, c * ch, cw, ch)).setTo(static_cast<int>(255 * m.r2(c, f) / peak));
+      for (int f = 0; f < nf; ++f)
+        grey(cv::Rect(f * cw, c * ch, cw, ch)).setTo(static_cast<int>(255 * m.r2(c, f) / peak));
     cv::Mat cells;
     cv::applyColorMap(grey, cells, cv::COLORMAP_JET);
     cv::Mat img(top + nc * ch + bottom, left + nf * cw + right, CV_8UC3, cv::Scalar(255, 255, 255));
     cells.copyTo(img(cv::Rect(left, top, nf * cw, nc * ch)));
     const auto font = cv::FONT_HERSHEY_SIMPLEX;
     const cv::Scalar ink(30, 30, 30);
-    cv::putText(img, "r2 " + ca + " vs " + cb + " (" + std::to_string(e.size()) + " trials)", {left, 16}, font, 0.45, ink, 1,
-                cv::LINE_AA);
+    cv::putText(img, "r2 " + ca + " vs " + cb + " (" + std::to_string(e.size()) + " trials)", {left, 16}, font, 0.45,
+                ink, 1, cv::LINE_AA);
     for (int c = 0; c < nc; ++c)
-      cv::putText(img, m.channels[static_cast<std::size_t>(c)], {2, top + c * ch + ch - 2}, font, 0.3, ink, 1, cv::LINE_AA);
+      cv::putText(img, m.channels[static_cast<std::size_t>(c)], {2, top + c * ch + ch - 2}, font, 0.3, ink, 1,
+                  cv::LINE_AA);
     for (int f = 0; f < nf; ++f) {
       const double hz = m.freqs_hz[static_cast<std::size_t>(f)];
       if (std::fmod(hz, 10.0) != 0.0) continue;
       const int x = left + f * cw + cw / 2;
       cv::line(img, {x, top + nc * ch}, {x, top + nc * ch + 4}, ink);
-      cv::putText(img, std::to_string(static_cast<int>(hz)), {x - 6, top + nc * ch + 16}, font, 0.35, ink, 1, cv::LINE_AA);
+      cv::putText(img, std::to_string(static_cast<int>(hz)), {x - 6, top + nc * ch + 16}, font, 0.35, ink, 1,
+                  cv::LINE_AA);
     }
     cv::putText(img, "Hz", {left + nf * cw / 2 - 6, top + nc * ch + 30}, font, 0.35, ink, 1, cv::LINE_AA);
     // colour bar 0 .. peak
@@ -129,28 +113,20 @@ int runTrain(const Args& a) {
     for (const auto& n : pipelineNames()) names += (names.empty() ? "" : ", ") + n;
     throw UsageError("--pipeline: unknown '" + pipeline + "' (" + names + ")");
   }
-  const Loaded l = loadEpochs(a, {});
+  const LoadedEpochs l = loadEpochs(a, {});
   const auto& e = l.epochs;
   const int folds = static_cast<int>(a.number("cv", 5)), repeats = static_cast<int>(a.number("repeats", 10));
   const auto seed = static_cast<std::uint64_t>(a.number("seed", 0));
   if (folds < 2) throw UsageError("--cv must be at least 2");
   PipelineOptions o;
   if (a.has("paper-sub-epochs")) o.sub_epochs.anchor = SubEpochs::Anchor::kEnding;
-  const CvResult cv = crossValidate(e, pipeline, folds, repeats, seed, o);
-  PairwiseClassifier clf(pipeline, o);
-  std::vector<std::size_t> all(e.size());
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-  clf.fit(e, all);
+  const TrainedModel trained =
+      trainModel(e, pipeline, folds, repeats, seed, o, {{"inputs", l.files}, {"events", a.get("events", "")}});
+  const CvResult& cv = trained.cv;
+  const json& model = trained.model;
   json features = json::array();
-  for (const auto& f : clf.features()) features.push_back({{"channel", e.channels[f.channel]}, {"band_hz", {f.lo_hz, f.hi_hz}}});
-  json model = clf.toJson(e);
-  const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  model["provenance"] = {{"inputs", l.files}, {"events", a.get("events", "")}, {"created", stamp},
-                         {"sabci_version", paths::version()}, {"n_trials", e.size()}};
-  model["cv"] = {{"accuracy", cv.mean_accuracy}, {"sd", cv.sd_accuracy}, {"folds", folds}, {"repeats", repeats},
-                 {"seed", seed}, {"confusion", cv.confusion}};
+  for (const auto& [pair, f] : trained.features)
+    features.push_back({{"channel", e.channels[f.channel]}, {"band_hz", {f.lo_hz, f.hi_hz}}});
   if (const auto out = a.get("out")) {
     std::ofstream f(*out);
     f << model.dump(2) << "\n";
@@ -159,10 +135,11 @@ int runTrain(const Args& a) {
       return kRuntime;
     }
   }
-  const json summary{{"pipeline", pipeline},   {"n_trials", e.size()},       {"classes", e.classes},
-                     {"cv_accuracy", cv.mean_accuracy}, {"cv_sd", cv.sd_accuracy}, {"cv_folds", folds},
-                     {"cv_repeats", repeats},  {"features", features},       {"confusion", cv.confusion},
-                     {"model", a.get("out") ? json(*a.get("out")) : model}};
+  const json summary{{"pipeline", pipeline},      {"n_trials", e.size()},
+                     {"classes", e.classes},      {"cv_accuracy", cv.mean_accuracy},
+                     {"cv_sd", cv.sd_accuracy},   {"cv_folds", folds},
+                     {"cv_repeats", repeats},     {"features", features},
+                     {"confusion", cv.confusion}, {"model", a.get("out") ? json(*a.get("out")) : model}};
   if (a.json()) {
     std::cout << summary.dump(2) << "\n";
   } else {
@@ -195,7 +172,9 @@ Command decodeTrain() {
   Command c;
   c.name = "train";
   c.summary = "train and cross-validate a decoder (paper, csp, fbcsp, riemann)";
-  c.usage = "INPUT... --pipeline NAME [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--out model.json] [--json]";
+  c.usage =
+      "INPUT... --pipeline NAME [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--out model.json] "
+      "[--json]";
   c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann (default paper)"},
                {"events", "MAP", "event label -> class"},
                {"window", "T0,T1", "seconds after the cue (default 0.5,3.5)"},

@@ -1,8 +1,10 @@
 // sabci: the experiment console (experimenter window + participant stimulus window).
 #include <QApplication>
 #include <QCommandLineParser>
+#include <QDir>
 #include <QFileInfo>
 #include <QIcon>
+#include <QTabWidget>
 #include <QTimer>
 #include <cstdio>
 
@@ -10,6 +12,7 @@
 #include "sabci/common/paths.hpp"
 #include "sabci/ui/experimenter_window.hpp"
 #include "sabci/ui/participant_window.hpp"
+#include "sabci/ui/session_setup_form.hpp"
 
 int main(int argc, char** argv) {
   Q_INIT_RESOURCE(sabci);  // resources/sabci.qrc lives in the static ui library
@@ -23,27 +26,71 @@ int main(int argc, char** argv) {
   cli.addHelpOption();
   cli.addVersionOption();
   const QCommandLineOption rig_opt("rig", "Rig file (default: resources/rigs/sim.yaml).", "R.yaml");
+  const QCommandLineOption protocol_opt("protocol", "Protocol to select (a name in protocols/).", "NAME");
+  const QCommandLineOption model_opt("model", "Model file for the runs.", "M.json");
+  const QCommandLineOption out_opt("out", "Data folder (BIDS root) of the recordings.", "DIR");
+  const QCommandLineOption participant_opt("participant", "Participant label.", "ID");
+  const QCommandLineOption speed_opt("speed", "1 (real time), 2, 5, 10 (faster rehearsal) or max.", "SPEED");
+  const QCommandLineOption start_opt("start", "Start the run at once.");
   const QCommandLineOption quit_opt("quit-after", "Quit after SECONDS.", "SECONDS");
-  const QCommandLineOption shot_opt("screenshot", "Before quitting, save the experimenter window to FILE.png and "
-                                                  "the participant window to FILE-participant.png.", "FILE.png");
-  cli.addOptions({rig_opt, quit_opt, shot_opt});
+  const QCommandLineOption shot_opt("screenshot",
+                                    "Before quitting, save the experimenter window to FILE.png and "
+                                    "the participant window to FILE-participant.png.",
+                                    "FILE.png");
+  const QCommandLineOption views_opt("views",
+                                     "Before quitting, also save each view (live, camera, robot, ...) "
+                                     "as DIR/view-NAME.png.",
+                                     "DIR");
+  cli.addOptions({rig_opt, protocol_opt, model_opt, out_opt, participant_opt, speed_opt, start_opt, quit_opt, shot_opt,
+                  views_opt});
   cli.process(app);
 
-  const QString rig = cli.isSet(rig_opt) ? cli.value(rig_opt) : QString::fromStdString(sabci::paths::defaultRig().string());
+  const QString rig =
+      cli.isSet(rig_opt) ? cli.value(rig_opt) : QString::fromStdString(sabci::paths::defaultRig().string());
   sabci::ui::ExperimenterWindow experimenter;
-  sabci::ui::ParticipantWindow participant;
+  experimenter.setQuiet(cli.isSet(quit_opt));
+  sabci::ui::ParticipantWindow& participant = *experimenter.participant();
+  auto* form = experimenter.setupForm();
+  if (cli.isSet(protocol_opt)) form->selectProtocol(cli.value(protocol_opt));
+  if (cli.isSet(model_opt)) form->setModelPath(QFileInfo(cli.value(model_opt)).absoluteFilePath());
+  if (cli.isSet(out_opt)) form->setDataRoot(QFileInfo(cli.value(out_opt)).absoluteFilePath());
+  if (cli.isSet(participant_opt)) form->setParticipant(cli.value(participant_opt));
+  if (cli.isSet(speed_opt)) {
+    const QString s = cli.value(speed_opt);
+    bool ok = false;
+    const double rate = s == "max" ? 0.0 : s.toDouble(&ok);
+    if (s != "max" && (!ok || rate < 1)) {
+      std::fprintf(stderr, "sabci: --speed: '%s' is not 1, 2, 5, 10 or max\n", qPrintable(s));
+      return 2;
+    }
+    form->setRate(rate);
+  }
   experimenter.show();
   experimenter.loadRig(rig, cli.isSet(quit_opt));
   participant.showOnScreen(experimenter.rig() ? experimenter.rig()->participant_screen : 0);
+  if (cli.isSet(start_opt)) QTimer::singleShot(0, &experimenter, [&] { experimenter.startRun(); });
 
-  const QString shot = cli.value(shot_opt);
+  const QString shot = cli.value(shot_opt), views = cli.value(views_opt);
   auto saveScreenshots = [&] {
-    if (shot.isEmpty()) return true;
-    const QFileInfo fi(shot);
-    const QString second = fi.path() + "/" + fi.completeBaseName() + "-participant." +
-                           (fi.suffix().isEmpty() ? QString("png") : fi.suffix());
-    const bool ok = experimenter.grab().save(shot) && participant.grab().save(second);
-    if (!ok) std::fprintf(stderr, "sabci: could not write %s\n", qPrintable(shot));
+    bool ok = true;
+    if (!shot.isEmpty()) {
+      const QFileInfo fi(shot);
+      const QString second = fi.path() + "/" + fi.completeBaseName() + "-participant." +
+                             (fi.suffix().isEmpty() ? QString("png") : fi.suffix());
+      ok = experimenter.grab().save(shot) && participant.grab().save(second);
+      if (!ok) std::fprintf(stderr, "sabci: could not write %s\n", qPrintable(shot));
+    }
+    if (!views.isEmpty()) {
+      QDir().mkpath(views);
+      for (const QString name : {"Live", "Camera", "Robot", "Scope", "Decisions", "Training", "Results"}) {
+        QWidget* w = experimenter.view(name);
+        if (!w) continue;
+        const int tab = experimenter.tabs()->indexOf(w);
+        if (tab >= 0) experimenter.tabs()->setCurrentIndex(tab);
+        QApplication::processEvents();
+        ok = w->grab().save(views + "/view-" + name.toLower() + ".png") && ok;
+      }
+    }
     return ok;
   };
   if (cli.isSet(quit_opt)) {
@@ -53,8 +100,12 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "sabci: --quit-after: '%s' is not a number of seconds\n", qPrintable(cli.value(quit_opt)));
       return 2;
     }
-    QTimer::singleShot(static_cast<int>(seconds * 1000), &app, [&] { app.exit(saveScreenshots() ? 0 : 1); });
-  } else if (!shot.isEmpty()) {
+    QTimer::singleShot(static_cast<int>(seconds * 1000), &app, [&] {
+      const bool ok = saveScreenshots();
+      experimenter.abortRun();
+      app.exit(ok ? 0 : 1);
+    });
+  } else if (!shot.isEmpty() || !views.isEmpty()) {
     QObject::connect(&app, &QApplication::aboutToQuit, [&] { saveScreenshots(); });
   }
   return app.exec();

@@ -41,12 +41,10 @@ TEST(CliLsl, ARunPublishesItsStreamsAndAnotherRecordsFromThem) {
     const auto at = rig.find("eeg: sim");
     ASSERT_NE(at, std::string::npos);
     rig.replace(at, 8, "eeg: lsl:sabci-eeg");
-    // relative paths of the rig (URDF, calibration) stay valid from the resources folder
-    std::ofstream(std::string(SABCI_SOURCE_DIR) + "/resources/rigs/.test_lsl_" + std::to_string(::getpid()) + ".yaml")
-        << rig;
+    // the rig's relative paths (URDF, calibration) fall back to resources/
+    std::ofstream(dir + "/lsl_rig.yaml") << rig;
   }
-  const std::string lsl_rig =
-      std::string(SABCI_SOURCE_DIR) + "/resources/rigs/.test_lsl_" + std::to_string(::getpid()) + ".yaml";
+  const std::string lsl_rig = dir + "/lsl_rig.yaml";
 
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);

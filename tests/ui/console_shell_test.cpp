@@ -81,12 +81,12 @@ TEST(StimulusView, DrawsTheCuesOfThePaper) {
   EXPECT_GT(left.pixelColor(200 - 25, 150 - 25).red(), 150);
 }
 
-TEST(ParticipantWindow, IsItsOwnTopLevelWindowShowingTheCross) {
+TEST(ParticipantWindow, IsItsOwnTopLevelWindowBlackWhenIdle) {
   ParticipantWindow p;
   p.showOnScreen(0);
   EXPECT_TRUE(p.isWindow());
   EXPECT_TRUE(p.isVisible());
-  EXPECT_EQ(p.stimulus()->cue(), StimulusView::Cue::kCross);
+  EXPECT_EQ(p.stimulus()->cue(), StimulusView::Cue::kBlack);
 }
 
 TEST(SessionSetupForm, ShowsWhatTheProtocolHolds) {

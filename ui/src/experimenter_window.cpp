@@ -1,47 +1,176 @@
 #include "sabci/ui/experimenter_window.hpp"
 
 #include <QApplication>
+#include <QCheckBox>
+#include <QDir>
+#include <QDoubleSpinBox>
+#include <QFileDialog>
 #include <QFileInfo>
 #include <QGroupBox>
+#include <QHBoxLayout>
+#include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QShortcut>
 #include <QSplitter>
 #include <QStatusBar>
+#include <QTabWidget>
+#include <QTimer>
 #include <QVBoxLayout>
+#include <cmath>
 #include <filesystem>
 
 #include "sabci/common/load_error.hpp"
 #include "sabci/common/log.hpp"
 #include "sabci/common/paths.hpp"
 #include "sabci/kinematics/arm_model.hpp"
+#include "sabci/ui/camera_view.hpp"
+#include "sabci/ui/colour_calibration_dialog.hpp"
+#include "sabci/ui/decisions_view.hpp"
 #include "sabci/ui/device_status_panel.hpp"
+#include "sabci/ui/eeg_quality_view.hpp"
+#include "sabci/ui/eeg_scope.hpp"
 #include "sabci/ui/log_view.hpp"
+#include "sabci/ui/participant_window.hpp"
+#include "sabci/ui/results_view.hpp"
+#include "sabci/ui/robot_view.hpp"
 #include "sabci/ui/session_setup_form.hpp"
+#include "sabci/ui/training_view.hpp"
 
 namespace sabci::ui {
 
+namespace {
+
+QString minutes(double s) {
+  const int t = static_cast<int>(std::max(0.0, s) + 0.5);
+  return QString("%1:%2").arg(t / 60).arg(t % 60, 2, 10, QChar('0'));
+}
+
+}  // namespace
+
 ExperimenterWindow::ExperimenterWindow(QWidget* parent)
-    : QMainWindow(parent), setup_(new SessionSetupForm), devices_(new DeviceStatusPanel), log_(new LogView) {
+    : QMainWindow(parent),
+      setup_(new SessionSetupForm),
+      devices_(new DeviceStatusPanel),
+      quality_(new EegQualityView),
+      log_(new LogView),
+      participant_(std::make_unique<ParticipantWindow>()),
+      runner_(new SessionRunner(this)),
+      scope_(new EegScope),
+      camera_(new CameraView),
+      robot_(new RobotView),
+      decisions_(new DecisionsView),
+      training_(new TrainingView),
+      results_(new ResultsView),
+      tabs_(new QTabWidget),
+      live_(new QWidget),
+      start_(new QPushButton(tr("Start"))),
+      pause_(new QPushButton(tr("Pause"))),
+      abort_(new QPushButton(tr("Abort"))),
+      estop_(new QPushButton(tr("EMERGENCY STOP\n(Esc / Space)"))),
+      release_(new QPushButton(tr("Release stop"))),
+      progress_(new QProgressBar),
+      phase_(new QLabel(tr("idle"))),
+      scale_(new QDoubleSpinBox),
+      timebase_(new QDoubleSpinBox),
+      filter_(new QCheckBox(tr("filter 1-40 Hz + notch"))) {
   setWindowTitle(tr("sabci — experimenter"));
+
+  // left: set-up, run control, devices, e-stop
   auto* left = new QWidget;
   auto* col = new QVBoxLayout(left);
+  col->setContentsMargins(4, 4, 4, 4);
   col->addWidget(setup_);
-  col->addWidget(devices_);
+  auto* control = new QGroupBox(tr("Run"));
+  auto* cv = new QVBoxLayout(control);
+  auto* buttons = new QHBoxLayout;
+  for (auto* b : {start_, pause_, abort_}) buttons->addWidget(b);
+  cv->addLayout(buttons);
+  progress_->setRange(0, 1000);
+  progress_->setValue(0);
+  progress_->setFormat(tr("no run"));
+  cv->addWidget(progress_);
+  cv->addWidget(phase_);
+  col->addWidget(control);
+  auto* dev_box = new QWidget;
+  auto* dv = new QVBoxLayout(dev_box);
+  dv->setContentsMargins(0, 0, 0, 0);
+  dv->addWidget(devices_);
+  auto* qbox = new QGroupBox(tr("EEG signal quality (last second)"));
+  auto* qv = new QVBoxLayout(qbox);
+  qv->addWidget(quality_);
+  dv->addWidget(qbox);
+  col->addWidget(dev_box);
   col->addStretch(1);
-  left->setMinimumWidth(460);
-  auto* log_box = new QGroupBox(tr("Log"));
-  auto* log_layout = new QVBoxLayout(log_box);
-  log_layout->addWidget(log_);
+  estop_->setMinimumHeight(80);
+  estop_->setStyleSheet(
+      "QPushButton{background:#c62828;color:white;font-weight:bold;font-size:16pt;border-radius:8px}"
+      "QPushButton:pressed{background:#8e0000}");
+  estop_->setFocusPolicy(Qt::NoFocus);
+  col->addWidget(estop_);
+  release_->setEnabled(false);
+  col->addWidget(release_);
+  left->setMinimumWidth(440);
+  left->setMaximumWidth(520);
+
+  // the Live view: scope over camera and robot
+  auto* scope_box = new QWidget;
+  auto* sv = new QVBoxLayout(scope_box);
+  sv->setContentsMargins(0, 0, 0, 0);
+  auto* scope_bar = new QHBoxLayout;
+  scale_->setRange(5, 2000);
+  scale_->setValue(scope_->scaleUv());
+  scale_->setSuffix(tr(" µV/channel"));
+  timebase_->setRange(1, EegScope::kMaxTimeBaseS);
+  timebase_->setValue(scope_->timeBaseS());
+  timebase_->setSuffix(tr(" s"));
+  filter_->setChecked(scope_->filtered());
+  scope_bar->addWidget(new QLabel(tr("<b>EEG</b>  scale")));
+  scope_bar->addWidget(scale_);
+  scope_bar->addWidget(new QLabel(tr("time base")));
+  scope_bar->addWidget(timebase_);
+  scope_bar->addWidget(filter_);
+  scope_bar->addStretch(1);
+  sv->addLayout(scope_bar);
+  sv->addWidget(scope_, 1);
+  auto* lower = new QSplitter(Qt::Horizontal);
+  lower->addWidget(camera_);
+  lower->addWidget(robot_);
+  auto* live_split = new QSplitter(Qt::Vertical);
+  live_split->addWidget(scope_box);
+  live_split->addWidget(lower);
+  live_split->setStretchFactor(0, 3);
+  live_split->setStretchFactor(1, 2);
+  auto* lv = new QVBoxLayout(live_);
+  lv->setContentsMargins(0, 0, 0, 0);
+  lv->addWidget(live_split);
+  tabs_->addTab(live_, tr("Live"));
+  tabs_->addTab(decisions_, tr("Decisions"));
+  tabs_->addTab(training_, tr("Training"));
+  tabs_->addTab(results_, tr("Results"));
+  tabs_->addTab(log_, tr("Log"));
+
   auto* split = new QSplitter(Qt::Horizontal);
   split->addWidget(left);
-  split->addWidget(log_box);
+  split->addWidget(tabs_);
   split->setStretchFactor(0, 0);
   split->setStretchFactor(1, 1);
   setCentralWidget(split);
-  resize(1100, 680);
+  resize(1600, 1000);
 
   QMenu* file = menuBar()->addMenu(tr("&File"));
-  file->addAction(tr("Open &rig…"), this, [this] { emit setup_->rigChosen(QString()); });
+  file->addAction(tr("Open &rig…"), this, [this] {
+    const QString f = QFileDialog::getOpenFileName(
+        this, tr("Open rig"), QString::fromStdString((paths::resourcesDir() / "rigs").string()), tr("Rig (*.yaml)"));
+    if (!f.isEmpty()) loadRig(f);
+  });
+  file->addAction(tr("Open &protocol…"), this, [this] {
+    const QString f = QFileDialog::getOpenFileName(
+        this, tr("Open protocol"), QString::fromStdString(paths::protocolsDir().string()), tr("Protocol (*.yaml)"));
+    if (!f.isEmpty()) setup_->addProtocolFile(f);
+  });
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, qApp, &QApplication::quit);
   QMenu* help = menuBar()->addMenu(tr("&Help"));
@@ -51,10 +180,166 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
                           "driving a robot arm.</p>")
                            .arg(QString::fromStdString(paths::version())));
   });
+  statusBar()->showMessage(tr("sabci %1").arg(QString::fromStdString(paths::version())));
+
+  // controls
   connect(setup_, &SessionSetupForm::rigChosen, this, [this](const QString& path) {
     if (!path.isEmpty()) loadRig(path);
   });
-  statusBar()->showMessage(tr("sabci %1").arg(QString::fromStdString(paths::version())));
+  connect(start_, &QPushButton::clicked, this, [this] { startRun(); });
+  connect(pause_, &QPushButton::clicked, this, &ExperimenterWindow::togglePause);
+  connect(abort_, &QPushButton::clicked, this, &ExperimenterWindow::abortRun);
+  connect(estop_, &QPushButton::clicked, this, &ExperimenterWindow::emergencyStop);
+  connect(release_, &QPushButton::clicked, this, &ExperimenterWindow::releaseStop);
+  for (const auto key : {Qt::Key_Escape, Qt::Key_Space}) {
+    auto* sc = new QShortcut(QKeySequence(key), this);
+    sc->setContext(Qt::ApplicationShortcut);  // also from the participant's window
+    connect(sc, &QShortcut::activated, this, &ExperimenterWindow::emergencyStop);
+  }
+  connect(scale_, &QDoubleSpinBox::valueChanged, scope_, &EegScope::setScaleUv);
+  connect(timebase_, &QDoubleSpinBox::valueChanged, scope_, &EegScope::setTimeBaseS);
+  connect(filter_, &QCheckBox::toggled, scope_, &EegScope::setFiltered);
+  connect(camera_, &CameraView::calibrateRequested, this, [this] {
+    if (camera_->last().raw.isNull() || !rig_) {
+      showError(tr("Colour calibration"), tr("Calibration needs a camera frame: start a run that uses the camera."));
+      return;
+    }
+    auto* d = new ColourCalibrationDialog(camera_->last().raw, QString::fromStdString(rig_->file.string()), this);
+    d->setAttribute(Qt::WA_DeleteOnClose);
+    connect(d, &QDialog::accepted, this, [this] { loadRig(QString::fromStdString(rig_->file.string()), true); });
+    d->open();
+  });
+  connect(training_, &TrainingView::modelSaved, setup_, &SessionSetupForm::setModelPath);
+  connect(decisions_, &DecisionsView::intentGiven, runner_, &SessionRunner::answerIntent);
+
+  // the session
+  connect(runner_, &SessionRunner::started, this, &ExperimenterWindow::onStarted);
+  connect(runner_, &SessionRunner::sessionEvent, this, [this](const protocol::SessionEvent& e) {
+    participant_->present(e, info_.rate);
+    QString label;
+    if (e.type == "stimulus")
+      label = QString::fromStdString(e.value);
+    else if (e.type == "cross")
+      label = "+";
+    else if (e.type == "beep")
+      label = "beep";
+    else if (e.type == "decision")
+      label = "=" + QString::fromStdString(e.value);
+    else if (e.type == "pause" || e.type == "resume" || e.type == "abort")
+      label = QString::fromStdString(e.type);
+    if (!label.isEmpty())
+      scope_->addMarker(static_cast<std::int64_t>(std::llround(e.onset_s * info_.eeg.sampling_rate_hz)), label);
+  });
+  connect(runner_, &SessionRunner::eegChunk, this, [this](std::shared_ptr<const eeg::EegChunk> c) {
+    scope_->append(*c);
+    eeg_seen_ += static_cast<std::int64_t>(c->samples());
+  });
+  connect(runner_, &SessionRunner::decision, decisions_, &DecisionsView::addDecision);
+  connect(runner_, &SessionRunner::action, this, [this](const protocol::ActionReport& a) {
+    decisions_->addAction(a);
+    if (!a.axis_after.empty()) {
+      robot_->drawing()->setAxis(QString::fromStdString(a.axis_after));
+      participant_->setAxis(QString::fromStdString(a.axis_after));
+    }
+  });
+  connect(runner_, &SessionRunner::joints, robot_->drawing(), &ArmDrawing::setJoints);
+  connect(runner_, &SessionRunner::servoStates, this,
+          [this](const std::vector<robot::ServoState>& s, const robot::BusCounters& c, bool stop) {
+            robot_->showServos(s, c, stop);
+            int max_temp = 0, max_load = 0, errors = 0, torque = 0;
+            for (const auto& x : s) {
+              max_temp = std::max(max_temp, x.temperature_c);
+              max_load = std::max(max_load, std::abs(x.load));
+              errors += x.error != 0;
+              torque += x.torque;
+            }
+            const DeviceState st = stop || errors  ? DeviceState::kError
+                                   : max_temp > 70 ? DeviceState::kWarning
+                                                   : DeviceState::kOk;
+            devices_->setDevice(
+                tr("Robot"), QString::fromStdString(rig_ ? rig_->robot.text : ""), st,
+                tr("%1 servos, torque on %2, max load %3 %, max %4 °C, %5 with errors, %6 bad packets%7")
+                    .arg(s.size())
+                    .arg(torque)
+                    .arg(max_load / 10.0, 0, 'f', 1)
+                    .arg(max_temp)
+                    .arg(errors)
+                    .arg(c.checksum_errors)
+                    .arg(stop ? tr("; EMERGENCY STOP") : QString()));
+          });
+  connect(runner_, &SessionRunner::cameraSnapshot, this, [this](const CameraSnapshot& s) {
+    camera_->show(s);
+    std::vector<std::pair<QString, Eigen::Vector2d>> items;
+    if (s.located.disk.found) items.push_back({"disk", s.located.disk.robot_mm});
+    if (s.located.red.found) items.push_back({"red", s.located.red.robot_mm});
+    if (s.located.green.found) items.push_back({"green", s.located.green.robot_mm});
+    robot_->drawing()->setItems(items);
+    devices_->setDevice(tr("Camera"), QString::fromStdString(rig_ ? rig_->camera.text : ""),
+                        s.located.ok && !s.located.stale ? DeviceState::kOk : DeviceState::kWarning,
+                        camera_->statusText());
+  });
+  connect(runner_, &SessionRunner::intentRequested, this, [this](int trial) {
+    decisions_->askIntent(trial);
+    tabs_->setCurrentWidget(decisions_);
+    statusBar()->showMessage(tr("Trial %1: enter the participant's intended class").arg(trial));
+  });
+  connect(runner_, &SessionRunner::finished, this, &ExperimenterWindow::onFinished);
+  connect(runner_, &SessionRunner::failed, this, &ExperimenterWindow::onFailed);
+  connect(runner_, &SessionRunner::stopChanged, this, [this](bool on) {
+    release_->setEnabled(on);
+    robot_->drawing()->setStopped(on);
+    if (on) statusBar()->showMessage(tr("EMERGENCY STOP: the arm is halted and the session paused"));
+  });
+  participant_->setSessionClock([this] { return runner_->sessionNow(); });
+  connect(participant_.get(), &ParticipantWindow::displayed, this,
+          [this](std::int64_t id, double) { runner_->reportDisplayed(id); });
+  connect(participant_.get(), &ParticipantWindow::statsChanged, this, [this] {
+    const auto* p = participant_.get();
+    devices_->setDevice(
+        tr("Display"), tr("screen %1").arg(rig_ ? rig_->participant_screen : 0),
+        p->droppedFrames() > 0 ? DeviceState::kWarning : DeviceState::kOk,
+        tr("%1 Hz; %2 onsets stamped, %3 dropped frames, last onset %4 ms after the software time; %5 beeps")
+            .arg(p->refreshHz(), 0, 'f', 0)
+            .arg(p->framesStamped())
+            .arg(p->droppedFrames())
+            .arg(p->lastLatencyMs(), 0, 'f', 1)
+            .arg(p->beeps()));
+  });
+  auto* progress_timer = new QTimer(this);
+  progress_timer->setInterval(250);
+  connect(progress_timer, &QTimer::timeout, this, &ExperimenterWindow::showProgress);
+  progress_timer->start();
+  auto* quality_timer = new QTimer(this);
+  quality_timer->setInterval(1000);
+  connect(quality_timer, &QTimer::timeout, this, &ExperimenterWindow::showQuality);
+  quality_timer->start();
+  setRunning(false);
+}
+
+ExperimenterWindow::~ExperimenterWindow() {
+  runner_->abort();
+  // the runner's destructor joins its worker; the participant window goes with us
+}
+
+QWidget* ExperimenterWindow::view(const QString& name) const {
+  if (name == "Live") return live_;
+  if (name == "Scope") return scope_->parentWidget();
+  if (name == "Camera") return camera_;
+  if (name == "Robot") return robot_;
+  if (name == "Decisions") return decisions_;
+  if (name == "Training") return training_;
+  if (name == "Results") return results_;
+  return nullptr;
+}
+
+void ExperimenterWindow::showError(const QString& title, const QString& text) {
+  last_error_ = text;
+  log::error("console", text.toStdString());
+  statusBar()->showMessage(text);
+  if (quiet_) return;
+  auto* box = new QMessageBox(QMessageBox::Critical, title, text, QMessageBox::Ok, this);
+  box->setAttribute(Qt::WA_DeleteOnClose);
+  box->open();
 }
 
 bool ExperimenterWindow::loadRig(const QString& path, bool quiet) {
@@ -71,7 +356,8 @@ bool ExperimenterWindow::loadRig(const QString& path, bool quiet) {
     last_error_ = QString::fromStdString(e.what());
     log::error("console", e.what());
     if (!rig_) devices_->setDevice(tr("Rig"), QFileInfo(path).fileName(), DeviceState::kError, last_error_);
-    if (!quiet) {
+    statusBar()->showMessage(last_error_);
+    if (!quiet && !quiet_) {
       auto* box = new QMessageBox(QMessageBox::Critical, tr("Rig not loaded"), last_error_, QMessageBox::Ok, this);
       box->setAttribute(Qt::WA_DeleteOnClose);
       box->open();
@@ -91,15 +377,18 @@ void ExperimenterWindow::showDevices() {
     }
     const bool is_path = d.kind == "file" || d.kind == "dynamixel" || (d.kind == "v4l2" && d.arg.find('/') == 0);
     std::error_code ec;
-    if (is_path && !std::filesystem::exists(d.arg, ec)) {
+    const std::string where = d.kind == "dynamixel" ? d.arg.substr(0, d.arg.find('@')) : d.arg;
+    if (is_path && !std::filesystem::exists(where, ec)) {
       devices_->setDevice(device, QString::fromStdString(d.text), DeviceState::kError,
-                          tr("%1 not found").arg(QString::fromStdString(d.arg)));
+                          tr("%1 not found").arg(QString::fromStdString(where)));
     } else {
-      devices_->setDevice(device, QString::fromStdString(d.text), DeviceState::kIdle, tr("not connected"));
+      devices_->setDevice(device, QString::fromStdString(d.text), DeviceState::kIdle,
+                          tr("not connected (opened by Start)"));
     }
   };
-  describe(tr("EEG"), r.eeg,
-           tr("simulated participant '%1', %2 channels").arg(QString::fromStdString(r.sim_profile)).arg(r.montage.size()));
+  describe(
+      tr("EEG"), r.eeg,
+      tr("simulated participant '%1', %2 channels").arg(QString::fromStdString(r.sim_profile)).arg(r.montage.size()));
   describe(tr("Robot"), r.robot, tr("simulated AX-18A servo bus, %1 servos").arg(r.servos.size()));
   describe(tr("Camera"), r.camera, tr("simulated table scene"));
   try {
@@ -111,11 +400,188 @@ void ExperimenterWindow::showDevices() {
                             .arg(g.l3_mm, 0, 'f', 0)
                             .arg(g.l4_mm, 0, 'f', 0)
                             .arg(g.l3_mm + g.l4_mm, 0, 'f', 0));
+    robot_->drawing()->setModel(std::make_shared<const kinematics::ArmModel>(arm));
   } catch (const LoadError& e) {
     devices_->setDevice(tr("Arm model"), QString::fromStdString(r.urdf.filename().string()), DeviceState::kError,
                         QString::fromStdString(e.what()));
     log::error("console", e.what());
   }
+}
+
+void ExperimenterWindow::setRunning(bool on) {
+  start_->setEnabled(!on);
+  pause_->setEnabled(on);
+  abort_->setEnabled(on);
+  setup_->setEditable(!on);
+  if (!on) {
+    paused_ = false;
+    pause_->setText(tr("Pause"));
+    release_->setEnabled(false);
+  }
+}
+
+bool ExperimenterWindow::startRun() {
+  if (runner_->running()) return false;
+  if (!rig_) {
+    showError(tr("Cannot start"),
+              tr("No rig loaded: %1").arg(last_error_.isEmpty() ? tr("open a rig file") : last_error_));
+    return false;
+  }
+  if (!setup_->protocolValid()) {
+    showError(tr("Cannot start"), tr("The protocol does not load: %1").arg(setup_->protocolSummary()));
+    return false;
+  }
+  RunRequest r;
+  r.protocol_file = setup_->protocolPath();
+  r.rig_file = QString::fromStdString(rig_->file.string());
+  r.model_file = setup_->modelPath();
+  r.root = setup_->dataRoot();
+  r.participant = setup_->participant();
+  r.session = setup_->session();
+  r.run = setup_->run();
+  r.seed = setup_->seed();
+  r.rate = setup_->rate();
+  if (r.participant.isEmpty()) {
+    showError(tr("Cannot start"), tr("Enter the participant's label."));
+    return false;
+  }
+  if (!QDir().mkpath(r.root)) {
+    showError(tr("Cannot start"), tr("Cannot create the data folder %1").arg(r.root));
+    return false;
+  }
+  results_->setRoot(r.root);
+  decisions_->clear();
+  participant_->reset();
+  if (!participant_->isVisible()) participant_->showOnScreen(rig_->participant_screen);
+  eeg_seen_ = eeg_seen_at_last_ = 0;
+  QString error;
+  if (!runner_->start(r, &error)) {
+    showError(tr("Cannot start"), error);
+    return false;
+  }
+  last_error_.clear();
+  setRunning(true);
+  statusBar()->showMessage(tr("Starting %1…").arg(QFileInfo(r.protocol_file).completeBaseName()));
+  return true;
+}
+
+void ExperimenterWindow::onStarted(const RunStarted& info) {
+  info_ = info;
+  scope_->setStream(info.eeg.labels, info.eeg.sampling_rate_hz);
+  const bool process = info.bci == "process-control";
+  robot_->drawing()->setModel(info.model);
+  robot_->drawing()->setTarget(info.target_mm);
+  robot_->drawing()->setHome(info.home_mm);
+  robot_->drawing()->setAxis(process ? "y" : "");
+  participant_->setAxis(process ? "y" : "");
+  camera_->setEnabled(info.has_robot);
+  devices_->setDevice(tr("EEG"), QString::fromStdString(rig_ ? rig_->eeg.text : ""), DeviceState::kOk,
+                      tr("%1 channels at %2 Hz").arg(info.eeg.channelCount()).arg(info.eeg.sampling_rate_hz));
+  statusBar()->showMessage(tr("Running %1 (%2 stimuli, %3)%4")
+                               .arg(info.protocol)
+                               .arg(info.trials)
+                               .arg(minutes(info.planned_s))
+                               .arg(info.rate <= 0   ? tr(", simulated time")
+                                    : info.rate != 1 ? tr(", %1 x real time").arg(info.rate)
+                                                     : QString()));
+}
+
+void ExperimenterWindow::showProgress() {
+  if (!runner_->running()) return;
+  const Progress p = runner_->progress();
+  if (p.total_s <= 0) return;
+  progress_->setValue(static_cast<int>(1000 * std::clamp(1.0 - p.remaining_s / p.total_s, 0.0, 1.0)));
+  progress_->setFormat(tr("trial %1 of %2 — %3 left").arg(p.trial).arg(p.trials).arg(minutes(p.remaining_s)));
+  phase_->setText(tr("%1 at %2 of %3").arg(p.phase, minutes(p.session_s), minutes(p.total_s)));
+}
+
+QString ExperimenterWindow::progressText() const { return progress_->text(); }
+int ExperimenterWindow::progressValue() const { return progress_->value(); }
+
+void ExperimenterWindow::showQuality() {
+  // EEG rate over the last second of wall time, and the quality of the last second of each channel
+  const std::int64_t n = eeg_seen_ - eeg_seen_at_last_;
+  eeg_seen_at_last_ = eeg_seen_;
+  if (!runner_->running() || scope_->channels() == 0) return;
+  const auto fs = static_cast<std::size_t>(scope_->rate());
+  std::vector<eeg::ChannelQuality> q;
+  for (std::size_t c = 0; c < scope_->channels(); ++c) {
+    const auto x = scope_->recent(c, fs);
+    q.push_back(eeg::channelQuality(x.data(), x.size(), 1, scope_->rate()));
+  }
+  std::vector<std::string> labels = info_.eeg.labels;
+  quality_->show(labels, q);
+  const int bad = quality_->count(eeg::Quality::kBad), fair = quality_->count(eeg::Quality::kFair);
+  devices_->setDevice(tr("EEG"), QString::fromStdString(rig_ ? rig_->eeg.text : ""),
+                      n == 0        ? DeviceState::kError
+                      : bad || fair ? DeviceState::kWarning
+                                    : DeviceState::kOk,
+                      tr("%1 channels, %2 samples/s received (%3 Hz nominal); %4 good, %5 fair, %6 bad")
+                          .arg(scope_->channels())
+                          .arg(n)
+                          .arg(scope_->rate())
+                          .arg(static_cast<int>(q.size()) - bad - fair)
+                          .arg(fair)
+                          .arg(bad));
+}
+
+void ExperimenterWindow::togglePause() {
+  if (!runner_->running()) return;
+  if (paused_) {
+    if (runner_->stopEngaged()) {
+      showError(tr("Cannot resume"), tr("Release the emergency stop first."));
+      return;
+    }
+    runner_->resume();
+    paused_ = false;
+    pause_->setText(tr("Pause"));
+  } else {
+    runner_->pause();
+    paused_ = true;
+    pause_->setText(tr("Resume"));
+  }
+}
+
+void ExperimenterWindow::abortRun() {
+  if (runner_->running()) runner_->abort();
+}
+
+void ExperimenterWindow::emergencyStop() {
+  if (!runner_->running()) {
+    statusBar()->showMessage(tr("Emergency stop: no run is going (the arm is not powered by sabci)"));
+    return;
+  }
+  runner_->emergencyStop();
+  paused_ = true;
+  pause_->setText(tr("Resume"));
+}
+
+void ExperimenterWindow::releaseStop() { runner_->releaseStop(); }
+
+void ExperimenterWindow::onFinished(std::shared_ptr<const study::RunOutcome> o) {
+  setRunning(false);
+  progress_->setValue(1000);
+  progress_->setFormat(o->aborted ? tr("aborted at trial %1 of %2").arg(o->decisions.size()).arg(o->trials)
+                                  : tr("finished: %1 stimuli").arg(o->trials));
+  phase_->setText(tr("finished in %1 s of session (%2 s wall)").arg(o->virtual_s, 0, 'f', 0).arg(o->wall_s, 0, 'f', 1));
+  participant_->reset();
+  results_->showRun(*o);
+  results_->analyse();
+  if (o->bci == "any")
+    training_->setInputs({QString::fromStdString(o->files.eeg.parent_path().parent_path().string())});
+  statusBar()->showMessage(tr("Run %1 of %2 %3")
+                               .arg(o->run)
+                               .arg(QString::fromStdString(o->protocol))
+                               .arg(o->aborted ? tr("aborted") : tr("finished")));
+  emit runFinished(true);
+}
+
+void ExperimenterWindow::onFailed(const QString& error) {
+  setRunning(false);
+  progress_->setFormat(tr("failed"));
+  participant_->reset();
+  showError(tr("Run failed"), error);
+  emit runFinished(false);
 }
 
 }  // namespace sabci::ui

@@ -1,7 +1,6 @@
 #include "sabci/ui/session_setup_form.hpp"
 
 #include <QComboBox>
-#include <algorithm>
 #include <QDir>
 #include <QFileDialog>
 #include <QFormLayout>
@@ -11,6 +10,8 @@
 #include <QPushButton>
 #include <QRegularExpressionValidator>
 #include <QSpinBox>
+#include <algorithm>
+#include <cmath>
 
 #include "sabci/common/load_error.hpp"
 #include "sabci/common/paths.hpp"
@@ -22,6 +23,11 @@ SessionSetupForm::SessionSetupForm(QWidget* parent)
     : QGroupBox(tr("Session"), parent),
       participant_(new QLineEdit("01", this)),
       session_(new QSpinBox(this)),
+      run_(new QSpinBox(this)),
+      seed_(new QSpinBox(this)),
+      speed_(new QComboBox(this)),
+      model_(new QLineEdit(this)),
+      root_(new QLineEdit(this)),
       protocol_(new QComboBox(this)),
       rig_(new QLabel(this)),
       summary_(new QLabel(this)) {
@@ -50,6 +56,39 @@ SessionSetupForm::SessionSetupForm(QWidget* parent)
   form->addRow(QString(), summary_);
   connect(protocol_, &QComboBox::currentIndexChanged, this, [this] { showProtocol(); });
   showProtocol();
+  run_->setRange(0, 99);
+  run_->setSpecialValueText(tr("next free"));
+  form->addRow(tr("Run"), run_);
+  auto fileRow = [this](QLineEdit* edit, const QString& title, bool folder) {
+    auto* row = new QWidget(this);
+    auto* h = new QHBoxLayout(row);
+    h->setContentsMargins(0, 0, 0, 0);
+    auto* b = new QPushButton(tr("…"), row);
+    b->setFixedWidth(32);
+    h->addWidget(edit, 1);
+    h->addWidget(b);
+    connect(b, &QPushButton::clicked, this, [this, edit, title, folder] {
+      const QString f = folder ? QFileDialog::getExistingDirectory(this, title, edit->text())
+                               : QFileDialog::getOpenFileName(this, title, edit->text(), tr("Model (*.json)"));
+      if (!f.isEmpty()) edit->setText(f);
+    });
+    return row;
+  };
+  model_->setPlaceholderText(tr("none (training runs)"));
+  form->addRow(tr("Model"), fileRow(model_, tr("Model"), false));
+  seed_->setRange(0, 1000000);
+  seed_->setValue(1);
+  seed_->setToolTip(tr("Seeds the run's plan and the simulated devices (with participant, session and run)"));
+  form->addRow(tr("Seed"), seed_);
+  speed_->addItem(tr("real time"), 1.0);
+  speed_->addItem(tr("2 x (rehearsal)"), 2.0);
+  speed_->addItem(tr("5 x (rehearsal)"), 5.0);
+  speed_->addItem(tr("10 x (rehearsal)"), 10.0);
+  speed_->addItem(tr("as fast as possible (simulated time)"), 0.0);
+  speed_->setToolTip(tr("Faster than real time only on a fully simulated rig"));
+  form->addRow(tr("Speed"), speed_);
+  root_->setText(QDir::homePath() + "/sabci-data");
+  form->addRow(tr("Data folder"), fileRow(root_, tr("Data folder (BIDS root)"), true));
 
   auto* rig_row = new QWidget(this);
   auto* h = new QHBoxLayout(rig_row);
@@ -71,8 +110,9 @@ void SessionSetupForm::showProtocol() {
     const protocol::Protocol p = protocol::loadProtocol(protocolPath().toStdString());
     QStringList parts;
     for (const auto& [c, n] : p.classes) parts << QString("%1 %2").arg(QString::fromStdString(c)).arg(n);
-    const char* bci = p.bci == protocol::Bci::kProcessControl ? "process control"
-                      : p.bci == protocol::Bci::kGoalSelection ? "goal selection" : "both BCIs";
+    const char* bci = p.bci == protocol::Bci::kProcessControl  ? "process control"
+                      : p.bci == protocol::Bci::kGoalSelection ? "goal selection"
+                                                               : "both BCIs";
     summary_->setText(tr("%1 stimuli (%2), %3 runs per session, %4 s baseline, %5 s stimuli; %6")
                           .arg(p.stimulusCount())
                           .arg(parts.join(", "))
@@ -94,6 +134,17 @@ void SessionSetupForm::selectProtocol(const QString& name) {
   if (i >= 0) protocol_->setCurrentIndex(i);
 }
 
+void SessionSetupForm::addProtocolFile(const QString& path) {
+  const QFileInfo f(path);
+  int i = protocol_->findData(f.absoluteFilePath());
+  if (i < 0) {
+    protocol_->addItem(f.fileName(), f.absoluteFilePath());
+    i = protocol_->count() - 1;
+  }
+  protocol_->setCurrentIndex(i);
+  showProtocol();
+}
+
 QString SessionSetupForm::protocolSummary() const { return summary_->text(); }
 
 QString SessionSetupForm::participant() const { return participant_->text(); }
@@ -104,7 +155,28 @@ QStringList SessionSetupForm::protocolNames() const {
   for (int i = 0; i < protocol_->count(); ++i) names << protocol_->itemText(i);
   return names;
 }
+int SessionSetupForm::run() const { return run_->value(); }
+QString SessionSetupForm::modelPath() const { return model_->text().trimmed(); }
+void SessionSetupForm::setModelPath(const QString& path) { model_->setText(path); }
+std::uint64_t SessionSetupForm::seed() const { return static_cast<std::uint64_t>(seed_->value()); }
+double SessionSetupForm::rate() const { return speed_->currentData().toDouble(); }
+void SessionSetupForm::setRate(double rate) {
+  int best = 0;
+  for (int i = 0; i < speed_->count(); ++i)
+    if (std::abs(speed_->itemData(i).toDouble() - rate) < std::abs(speed_->itemData(best).toDouble() - rate)) best = i;
+  speed_->setCurrentIndex(best);
+}
+QString SessionSetupForm::dataRoot() const { return root_->text().trimmed(); }
+void SessionSetupForm::setDataRoot(const QString& root) { root_->setText(root); }
+void SessionSetupForm::setParticipant(const QString& p) { participant_->setText(p); }
+void SessionSetupForm::setEditable(bool on) {
+  for (QWidget* w :
+       std::initializer_list<QWidget*>{participant_, session_, protocol_, run_, seed_, speed_, model_, root_})
+    w->setEnabled(on);
+}
+
 void SessionSetupForm::setRigPath(const QString& path) {
+  rig_path_ = path;
   rig_->setText(QFileInfo(path).fileName());
   rig_->setToolTip(path);
 }

@@ -16,6 +16,12 @@ void StimulusView::setCue(Cue cue) {
   update();
 }
 
+void StimulusView::setAxis(const QString& axis) {
+  if (axis == axis_) return;
+  axis_ = axis;
+  update();
+}
+
 void StimulusView::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.setRenderHint(QPainter::Antialiasing);
@@ -23,7 +29,8 @@ void StimulusView::paintEvent(QPaintEvent*) {
   const QPointF c = rect().center();
   const double s = std::min(width(), height()) / 4.0;  // stimulus size: half the short side
   switch (cue_) {
-    case Cue::kBlack: break;
+    case Cue::kBlack:
+      break;
     case Cue::kCross: {
       p.setPen(QPen(QColor(0, 200, 0), s / 6.0, Qt::SolidLine, Qt::FlatCap));
       p.drawLine(QPointF(c.x() - s, c.y()), QPointF(c.x() + s, c.y()));
@@ -54,6 +61,14 @@ void StimulusView::paintEvent(QPaintEvent*) {
       p.drawText(rect(), Qt::AlignCenter, tr("Imagine"));
       break;
     }
+  }
+  if (!axis_.isEmpty()) {
+    // the current axis, small and grey at the top so it does not compete with the cue
+    QFont f = font();
+    f.setPixelSize(std::max(12, static_cast<int>(s / 5)));
+    p.setFont(f);
+    p.setPen(QColor(150, 150, 150));
+    p.drawText(QRectF(0, s / 8, width(), s / 3), Qt::AlignHCenter | Qt::AlignTop, tr("axis %1").arg(axis_.toUpper()));
   }
 }
 

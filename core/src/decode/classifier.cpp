@@ -1,9 +1,13 @@
 #include "sabci/decode/classifier.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <ctime>
 #include <numeric>
 #include <stdexcept>
+
+#include "sabci/common/paths.hpp"
 
 namespace sabci::decode {
 
@@ -45,12 +49,18 @@ nlohmann::json PairwiseClassifier::toJson(const EpochSet& e) const {
   nlohmann::json pairs = nlohmann::json::array();
   for (std::size_t i = 0; i < pairs_.size(); ++i) {
     nlohmann::json p = pipelines_[i]->toJson(e);
-    p["classes"] = {e.classes[static_cast<std::size_t>(pairs_[i].first)], e.classes[static_cast<std::size_t>(pairs_[i].second)]};
+    p["classes"] = {e.classes[static_cast<std::size_t>(pairs_[i].first)],
+                    e.classes[static_cast<std::size_t>(pairs_[i].second)]};
     pairs.push_back(p);
   }
-  return {{"pipeline", name_}, {"classes", e.classes}, {"channels", e.channels}, {"sampling_rate_hz", e.fs},
-          {"window_s", {e.window_start_s, e.window_end_s}}, {"pairs", pairs},
-          {"vote", e.classes.size() == 3 ? "two of three pairwise classifiers agree, else NONE" : "the single pair decides"}};
+  return {{"pipeline", name_},
+          {"classes", e.classes},
+          {"channels", e.channels},
+          {"sampling_rate_hz", e.fs},
+          {"window_s", {e.window_start_s, e.window_end_s}},
+          {"pairs", pairs},
+          {"vote",
+           e.classes.size() == 3 ? "two of three pairwise classifiers agree, else NONE" : "the single pair decides"}};
 }
 
 std::vector<Feature> PairwiseClassifier::features() const {
@@ -60,6 +70,13 @@ std::vector<Feature> PairwiseClassifier::features() const {
     f.insert(f.end(), pf.begin(), pf.end());
   }
   return f;
+}
+
+std::vector<std::pair<std::pair<int, int>, std::vector<Feature>>> PairwiseClassifier::pairFeatures() const {
+  std::vector<std::pair<std::pair<int, int>, std::vector<Feature>>> out;
+  for (std::size_t i = 0; i < pipelines_.size() && i < pairs_.size(); ++i)
+    out.push_back({pairs_[i], pipelines_[i]->features()});
+  return out;
 }
 
 std::vector<std::vector<std::size_t>> stratifiedFolds(const std::vector<int>& labels, int k, std::mt19937_64& rng) {
@@ -77,7 +94,7 @@ std::vector<std::vector<std::size_t>> stratifiedFolds(const std::vector<int>& la
 }
 
 CvResult crossValidate(const EpochSet& e, const std::string& pipeline, int folds, int repeats, std::uint64_t seed,
-                       const PipelineOptions& o) {
+                       const PipelineOptions& o, const std::function<void(int, int)>& progress) {
   CvResult r;
   r.folds = folds;
   r.repeats = repeats;
@@ -88,16 +105,20 @@ CvResult crossValidate(const EpochSet& e, const std::string& pipeline, int folds
     for (int k = 0; k < folds; ++k) {
       std::vector<std::size_t> train;
       for (int j = 0; j < folds; ++j)
-        if (j != k) train.insert(train.end(), f[static_cast<std::size_t>(j)].begin(), f[static_cast<std::size_t>(j)].end());
+        if (j != k)
+          train.insert(train.end(), f[static_cast<std::size_t>(j)].begin(), f[static_cast<std::size_t>(j)].end());
       PairwiseClassifier clf(pipeline, o);
       clf.fit(e, train);
       int correct = 0;
       for (auto t : f[static_cast<std::size_t>(k)]) {
         const int p = clf.predict(e, t);
         correct += p == e.label[t];
-        ++r.confusion[static_cast<std::size_t>(e.label[t])][p == kNone ? e.classes.size() : static_cast<std::size_t>(p)];
+        ++r.confusion[static_cast<std::size_t>(e.label[t])]
+                     [p == kNone ? e.classes.size() : static_cast<std::size_t>(p)];
       }
-      r.fold_accuracy.push_back(f[static_cast<std::size_t>(k)].empty() ? 0.0 : double(correct) / f[static_cast<std::size_t>(k)].size());
+      r.fold_accuracy.push_back(
+          f[static_cast<std::size_t>(k)].empty() ? 0.0 : double(correct) / f[static_cast<std::size_t>(k)].size());
+      if (progress) progress(rep * folds + k + 1, repeats * folds);
     }
   }
   const double n = static_cast<double>(r.fold_accuracy.size());
@@ -106,6 +127,37 @@ CvResult crossValidate(const EpochSet& e, const std::string& pipeline, int folds
   for (double a : r.fold_accuracy) ss += (a - r.mean_accuracy) * (a - r.mean_accuracy);
   r.sd_accuracy = n > 1 ? std::sqrt(ss / (n - 1)) : 0.0;
   return r;
+}
+
+TrainedModel trainModel(const EpochSet& e, const std::string& pipeline, int folds, int repeats, std::uint64_t seed,
+                        const PipelineOptions& o, nlohmann::json provenance,
+                        const std::function<void(int, int)>& progress) {
+  TrainedModel t;
+  t.cv = crossValidate(e, pipeline, folds, repeats, seed, o, progress);
+  PairwiseClassifier clf(pipeline, o);
+  std::vector<std::size_t> all(e.size());
+  std::iota(all.begin(), all.end(), std::size_t{0});
+  clf.fit(e, all);
+  for (const auto& [pair, features] : clf.pairFeatures())
+    for (const auto& f : features)
+      t.features.push_back(
+          {e.classes[static_cast<std::size_t>(pair.first)] + "/" + e.classes[static_cast<std::size_t>(pair.second)],
+           f});
+  t.model = clf.toJson(e);
+  const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  provenance["created"] = stamp;
+  provenance["sabci_version"] = paths::version();
+  provenance["n_trials"] = e.size();
+  t.model["provenance"] = std::move(provenance);
+  t.model["cv"] = {{"accuracy", t.cv.mean_accuracy},
+                   {"sd", t.cv.sd_accuracy},
+                   {"folds", folds},
+                   {"repeats", repeats},
+                   {"seed", seed},
+                   {"confusion", t.cv.confusion}};
+  return t;
 }
 
 }  // namespace sabci::decode

@@ -48,7 +48,8 @@ Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recs, const Event
   const auto length = static_cast<std::int64_t>(std::llround((margin + t1 - t0) * e.fs));
   for (const auto& r : recs) {
     if (r.info.labels != e.channels || r.info.sampling_rate_hz != e.fs)
-      return makeError(ErrorCode::kBadInput, r.file.string() + ": channels or sampling rate differ from the first file");
+      return makeError(ErrorCode::kBadInput,
+                       r.file.string() + ": channels or sampling rate differ from the first file");
     const auto nc = static_cast<Eigen::Index>(e.channels.size());
     for (const auto& ev : r.events) {
       const auto it = map.find(ev.label);
@@ -67,8 +68,29 @@ Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recs, const Event
   }
   if (e.classes.size() < 2) return makeError(ErrorCode::kBadInput, "need at least two classes in the event map");
   for (std::size_t c = 0; c < e.classes.size(); ++c)
-    if (e.countPerClass()[c] < 2) return makeError(ErrorCode::kBadInput, "class " + e.classes[c] + " has fewer than 2 trials");
+    if (e.countPerClass()[c] < 2)
+      return makeError(ErrorCode::kBadInput, "class " + e.classes[c] + " has fewer than 2 trials");
   return e;
+}
+
+Result<LoadedEpochs> loadEpochs(const std::vector<std::string>& inputs, const std::string& event_map, double t0_s,
+                                double t1_s, const std::vector<std::string>& only_classes) {
+  auto files = eeg::expandInputs(inputs);
+  if (!files) return files.error();
+  LoadedEpochs out;
+  std::vector<eeg::Recording> recs;
+  for (const auto& f : *files) {
+    auto r = eeg::loadRecording(f);
+    if (!r) return r.error();
+    recs.push_back(std::move(r.value()));
+    out.files.push_back(f.string());
+  }
+  auto map = parseEventMap(event_map);
+  if (!map) return makeError(map.error().code, "events: " + map.error().message);
+  auto e = makeEpochs(recs, *map, t0_s, t1_s, 2.0, only_classes);
+  if (!e) return e.error();
+  out.epochs = std::move(e.value());
+  return out;
 }
 
 }  // namespace sabci::decode

@@ -49,13 +49,15 @@ MatrixXd bandWindow(const EpochSet& e, std::size_t trial, const dsp::Sos& sos) {
   std::vector<double> buf(static_cast<std::size_t>(x.size()));
   const auto nc = static_cast<std::size_t>(x.rows()), ns = static_cast<std::size_t>(x.cols());
   for (std::size_t s = 0; s < ns; ++s)
-    for (std::size_t c = 0; c < nc; ++c) buf[s * nc + c] = x(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(s));
+    for (std::size_t c = 0; c < nc; ++c)
+      buf[s * nc + c] = x(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(s));
   dsp::SosFilter f(sos, nc);
   f.process(buf.data(), ns);
   const std::size_t off = e.windowOffset(), len = e.windowSamples();
   MatrixXd w(static_cast<Eigen::Index>(nc), static_cast<Eigen::Index>(len));
   for (std::size_t s = 0; s < len; ++s)
-    for (std::size_t c = 0; c < nc; ++c) w(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(s)) = buf[(off + s) * nc + c];
+    for (std::size_t c = 0; c < nc; ++c)
+      w(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(s)) = buf[(off + s) * nc + c];
   return w;
 }
 
@@ -84,7 +86,10 @@ class PaperPipeline final : public PairPipeline {
   explicit PaperPipeline(PipelineOptions o) : o_(o) {}
 
   void fit(const EpochSet& e, const std::vector<std::size_t>& train, int a, int b) override {
-    features_ = selectFeatures(r2Map(e, a, b, R2Options{}, train), o_.paper_features);
+    const auto chosen = o_.chosen_features.find({a, b});
+    features_ = chosen != o_.chosen_features.end() && !chosen->second.empty()
+                    ? chosen->second
+                    : selectFeatures(r2Map(e, a, b, R2Options{}, train), o_.paper_features);
     prepare(e);
     std::vector<VectorXd> rows;
     std::vector<int> y;
@@ -135,7 +140,8 @@ class PaperPipeline final : public PairPipeline {
     rows_.clear();
     for (const auto& f : features_) {
       sos_.push_back(dsp::butterworth(4, dsp::FilterType::kBandPass, e.fs, f.lo_hz, std::min(f.hi_hz, 0.45 * e.fs)));
-      rows_.push_back(dsp::laplacianMatrix(e.channels, dsp::laplacianFor(e.channels, f.channel)).row(static_cast<Eigen::Index>(f.channel)));
+      rows_.push_back(dsp::laplacianMatrix(e.channels, dsp::laplacianFor(e.channels, f.channel))
+                          .row(static_cast<Eigen::Index>(f.channel)));
     }
   }
   std::vector<VectorXd> subEpochFeatures(const EpochSet& e, std::size_t t) const {
@@ -176,7 +182,8 @@ class CspPipeline final : public PairPipeline {
     const std::vector<int> y = pairLabels(e, use, b);
     std::vector<std::vector<MatrixXd>> windows(bands_.size());
     for (std::size_t k = 0; k < bands_.size(); ++k) {
-      sos_.push_back(dsp::butterworth(4, dsp::FilterType::kBandPass, e.fs, bands_[k].first, std::min(bands_[k].second, 0.45 * e.fs)));
+      sos_.push_back(dsp::butterworth(4, dsp::FilterType::kBandPass, e.fs, bands_[k].first,
+                                      std::min(bands_[k].second, 0.45 * e.fs)));
       const auto nc = static_cast<Eigen::Index>(e.channels.size());
       MatrixXd c[2] = {MatrixXd::Zero(nc, nc), MatrixXd::Zero(nc, nc)};
       int n[2] = {0, 0};
@@ -202,7 +209,8 @@ class CspPipeline final : public PairPipeline {
       filters_.push_back(w);
     }
     MatrixXd X(static_cast<Eigen::Index>(use.size()), static_cast<Eigen::Index>(bands_.size() * 2 * pairs_));
-    for (std::size_t i = 0; i < use.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = featuresOf(windows, i).transpose();
+    for (std::size_t i = 0; i < use.size(); ++i)
+      X.row(static_cast<Eigen::Index>(i)) = featuresOf(windows, i).transpose();
     lda_ = fitLda(X, y, true);
   }
 

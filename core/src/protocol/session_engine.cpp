@@ -72,8 +72,8 @@ std::int64_t SessionEngine::sampleAt(double t) const {
   return static_cast<std::int64_t>(std::llround(t * eeg_.info().sampling_rate_hz));
 }
 
-SessionEvent SessionEngine::emit(const std::string& type, const std::string& value, double duration_s, int trial,
-                                 double onset_s) {
+SessionEvent SessionEngine::record(const std::string& type, const std::string& value, double duration_s, int trial,
+                                   double onset_s) {
   SessionEvent e{next_event_id_++, onset_s >= 0 ? onset_s : clock_.nowSeconds() - t0_, duration_s, type, value, trial};
   for (auto* o : observers_) o->onEvent(e);
   return e;
@@ -115,7 +115,7 @@ Status SessionEngine::run() {
   if (auto s = eeg_.start(clock_.now()); !s) return s;
   schedulePump();
   phase_ = Phase::kBaseline;
-  emit("baseline", "", protocol_.baseline_s, 0, 0.0);
+  record("baseline", "", protocol_.baseline_s, 0, 0.0);
   if (protocol_.classify && controller_) {
     // The robot goes to its starting state during the baseline (the EEG keeps flowing).
     ActionReport r = toSession(controller_->prepare());
@@ -139,24 +139,24 @@ void SessionEngine::startTrial(std::size_t k) {
   if (pause_requested_.load()) {
     next_trial_ = k;
     phase_ = Phase::kPaused;
-    emit("pause", "", 0, 0);
+    record("pause", "", 0, 0);
     return;
   }
   const TrialPlan& t = plan_[k];
   trial_ = t.trial;
   phase_ = Phase::kPreStimulus;
   const double start = clock_.nowSeconds() - t0_;
-  emit("cross", "", protocol_.cross_s, t.trial, start);
+  record("cross", "", protocol_.cross_s, t.trial, start);
   if (protocol_.beep_s > 0) {
     pending_.push_back(clock_.schedule(time::fromSeconds(t0_ + start + protocol_.cross_s),
-                                       [this, t] { emit("beep", "", protocol_.beep_s, t.trial); }));
+                                       [this, t] { record("beep", "", protocol_.beep_s, t.trial); }));
   }
   const double onset = start + protocol_.cross_s + protocol_.beep_s;
   pending_.push_back(clock_.schedule(time::fromSeconds(t0_ + onset), [this, k, onset] {
     const TrialPlan& tp = plan_[k];
     phase_ = Phase::kStimulus;
     if (decoder_) decoder_->beginEpoch(sampleAt(onset), sampleAt(onset + protocol_.stimulus_s));
-    emit("stimulus", tp.cue, protocol_.stimulus_s, tp.trial, onset);
+    record("stimulus", tp.cue, protocol_.stimulus_s, tp.trial, onset);
     pending_.push_back(clock_.schedule(time::fromSeconds(t0_ + onset + protocol_.stimulus_s),
                                        [this, k, onset] { stimulusEnd(k, onset); }));
   }));
@@ -191,11 +191,11 @@ void SessionEngine::stimulusEnd(std::size_t k, double onset_s) {
   } else {
     d.decision = "NONE";
   }
-  emit("decision", d.decision, 0, t.trial);
+  record("decision", d.decision, 0, t.trial);
   if (protocol_.ask_intent) {
     d.intent = intents_ ? intents_->intent(t.trial) : "";
     if (finished_) return;  // aborted while the question was open
-    emit("intent", d.intent.empty() ? "n/a" : d.intent, 0, t.trial);
+    record("intent", d.intent.empty() ? "n/a" : d.intent, 0, t.trial);
   }
   decisions_.push_back(d);
   for (auto* o : observers_) o->onDecision(d);
@@ -205,7 +205,7 @@ void SessionEngine::stimulusEnd(std::size_t k, double onset_s) {
   if (finished_) return;
   actions_.push_back(r);
   for (auto* o : observers_) o->onAction(r);
-  emit("action", r.ok ? r.task : r.task + " (" + r.error + ")", r.end_s - r.start_s, t.trial, r.start_s);
+  record("action", r.ok ? r.task : r.task + " (" + r.error + ")", r.end_s - r.start_s, t.trial, r.start_s);
   afterTrial(k);
 }
 
@@ -250,7 +250,7 @@ void SessionEngine::resume() {
   clock_.schedule(clock_.now(), [this] {
     pause_requested_ = false;
     if (phase_ != Phase::kPaused || finished_) return;
-    emit("resume", "", 0, 0);
+    record("resume", "", 0, 0);
     phase_ = Phase::kInterStimulus;
     const std::size_t k = next_trial_;
     pending_.push_back(clock_.scheduleIn(time::fromSeconds(settings_.resume_delay_s), [this, k] { startTrial(k); }));
@@ -260,7 +260,7 @@ void SessionEngine::resume() {
 void SessionEngine::abort() {
   clock_.schedule(clock_.now(), [this] {
     if (finished_ || phase_ == Phase::kFinished) return;
-    emit("abort", "", 0, trial_.load());
+    record("abort", "", 0, trial_.load());
     finish(true);
   });
 }

@@ -1,6 +1,8 @@
 #include "sabci/rig/rig.hpp"
 
+#include <fstream>
 #include <set>
+#include <sstream>
 
 #include "common/yaml_file.hpp"
 #include "sabci/common/paths.hpp"
@@ -55,8 +57,9 @@ DeviceSpec device(const YamlFile& f, const YAML::Node& root, const std::string& 
 Rig parseRig(const std::string& yaml_text, const std::string& name, const std::filesystem::path& base_dir) {
   const YamlFile f = YamlFile::parse(yaml_text, name);
   const YAML::Node& root = f.root();
-  f.allowOnly(root, {"name", "eeg", "robot", "camera", "montage", "urdf", "servos", "participant_screen",
-                     "sim_profile", "seed", "vision"},
+  f.allowOnly(root,
+              {"name", "eeg", "robot", "camera", "montage", "urdf", "servos", "participant_screen", "sim_profile",
+               "seed", "vision"},
               "");
   Rig r;
   r.file = name;
@@ -96,7 +99,8 @@ Rig parseRig(const std::string& yaml_text, const std::string& name, const std::f
   r.urdf = paths::resolve(urdf_text, base_dir);
   {
     std::error_code ec;
-    if (!std::filesystem::exists(r.urdf, ec)) f.fail(root["urdf"] ? root["urdf"] : root, "urdf", "file not found: " + urdf_text);
+    if (!std::filesystem::exists(r.urdf, ec))
+      f.fail(root["urdf"] ? root["urdf"] : root, "urdf", "file not found: " + urdf_text);
   }
 
   if (const YAML::Node s = root["servos"]) {
@@ -112,8 +116,10 @@ Rig parseRig(const std::string& yaml_text, const std::string& name, const std::f
       sv.direction = f.get<int>(kv.second, "direction", field + ".direction", 1);
       sv.offset_deg = f.get<double>(kv.second, "offset_deg", field + ".offset_deg", 0.0);
       if (sv.id < 0 || sv.id > 252) f.fail(kv.second["id"], field + ".id", "Dynamixel IDs are 0..252");
-      if (sv.direction != 1 && sv.direction != -1) f.fail(kv.second["direction"], field + ".direction", "must be 1 or -1");
-      if (!ids.insert(sv.id).second) f.fail(kv.second["id"], field + ".id", "ID " + std::to_string(sv.id) + " used twice");
+      if (sv.direction != 1 && sv.direction != -1)
+        f.fail(kv.second["direction"], field + ".direction", "must be 1 or -1");
+      if (!ids.insert(sv.id).second)
+        f.fail(kv.second["id"], field + ".id", "ID " + std::to_string(sv.id) + " used twice");
       r.servos.push_back(sv);
     }
   } else {
@@ -130,7 +136,8 @@ Rig parseRig(const std::string& yaml_text, const std::string& name, const std::f
       const auto cal = f.get<std::string>(v, "calibration", "vision.calibration");
       r.camera_calibration = paths::resolve(cal, base_dir);
       std::error_code ec;
-      if (!std::filesystem::exists(r.camera_calibration, ec)) f.fail(v["calibration"], "vision.calibration", "file not found: " + cal);
+      if (!std::filesystem::exists(r.camera_calibration, ec))
+        f.fail(v["calibration"], "vision.calibration", "file not found: " + cal);
     }
     r.sim_camera = f.get<std::string>(v, "sim_camera", "vision.sim_camera", r.sim_camera);
     if (r.sim_camera != "overhead" && r.sim_camera != "paper" && r.sim_camera != "tilt45" && r.sim_camera != "side")
@@ -141,7 +148,8 @@ Rig parseRig(const std::string& yaml_text, const std::string& name, const std::f
         const std::string colour = kv.first.Scalar();
         const std::string field = "vision.thresholds." + colour;
         static const std::set<std::string> known{"cyan", "orange", "magenta", "yellow", "disk", "red", "green"};
-        if (!known.count(colour)) f.fail(kv.first, field, "unknown colour (cyan, orange, magenta, yellow, disk, red, green)");
+        if (!known.count(colour))
+          f.fail(kv.first, field, "unknown colour (cyan, orange, magenta, yellow, disk, red, green)");
         f.allowOnly(kv.second, {"h", "s_min", "v_min"}, field);
         const YAML::Node h = f.require(kv.second, "h", field + ".h");
         if (!h.IsSequence() || h.size() != 2) f.fail(h, field + ".h", "expected [low, high] hue (0..179)");
@@ -163,6 +171,87 @@ Rig parseRig(const std::string& yaml_text, const std::string& name, const std::f
 
 Rig loadRig(const std::filesystem::path& file) {
   return parseRig(YamlFile::readText(file), file.string(), file.parent_path());
+}
+
+std::string thresholdsYaml(const std::map<std::string, HsvThreshold>& thresholds) {
+  std::string out = "{";
+  for (const auto& [colour, t] : thresholds) {
+    if (out.size() > 1) out += ", ";
+    out += colour + ": {h: [" + std::to_string(t.h_lo) + ", " + std::to_string(t.h_hi) +
+           "], s_min: " + std::to_string(t.s_min) + ", v_min: " + std::to_string(t.v_min) + "}";
+  }
+  return out + "}";
+}
+
+void saveColourThresholds(const std::filesystem::path& file, const std::map<std::string, HsvThreshold>& thresholds) {
+  const std::string text = YamlFile::readText(file);
+  std::vector<std::string> lines;
+  {
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+  }
+  auto indent = [](const std::string& l) {
+    const auto i = l.find_first_not_of(' ');
+    return i == std::string::npos ? std::string::npos : i;
+  };
+  auto isBlankOrComment = [&](const std::string& l) {
+    const auto i = indent(l);
+    return i == std::string::npos || l[i] == '#';
+  };
+  const std::string entry = "thresholds: " + thresholdsYaml(thresholds);
+  std::size_t vision = lines.size();
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    if (lines[i].rfind("vision:", 0) == 0) vision = i;
+  if (vision == lines.size()) {
+    lines.push_back("vision:");
+    lines.push_back("  " + entry);
+  } else {
+    // the block: the indented lines after `vision:`; its entries' indentation from the first one
+    std::size_t end = vision + 1, child_indent = 2;
+    bool have_indent = false;
+    while (end < lines.size() && (isBlankOrComment(lines[end]) || indent(lines[end]) > 0)) {
+      if (!isBlankOrComment(lines[end]) && !have_indent) {
+        child_indent = indent(lines[end]);
+        have_indent = true;
+      }
+      ++end;
+    }
+    std::vector<std::string> block;
+    for (std::size_t i = vision + 1; i < end; ++i) {
+      const std::string& l = lines[i];
+      if (!isBlankOrComment(l) && indent(l) == child_indent && l.compare(child_indent, 11, "thresholds:") == 0) {
+        // drop the old entry and its deeper-indented continuation lines
+        while (i + 1 < end && (isBlankOrComment(lines[i + 1]) ? false : indent(lines[i + 1]) > child_indent)) ++i;
+        continue;
+      }
+      block.push_back(l);
+    }
+    while (!block.empty() && isBlankOrComment(block.back()) && indent(block.back()) == std::string::npos)
+      block.pop_back();
+    block.push_back(std::string(child_indent, ' ') + entry);
+    lines.erase(lines.begin() + static_cast<std::ptrdiff_t>(vision + 1),
+                lines.begin() + static_cast<std::ptrdiff_t>(end));
+    lines.insert(lines.begin() + static_cast<std::ptrdiff_t>(vision + 1), block.begin(), block.end());
+  }
+  std::string out;
+  for (const auto& l : lines) out += l + "\n";
+  const Rig checked = parseRig(out, file.string(), file.parent_path());  // throws: file untouched
+  for (const auto& [colour, t] : thresholds) {
+    const auto it = checked.colour_thresholds.find(colour);
+    if (it == checked.colour_thresholds.end() || it->second.h_lo != t.h_lo || it->second.h_hi != t.h_hi ||
+        it->second.s_min != t.s_min || it->second.v_min != t.v_min)
+      throw LoadError(file.string(), 0, "vision.thresholds." + colour, "did not survive the rewrite");
+  }
+  std::error_code ec;
+  std::filesystem::copy_file(file, file.string() + ".bak", std::filesystem::copy_options::overwrite_existing, ec);
+  const std::filesystem::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream o(tmp, std::ios::binary);
+    o << out;
+    if (!o) throw LoadError(file.string(), 0, "vision.thresholds", "cannot write " + tmp.string());
+  }
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) throw LoadError(file.string(), 0, "vision.thresholds", "cannot replace the file: " + ec.message());
 }
 
 }  // namespace sabci::rig

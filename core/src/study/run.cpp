@@ -95,7 +95,7 @@ Result<RunOutcome> runProtocol(const RunConfig& c) {
   if (c.speed == Speed::kMax)
     clock = std::make_unique<time::VirtualClock>();
   else
-    clock = std::make_unique<time::SystemClock>();
+    clock = std::make_unique<time::SystemClock>(c.rate);
 
   const std::string task = session::bidsLabel(proto.name);
   const int run = c.run > 0 ? c.run : session::nextFreeRun(c.root, c.participant, c.session, task);
@@ -112,6 +112,9 @@ Result<RunOutcome> runProtocol(const RunConfig& c) {
   if (c.speed == Speed::kMax && !st.fullySimulated())
     return makeError(ErrorCode::kBadInput,
                      "--speed max runs on simulated devices only (rig " + rig.name + " has real ones): use --speed 1");
+  if (c.speed == Speed::kRealTime && c.rate != 1.0 && !st.fullySimulated())
+    return makeError(ErrorCode::kBadInput, "a faster-than-real-time rehearsal runs on simulated devices only (rig " +
+                                               rig.name + " has real ones)");
   const eeg::StreamInfo& info = st.eeg().info();
 
   std::optional<decode::OnlineDecoder> decoder;

@@ -103,14 +103,17 @@ bool VirtualClock::advanceTo(Nanos t, std::unique_lock<std::mutex>&) {
   return true;
 }
 
-SystemClock::SystemClock() : start_(std::chrono::steady_clock::now()) {}
+SystemClock::SystemClock(double rate) : start_(std::chrono::steady_clock::now()), rate_(rate > 0 ? rate : 1.0) {}
 
 Nanos SystemClock::now() const {
-  return std::chrono::duration_cast<Nanos>(std::chrono::steady_clock::now() - start_);
+  const auto wall = std::chrono::duration_cast<Nanos>(std::chrono::steady_clock::now() - start_);
+  if (rate_ == 1.0) return wall;
+  return Nanos(static_cast<std::int64_t>(static_cast<double>(wall.count()) * rate_));
 }
 
 bool SystemClock::advanceTo(Nanos t, std::unique_lock<std::mutex>& lock) {
-  const auto deadline = start_ + t;
+  const auto wall_t = rate_ == 1.0 ? t : Nanos(static_cast<std::int64_t>(static_cast<double>(t.count()) / rate_ + 0.5));
+  const auto deadline = start_ + wall_t;
   if (std::chrono::steady_clock::now() >= deadline) return true;
   wake_.wait_until(lock, deadline);
   return std::chrono::steady_clock::now() >= deadline;

@@ -1,10 +1,9 @@
 #include "sabci/vision/camera.hpp"
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
-
 #include <algorithm>
 #include <cctype>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 
 namespace sabci::vision {
 namespace fs = std::filesystem;
@@ -36,7 +35,8 @@ Result<std::unique_ptr<OpenCvCamera>> OpenCvCamera::open(const std::string& spec
     return c;
   }
   c->capture_ = std::make_unique<cv::VideoCapture>();
-  const bool is_index = !spec.empty() && std::all_of(spec.begin(), spec.end(), [](unsigned char ch) { return std::isdigit(ch); });
+  const bool is_index =
+      !spec.empty() && std::all_of(spec.begin(), spec.end(), [](unsigned char ch) { return std::isdigit(ch); });
   const bool ok = is_index ? c->capture_->open(std::stoi(spec), cv::CAP_V4L2)
                            : c->capture_->open(spec, spec.rfind("/dev/", 0) == 0 ? cv::CAP_V4L2 : cv::CAP_ANY);
   if (!ok) return makeError(ErrorCode::kIo, "cannot open camera or video '" + spec + "'");
@@ -59,7 +59,8 @@ Result<Frame> OpenCvCamera::grab() {
     if (f.bgr.empty()) return makeError(ErrorCode::kBadInput, p.string() + ": not a readable image");
     return f;
   }
-  if (!capture_->read(f.bgr) || f.bgr.empty()) return makeError(ErrorCode::kIo, spec_ + ": no frame (end of video or camera gone)");
+  if (!capture_->read(f.bgr) || f.bgr.empty())
+    return makeError(ErrorCode::kIo, spec_ + ": no frame (end of video or camera gone)");
   return f;
 }
 
@@ -71,7 +72,8 @@ Result<Frame> SimulatedCamera::grab() {
   f.index = index_++;
   Photometry ph = photometry_;
   ph.seed = photometry_.seed + static_cast<std::uint64_t>(f.index);  // fresh sensor noise every frame
-  f.bgr = renderScene(model_, world_(), ph);
+  if (rays_.empty()) rays_ = sceneRays(model_, ph.supersample);
+  f.bgr = renderScene(model_, world_(), ph, rays_);
   return f;
 }
 

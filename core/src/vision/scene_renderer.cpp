@@ -1,9 +1,8 @@
 #include "sabci/vision/scene_renderer.hpp"
 
+#include <cmath>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-
-#include <cmath>
 
 namespace sabci::vision {
 namespace {
@@ -62,9 +61,28 @@ int castRay(const Eigen::Vector3d& o, const Eigen::Vector3d& d, const TableItems
   return 0;
 }
 
+std::vector<Eigen::Vector3d> sceneRays(const CameraModel& cam, int supersample) {
+  const int w = cam.intrinsics.width, h = cam.intrinsics.height, ss = std::max(1, supersample);
+  std::vector<Eigen::Vector3d> rays;
+  rays.reserve(static_cast<std::size_t>(w) * h * ss * ss);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      for (int sy = 0; sy < ss; ++sy)
+        for (int sx = 0; sx < ss; ++sx)
+          rays.push_back(cam.rayDirection(Eigen::Vector2d(x - 0.5 + (sx + 0.5) / ss, y - 0.5 + (sy + 0.5) / ss)));
+  return rays;
+}
+
 cv::Mat renderScene(const CameraModel& cam, const TableItems& items, const Photometry& ph) {
+  return renderScene(cam, items, ph, sceneRays(cam, ph.supersample));
+}
+
+cv::Mat renderScene(const CameraModel& cam, const TableItems& items, const Photometry& ph,
+                    const std::vector<Eigen::Vector3d>& rays) {
   const int w = cam.intrinsics.width, h = cam.intrinsics.height, ss = std::max(1, ph.supersample);
+  if (rays.size() != static_cast<std::size_t>(w) * h * ss * ss) return renderScene(cam, items, ph);
   cv::Mat img(h, w, CV_8UC3);
+  const Eigen::Vector3d* ray = rays.data();
   const Eigen::Vector3d o = cam.centre();
   const Rgb disk_top = rgb(Colour::kBlue), disk_side = 0.55 * rgb(Colour::kBlue);
   for (int y = 0; y < h; ++y) {
@@ -73,15 +91,18 @@ cv::Mat renderScene(const CameraModel& cam, const TableItems& items, const Photo
       Rgb acc = Rgb::Zero();
       for (int sy = 0; sy < ss; ++sy)
         for (int sx = 0; sx < ss; ++sx) {
-          const Eigen::Vector2d px(x - 0.5 + (sx + 0.5) / ss, y - 0.5 + (sy + 0.5) / ss);
-          const Eigen::Vector3d d = cam.rayDirection(px);
+          const Eigen::Vector3d& d = *ray++;
           Eigen::Vector3d hit;
           const int what = d.z() < 0 ? castRay(o, d, items, hit) : -1;
-          acc += what == 1 ? disk_top : what == 2 ? disk_side : what == 0 ? tableColour(hit.x(), hit.y(), items) : Rgb(90, 90, 95);
+          acc += what == 1   ? disk_top
+                 : what == 2 ? disk_side
+                 : what == 0 ? tableColour(hit.x(), hit.y(), items)
+                             : Rgb(90, 90, 95);
         }
       acc /= ss * ss;
       // lighting: gain and a linear gradient over the image; white balance per channel
-      const double g = ph.light_gain * (1 + ph.gradient.x() * (x / double(w) - 0.5) + ph.gradient.y() * (y / double(h) - 0.5));
+      const double g =
+          ph.light_gain * (1 + ph.gradient.x() * (x / double(w) - 0.5) + ph.gradient.y() * (y / double(h) - 0.5));
       const double r = acc.x() * g * ph.white_balance[0], gg = acc.y() * g * ph.white_balance[1],
                    b = acc.z() * g * ph.white_balance[2];
       row[x] = cv::Vec3b(cv::saturate_cast<uchar>(b), cv::saturate_cast<uchar>(gg), cv::saturate_cast<uchar>(r));

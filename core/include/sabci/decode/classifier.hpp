@@ -4,6 +4,7 @@
 // agree on, and NONE when they all disagree (each class one vote; the controllers then do
 // nothing). With two classes, the single pair decides. Plus stratified k-fold
 // cross-validation with repeats, and model files.
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -22,6 +23,8 @@ class PairwiseClassifier {
   std::vector<std::tuple<int, int, int>> votes(const EpochSet& e, std::size_t trial) const;
   nlohmann::json toJson(const EpochSet& e) const;
   std::vector<Feature> features() const;
+  // The pairs (class indices a, b) in order, each with its pipeline's features.
+  std::vector<std::pair<std::pair<int, int>, std::vector<Feature>>> pairFeatures() const;
 
  private:
   std::string name_;
@@ -39,7 +42,20 @@ struct CvResult {
 
 // Stratified: every fold keeps the class proportions. Deterministic for a seed.
 std::vector<std::vector<std::size_t>> stratifiedFolds(const std::vector<int>& labels, int k, std::mt19937_64& rng);
+// `progress(done, total)` is called after each fold (the console's progress bar).
 CvResult crossValidate(const EpochSet& e, const std::string& pipeline, int folds, int repeats, std::uint64_t seed,
-                       const PipelineOptions& o = {});
+                       const PipelineOptions& o = {}, const std::function<void(int, int)>& progress = {});
+
+// What `sabci-cli train --out` and the console's Train write: the classifier fitted on every
+// trial, its cross-validation, and where it came from. `provenance` (inputs, events) is
+// completed with the time, sabci's version and the trial count.
+struct TrainedModel {
+  nlohmann::json model;
+  CvResult cv;
+  std::vector<std::pair<std::string, Feature>> features;  // (pair "A/B", feature) in pair order
+};
+TrainedModel trainModel(const EpochSet& e, const std::string& pipeline, int folds, int repeats, std::uint64_t seed,
+                        const PipelineOptions& o, nlohmann::json provenance,
+                        const std::function<void(int, int)>& progress = {});
 
 }  // namespace sabci::decode

@@ -17,12 +17,12 @@ Result<EventMap> parseEventMap(const std::string& text);
 struct EpochSet {
   std::vector<std::string> channels;
   double fs = 0;
-  std::vector<std::string> classes;     // LHIM, REST, RHIM first (the paper's I = 1, 2, 3), then others
+  std::vector<std::string> classes;             // LHIM, REST, RHIM first (the paper's I = 1, 2, 3), then others
   double window_start_s = 0, window_end_s = 0;  // relative to the cue
-  double margin_s = 0;                  // data before the window kept for filter settling
-  std::vector<Eigen::MatrixXd> data;    // per trial: channels x (margin + window) samples, µV
-  std::vector<int> label;               // index into classes
-  std::vector<std::string> source;      // file of each trial
+  double margin_s = 0;                          // data before the window kept for filter settling
+  std::vector<Eigen::MatrixXd> data;            // per trial: channels x (margin + window) samples, µV
+  std::vector<int> label;                       // index into classes
+  std::vector<std::string> source;              // file of each trial
   std::size_t windowOffset() const { return static_cast<std::size_t>(margin_s * fs + 0.5); }
   std::size_t windowSamples() const { return static_cast<std::size_t>((window_end_s - window_start_s) * fs + 0.5); }
   std::size_t size() const { return data.size(); }
@@ -33,5 +33,17 @@ struct EpochSet {
 // cue + t0 to cue + t1, with `margin_s` of signal before (trials too close to the start skipped).
 Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recordings, const EventMap& map, double t0_s,
                             double t1_s, double margin_s = 2.0, const std::vector<std::string>& only_classes = {});
+
+// The recordings `inputs` name (files; session folders give their runs) cut into epochs: what
+// `sabci-cli train`/`r2` and the console's training view load. Errors name the file.
+struct LoadedEpochs {
+  EpochSet epochs;
+  std::vector<std::string> files;
+};
+// BCI2000/GDF cue codes and sabci's own event values.
+inline constexpr const char* kDefaultEventMap =
+    "T1=LHIM,T2=RHIM,T0=REST,769=LHIM,770=RHIM,LHIM=LHIM,RHIM=RHIM,REST=REST";
+Result<LoadedEpochs> loadEpochs(const std::vector<std::string>& inputs, const std::string& event_map, double t0_s,
+                                double t1_s, const std::vector<std::string>& only_classes = {});
 
 }  // namespace sabci::decode

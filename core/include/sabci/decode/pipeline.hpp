@@ -9,6 +9,7 @@
 //   fbcsp:    filter bank 4-40 Hz in 4 Hz bands, CSP (2 pairs) per band, shrinkage LDA.
 //   riemann:  8-30 Hz covariances, tangent space at their log-Euclidean mean, shrinkage LDA.
 #include <Eigen/Core>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -35,6 +36,9 @@ struct PipelineOptions {
   int paper_features = 4;
   SubEpochs sub_epochs;
   bool paper_shrinkage = false;  // the paper's LDA is plain
+  // paper: features chosen by hand for a pair of class indices (a, b) (the console's clicked
+  // r² cells) instead of the top cells of the training folds' r² map.
+  std::map<std::pair<int, int>, std::vector<Feature>> chosen_features;
 };
 
 class PairPipeline {

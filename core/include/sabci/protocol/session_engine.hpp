@@ -62,6 +62,9 @@ class SessionEngine {
   void reportDisplayed(std::int64_t event_id, double displayed_s);
 
   Phase phase() const { return phase_.load(); }
+  // The clock the run is on: session time = clock().nowSeconds() - startClockS(); the GUI
+  // schedules its device polls on it so they run on the engine's thread.
+  time::Clock& clock() { return clock_; }
   int currentTrial() const { return trial_.load(); }
   int trialCount() const { return static_cast<int>(plan_.size()); }
   // Seconds of the planned run left (from the plan's durations), for progress bars.
@@ -77,8 +80,8 @@ class SessionEngine {
   const std::vector<ActionReport>& actions() const { return actions_; }
 
  private:
-  SessionEvent emit(const std::string& type, const std::string& value, double duration_s, int trial,
-                    double onset_s = -1);
+  SessionEvent record(const std::string& type, const std::string& value, double duration_s, int trial,
+                      double onset_s = -1);
   void pump();
   ActionReport toSession(ActionReport r) const;  // controllers report clock times
   void schedulePump();

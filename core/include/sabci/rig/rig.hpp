@@ -37,11 +37,11 @@ struct Rig {
   DeviceSpec eeg{"sim", "", "sim"};
   DeviceSpec robot{"sim", "", "sim"};
   DeviceSpec camera{"sim", "", "sim"};
-  int robot_baud = 1000000;           // from "dynamixel:DEV@BAUD"
-  std::vector<std::string> montage;   // channel labels in recording order
-  std::filesystem::path urdf;         // resolved path of the arm's URDF
+  int robot_baud = 1000000;          // from "dynamixel:DEV@BAUD"
+  std::vector<std::string> montage;  // channel labels in recording order
+  std::filesystem::path urdf;        // resolved path of the arm's URDF
   std::vector<Servo> servos;
-  int participant_screen = 0;         // screen index for the stimulus window
+  int participant_screen = 0;           // screen index for the stimulus window
   std::string sim_profile = "default";  // resources/participants/NAME.yaml
   std::uint64_t seed = 1;
   // vision: the camera's calibration (OpenCV YAML), the simulated camera's pose preset, and
@@ -60,5 +60,14 @@ const std::vector<std::string>& paperMontage();
 Rig loadRig(const std::filesystem::path& file);
 Rig parseRig(const std::string& yaml_text, const std::string& name, const std::filesystem::path& base_dir);
 DeviceSpec parseDeviceSpec(const std::string& text);
+
+// Writes `thresholds` as the rig's `vision.thresholds` (the colour-calibration dialog), keeping
+// every other line and comment of the file: the old `thresholds:` entry of `vision:` is replaced
+// (or a `vision:` block added). The new text is checked by parsing it before the file is
+// replaced (atomically), and the previous file is kept as FILE.bak. Throws LoadError if the
+// result would not load; the file is then unchanged.
+void saveColourThresholds(const std::filesystem::path& file, const std::map<std::string, HsvThreshold>& thresholds);
+// The YAML text of one `vision.thresholds` value, e.g. {red: {h: [172, 7], s_min: 120, v_min: 60}}.
+std::string thresholdsYaml(const std::map<std::string, HsvThreshold>& thresholds);
 
 }  // namespace sabci::rig

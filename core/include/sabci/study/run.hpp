@@ -25,11 +25,14 @@ struct RunConfig {
   int session = 1;
   int run = 0;  // 0: the next free run number of this task in the session
   Speed speed = Speed::kMax;
+  // kRealTime only: the clock runs `rate` times faster than the wall clock (> 1 only on a fully
+  // simulated rig: the console's watchable rehearsals).
+  double rate = 1.0;
   std::uint64_t seed = 1;
   std::string sim_profile;  // empty: the rig's
   bool expect_displayed = false;
-  bool lsl_markers = false;  // publish sabci-markers and sabci-decisions
-  bool lsl_eeg = false;      // and the EEG the session reads, as sabci-eeg
+  bool lsl_markers = false;                           // publish sabci-markers and sabci-decisions
+  bool lsl_eeg = false;                               // and the EEG the session reads, as sabci-eeg
   std::vector<protocol::SessionObserver*> observers;  // GUI, LSL markers, ...
   protocol::IntentSource* intents =
       nullptr;  // uncued goal-selection with a real participant (a simulated one answers itself)

@@ -82,7 +82,7 @@ class Clock {
 
   mutable std::mutex mutex_;
   QuaternaryHeap<Entry, Earlier> queue_;
-  std::vector<Callback> callbacks_;       // by slot
+  std::vector<Callback> callbacks_;        // by slot
   std::vector<std::uint32_t> generation_;  // by slot; bumped when its event runs or is cancelled
   std::vector<bool> cancelled_;            // by slot; until its heap entry is popped
   std::vector<std::uint32_t> free_slots_;
@@ -105,16 +105,20 @@ class VirtualClock final : public Clock {
 };
 
 // Wall-clock time (steady), measured from construction. runUntil() sleeps between events.
+// `rate` > 1 runs the clock that many times faster than the wall clock (rehearsals on the
+// simulated rig that stay watchable); real sessions use 1.
 class SystemClock final : public Clock {
  public:
-  SystemClock();
+  explicit SystemClock(double rate = 1.0);
   Nanos now() const override;
+  double rate() const { return rate_; }
 
  protected:
   bool advanceTo(Nanos t, std::unique_lock<std::mutex>& lock) override;
 
  private:
   std::chrono::steady_clock::time_point start_;
+  double rate_ = 1.0;
 };
 
 }  // namespace sabci::time

@@ -4,10 +4,9 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "sabci/common/result.hpp"
 #include "sabci/vision/scene_renderer.hpp"
@@ -64,6 +63,7 @@ class SimulatedCamera final : public Camera {
   CameraModel model_;
   std::function<TableItems()> world_;
   Photometry photometry_;
+  std::vector<Eigen::Vector3d> rays_;  // of every subpixel, computed at the first frame
   std::int64_t index_ = 0;
 };
 

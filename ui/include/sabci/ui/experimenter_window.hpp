@@ -1,36 +1,114 @@
 #pragma once
-// The experimenter's main window: session set-up, device status and the session log.
+// The experimenter's main window (the paper's Figure 10, and more): session set-up and run
+// control with progress, device status (EEG with per-channel quality, robot, camera, stimulus
+// display), the large emergency stop (also Esc and Space), and the views: Live (EEG scope,
+// camera, robot), Decisions, Training, Results, Log. It owns the participant's stimulus window
+// and the SessionRunner that runs study::runProtocol; nothing here computes what core does.
 #include <QMainWindow>
 #include <memory>
 #include <optional>
 
 #include "sabci/rig/rig.hpp"
+#include "sabci/ui/session_runner.hpp"
+
+class QCheckBox;
+class QDoubleSpinBox;
+class QLabel;
+class QProgressBar;
+class QPushButton;
+class QTabWidget;
 
 namespace sabci::ui {
 
+class CameraView;
+class DecisionsView;
 class DeviceStatusPanel;
+class EegQualityView;
+class EegScope;
 class LogView;
+class ParticipantWindow;
+class ResultsView;
+class RobotView;
 class SessionSetupForm;
+class TrainingView;
 
 class ExperimenterWindow : public QMainWindow {
   Q_OBJECT
  public:
   explicit ExperimenterWindow(QWidget* parent = nullptr);
+  ~ExperimenterWindow() override;
   // Loads a rig; on a bad file the error is shown (log, device panel, dialog unless
   // `quiet`), and the rig in use, if any, stays as it was. Returns whether it loaded.
   bool loadRig(const QString& path, bool quiet = false);
   const std::optional<rig::Rig>& rig() const { return rig_; }
   QString lastError() const { return last_error_; }
+  // Starts a run as the form says; false with the reason shown (and in lastError()).
+  bool startRun();
+  void togglePause();
+  void abortRun();
+  void emergencyStop();
+  void releaseStop();
+  void setQuiet(bool q) { quiet_ = q; }  // no dialogs (tests, --quit-after)
+
   SessionSetupForm* setupForm() const { return setup_; }
   DeviceStatusPanel* devices() const { return devices_; }
+  ParticipantWindow* participant() const { return participant_.get(); }
+  SessionRunner* runner() const { return runner_; }
+  EegScope* scope() const { return scope_; }
+  EegQualityView* quality() const { return quality_; }
+  CameraView* camera() const { return camera_; }
+  RobotView* robot() const { return robot_; }
+  DecisionsView* decisions() const { return decisions_; }
+  TrainingView* training() const { return training_; }
+  ResultsView* results() const { return results_; }
+  QTabWidget* tabs() const { return tabs_; }
+  QString progressText() const;
+  int progressValue() const;
+  QPushButton* startButton() const { return start_; }
+  QPushButton* stopButton() const { return estop_; }
+  // Each view's widget by name (Live, Scope, Camera, Robot, Decisions, Training, Results), for
+  // screenshots.
+  QWidget* view(const QString& name) const;
+
+ signals:
+  void runFinished(bool ok);
 
  private:
   void showDevices();
+  void onStarted(const RunStarted& info);
+  void onFinished(std::shared_ptr<const study::RunOutcome> o);
+  void onFailed(const QString& error);
+  void showProgress();
+  void showQuality();
+  void showError(const QString& title, const QString& text);
+  void setRunning(bool on);
+
   SessionSetupForm* setup_;
   DeviceStatusPanel* devices_;
+  EegQualityView* quality_;
   LogView* log_;
+  std::unique_ptr<ParticipantWindow> participant_;
+  SessionRunner* runner_;
+  EegScope* scope_;
+  CameraView* camera_;
+  RobotView* robot_;
+  DecisionsView* decisions_;
+  TrainingView* training_;
+  ResultsView* results_;
+  QTabWidget* tabs_;
+  QWidget* live_;
+  QPushButton *start_, *pause_, *abort_, *estop_, *release_;
+  QProgressBar* progress_;
+  QLabel* phase_;
+  QDoubleSpinBox *scale_, *timebase_;
+  QCheckBox* filter_;
   std::optional<rig::Rig> rig_;
   QString last_error_;
+  RunStarted info_;
+  bool quiet_ = false, paused_ = false;
+  std::int64_t eeg_seen_ = 0;
+  double eeg_rate_wall_ = 0;
+  std::int64_t eeg_seen_at_last_ = 0;
 };
 
 }  // namespace sabci::ui

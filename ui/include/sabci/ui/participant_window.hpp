@@ -1,9 +1,20 @@
 #pragma once
 // The participant's stimulus window: its own top-level window, full screen on the screen the
-// rig names when that screen exists, else a window beside the experimenter's.
+// rig names when that screen exists, else a window beside the experimenter's. It turns the
+// session's events into what the participant sees and hears (paper sections 3.1-3.5): black
+// baseline, green cross, the beep (Qt Multimedia, resources/sounds/beep.wav), red arrows,
+// black rest, "Imagine"; in process-control runs the current axis. Each cue's onset is stamped
+// when its frame has been flushed to the window (after the paint and the backing store's
+// flush), and reported; a frame later than one refresh period after the software onset counts
+// its missed refreshes as dropped frames.
+#include <QHash>
 #include <QWidget>
+#include <functional>
 
+#include "sabci/protocol/session_ports.hpp"
 #include "sabci/ui/stimulus_view.hpp"
+
+class QSoundEffect;
 
 namespace sabci::ui {
 
@@ -15,8 +26,38 @@ class ParticipantWindow : public QWidget {
   // Full screen on screen `index` if there is more than one screen, else a normal window.
   void showOnScreen(int index);
 
+  // A session event (cue changes, beeps); `rate`: session seconds per wall second (0: simulated
+  // time, when nothing is timed or stamped).
+  void present(const protocol::SessionEvent& e, double rate);
+  void setAxis(const QString& axis) { view_->setAxis(axis); }
+  void reset();  // idle: black, no axis
+  // When each stamped frame was shown: `now_session_s()` gives the session clock.
+  void setSessionClock(std::function<double()> now_session_s) { now_ = std::move(now_session_s); }
+
+  int droppedFrames() const { return dropped_; }
+  int framesStamped() const { return stamped_; }
+  double lastLatencyMs() const { return last_latency_ms_; }
+  int beeps() const { return beeps_; }
+  double refreshHz() const;
+
+ signals:
+  // The frame showing event `id` is on the screen (stamp with the session clock now).
+  void displayed(std::int64_t event_id, double latency_ms);
+  void statsChanged();
+
+ protected:
+  bool event(QEvent* e) override;
+
  private:
+  void show(StimulusView::Cue cue, std::int64_t stamp_id, double onset_s, double duration_s, double rate);
   StimulusView* view_;
+  QSoundEffect* beep_;
+  std::function<double()> now_;
+  std::int64_t pending_id_ = 0;
+  double pending_onset_s_ = 0, pending_rate_ = 1;
+  std::uint64_t generation_ = 0;  // the cue shown; a timer returns to black only if still shown
+  int dropped_ = 0, stamped_ = 0, beeps_ = 0;
+  double last_latency_ms_ = 0;
 };
 
 }  // namespace sabci::ui

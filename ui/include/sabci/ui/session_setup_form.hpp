@@ -1,6 +1,8 @@
 #pragma once
-// Session set-up: participant, session, protocol (over protocols/), rig.
+// Session set-up: participant, session, protocol (over protocols/), run, model, seed, speed,
+// data folder, rig.
 #include <QGroupBox>
+#include <cstdint>
 
 class QComboBox;
 class QLabel;
@@ -18,7 +20,20 @@ class SessionSetupForm : public QGroupBox {
   QString protocolPath() const;  // absolute path of the chosen protocol file
   QStringList protocolNames() const;
   void setRigPath(const QString& path);
+  QString rigPath() const { return rig_path_; }
+  int run() const;            // 0: the next free run
+  QString modelPath() const;  // empty: none (training runs)
+  void setModelPath(const QString& path);
+  std::uint64_t seed() const;
+  double rate() const;  // 0: as fast as possible (simulated time), 1: real time, > 1 faster
+  void setRate(double rate);
+  QString dataRoot() const;
+  void setDataRoot(const QString& root);
+  void setParticipant(const QString& p);
+  void setEditable(bool on);  // off while a run is going
   void selectProtocol(const QString& name);
+  // A protocol file from elsewhere (File > Open protocol…), added to the list and chosen.
+  void addProtocolFile(const QString& path);
   // What the chosen protocol file holds, or its loading error (file:line: field: problem).
   QString protocolSummary() const;
   bool protocolValid() const { return protocol_ok_; }
@@ -29,6 +44,12 @@ class SessionSetupForm : public QGroupBox {
  private:
   QLineEdit* participant_;
   QSpinBox* session_;
+  QSpinBox* run_;
+  QSpinBox* seed_;
+  QComboBox* speed_;
+  QLineEdit* model_;
+  QLineEdit* root_;
+  QString rig_path_;
   QComboBox* protocol_;
   QLabel* rig_;
   QLabel* summary_;

@@ -12,12 +12,17 @@ class StimulusView : public QWidget {
   explicit StimulusView(QWidget* parent = nullptr);
   Cue cue() const { return cue_; }
   void setCue(Cue cue);
+  // Process-control runs: the axis the effector moves along, drawn at the top as in Figure 9
+  // ("x", "y", "z"; empty: none).
+  void setAxis(const QString& axis);
+  QString axis() const { return axis_; }
 
  protected:
   void paintEvent(QPaintEvent* event) override;
 
  private:
   Cue cue_ = Cue::kCross;
+  QString axis_;
 };
 
 }  // namespace sabci::ui

@@ -1,0 +1,189 @@
+// The console's views on their own: the scope keeps every sample, the participant window stamps
+// onsets after the frame is shown, the training view trains what was clicked, the colour
+// calibration saves thresholds that load back, the intent prompt answers.
+#include <gtest/gtest.h>
+
+#include <QElapsedTimer>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QTest>
+#include <filesystem>
+#include <fstream>
+
+#include "sabci/common/paths.hpp"
+#include "sabci/decode/online_decoder.hpp"
+#include "sabci/study/run.hpp"
+#include "sabci/ui/colour_calibration_dialog.hpp"
+#include "sabci/ui/decisions_view.hpp"
+#include "sabci/ui/eeg_scope.hpp"
+#include "sabci/ui/participant_window.hpp"
+#include "sabci/ui/training_view.hpp"
+
+using namespace sabci;
+using namespace sabci::ui;
+namespace fs = std::filesystem;
+
+TEST(EegScope, KeepsEverySampleAcrossChunksAndRedraws) {
+  EegScope s;
+  s.resize(900, 500);
+  s.setStream({"C3", "Cz", "C4"}, 1000);
+  std::int64_t at = 0;
+  for (int k = 0; k < 400; ++k) {  // 40 s in 100 ms chunks: more than the 30 s ring
+    eeg::EegChunk c;
+    c.first_index = at;
+    c.channels = 3;
+    for (int i = 0; i < 100; ++i)
+      for (int ch = 0; ch < 3; ++ch) c.data.push_back(static_cast<float>((at + i) % 1000) + 1000.0f * ch);
+    s.append(c);
+    at += 100;
+  }
+  EXPECT_EQ(s.samplesReceived(), 40000);
+  EXPECT_EQ(s.samplesStored(), 30000);
+  EXPECT_EQ(s.lastIndex(), 39999);
+  const auto last = s.recent(2, 5);  // raw values, oldest first
+  ASSERT_EQ(last.size(), 5u);
+  for (int i = 0; i < 5; ++i) EXPECT_FLOAT_EQ(last[static_cast<std::size_t>(i)], 2000.0f + 995 + i);
+  s.addMarker(39500, "LHIM");
+  const int before = s.framesDrawn();
+  const QImage img = s.grab().toImage();
+  EXPECT_GT(s.framesDrawn(), before);
+  EXPECT_FALSE(img.isNull());
+}
+
+TEST(ParticipantWindow, StampsEachOnsetAfterItsFrameIsShownAndBeeps) {
+  ParticipantWindow p;
+  p.showOnScreen(0);
+  double session_now = 20.0;
+  p.setSessionClock([&] { return session_now; });
+  QSignalSpy shown(&p, &ParticipantWindow::displayed);
+  protocol::SessionEvent cross{7, 19.99, 2.0, "cross", "", 1};
+  p.present(cross, 1.0);
+  EXPECT_EQ(p.stimulus()->cue(), StimulusView::Cue::kCross);
+  ASSERT_TRUE(shown.wait(2000));
+  EXPECT_EQ(shown.first().at(0).toLongLong(), 7);
+  EXPECT_NEAR(shown.first().at(1).toDouble(), 10.0, 1e-6);  // 20.0 - 19.99 s
+  protocol::SessionEvent beep{8, 21.0, 0.1, "beep", "", 1};
+  p.present(beep, 1.0);
+  EXPECT_EQ(p.beeps(), 1);
+  session_now = 22.25;
+  protocol::SessionEvent stim{9, 22.0, 0.3, "stimulus", "RHIM", 1};
+  p.present(stim, 1.0);
+  EXPECT_EQ(p.stimulus()->cue(), StimulusView::Cue::kArrowRight);
+  ASSERT_TRUE(shown.wait(2000));
+  EXPECT_EQ(shown.last().at(0).toLongLong(), 9);
+  // 250 ms late: 15 refreshes missed at 60 Hz
+  EXPECT_EQ(p.droppedFrames(), static_cast<int>(250.0 / (1000.0 / p.refreshHz())));
+  // the stimulus lasts 0.3 s, then the black rest
+  QElapsedTimer t;
+  t.start();
+  while (p.stimulus()->cue() != StimulusView::Cue::kBlack && t.elapsed() < 2000) QTest::qWait(10);
+  EXPECT_EQ(p.stimulus()->cue(), StimulusView::Cue::kBlack);
+  p.setAxis("z");
+  EXPECT_EQ(p.stimulus()->axis(), "z");
+  protocol::SessionEvent imagine{10, 30.0, 4.0, "stimulus", "IMAGINE", 2};
+  p.present(imagine, 0.0);  // simulated time: shown, neither timed nor stamped
+  EXPECT_EQ(p.stimulus()->cue(), StimulusView::Cue::kImagine);
+  QTest::qWait(100);
+  EXPECT_EQ(shown.count(), 2);
+}
+
+TEST(DecisionsView, PromptAnswersTheIntentAndListsVotes) {
+  DecisionsView v;
+  QSignalSpy given(&v, &DecisionsView::intentGiven);
+  protocol::TrialDecision d;
+  d.trial = 3;
+  d.cue = "IMAGINE";
+  d.intent = "RHIM";
+  d.decision = "RHIM";
+  d.pairs = {{"LHIM", "REST", 5, 33, "REST"}, {"LHIM", "RHIM", 30, 33, "RHIM"}, {"REST", "RHIM", 20, 33, "RHIM"}};
+  v.askIntent(3);
+  EXPECT_TRUE(v.asking());
+  v.findChild<QPushButton*>("intent_RHIM")->click();
+  ASSERT_EQ(given.count(), 1);
+  EXPECT_EQ(given.first().first().toString(), "RHIM");
+  EXPECT_FALSE(v.asking());
+  v.addDecision(d);
+  EXPECT_EQ(v.cell(0, 5), "hit");  // scored against the stated intent
+  EXPECT_TRUE(v.cell(0, 4).contains("LHIM|RHIM 3:30→RHIM")) << v.cell(0, 4).toStdString();
+}
+
+TEST(ColourCalibration, ClickedPixelsGiveThresholdsSavedToTheRig) {
+  QTemporaryDir dir;
+  const QString rig = dir.filePath("rig.yaml");
+  fs::copy_file(paths::defaultRig(), rig.toStdString());
+  QImage frame(120, 80, QImage::Format_RGB888);
+  frame.fill(QColor(240, 240, 235));
+  for (int y = 20; y < 40; ++y)
+    for (int x = 30; x < 50; ++x) frame.setPixelColor(x, y, QColor(0, 174, 239));  // print cyan
+  ColourCalibrationDialog d(frame, rig);
+  d.chooseColour("cyan");
+  d.addSample(35, 25);
+  d.addSample(44, 33);
+  EXPECT_EQ(d.samples("cyan"), 18);
+  const auto t = d.thresholds();
+  ASSERT_TRUE(t.count("cyan"));
+  // cyan (0, 174, 239) is hue 197° = 98 on OpenCV's 0..179 scale
+  EXPECT_LE(t.at("cyan").h_lo, 98);
+  EXPECT_GE(t.at("cyan").h_hi, 98);
+  EXPECT_GT(t.at("cyan").s_min, 100);
+  ASSERT_TRUE(d.save()) << d.message().toStdString();
+  const auto loaded = rig::loadRig(rig.toStdString());
+  ASSERT_TRUE(loaded.colour_thresholds.count("cyan"));
+  EXPECT_EQ(loaded.colour_thresholds.at("cyan").h_lo, t.at("cyan").h_lo);
+  EXPECT_EQ(loaded.colour_thresholds.at("cyan").v_min, t.at("cyan").v_min);
+  EXPECT_TRUE(fs::exists(rig.toStdString() + ".bak"));
+}
+
+TEST(TrainingView, TrainsTheClickedFeaturesAndSavesAModelTheDecoderLoads) {
+  QTemporaryDir root;
+  for (int run = 1; run <= 2; ++run) {
+    study::RunConfig c;
+    c.protocol_file = paths::protocolsDir() / "training.yaml";
+    c.rig_file = paths::defaultRig();
+    c.root = root.path().toStdString();
+    ASSERT_TRUE(study::runProtocol(c).ok());
+  }
+  TrainingView v;
+  v.setInputs({root.path() + "/sub-01/ses-1"});
+  QSignalSpy loaded(&v, &TrainingView::loaded);
+  v.load();
+  ASSERT_TRUE(loaded.wait(60000) || loaded.count() == 1);
+  ASSERT_TRUE(loaded.first().first().toBool()) << v.status().toStdString();
+  const auto& m = v.heatmap(0)->map();
+  ASSERT_EQ(m.channels.size(), 19u);
+  ASSERT_EQ(m.freqs_hz.size(), 70u);
+  // a click on the cell of C3 at 12 Hz chooses C3 10-14 Hz for LHIM vs REST
+  const std::size_t c3 =
+      static_cast<std::size_t>(std::find(m.channels.begin(), m.channels.end(), "C3") - m.channels.begin());
+  const QRect cell = v.heatmap(0)->cellRect(c3, 11);
+  QTest::mouseClick(v.heatmap(0), Qt::LeftButton, {}, cell.center());
+  ASSERT_EQ(v.heatmap(0)->features().size(), 1u);
+  EXPECT_EQ(v.heatmap(0)->features()[0].channel, c3);
+  EXPECT_DOUBLE_EQ(v.heatmap(0)->features()[0].lo_hz, 10.0);
+  EXPECT_DOUBLE_EQ(v.heatmap(0)->features()[0].hi_hz, 14.0);
+  v.heatmap(1)->setFeatures(decode::selectFeatures(v.heatmap(1)->map(), 4));  // auto for one pair
+  QSignalSpy trained(&v, &TrainingView::trained);
+  v.train();
+  ASSERT_TRUE(trained.wait(120000) || trained.count() == 1);
+  ASSERT_TRUE(v.cv().has_value());
+  EXPECT_GE(v.cv()->mean_accuracy, 0.0);
+  EXPECT_LE(v.cv()->mean_accuracy, 1.0);
+  int confusion_total = 0;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) confusion_total += v.confusionCell(r, c).toInt();
+  EXPECT_EQ(confusion_total, 60 * 10);  // every trial once per repeat
+  // the model holds exactly the clicked feature for the first pair
+  const auto& model = *v.model();
+  ASSERT_EQ(model["pairs"][0]["features"].size(), 1u);
+  EXPECT_EQ(model["pairs"][0]["features"][0]["channel"], "C3");
+  EXPECT_EQ(model["pairs"][1]["features"].size(), 4u);
+  const QString file = root.filePath("model.json");
+  ASSERT_TRUE(v.saveModel(file));
+  std::ifstream in(file.toStdString());
+  const auto json = nlohmann::json::parse(in);
+  EXPECT_TRUE(decode::OnlineDecoder::fromModel(json, m.channels, 1000).ok());
+  TrainingView other;
+  ASSERT_TRUE(other.loadModel(file));
+  EXPECT_NEAR(other.cv()->mean_accuracy, v.cv()->mean_accuracy, 1e-12);
+}

@@ -1,0 +1,126 @@
+#pragma once
+// One run of a study driven from the console: study::runProtocol on a worker thread (exactly
+// what `sabci-cli run` does), its session observed and forwarded as Qt signals (queued to the
+// GUI thread), and the controls the experimenter needs while it runs: pause, resume, abort, the
+// emergency stop, frame-stamped stimulus onsets, and the participant's stated intent in uncued
+// goal-selection runs. Device polls (servo states, camera frames) are scheduled on the session's
+// clock, so they run on the engine's thread between its steps and never race the controllers.
+#include <QImage>
+#include <QObject>
+#include <QString>
+#include <atomic>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "sabci/protocol/session_ports.hpp"
+#include "sabci/robot/arm.hpp"
+#include "sabci/robot/servo_bus.hpp"
+#include "sabci/study/run.hpp"
+#include "sabci/vision/locator.hpp"
+
+namespace sabci::ui {
+
+struct RunRequest {
+  QString protocol_file, rig_file, model_file, root;
+  QString participant = "01";
+  int session = 1;
+  int run = 0;  // 0: the next free run
+  std::uint64_t seed = 1;
+  double rate = 1.0;  // 0: as fast as possible (simulated time); 1: real time; > 1 faster rehearsal
+};
+
+// What the views need to know when a run starts.
+struct RunStarted {
+  QString protocol, bci;
+  int trials = 0;
+  double planned_s = 0;
+  double rate = 1;  // 0: simulated time
+  eeg::StreamInfo eeg;
+  bool has_robot = false;
+  std::shared_ptr<const kinematics::ArmModel> model;  // a copy of the station's arm model
+  std::optional<Eigen::Vector3d> target_mm;           // process control
+  Eigen::Vector3d home_mm = robot::Arm::homeMm();
+};
+
+struct CameraSnapshot {
+  QImage raw, top;               // RGB
+  vision::LocateResult located;  // without its images
+  double fps = 0;                // grabs per wall second
+};
+
+struct Progress {
+  int trial = 0, trials = 0;
+  double remaining_s = 0, total_s = 0, session_s = 0;
+  QString phase;
+};
+
+class SessionRunner : public QObject, private protocol::IntentSource {
+  Q_OBJECT
+ public:
+  explicit SessionRunner(QObject* parent = nullptr);
+  ~SessionRunner() override;  // aborts a run in progress and waits for it
+
+  // Starts a run on the worker thread; false (with `error`) if one is running.
+  bool start(const RunRequest& r, QString* error = nullptr);
+  bool running() const { return running_.load(); }
+  void pause();
+  void resume();
+  void abort();
+  // Halts the arm at once (every later command refused), holds it, and pauses the session.
+  void emergencyStop();
+  void releaseStop();
+  bool stopEngaged() const;
+  // The participant window showed the frame of `event_id` now.
+  void reportDisplayed(std::int64_t event_id);
+  // The answer to intentRequested().
+  void answerIntent(const QString& cls);
+  void setCameraWanted(bool on) { camera_wanted_ = on; }
+  Progress progress() const;
+  double sessionNow() const;  // session seconds, or -1 when no run is going
+  double rate() const { return request_.rate; }
+
+ signals:
+  void started(const sabci::ui::RunStarted& info);
+  void sessionEvent(const sabci::protocol::SessionEvent& e);
+  void eegChunk(std::shared_ptr<const sabci::eeg::EegChunk> chunk);
+  void decision(const sabci::protocol::TrialDecision& d);
+  void action(const sabci::protocol::ActionReport& a);
+  void armCommand(const sabci::robot::ArmCommand& c);
+  void servoStates(const std::vector<sabci::robot::ServoState>& states, const sabci::robot::BusCounters& counters,
+                   bool stop_engaged);
+  void joints(const sabci::kinematics::ArmAngles& q);  // read back from the servos
+  void cameraSnapshot(const sabci::ui::CameraSnapshot& s);
+  void intentRequested(int trial);
+  void finished(std::shared_ptr<const sabci::study::RunOutcome> outcome);
+  void failed(const QString& error);
+  void stopChanged(bool engaged);
+
+ private:
+  class Bridge;
+  std::string intent(int trial) override;  // engine thread: waits for answerIntent()
+  void work(study::RunConfig config);
+  void poll();  // engine thread
+  void schedulePoll();
+
+  RunRequest request_;
+  std::thread worker_;
+  std::atomic<bool> running_{false};
+  std::unique_ptr<Bridge> bridge_;
+  mutable std::mutex mutex_;  // guards engine_ and station_ (valid between on_ready and on_done)
+  protocol::SessionEngine* engine_ = nullptr;
+  station::Station* station_ = nullptr;
+  std::atomic<bool> poll_pending_{false};
+  std::atomic<bool> camera_wanted_{true};
+  std::unique_ptr<vision::TrackedLocator> locator_;
+  std::vector<double> grab_times_;  // wall seconds of recent grabs (fps)
+  std::mutex intent_mutex_;
+  std::condition_variable intent_cv_;
+  std::string intent_answer_;
+  bool intent_waiting_ = false, intent_cancelled_ = false;
+  class QTimer* poll_timer_;
+};
+
+}  // namespace sabci::ui

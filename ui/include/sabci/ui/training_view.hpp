@@ -1,0 +1,97 @@
+#pragma once
+// Training (paper section 3.3, Table III): load recorded training runs, see the r² maps of the
+// three condition pairs (channels x 1-70 Hz, BCI2000's offline analysis), click cells to choose
+// features (each a 4 Hz band around the cell) or auto-select the top ones, train the paper's
+// pairwise classifiers with cross-validation (accuracy and confusion matrix shown), save the
+// model for the sessions, or load one to inspect it. All computing is core's (decode::).
+#include <QWidget>
+#include <atomic>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <thread>
+
+#include "sabci/decode/classifier.hpp"
+#include "sabci/decode/r2_map.hpp"
+
+class QLabel;
+class QLineEdit;
+class QProgressBar;
+class QPushButton;
+class QTableWidget;
+
+namespace sabci::ui {
+
+class R2Heatmap : public QWidget {
+  Q_OBJECT
+ public:
+  explicit R2Heatmap(QWidget* parent = nullptr);
+  void setMap(const decode::R2Map& m, const QString& title);
+  void setFeatures(const std::vector<decode::Feature>& f) {
+    features_ = f;
+    update();
+  }
+  const std::vector<decode::Feature>& features() const { return features_; }
+  // Toggles the feature centred on (channel, frequency index), as a click does.
+  void toggle(std::size_t channel, std::size_t freq_index);
+  QRect cellRect(std::size_t channel, std::size_t freq_index) const;
+  const decode::R2Map& map() const { return map_; }
+
+ signals:
+  void featuresChanged();
+
+ protected:
+  void paintEvent(QPaintEvent*) override;
+  void mousePressEvent(QMouseEvent*) override;
+
+ private:
+  QRectF plot() const;
+  decode::R2Map map_;
+  QString title_;
+  std::vector<decode::Feature> features_;
+};
+
+class TrainingView : public QWidget {
+  Q_OBJECT
+ public:
+  explicit TrainingView(QWidget* parent = nullptr);
+  ~TrainingView() override;
+  void setInputs(const QStringList& inputs);
+  QStringList inputs() const;
+  void load();  // in the background; loaded() when done
+  void autoSelect();
+  void train();  // in the background; trained() when done
+  bool saveModel(const QString& file);
+  bool loadModel(const QString& file);
+  bool busy() const { return busy_; }
+  R2Heatmap* heatmap(int pair) const { return maps_[static_cast<std::size_t>(pair)]; }
+  std::optional<decode::CvResult> cv() const { return cv_; }
+  const std::optional<nlohmann::json>& model() const { return model_; }
+  QString status() const;
+  QString confusionCell(int row, int col) const;
+
+ signals:
+  void loaded(bool ok);
+  void trained(bool ok);
+  void modelSaved(const QString& file);  // to use it in the next runs
+
+ private:
+  void showMaps();
+  void showCv();
+  void setBusy(bool b, const QString& what);
+  QLineEdit* inputs_;
+  QPushButton *load_, *auto_, *train_, *save_, *open_;
+  QProgressBar* progress_;
+  QLabel *status_, *cv_label_;
+  QTableWidget* confusion_;
+  std::array<R2Heatmap*, 3> maps_{};
+  std::shared_ptr<decode::LoadedEpochs> epochs_;
+  std::vector<std::pair<int, int>> pairs_;  // class indices of the three maps
+  std::optional<decode::CvResult> cv_;
+  std::optional<nlohmann::json> model_;
+  std::vector<std::string> classes_;
+  std::thread worker_;
+  std::atomic<bool> busy_{false};
+};
+
+}  // namespace sabci::ui

@@ -1,0 +1,259 @@
+#include "sabci/ui/results_view.hpp"
+
+#include <QBarCategoryAxis>
+#include <QBarSeries>
+#include <QBarSet>
+#include <QChart>
+#include <QChartView>
+#include <QComboBox>
+#include <QDesktopServices>
+#include <QFile>
+#include <QGridLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineSeries>
+#include <QPushButton>
+#include <QScatterSeries>
+#include <QTextStream>
+#include <QUrl>
+#include <QVBoxLayout>
+#include <QValueAxis>
+#include <map>
+#include <set>
+
+#include "sabci/analysis/report.hpp"
+
+namespace sabci::ui {
+
+namespace {
+
+// A CSV the report wrote: header -> column, one map per row.
+std::vector<std::map<QString, QString>> readCsv(const QString& file) {
+  std::vector<std::map<QString, QString>> rows;
+  QFile f(file);
+  if (!f.open(QIODevice::ReadOnly | QIODevice::Text)) return rows;
+  QTextStream in(&f);
+  const QStringList header = in.readLine().split(',');
+  while (!in.atEnd()) {
+    const QStringList cells = in.readLine().split(',');
+    std::map<QString, QString> row;
+    for (int i = 0; i < header.size() && i < cells.size(); ++i) row[header[i]] = cells[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+QChartView* chartView(const QString& title) {
+  auto* chart = new QChart;
+  chart->setTitle(title);
+  chart->legend()->setAlignment(Qt::AlignBottom);
+  auto* v = new QChartView(chart);
+  v->setRenderHint(QPainter::Antialiasing);
+  v->setMinimumSize(320, 240);
+  return v;
+}
+
+}  // namespace
+
+ResultsView::ResultsView(QWidget* parent)
+    : QWidget(parent),
+      run_(new QLabel(tr("No run finished yet."))),
+      analysis_(new QLabel),
+      analyse_(new QPushButton(tr("Analyse study"))),
+      open_(new QPushButton(tr("Open HTML report"))),
+      channel_(new QComboBox),
+      performance_(chartView(tr("Performance per session (Figures 12-13)"))),
+      amplitude_(chartView(tr("P300 amplitude over trials (Figure 15)"))),
+      latency_(chartView(tr("P300 latency over trials (Figure 14)"))) {
+  auto* v = new QVBoxLayout(this);
+  run_->setWordWrap(true);
+  run_->setTextFormat(Qt::RichText);
+  v->addWidget(run_);
+  auto* bar = new QHBoxLayout;
+  bar->addWidget(analyse_);
+  bar->addWidget(open_);
+  bar->addWidget(new QLabel(tr("P300 channel")));
+  bar->addWidget(channel_);
+  analysis_->setWordWrap(true);
+  bar->addWidget(analysis_, 1);
+  v->addLayout(bar);
+  auto* grid = new QGridLayout;
+  grid->addWidget(performance_, 0, 0, 1, 2);
+  grid->addWidget(amplitude_, 1, 0);
+  grid->addWidget(latency_, 1, 1);
+  v->addLayout(grid, 1);
+  open_->setEnabled(false);
+  connect(analyse_, &QPushButton::clicked, this, &ResultsView::analyse);
+  connect(open_, &QPushButton::clicked, this, [this] { QDesktopServices::openUrl(QUrl::fromLocalFile(index_)); });
+  connect(channel_, &QComboBox::currentTextChanged, this, [this] { showP300(); });
+}
+
+ResultsView::~ResultsView() {
+  if (worker_.joinable()) worker_.join();
+}
+
+void ResultsView::showRun(const study::RunOutcome& o) {
+  const auto& p = o.performance;
+  QString text = tr("<b>Run %1 of %2</b> (%3)%4: ")
+                     .arg(o.run)
+                     .arg(QString::fromStdString(o.protocol), QString::fromStdString(o.bci))
+                     .arg(o.aborted ? tr(", aborted") : QString());
+  if (p.defined())
+    text += tr("<b>%1 %</b> — %2 of %3 stimuli (%4)")
+                .arg(p.percent(), 0, 'f', 1)
+                .arg(p.hits)
+                .arg(p.stimuli)
+                .arg(QString::fromStdString(p.measure));
+  else
+    text += tr("no performance (%1)").arg(QString::fromStdString(p.measure.empty() ? "not classified" : p.measure));
+  text += tr("<br>Recorded in %1").arg(QString::fromStdString(o.files.eeg.parent_path().parent_path().string()));
+  run_->setText(text);
+}
+
+QString ResultsView::runText() const { return run_->text(); }
+QString ResultsView::analysisText() const { return analysis_->text(); }
+
+void ResultsView::analyse() {
+  if (busy_ || root_.isEmpty()) return;
+  if (worker_.joinable()) worker_.join();
+  busy_ = true;
+  analyse_->setEnabled(false);
+  analysis_->setText(tr("Analysing %1…").arg(root_));
+  const std::string root = root_.toStdString();
+  const QString out = root_ + "/derivatives/sabci";
+  worker_ = std::thread([this, root, out] {
+    auto r = analysis::writeReport(root, out.toStdString());
+    const QString error = r ? QString() : QString::fromStdString(r.error().message);
+    const QString index = r ? QString::fromStdString(r->index.string()) : QString();
+    const int runs = r ? r->runs : 0;
+    QMetaObject::invokeMethod(
+        this,
+        [this, error, index, runs, out] {
+          busy_ = false;
+          analyse_->setEnabled(true);
+          if (!error.isEmpty()) {
+            analysis_->setText(tr("Not analysed: %1").arg(error));
+            emit analysed(false);
+            return;
+          }
+          index_ = index;
+          open_->setEnabled(true);
+          analysis_->setText(tr("%1 runs analysed; report in %2").arg(runs).arg(out));
+          showReport(out);
+          emit analysed(true);
+        },
+        Qt::QueuedConnection);
+  });
+}
+
+void ResultsView::showReport(const QString& dir) {
+  report_dir_ = dir;
+  // Figures 12-13: mean per session and kind; the SD in the bar's label
+  const auto rows = readCsv(dir + "/performance_sessions.csv");
+  std::set<int> sessions;
+  for (const auto& r : rows) sessions.insert(r.at("session").toInt());
+  QStringList categories;
+  for (int s : sessions) categories << tr("session %1").arg(s);
+  auto* chart = performance_->chart();
+  chart->removeAllSeries();
+  for (auto* a : chart->axes()) chart->removeAxis(a);
+  auto* series = new QBarSeries;
+  bars_ = 0;
+  for (const char* kind : {"training", "cued", "uncued"}) {
+    auto* set = new QBarSet(kind);
+    for (int s : sessions) {
+      double mean = 0;
+      for (const auto& r : rows)
+        if (r.at("kind") == kind && r.at("session").toInt() == s) {
+          mean = r.at("mean_percent").toDouble();
+          ++bars_;
+        }
+      *set << mean;
+    }
+    series->append(set);
+  }
+  series->setLabelsVisible(true);
+  series->setLabelsFormat("@value");
+  chart->addSeries(series);
+  auto* x = new QBarCategoryAxis;
+  x->append(categories);
+  auto* y = new QValueAxis;
+  y->setRange(0, 100);
+  y->setTitleText(tr("performance (%)"));
+  chart->addAxis(x, Qt::AlignBottom);
+  chart->addAxis(y, Qt::AlignLeft);
+  series->attachAxis(x);
+  series->attachAxis(y);
+  QStringList sd;
+  for (const auto& r : rows)
+    sd << QString("s%1 %2: %3 ± %4 (%5 runs)")
+              .arg(r.at("session"), r.at("kind"))
+              .arg(r.at("mean_percent").toDouble(), 0, 'f', 1)
+              .arg(r.at("sd_percent").toDouble(), 0, 'f', 1)
+              .arg(r.at("runs"));
+  performance_->setToolTip(sd.join("\n"));
+  // P300 channels
+  const QString keep = channel_->currentText();
+  std::set<QString> channels;
+  for (const auto& r : readCsv(dir + "/p300.csv")) channels.insert(r.at("channel"));
+  channel_->blockSignals(true);
+  channel_->clear();
+  for (const auto& c : channels) channel_->addItem(c);
+  channel_->setCurrentText(channels.count(keep)   ? keep
+                           : channels.count("Pz") ? "Pz"
+                                                  : (channels.empty() ? "" : *channels.begin()));
+  channel_->blockSignals(false);
+  showP300();
+}
+
+void ResultsView::showP300() {
+  p300_points_ = 0;
+  const auto rows = readCsv(report_dir_ + "/p300.csv");
+  const QString ch = channel_->currentText();
+  for (auto [view, column, unit] :
+       {std::tuple{amplitude_, "amplitude_uv", "amplitude (µV)"}, std::tuple{latency_, "latency_ms", "latency (ms)"}}) {
+    auto* chart = view->chart();
+    chart->removeAllSeries();
+    for (auto* a : chart->axes()) chart->removeAxis(a);
+    std::map<QString, QLineSeries*> by_session;
+    double lo = 1e300, hi = -1e300;
+    int max_trial = 1;
+    for (const auto& r : rows) {
+      if (r.at("channel") != ch) continue;
+      const QString key = tr("sub-%1 session %2").arg(r.at("subject"), r.at("session"));
+      auto*& s = by_session[key];
+      if (!s) {
+        s = new QLineSeries;
+        s->setName(key);
+        s->setPointsVisible(true);
+      }
+      const double v = r.at(column).toDouble();
+      const int t = r.at("trial").toInt();
+      s->append(t, v);
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+      max_trial = std::max(max_trial, t);
+      ++p300_points_;
+    }
+    auto* x = new QValueAxis;
+    x->setTitleText(tr("trial (run)"));
+    x->setRange(0, max_trial + 1);
+    x->setTickCount(max_trial + 2);
+    x->setLabelFormat("%d");
+    auto* y = new QValueAxis;
+    y->setTitleText(unit);
+    if (lo <= hi) y->setRange(lo - 0.1 * (hi - lo + 1), hi + 0.1 * (hi - lo + 1));
+    chart->addAxis(x, Qt::AlignBottom);
+    chart->addAxis(y, Qt::AlignLeft);
+    for (auto& [k, s] : by_session) {
+      chart->addSeries(s);
+      s->attachAxis(x);
+      s->attachAxis(y);
+    }
+    chart->setTitle(QString("%1 at %2")
+                        .arg(column == std::string("amplitude_uv") ? tr("P300 amplitude") : tr("P300 latency"),
+                             ch.isEmpty() ? tr("(no uncued runs yet)") : ch));
+  }
+}
+
+}  // namespace sabci::ui

@@ -1,0 +1,206 @@
+#include "sabci/ui/robot_view.hpp"
+
+#include <QHeaderView>
+#include <QLabel>
+#include <QPainter>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <cmath>
+
+#include "sabci/robot/protocol1.hpp"
+
+namespace sabci::ui {
+
+ArmDrawing::ArmDrawing(QWidget* parent) : QWidget(parent) { setMinimumSize(420, 230); }
+
+void ArmDrawing::setModel(std::shared_ptr<const kinematics::ArmModel> m) {
+  model_ = std::move(m);
+  trace_.clear();
+  if (model_) q_ = model_->toUrdf(model_->toTable2({0, 0, 0}));
+  update();
+}
+
+void ArmDrawing::setJoints(const kinematics::ArmAngles& q) {
+  q_ = q;
+  if (model_) {
+    trace_.push_back(model_->effector(q_));
+    while (trace_.size() > 400) trace_.pop_front();
+  }
+  update();
+}
+
+Eigen::Vector3d ArmDrawing::effector() const { return model_ ? model_->effector(q_) : Eigen::Vector3d::Zero(); }
+
+void ArmDrawing::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.setRenderHint(QPainter::Antialiasing);
+  p.fillRect(rect(), Qt::white);
+  const int axis_w = 110;
+  const double w = (width() - axis_w) / 2.0, h = height();
+  // the current axis, large
+  {
+    QFont f = font();
+    f.setPixelSize(60);
+    f.setBold(true);
+    p.setFont(f);
+    p.setPen(axis_.isEmpty() ? QColor(210, 210, 210) : QColor(20, 90, 170));
+    p.drawText(QRectF(width() - axis_w, 10, axis_w, 80), Qt::AlignCenter, axis_.isEmpty() ? "-" : axis_.toUpper());
+    f.setPixelSize(11);
+    f.setBold(false);
+    p.setFont(f);
+    p.setPen(Qt::darkGray);
+    p.drawText(QRectF(width() - axis_w, 88, axis_w, 16), Qt::AlignCenter, tr("current axis"));
+    if (stopped_) {
+      p.setPen(QColor(200, 0, 0));
+      f.setBold(true);
+      f.setPixelSize(14);
+      p.setFont(f);
+      p.drawText(QRectF(width() - axis_w, 110, axis_w, 40), Qt::AlignCenter, tr("E-STOP"));
+    }
+  }
+  if (!model_) {
+    p.setPen(Qt::gray);
+    p.drawText(rect(), Qt::AlignCenter, tr("No arm: start a run that uses the robot"));
+    return;
+  }
+  const auto& g = model_->cga();
+  const double reach = g.la_mm + g.l3_mm + g.l4_mm;
+  const auto frames = model_->frames(q_);
+  std::vector<Eigen::Vector3d> pts;
+  pts.push_back(Eigen::Vector3d::Zero());
+  for (const auto& f : frames) pts.push_back(f.translation());
+  const Eigen::Vector3d e = model_->effector(q_);
+
+  // view k: 0 top (x right, y up), 1 side (y right, z up)
+  for (int k = 0; k < 2; ++k) {
+    const QRectF box(k * w + 8, 22, w - 16, h - 30);
+    p.setPen(QColor(200, 200, 200));
+    p.drawRect(box);
+    p.setPen(Qt::black);
+    p.drawText(QPointF(box.left(), 16), k == 0 ? tr("top view (x, y) mm") : tr("side view (y, z) mm"));
+    // scale: the reach fits the box
+    const double span_x = k == 0 ? 2 * reach : 1.45 * reach, span_y = k == 0 ? reach + 60 : reach + 120;
+    const double s = std::min(box.width() / span_x, box.height() / span_y);
+    const QPointF origin = k == 0 ? QPointF(box.center().x(), box.bottom() - 30 * s)
+                                  : QPointF(box.left() + 0.3 * box.width(), box.bottom() - 100 * s);
+    auto map = [&](const Eigen::Vector3d& v) {
+      return k == 0 ? QPointF(origin.x() + v.x() * s, origin.y() - v.y() * s)
+                    : QPointF(origin.x() + v.y() * s, origin.y() - v.z() * s);
+    };
+    p.save();
+    p.setClipRect(box);
+    // workspace: the reach about the base axis (top) / about the shoulder (side); the table
+    p.setPen(QPen(QColor(170, 200, 170), 1, Qt::DashLine));
+    if (k == 0) {
+      p.drawEllipse(origin, reach * s, reach * s);
+      p.setPen(QColor(235, 235, 235));
+      for (int gx = -300; gx <= 300; gx += 50) p.drawLine(map({double(gx), -50, 0}), map({double(gx), 400, 0}));
+      for (int gy = -50; gy <= 400; gy += 50) p.drawLine(map({-300, double(gy), 0}), map({300, double(gy), 0}));
+    } else {
+      const QPointF shoulder = map(pts.size() > 3 ? pts[3] : Eigen::Vector3d(0, g.la_mm, g.lb_mm));
+      p.drawEllipse(shoulder, (g.l3_mm + g.l4_mm) * s, (g.l3_mm + g.l4_mm) * s);
+      p.setPen(QPen(QColor(140, 110, 80), 2));
+      const double table_z = -49.0;
+      p.drawLine(map({0, -100, table_z}), map({0, 500, table_z}));
+    }
+    // items the camera found (on the table)
+    for (const auto& [name, xy] : items_) {
+      const QPointF c = map({xy.x(), xy.y(), -49.0});
+      const QColor col = name == "red"     ? QColor(220, 40, 40)
+                         : name == "green" ? QColor(40, 160, 60)
+                                           : QColor(30, 60, 200);
+      p.setPen(col);
+      p.setBrush(QColor(col.red(), col.green(), col.blue(), 90));
+      p.drawEllipse(c, 20 * s, k == 0 ? 20 * s : 3);
+      p.setBrush(Qt::NoBrush);
+      p.drawText(c + QPointF(8, -6), name);
+    }
+    // the effector's trace, home and target
+    p.setPen(QPen(QColor(120, 160, 230), 1));
+    for (std::size_t i = 1; i < trace_.size(); ++i) p.drawLine(map(trace_[i - 1]), map(trace_[i]));
+    p.setPen(QPen(Qt::darkGray, 1));
+    const QPointF hm = map(home_);
+    p.drawLine(hm + QPointF(-5, -5), hm + QPointF(5, 5));
+    p.drawLine(hm + QPointF(-5, 5), hm + QPointF(5, -5));
+    if (target_) {
+      const QPointF t = map(*target_);
+      p.setPen(QPen(QColor(230, 120, 0), 2));
+      p.drawEllipse(t, 8, 8);
+      p.drawLine(t + QPointF(-12, 0), t + QPointF(12, 0));
+      p.drawLine(t + QPointF(0, -12), t + QPointF(0, 12));
+    }
+    // the arm
+    p.setPen(QPen(QColor(60, 60, 60), 5, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+    for (std::size_t i = 1; i < pts.size(); ++i) p.drawLine(map(pts[i - 1]), map(pts[i]));
+    p.setPen(Qt::NoPen);
+    p.setBrush(QColor(90, 90, 90));
+    for (const auto& v : pts) p.drawEllipse(map(v), 4, 4);
+    p.setBrush(stopped_ ? QColor(220, 0, 0) : QColor(20, 110, 220));
+    p.drawEllipse(map(e), 6, 6);
+    p.setBrush(Qt::NoBrush);
+    p.restore();
+    p.setPen(Qt::black);
+    p.drawText(QPointF(box.left() + 4, box.bottom() - 4),
+               QString("E = [%1, %2, %3] mm").arg(e.x(), 0, 'f', 1).arg(e.y(), 0, 'f', 1).arg(e.z(), 0, 'f', 1));
+  }
+}
+
+RobotView::RobotView(QWidget* parent)
+    : QWidget(parent), drawing_(new ArmDrawing), servos_(new QTableWidget(0, 10)), counters_(new QLabel) {
+  auto* v = new QVBoxLayout(this);
+  v->setContentsMargins(0, 0, 0, 0);
+  v->addWidget(drawing_, 3);
+  servos_->setHorizontalHeaderLabels({tr("ID"), tr("joint"), tr("position"), tr("goal"), tr("load %"), tr("temp °C"),
+                                      tr("voltage V"), tr("torque"), tr("moving"), tr("errors")});
+  servos_->verticalHeader()->hide();
+  servos_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  servos_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
+  servos_->setMaximumHeight(170);
+  v->addWidget(servos_, 1);
+  counters_->setWordWrap(true);
+  v->addWidget(counters_);
+}
+
+void RobotView::showServos(const std::vector<robot::ServoState>& states, const robot::BusCounters& c, bool stop) {
+  servos_->setRowCount(static_cast<int>(states.size()));
+  for (int r = 0; r < static_cast<int>(states.size()); ++r) {
+    const auto& s = states[static_cast<std::size_t>(r)];
+    const QString errors = QString::fromStdString(robot::protocol1::describeErrors(s.error));
+    const QStringList cells{QString::number(s.id),
+                            QString::fromStdString(s.joint),
+                            QString::number(s.position),
+                            QString::number(s.goal),
+                            QString::number(s.load / 10.0, 'f', 1),
+                            QString::number(s.temperature_c),
+                            QString::number(s.voltage_dv / 10.0, 'f', 1),
+                            s.torque ? tr("on") : tr("off"),
+                            s.moving ? tr("yes") : tr("no"),
+                            errors.isEmpty() ? tr("none") : errors};
+    for (int col = 0; col < cells.size(); ++col) {
+      QTableWidgetItem* item = servos_->item(r, col);
+      if (!item) {
+        item = new QTableWidgetItem;
+        servos_->setItem(r, col, item);
+      }
+      if (item->text() != cells[col]) item->setText(cells[col]);
+      if (col == 9) item->setForeground(errors.isEmpty() ? QColor(0, 0, 0) : QColor(200, 0, 0));
+    }
+  }
+  drawing_->setStopped(stop);
+  counters_->setText(tr("Bus: %1 requests, %2 replies, %3 timeouts, %4 retries, %5 bad packets, %6 servo errors%7")
+                         .arg(c.requests)
+                         .arg(c.replies)
+                         .arg(c.timeouts)
+                         .arg(c.retries)
+                         .arg(c.checksum_errors)
+                         .arg(c.servo_errors)
+                         .arg(stop ? tr(" — EMERGENCY STOP engaged") : QString()));
+}
+
+int RobotView::servoRows() const { return servos_->rowCount(); }
+QString RobotView::servoCell(int row, int column) const {
+  const auto* i = servos_->item(row, column);
+  return i ? i->text() : QString();
+}
+
+}  // namespace sabci::ui

@@ -1,0 +1,410 @@
+#include "sabci/ui/training_view.hpp"
+
+#include <QFileDialog>
+#include <QGridLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMouseEvent>
+#include <QPainter>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QVBoxLayout>
+#include <cmath>
+#include <fstream>
+
+namespace sabci::ui {
+
+namespace {
+
+// The jet colour map of BCI2000's offline analysis, v in [0, 1].
+QColor jet(double v) {
+  v = std::clamp(v, 0.0, 1.0);
+  auto ch = [](double x) { return static_cast<int>(255 * std::clamp(1.5 - std::abs(4 * x), 0.0, 1.0)); };
+  return {ch(v - 0.75), ch(v - 0.5), ch(v - 0.25)};
+}
+
+}  // namespace
+
+R2Heatmap::R2Heatmap(QWidget* parent) : QWidget(parent) {
+  setMinimumSize(300, 260);
+  setCursor(Qt::PointingHandCursor);
+}
+
+void R2Heatmap::setMap(const decode::R2Map& m, const QString& title) {
+  map_ = m;
+  title_ = title;
+  features_.clear();
+  update();
+}
+
+QRectF R2Heatmap::plot() const { return QRectF(40, 20, width() - 40 - 46, height() - 20 - 30); }
+
+QRect R2Heatmap::cellRect(std::size_t c, std::size_t f) const {
+  const QRectF pl = plot();
+  const double cw = pl.width() / std::max<Eigen::Index>(1, map_.r2.cols()),
+               ch = pl.height() / std::max<Eigen::Index>(1, map_.r2.rows());
+  return QRectF(pl.left() + f * cw, pl.top() + c * ch, cw, ch).toRect();
+}
+
+void R2Heatmap::toggle(std::size_t c, std::size_t fi) {
+  if (c >= map_.channels.size() || fi >= map_.freqs_hz.size()) return;
+  const double f = map_.freqs_hz[fi];
+  for (auto it = features_.begin(); it != features_.end(); ++it) {
+    if (it->channel == c && f >= it->lo_hz && f <= it->hi_hz) {
+      features_.erase(it);
+      update();
+      emit featuresChanged();
+      return;
+    }
+  }
+  // the same 4 Hz band as decode::selectFeatures
+  features_.push_back({c, std::max(map_.freqs_hz.front(), f - 2.0), f + 2.0,
+                       map_.r2(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(fi))});
+  update();
+  emit featuresChanged();
+}
+
+void R2Heatmap::mousePressEvent(QMouseEvent* e) {
+  const QRectF pl = plot();
+  if (map_.r2.size() == 0 || !pl.contains(e->position())) return;
+  const auto fi = static_cast<std::size_t>((e->position().x() - pl.left()) / pl.width() * map_.r2.cols());
+  const auto c = static_cast<std::size_t>((e->position().y() - pl.top()) / pl.height() * map_.r2.rows());
+  toggle(c, fi);
+}
+
+void R2Heatmap::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.fillRect(rect(), Qt::white);
+  p.setPen(Qt::black);
+  p.drawText(QRectF(0, 0, width(), 18), Qt::AlignCenter, title_.isEmpty() ? tr("r²") : title_);
+  if (map_.r2.size() == 0) {
+    p.setPen(Qt::gray);
+    p.drawText(rect(), Qt::AlignCenter, tr("Load training runs"));
+    return;
+  }
+  const double peak = std::max(1e-9, map_.r2.maxCoeff());
+  const QRectF pl = plot();
+  for (Eigen::Index c = 0; c < map_.r2.rows(); ++c)
+    for (Eigen::Index f = 0; f < map_.r2.cols(); ++f) {
+      const double v = map_.r2(c, f);
+      p.fillRect(cellRect(static_cast<std::size_t>(c), static_cast<std::size_t>(f)),
+                 std::isnan(v) ? QColor(Qt::gray) : jet(v / peak));
+    }
+  QFont small = font();
+  small.setPointSizeF(std::max(6.0, small.pointSizeF() - 2));
+  p.setFont(small);
+  const double ch = pl.height() / map_.r2.rows();
+  for (std::size_t c = 0; c < map_.channels.size(); ++c)
+    p.drawText(QRectF(0, pl.top() + c * ch, pl.left() - 3, ch), Qt::AlignRight | Qt::AlignVCenter,
+               QString::fromStdString(map_.channels[c]));
+  for (std::size_t f = 0; f < map_.freqs_hz.size(); ++f) {
+    if (std::fmod(map_.freqs_hz[f], 10.0) != 0.0) continue;
+    const QRect r = cellRect(0, f);
+    p.drawText(QPointF(r.center().x() - 6, pl.bottom() + 12), QString::number(map_.freqs_hz[f]));
+  }
+  p.drawText(QPointF(pl.center().x() - 6, pl.bottom() + 26), "Hz");
+  // colour bar
+  for (int y = 0; y < static_cast<int>(pl.height()); ++y)
+    p.fillRect(QRectF(pl.right() + 6, pl.top() + y, 10, 1), jet(1.0 - y / pl.height()));
+  p.drawText(QPointF(pl.right() + 18, pl.top() + 8), QString::number(peak, 'f', 2));
+  p.drawText(QPointF(pl.right() + 18, pl.bottom()), "0");
+  // chosen features: their cells outlined
+  p.setPen(QPen(Qt::white, 2));
+  p.setBrush(Qt::NoBrush);
+  for (const auto& ft : features_) {
+    std::size_t f0 = map_.freqs_hz.size(), f1 = 0;
+    for (std::size_t f = 0; f < map_.freqs_hz.size(); ++f)
+      if (map_.freqs_hz[f] >= ft.lo_hz && map_.freqs_hz[f] <= ft.hi_hz) {
+        f0 = std::min(f0, f);
+        f1 = std::max(f1, f);
+      }
+    if (f0 > f1) continue;
+    p.drawRect(cellRect(ft.channel, f0).united(cellRect(ft.channel, f1)));
+  }
+}
+
+TrainingView::TrainingView(QWidget* parent)
+    : QWidget(parent),
+      inputs_(new QLineEdit),
+      load_(new QPushButton(tr("Load"))),
+      auto_(new QPushButton(tr("Auto-select"))),
+      train_(new QPushButton(tr("Train"))),
+      save_(new QPushButton(tr("Save model…"))),
+      open_(new QPushButton(tr("Open model…"))),
+      progress_(new QProgressBar),
+      status_(new QLabel),
+      cv_label_(new QLabel),
+      confusion_(new QTableWidget) {
+  auto* v = new QVBoxLayout(this);
+  auto* top = new QHBoxLayout;
+  inputs_->setPlaceholderText(tr("training runs: session folders or recordings, separated by ';'"));
+  auto* browse = new QPushButton(tr("Add folder…"));
+  top->addWidget(new QLabel(tr("Inputs")));
+  top->addWidget(inputs_, 1);
+  top->addWidget(browse);
+  top->addWidget(load_);
+  v->addLayout(top);
+  auto* maps = new QHBoxLayout;
+  for (auto& m : maps_) {
+    m = new R2Heatmap;
+    maps->addWidget(m);
+    connect(m, &R2Heatmap::featuresChanged, this, [this] { status_->setText(status()); });
+  }
+  v->addLayout(maps, 1);
+  auto* actions = new QHBoxLayout;
+  for (auto* b : {auto_, train_, save_, open_}) actions->addWidget(b);
+  actions->addWidget(progress_, 1);
+  v->addLayout(actions);
+  auto* results = new QHBoxLayout;
+  status_->setWordWrap(true);
+  auto* left = new QVBoxLayout;
+  left->addWidget(status_);
+  left->addWidget(cv_label_);
+  left->addStretch(1);
+  results->addLayout(left, 1);
+  confusion_->setMaximumHeight(140);
+  confusion_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  results->addWidget(confusion_, 1);
+  v->addLayout(results);
+  progress_->setRange(0, 1);
+  progress_->setValue(0);
+  connect(browse, &QPushButton::clicked, this, [this] {
+    const QString d = QFileDialog::getExistingDirectory(this, tr("Training runs (a session folder)"));
+    if (!d.isEmpty()) setInputs(inputs() << d);
+  });
+  connect(load_, &QPushButton::clicked, this, &TrainingView::load);
+  connect(auto_, &QPushButton::clicked, this, &TrainingView::autoSelect);
+  connect(train_, &QPushButton::clicked, this, &TrainingView::train);
+  connect(save_, &QPushButton::clicked, this, [this] {
+    const QString f = QFileDialog::getSaveFileName(this, tr("Save model"), "model.json", tr("Model (*.json)"));
+    if (!f.isEmpty()) saveModel(f);
+  });
+  connect(open_, &QPushButton::clicked, this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, tr("Open model"), QString(), tr("Model (*.json)"));
+    if (!f.isEmpty()) loadModel(f);
+  });
+  setBusy(false, tr("Choose training runs and Load."));
+}
+
+TrainingView::~TrainingView() {
+  if (worker_.joinable()) worker_.join();
+}
+
+void TrainingView::setInputs(const QStringList& in) { inputs_->setText(in.join(";")); }
+QStringList TrainingView::inputs() const { return inputs_->text().split(';', Qt::SkipEmptyParts); }
+
+void TrainingView::setBusy(bool b, const QString& what) {
+  busy_ = b;
+  for (auto* w : {load_, auto_, train_}) w->setEnabled(!b);
+  auto_->setEnabled(!b && epochs_);
+  train_->setEnabled(!b && epochs_);
+  save_->setEnabled(!b && model_);
+  if (!b) progress_->setRange(0, 1);
+  status_->setText(what);
+}
+
+void TrainingView::load() {
+  if (busy_) return;
+  if (worker_.joinable()) worker_.join();
+  std::vector<std::string> in;
+  for (const QString& s : inputs()) in.push_back(s.trimmed().toStdString());
+  setBusy(true, tr("Loading and computing the r² maps…"));
+  progress_->setRange(0, 0);  // busy
+  worker_ = std::thread([this, in] {
+    auto l = decode::loadEpochs(in, decode::kDefaultEventMap, 0.5, 3.5);
+    std::shared_ptr<decode::LoadedEpochs> e;
+    std::vector<decode::R2Map> maps;
+    QString error;
+    if (l) {
+      e = std::make_shared<decode::LoadedEpochs>(std::move(*l));
+      const int k = static_cast<int>(e->epochs.classes.size());
+      for (int a = 0; a < k && maps.size() < 3; ++a)
+        for (int b = a + 1; b < k && maps.size() < 3; ++b) maps.push_back(decode::r2Map(e->epochs, a, b));
+    } else {
+      error = QString::fromStdString(l.error().message);
+    }
+    QMetaObject::invokeMethod(
+        this,
+        [this, e, maps, error] {
+          if (!e) {
+            setBusy(false, tr("Not loaded: %1").arg(error));
+            emit loaded(false);
+            return;
+          }
+          epochs_ = e;
+          classes_ = e->epochs.classes;
+          pairs_.clear();
+          const int k = static_cast<int>(classes_.size());
+          for (int a = 0; a < k; ++a)
+            for (int b = a + 1; b < k; ++b) pairs_.push_back({a, b});
+          for (std::size_t i = 0; i < maps_.size(); ++i) {
+            if (i < maps.size())
+              maps_[i]->setMap(maps[i],
+                               QString("r² %1 vs %2")
+                                   .arg(QString::fromStdString(classes_[static_cast<std::size_t>(pairs_[i].first)]),
+                                        QString::fromStdString(classes_[static_cast<std::size_t>(pairs_[i].second)])));
+            else
+              maps_[i]->setMap({}, QString());
+          }
+          setBusy(false, QString());
+          status_->setText(status());
+          emit loaded(true);
+        },
+        Qt::QueuedConnection);
+  });
+}
+
+void TrainingView::autoSelect() {
+  for (auto* m : maps_)
+    if (m->map().r2.size()) m->setFeatures(decode::selectFeatures(m->map(), 4));
+  status_->setText(status());
+}
+
+QString TrainingView::status() const {
+  if (!epochs_) return tr("Nothing loaded.");
+  QStringList counts;
+  const auto n = epochs_->epochs.countPerClass();
+  for (std::size_t i = 0; i < classes_.size(); ++i)
+    counts << QString("%1 %2").arg(QString::fromStdString(classes_[i])).arg(i < n.size() ? n[i] : 0);
+  QStringList chosen;
+  for (auto* m : maps_) chosen << QString::number(m->features().size());
+  return tr("%1 trials (%2) from %3 recordings; features chosen per pair: %4 (none: the top 4 of each training fold)")
+      .arg(epochs_->epochs.size())
+      .arg(counts.join(", "))
+      .arg(epochs_->files.size())
+      .arg(chosen.join(" / "));
+}
+
+void TrainingView::train() {
+  if (busy_ || !epochs_) return;
+  if (worker_.joinable()) worker_.join();
+  decode::PipelineOptions o;
+  for (std::size_t i = 0; i < pairs_.size() && i < maps_.size(); ++i)
+    if (!maps_[i]->features().empty()) o.chosen_features[pairs_[i]] = maps_[i]->features();
+  setBusy(true, tr("Training and cross-validating (10 x 5-fold)…"));
+  progress_->setRange(0, 50);
+  progress_->setValue(0);
+  auto e = epochs_;
+  worker_ = std::thread([this, e, o] {
+    nlohmann::json provenance{{"inputs", e->files}, {"events", decode::kDefaultEventMap}, {"tool", "sabci console"}};
+    auto t = std::make_shared<decode::TrainedModel>(
+        decode::trainModel(e->epochs, "paper", 5, 10, 0, o, provenance, [this](int done, int total) {
+          QMetaObject::invokeMethod(
+              this,
+              [this, done, total] {
+                progress_->setRange(0, total);
+                progress_->setValue(done);
+              },
+              Qt::QueuedConnection);
+        }));
+    QMetaObject::invokeMethod(
+        this,
+        [this, t] {
+          cv_ = t->cv;
+          model_ = t->model;
+          // what was trained on every trial: the features of each pair
+          for (std::size_t i = 0; i < pairs_.size() && i < maps_.size(); ++i) {
+            const std::string name = classes_[static_cast<std::size_t>(pairs_[i].first)] + "/" +
+                                     classes_[static_cast<std::size_t>(pairs_[i].second)];
+            std::vector<decode::Feature> f;
+            for (const auto& [pair, ft] : t->features)
+              if (pair == name) f.push_back(ft);
+            maps_[i]->setFeatures(f);
+          }
+          setBusy(false, status());
+          showCv();
+          emit trained(true);
+        },
+        Qt::QueuedConnection);
+  });
+}
+
+void TrainingView::showCv() {
+  if (!cv_) {
+    cv_label_->clear();
+    confusion_->clear();
+    return;
+  }
+  cv_label_->setText(tr("<b>Cross-validated accuracy %1 % ± %2</b> (%3 x %4-fold)")
+                         .arg(100 * cv_->mean_accuracy, 0, 'f', 1)
+                         .arg(100 * cv_->sd_accuracy, 0, 'f', 1)
+                         .arg(cv_->repeats)
+                         .arg(cv_->folds));
+  const int n = static_cast<int>(cv_->confusion.size());
+  confusion_->setRowCount(n);
+  confusion_->setColumnCount(n + 1);
+  QStringList names;
+  for (const auto& c : classes_) names << QString::fromStdString(c);
+  confusion_->setVerticalHeaderLabels(names);
+  confusion_->setHorizontalHeaderLabels(QStringList(names) << "NONE");
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c <= n; ++c) {
+      const auto& row = cv_->confusion[static_cast<std::size_t>(r)];
+      auto* item = new QTableWidgetItem(
+          QString::number(c < static_cast<int>(row.size()) ? row[static_cast<std::size_t>(c)] : 0));
+      if (r == c) item->setBackground(QColor(210, 240, 210));
+      confusion_->setItem(r, c, item);
+    }
+}
+
+QString TrainingView::confusionCell(int row, int col) const {
+  const auto* i = confusion_->item(row, col);
+  return i ? i->text() : QString();
+}
+
+bool TrainingView::saveModel(const QString& file) {
+  if (!model_) return false;
+  std::ofstream f(file.toStdString());
+  f << model_->dump(2) << "\n";
+  if (!f) {
+    status_->setText(tr("Cannot write %1").arg(file));
+    return false;
+  }
+  status_->setText(tr("Model saved to %1; the next runs use it.").arg(file));
+  emit modelSaved(file);
+  return true;
+}
+
+bool TrainingView::loadModel(const QString& file) {
+  try {
+    std::ifstream in(file.toStdString());
+    nlohmann::json m = nlohmann::json::parse(in);
+    model_ = m;
+    cv_.reset();
+    if (m.contains("cv")) {
+      decode::CvResult r;
+      r.mean_accuracy = m["cv"].value("accuracy", 0.0);
+      r.sd_accuracy = m["cv"].value("sd", 0.0);
+      r.folds = m["cv"].value("folds", 0);
+      r.repeats = m["cv"].value("repeats", 0);
+      r.confusion = m["cv"].value("confusion", std::vector<std::vector<int>>{});
+      cv_ = r;
+    }
+    classes_ = m.value("classes", std::vector<std::string>{});
+    // mark the model's features on the maps loaded (by channel name)
+    const auto pairs = m.value("pairs", nlohmann::json::array());
+    for (std::size_t i = 0; i < pairs.size() && i < maps_.size(); ++i) {
+      std::vector<decode::Feature> f;
+      const auto& channels = maps_[i]->map().channels;
+      for (const auto& ft : pairs[i].value("features", nlohmann::json::array())) {
+        const auto it = std::find(channels.begin(), channels.end(), ft.value("channel", std::string()));
+        if (it == channels.end()) continue;
+        f.push_back({static_cast<std::size_t>(it - channels.begin()), ft["band_hz"][0].get<double>(),
+                     ft["band_hz"][1].get<double>(), ft.value("r2", 0.0)});
+      }
+      maps_[i]->setFeatures(f);
+    }
+    showCv();
+    setBusy(false,
+            tr("Model %1: %2 pairs, %3 trials").arg(file).arg(pairs.size()).arg(m["provenance"].value("n_trials", 0)));
+    return true;
+  } catch (const std::exception& e) {
+    status_->setText(tr("%1: not a model (%2)").arg(file, QString::fromStdString(e.what())));
+    return false;
+  }
+}
+
+}  // namespace sabci::ui
