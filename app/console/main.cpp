@@ -32,6 +32,10 @@ int main(int argc, char** argv) {
   const QCommandLineOption participant_opt("participant", "Participant label.", "ID");
   const QCommandLineOption speed_opt("speed", "1 (real time), 2, 5, 10 (faster rehearsal) or max.", "SPEED");
   const QCommandLineOption start_opt("start", "Start the run at once.");
+  const QCommandLineOption rehearse_opt(
+      "rehearse", "Rehearse on the simulated rig: the goal-cued protocol with the simulated participant's model "
+                  "(resources/models/sim-default.json) at 2 x real time, started at once, recorded in a temporary "
+                  "folder (options given as well override these).");
   const QCommandLineOption quit_opt("quit-after", "Quit after SECONDS.", "SECONDS");
   const QCommandLineOption shot_opt("screenshot",
                                     "Before quitting, save the experimenter window to FILE.png and "
@@ -41,8 +45,8 @@ int main(int argc, char** argv) {
                                      "Before quitting, also save each view (live, camera, robot, ...) "
                                      "as DIR/view-NAME.png.",
                                      "DIR");
-  cli.addOptions({rig_opt, protocol_opt, model_opt, out_opt, participant_opt, speed_opt, start_opt, quit_opt, shot_opt,
-                  views_opt});
+  cli.addOptions({rig_opt, protocol_opt, model_opt, out_opt, participant_opt, speed_opt, start_opt, rehearse_opt, quit_opt,
+                  shot_opt, views_opt});
   cli.process(app);
 
   const QString rig =
@@ -51,6 +55,13 @@ int main(int argc, char** argv) {
   experimenter.setQuiet(cli.isSet(quit_opt));
   sabci::ui::ParticipantWindow& participant = *experimenter.participant();
   auto* form = experimenter.setupForm();
+  const bool rehearse = cli.isSet(rehearse_opt);
+  if (rehearse) {
+    form->selectProtocol("goal-cued");
+    form->setModelPath(QString::fromStdString((sabci::paths::resourcesDir() / "models" / "sim-default.json").string()));
+    form->setDataRoot(QDir::tempPath() + "/sabci-rehearsal");
+    form->setRate(2.0);
+  }
   if (cli.isSet(protocol_opt)) form->selectProtocol(cli.value(protocol_opt));
   if (cli.isSet(model_opt)) form->setModelPath(QFileInfo(cli.value(model_opt)).absoluteFilePath());
   if (cli.isSet(out_opt)) form->setDataRoot(QFileInfo(cli.value(out_opt)).absoluteFilePath());
@@ -68,7 +79,7 @@ int main(int argc, char** argv) {
   experimenter.show();
   experimenter.loadRig(rig, cli.isSet(quit_opt));
   participant.showOnScreen(experimenter.rig() ? experimenter.rig()->participant_screen : 0);
-  if (cli.isSet(start_opt)) QTimer::singleShot(0, &experimenter, [&] { experimenter.startRun(); });
+  if (cli.isSet(start_opt) || rehearse) QTimer::singleShot(0, &experimenter, [&] { experimenter.startRun(); });
 
   const QString shot = cli.value(shot_opt), views = cli.value(views_opt);
   auto saveScreenshots = [&] {
