@@ -51,7 +51,10 @@ void scopeFrames(benchmark::State& state) {
   state.counters["lost"] = static_cast<double>(fed - scope.samplesReceived());
   state.counters["samples_per_frame"] = 1000.0 / 30.0;
 }
-BENCHMARK(scopeFrames)->ArgsProduct({{10, 30}, {1, 0}})->ArgNames({"timebase_s", "filtered"})->Unit(benchmark::kMillisecond);
+BENCHMARK(scopeFrames)
+    ->ArgsProduct({{10, 30}, {1, 0}})
+    ->ArgNames({"timebase_s", "filtered"})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -10,6 +10,8 @@
 
 #include "sabci/common/log.hpp"
 #include "sabci/common/paths.hpp"
+#include "sabci/ui/camera_view.hpp"
+#include "sabci/ui/colour_calibration_dialog.hpp"
 #include "sabci/ui/experimenter_window.hpp"
 #include "sabci/ui/participant_window.hpp"
 #include "sabci/ui/session_setup_form.hpp"
@@ -33,9 +35,10 @@ int main(int argc, char** argv) {
   const QCommandLineOption speed_opt("speed", "1 (real time), 2, 5, 10 (faster rehearsal) or max.", "SPEED");
   const QCommandLineOption start_opt("start", "Start the run at once.");
   const QCommandLineOption rehearse_opt(
-      "rehearse", "Rehearse on the simulated rig: the goal-cued protocol with the simulated participant's model "
-                  "(resources/models/sim-default.json) at 2 x real time, started at once, recorded in a temporary "
-                  "folder (options given as well override these).");
+      "rehearse",
+      "Rehearse on the simulated rig: the goal-cued protocol with the simulated participant's model "
+      "(resources/models/sim-default.json) at 2 x real time, started at once, recorded in a temporary "
+      "folder (options given as well override these).");
   const QCommandLineOption quit_opt("quit-after", "Quit after SECONDS.", "SECONDS");
   const QCommandLineOption shot_opt("screenshot",
                                     "Before quitting, save the experimenter window to FILE.png and "
@@ -45,8 +48,8 @@ int main(int argc, char** argv) {
                                      "Before quitting, also save each view (live, camera, robot, ...) "
                                      "as DIR/view-NAME.png.",
                                      "DIR");
-  cli.addOptions({rig_opt, protocol_opt, model_opt, out_opt, participant_opt, speed_opt, start_opt, rehearse_opt, quit_opt,
-                  shot_opt, views_opt});
+  cli.addOptions({rig_opt, protocol_opt, model_opt, out_opt, participant_opt, speed_opt, start_opt, rehearse_opt,
+                  quit_opt, shot_opt, views_opt});
   cli.process(app);
 
   const QString rig =
@@ -100,6 +103,18 @@ int main(int argc, char** argv) {
         if (tab >= 0) experimenter.tabs()->setCurrentIndex(tab);
         QApplication::processEvents();
         ok = w->grab().save(views + "/view-" + name.toLower() + ".png") && ok;
+      }
+      // the colour-calibration dialog on the last camera frame, with the cyan marker clicked
+      const auto& snap = experimenter.camera()->last();
+      if (!snap.raw.isNull() && experimenter.rig()) {
+        sabci::ui::ColourCalibrationDialog d(snap.raw, QString::fromStdString(experimenter.rig()->file.string()));
+        d.chooseColour("cyan");
+        const auto m = snap.located.markers.find(sabci::vision::Colour::kCyan);
+        if (m != snap.located.markers.end())
+          d.addSample(static_cast<int>(m->second.centroid_px.x()), static_cast<int>(m->second.centroid_px.y()));
+        d.show();
+        QApplication::processEvents();
+        ok = d.grab().save(views + "/colour-calibration.png") && ok;
       }
     }
     return ok;

@@ -8,12 +8,15 @@
 #include <QSignalSpy>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QTimer>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <sstream>
 
 #include "sabci/analysis/performance.hpp"
 #include "sabci/common/paths.hpp"
+#include "sabci/study/run.hpp"
 #include "sabci/ui/camera_view.hpp"
 #include "sabci/ui/decisions_view.hpp"
 #include "sabci/ui/device_status_panel.hpp"
@@ -218,4 +221,61 @@ TEST(ConsoleErrors, ModelMissingForAClassifyingProtocolIsAReadableRunError) {
   EXPECT_FALSE(finished.first().first().toBool());
   EXPECT_TRUE(w.lastError().contains("give --model") || w.lastError().contains("model")) << w.lastError().toStdString();
   EXPECT_TRUE(w.startButton()->isEnabled());
+}
+
+TEST(ConsoleRun, IntentPromptAnswersAnUncuedRunWithARecordedParticipant) {
+  // a participant who is not simulated (EEG played back from a recording) must be asked
+  QTemporaryDir root;
+  study::RunConfig rec;
+  rec.protocol_file = paths::protocolsDir() / "training.yaml";
+  rec.rig_file = paths::defaultRig();
+  rec.root = root.filePath("recorded").toStdString();
+  auto recorded = study::runProtocol(rec);
+  ASSERT_TRUE(recorded.ok());
+  std::string rig;
+  {
+    std::ifstream in(paths::defaultRig());
+    std::stringstream s;
+    s << in.rdbuf();
+    rig = s.str();
+  }
+  const auto at = rig.find("eeg: sim");
+  ASSERT_NE(at, std::string::npos);
+  rig.replace(at, 8, "eeg: file:" + recorded->files.eeg.string());
+  const QString rig_file = root.filePath("playback.yaml"), protocol_file = root.filePath("ask.yaml");
+  std::ofstream(rig_file.toStdString()) << rig;
+  std::ofstream(protocol_file.toStdString())
+      << "name: ask\nbci: any\nbaseline_s: 2\nstimuli:\n  total: 2\n  classes: {IMAGINE: 2}\n"
+         "pre_stimulus: {cross_s: 0.5}\nstimulus_s: 2\ninter_stimulus_s: [0.5, 0.5]\nclassify: true\nask_intent: "
+         "true\n";
+  ExperimenterWindow w;
+  w.setQuiet(true);
+  ASSERT_TRUE(w.loadRig(rig_file, true)) << w.lastError().toStdString();
+  w.setupForm()->addProtocolFile(protocol_file);
+  ASSERT_TRUE(w.setupForm()->protocolValid()) << w.setupForm()->protocolSummary().toStdString();
+  w.setupForm()->setModelPath(simModel());
+  w.setupForm()->setDataRoot(root.filePath("data"));
+  w.setupForm()->setRate(1.0);
+  const QStringList answers{"RHIM", "LHIM"};
+  int asked = 0;
+  QObject::connect(w.runner(), &SessionRunner::intentRequested, &w, [&](int) {
+    // the experimenter reads the prompt and clicks the class the participant names
+    QTimer::singleShot(50, &w, [&w, &answers, &asked] {
+      ASSERT_TRUE(w.decisions()->asking());
+      w.decisions()->findChild<QPushButton*>("intent_" + answers[asked++ % 2])->click();
+    });
+  });
+  QSignalSpy finished(&w, &ExperimenterWindow::runFinished);
+  ASSERT_TRUE(w.startRun()) << w.lastError().toStdString();
+  ASSERT_TRUE(finished.wait(60000) || finished.count() == 1);
+  ASSERT_TRUE(finished.first().first().toBool()) << w.lastError().toStdString();
+  EXPECT_EQ(asked, 2);
+  ASSERT_EQ(w.decisions()->rows(), 2);
+  EXPECT_EQ(w.decisions()->cell(0, 2), "RHIM");
+  EXPECT_EQ(w.decisions()->cell(1, 2), "LHIM");
+  const auto rows = analysis::readTsv(fs::path(root.filePath("data").toStdString()) / "sub-01" / "ses-1" / "beh" /
+                                      "sub-01_ses-1_task-ask_run-1_decisions.tsv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].at("intent"), "RHIM");
+  EXPECT_EQ(rows[1].at("intent"), "LHIM");
 }

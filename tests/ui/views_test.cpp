@@ -17,7 +17,9 @@
 #include "sabci/ui/colour_calibration_dialog.hpp"
 #include "sabci/ui/decisions_view.hpp"
 #include "sabci/ui/eeg_scope.hpp"
+#include "sabci/ui/experimenter_window.hpp"
 #include "sabci/ui/participant_window.hpp"
+#include "sabci/ui/session_setup_form.hpp"
 #include "sabci/ui/training_view.hpp"
 
 using namespace sabci;
@@ -136,16 +138,23 @@ TEST(ColourCalibration, ClickedPixelsGiveThresholdsSavedToTheRig) {
 }
 
 TEST(TrainingView, TrainsTheClickedFeaturesAndSavesAModelTheDecoderLoads) {
+  // two training runs recorded from the console (simulated time); it points the training view at them
   QTemporaryDir root;
+  ExperimenterWindow w;
+  w.setQuiet(true);
+  ASSERT_TRUE(w.loadRig(QString::fromStdString(paths::defaultRig().string()), true));
+  w.setupForm()->selectProtocol("training");
+  w.setupForm()->setModelPath(QString());
+  w.setupForm()->setDataRoot(root.path());
+  w.setupForm()->setRate(0.0);
   for (int run = 1; run <= 2; ++run) {
-    study::RunConfig c;
-    c.protocol_file = paths::protocolsDir() / "training.yaml";
-    c.rig_file = paths::defaultRig();
-    c.root = root.path().toStdString();
-    ASSERT_TRUE(study::runProtocol(c).ok());
+    QSignalSpy finished(&w, &ExperimenterWindow::runFinished);
+    ASSERT_TRUE(w.startRun()) << w.lastError().toStdString();
+    ASSERT_TRUE(finished.wait(30000) || finished.count() == 1);
+    ASSERT_TRUE(finished.first().first().toBool()) << w.lastError().toStdString();
   }
-  TrainingView v;
-  v.setInputs({root.path() + "/sub-01/ses-1"});
+  TrainingView& v = *w.training();
+  ASSERT_EQ(v.inputs(), QStringList{root.path() + "/sub-01/ses-1"});
   QSignalSpy loaded(&v, &TrainingView::loaded);
   v.load();
   ASSERT_TRUE(loaded.wait(60000) || loaded.count() == 1);

@@ -29,7 +29,8 @@ DeviceStatusPanel::DeviceStatusPanel(QWidget* parent) : QGroupBox(tr("Devices"),
   grid_->setColumnStretch(3, 1);
 }
 
-void DeviceStatusPanel::setDevice(const QString& device, const QString& spec, DeviceState state, const QString& detail) {
+void DeviceStatusPanel::setDevice(const QString& device, const QString& spec, DeviceState state,
+                                  const QString& detail) {
   auto it = rows_.find(device);
   if (it == rows_.end()) {
     const int r = grid_->rowCount();

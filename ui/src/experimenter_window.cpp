@@ -2,6 +2,7 @@
 
 #include <QApplication>
 #include <QCheckBox>
+#include <QCloseEvent>
 #include <QDir>
 #include <QDoubleSpinBox>
 #include <QFileDialog>
@@ -321,6 +322,19 @@ ExperimenterWindow::~ExperimenterWindow() {
   // the runner's destructor joins its worker; the participant window goes with us
 }
 
+void ExperimenterWindow::closeEvent(QCloseEvent* e) {
+  if (runner_->running() && !quiet_ &&
+      QMessageBox::question(this, tr("Quit sabci"),
+                            tr("A run is going. Abort it (the recording is closed and kept) and quit?")) !=
+          QMessageBox::Yes) {
+    e->ignore();
+    return;
+  }
+  runner_->abort();
+  participant_->close();
+  e->accept();
+}
+
 QWidget* ExperimenterWindow::view(const QString& name) const {
   if (name == "Live") return live_;
   if (name == "Scope") return scope_->parentWidget();
@@ -469,7 +483,7 @@ void ExperimenterWindow::onStarted(const RunStarted& info) {
   info_ = info;
   scope_->setStream(info.eeg.labels, info.eeg.sampling_rate_hz);
   const bool process = info.bci == "process-control";
-  robot_->drawing()->setModel(info.model);
+  if (info.model) robot_->drawing()->setModel(info.model);  // training runs open no arm: keep the rig's
   robot_->drawing()->setTarget(info.target_mm);
   robot_->drawing()->setHome(info.home_mm);
   robot_->drawing()->setAxis(process ? "y" : "");

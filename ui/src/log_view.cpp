@@ -16,7 +16,11 @@ LogView::LogView(QWidget* parent) : QPlainTextEdit(parent) {
     const int level = static_cast<int>(r.level);
     // Called on any thread with the log lock held: hand over to the GUI thread.
     QMetaObject::invokeMethod(
-        self.data(), [self, level, line] { if (self) self->append(level, line); }, Qt::QueuedConnection);
+        self.data(),
+        [self, level, line] {
+          if (self) self->append(level, line);
+        },
+        Qt::QueuedConnection);
   });
 }
 
@@ -25,7 +29,7 @@ LogView::~LogView() { log::removeSink(sink_); }
 void LogView::append(int level, const QString& line) {
   const char* colour = level >= static_cast<int>(log::Level::kError)  ? "#c62828"
                        : level >= static_cast<int>(log::Level::kWarn) ? "#ef6c00"
-                                                                       : "#37474f";
+                                                                      : "#37474f";
   appendHtml(QString("<span style='color:%1'>%2</span>").arg(colour, line.toHtmlEscaped()));
 }
 

@@ -107,7 +107,7 @@ void SessionRunner::work(study::RunConfig c) {
     info.rate = request_.rate;
     info.eeg = st.eeg().info();
     info.has_robot = st.hasRobot();
-    info.model = std::make_shared<const kinematics::ArmModel>(st.model());
+    if (st.hasRobot()) info.model = std::make_shared<const kinematics::ArmModel>(st.model());  // training runs: none
     try {
       const protocol::Protocol p = protocol::loadProtocol(request_.protocol_file.toStdString());
       info.protocol = QString::fromStdString(p.name);

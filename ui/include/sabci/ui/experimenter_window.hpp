@@ -73,6 +73,10 @@ class ExperimenterWindow : public QMainWindow {
  signals:
   void runFinished(bool ok);
 
+ protected:
+  // Closing while a run is going asks first; the run is then aborted with its files closed.
+  void closeEvent(QCloseEvent* e) override;
+
  private:
   void showDevices();
   void onStarted(const RunStarted& info);
