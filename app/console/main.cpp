@@ -14,6 +14,7 @@
 #include "sabci/ui/colour_calibration_dialog.hpp"
 #include "sabci/ui/experimenter_window.hpp"
 #include "sabci/ui/participant_window.hpp"
+#include "sabci/ui/results_view.hpp"
 #include "sabci/ui/session_setup_form.hpp"
 
 int main(int argc, char** argv) {
@@ -39,6 +40,8 @@ int main(int argc, char** argv) {
       "Rehearse on the simulated rig: the goal-cued protocol with the simulated participant's model "
       "(resources/models/sim-default.json) at 2 x real time, started at once, recorded in a temporary "
       "folder (options given as well override these).");
+  const QCommandLineOption analyse_opt("analyse",
+                                       "Analyse the study in the data folder (--out) at once (Results view).");
   const QCommandLineOption quit_opt("quit-after", "Quit after SECONDS.", "SECONDS");
   const QCommandLineOption shot_opt("screenshot",
                                     "Before quitting, save the experimenter window to FILE.png and "
@@ -49,7 +52,7 @@ int main(int argc, char** argv) {
                                      "as DIR/view-NAME.png.",
                                      "DIR");
   cli.addOptions({rig_opt, protocol_opt, model_opt, out_opt, participant_opt, speed_opt, start_opt, rehearse_opt,
-                  quit_opt, shot_opt, views_opt});
+                  analyse_opt, quit_opt, shot_opt, views_opt});
   cli.process(app);
 
   const QString rig =
@@ -82,6 +85,11 @@ int main(int argc, char** argv) {
   experimenter.show();
   experimenter.loadRig(rig, cli.isSet(quit_opt));
   participant.showOnScreen(experimenter.rig() ? experimenter.rig()->participant_screen : 0);
+  if (cli.isSet(analyse_opt)) {
+    experimenter.results()->setRoot(form->dataRoot());
+    experimenter.results()->analyse();
+    experimenter.tabs()->setCurrentWidget(experimenter.results());
+  }
   if (cli.isSet(start_opt) || rehearse) QTimer::singleShot(0, &experimenter, [&] { experimenter.startRun(); });
 
   const QString shot = cli.value(shot_opt), views = cli.value(views_opt);
@@ -89,6 +97,7 @@ int main(int argc, char** argv) {
     bool ok = true;
     if (!shot.isEmpty()) {
       const QFileInfo fi(shot);
+      QDir().mkpath(fi.absolutePath());
       const QString second = fi.path() + "/" + fi.completeBaseName() + "-participant." +
                              (fi.suffix().isEmpty() ? QString("png") : fi.suffix());
       ok = experimenter.grab().save(shot) && participant.grab().save(second);

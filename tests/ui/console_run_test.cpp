@@ -6,6 +6,7 @@
 #include <QElapsedTimer>
 #include <QPushButton>
 #include <QSignalSpy>
+#include <QTabWidget>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QTimer>
@@ -26,6 +27,7 @@
 #include "sabci/ui/results_view.hpp"
 #include "sabci/ui/robot_view.hpp"
 #include "sabci/ui/session_setup_form.hpp"
+#include "screenshots.hpp"
 
 using namespace sabci;
 using namespace sabci::ui;
@@ -101,6 +103,12 @@ TEST(ConsoleRun, WholeGoalCuedRunDrivenFromTheWindow) {
   EXPECT_TRUE(analysed.first().first().toBool()) << w.results()->analysisText().toStdString();
   EXPECT_EQ(w.results()->performanceBars(), 1);  // session 1, cued
   EXPECT_TRUE(fs::exists(fs::path(w.results()->reportIndex().toStdString())));
+  for (auto [view, name] :
+       {std::pair{w.view("Decisions"), "view-decisions"}, std::pair{w.view("Results"), "view-results"}}) {
+    w.tabs()->setCurrentWidget(view);
+    QTest::qWait(50);
+    saveScreenshot(view, name);
+  }
 }
 
 TEST(ConsoleRun, EmergencyStopHaltsTheSimulatedArmMidMove) {

@@ -6,6 +6,7 @@
 #include <QElapsedTimer>
 #include <QPushButton>
 #include <QSignalSpy>
+#include <QTabWidget>
 #include <QTemporaryDir>
 #include <QTest>
 #include <filesystem>
@@ -21,6 +22,7 @@
 #include "sabci/ui/participant_window.hpp"
 #include "sabci/ui/session_setup_form.hpp"
 #include "sabci/ui/training_view.hpp"
+#include "screenshots.hpp"
 
 using namespace sabci;
 using namespace sabci::ui;
@@ -72,6 +74,9 @@ TEST(ParticipantWindow, StampsEachOnsetAfterItsFrameIsShownAndBeeps) {
   protocol::SessionEvent stim{9, 22.0, 0.3, "stimulus", "RHIM", 1};
   p.present(stim, 1.0);
   EXPECT_EQ(p.stimulus()->cue(), StimulusView::Cue::kArrowRight);
+  p.setAxis("y");
+  saveScreenshot(&p, "console-participant");  // a process-control stimulus with its axis
+  p.setAxis(QString());
   ASSERT_TRUE(shown.wait(2000));
   EXPECT_EQ(shown.last().at(0).toLongLong(), 9);
   // 250 ms late: 15 refreshes missed at 60 Hz
@@ -189,6 +194,9 @@ TEST(TrainingView, TrainsTheClickedFeaturesAndSavesAModelTheDecoderLoads) {
   EXPECT_EQ(model["pairs"][1]["features"].size(), 4u);
   const QString file = root.filePath("model.json");
   ASSERT_TRUE(v.saveModel(file));
+  w.tabs()->setCurrentWidget(&v);
+  w.resize(1600, 1000);
+  saveScreenshot(&v, "view-training");
   std::ifstream in(file.toStdString());
   const auto json = nlohmann::json::parse(in);
   EXPECT_TRUE(decode::OnlineDecoder::fromModel(json, m.channels, 1000).ok());

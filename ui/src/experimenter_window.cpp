@@ -139,11 +139,14 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
   auto* lower = new QSplitter(Qt::Horizontal);
   lower->addWidget(camera_);
   lower->addWidget(robot_);
+  lower->setStretchFactor(0, 1);
+  lower->setStretchFactor(1, 1);
+  robot_->setMinimumWidth(520);
   auto* live_split = new QSplitter(Qt::Vertical);
   live_split->addWidget(scope_box);
   live_split->addWidget(lower);
-  live_split->setStretchFactor(0, 3);
-  live_split->setStretchFactor(1, 2);
+  live_split->setStretchFactor(0, 1);
+  live_split->setStretchFactor(1, 1);
   auto* lv = new QVBoxLayout(live_);
   lv->setContentsMargins(0, 0, 0, 0);
   lv->addWidget(live_split);

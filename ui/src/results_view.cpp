@@ -174,6 +174,7 @@ void ResultsView::showReport(const QString& dir) {
   }
   series->setLabelsVisible(true);
   series->setLabelsFormat("@value");
+  series->setLabelsPrecision(3);
   chart->addSeries(series);
   auto* x = new QBarCategoryAxis;
   x->append(categories);

@@ -78,11 +78,11 @@ void ArmDrawing::paintEvent(QPaintEvent*) {
     p.drawRect(box);
     p.setPen(Qt::black);
     p.drawText(QPointF(box.left(), 16), k == 0 ? tr("top view (x, y) mm") : tr("side view (y, z) mm"));
-    // scale: the reach fits the box
-    const double span_x = k == 0 ? 2 * reach : 1.45 * reach, span_y = k == 0 ? reach + 60 : reach + 120;
-    const double s = std::min(box.width() / span_x, box.height() / span_y);
-    const QPointF origin = k == 0 ? QPointF(box.center().x(), box.bottom() - 30 * s)
-                                  : QPointF(box.left() + 0.3 * box.width(), box.bottom() - 100 * s);
+    // equal scale on both axes; the bounds (top: x, y; side: y, z) centred in the box
+    const double h0 = k == 0 ? -reach : -0.45 * reach, h1 = reach;
+    const double v0 = k == 0 ? -60.0 : -90.0, v1 = k == 0 ? reach : reach + 60.0;
+    const double s = std::min(box.width() / (h1 - h0), box.height() / (v1 - v0));
+    const QPointF origin(box.center().x() - (h0 + h1) / 2 * s, box.center().y() + (v0 + v1) / 2 * s);
     auto map = [&](const Eigen::Vector3d& v) {
       return k == 0 ? QPointF(origin.x() + v.x() * s, origin.y() - v.y() * s)
                     : QPointF(origin.x() + v.y() * s, origin.y() - v.z() * s);
@@ -155,7 +155,8 @@ RobotView::RobotView(QWidget* parent)
   servos_->verticalHeader()->hide();
   servos_->setEditTriggers(QAbstractItemView::NoEditTriggers);
   servos_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  servos_->setMaximumHeight(170);
+  servos_->setMaximumHeight(150);
+  servos_->verticalHeader()->setDefaultSectionSize(20);
   v->addWidget(servos_, 1);
   counters_->setWordWrap(true);
   v->addWidget(counters_);
