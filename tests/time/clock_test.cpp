@@ -1,9 +1,9 @@
+#include "sabci/time/clock.hpp"
+
 #include <gtest/gtest.h>
 
 #include <random>
 #include <thread>
-
-#include "sabci/time/clock.hpp"
 
 using namespace sabci::time;
 using namespace std::chrono_literals;
@@ -80,4 +80,17 @@ TEST(SystemClock, SleepsUntilEventsAndCanBeInterrupted) {
   stopper.join();
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 10s);
   EXPECT_EQ(clock.pending(), 1u);
+}
+
+TEST(SystemClock, ARateRunsTheClockFasterThanTheWallNeverEarly) {
+  SystemClock clock(10.0);
+  EXPECT_DOUBLE_EQ(clock.rate(), 10.0);
+  Nanos fired{};
+  const auto t0 = std::chrono::steady_clock::now();
+  clock.scheduleIn(1s, [&] { fired = clock.now(); });
+  clock.runAll();
+  const auto wall = std::chrono::steady_clock::now() - t0;
+  EXPECT_GE(fired, 1s);    // never before its clock time
+  EXPECT_GE(wall, 99ms);   // 1 s of clock is 100 ms of wall at 10 x
+  EXPECT_LT(wall, 900ms);  // and clearly less than the second it takes at 1 x
 }

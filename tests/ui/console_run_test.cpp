@@ -287,3 +287,27 @@ TEST(ConsoleRun, IntentPromptAnswersAnUncuedRunWithARecordedParticipant) {
   EXPECT_EQ(rows[0].at("intent"), "RHIM");
   EXPECT_EQ(rows[1].at("intent"), "LHIM");
 }
+
+TEST(ConsoleErrors, AFasterRehearsalIsRefusedOnARigWithRealDevices) {
+  QTemporaryDir root;
+  const QString bdf = root.filePath("any.bdf");
+  std::ofstream(bdf.toStdString()) << "not read: the run is refused before the devices are used";
+  std::string rig;
+  {
+    std::ifstream in(paths::defaultRig());
+    std::stringstream s;
+    s << in.rdbuf();
+    rig = s.str();
+  }
+  rig.replace(rig.find("eeg: sim"), 8, "eeg: file:" + bdf.toStdString());
+  const QString rig_file = root.filePath("real.yaml");
+  std::ofstream(rig_file.toStdString()) << rig;
+  ExperimenterWindow w;
+  setUp(w, "goal-cued", root.filePath("data"), 5.0);
+  ASSERT_TRUE(w.loadRig(rig_file, true)) << w.lastError().toStdString();
+  QSignalSpy finished(&w, &ExperimenterWindow::runFinished);
+  ASSERT_TRUE(w.startRun());
+  ASSERT_TRUE(finished.wait(20000) || finished.count() == 1);
+  EXPECT_FALSE(finished.first().first().toBool());
+  EXPECT_TRUE(w.lastError().contains("simulated devices only")) << w.lastError().toStdString();
+}

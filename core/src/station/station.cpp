@@ -10,8 +10,8 @@
 
 namespace sabci::station {
 
-bool Station::fullySimulated() const {
-  return rig_.eeg.isSimulated() && (!arm_ || rig_.robot.isSimulated()) && (!camera_ || rig_.camera.isSimulated());
+bool Station::fullySimulated(const rig::Rig& rig, bool need_robot) {
+  return rig.eeg.isSimulated() && (!need_robot || (rig.robot.isSimulated() && rig.camera.isSimulated()));
 }
 
 Result<std::unique_ptr<Station>> Station::open(const rig::Rig& rig, time::Clock& clock, const StationOptions& o) {

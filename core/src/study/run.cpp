@@ -106,15 +106,17 @@ Result<RunOutcome> runProtocol(const RunConfig& c) {
   so.sim_profile = c.sim_profile;
   so.need_robot = proto.bci != protocol::Bci::kAny;
   so.as_fast_as_possible = c.speed == Speed::kMax;
+  // refused before any device is opened
+  const bool simulated = station::Station::fullySimulated(rig, so.need_robot);
+  if (c.speed == Speed::kMax && !simulated)
+    return makeError(ErrorCode::kBadInput,
+                     "--speed max runs on simulated devices only (rig " + rig.name + " has real ones): use --speed 1");
+  if (c.speed == Speed::kRealTime && c.rate != 1.0 && !simulated)
+    return makeError(ErrorCode::kBadInput, "a faster-than-real-time rehearsal runs on simulated devices only (rig " +
+                                               rig.name + " has real ones)");
   auto opened = station::Station::open(rig, *clock, so);
   if (!opened) return opened.error();
   station::Station& st = **opened;
-  if (c.speed == Speed::kMax && !st.fullySimulated())
-    return makeError(ErrorCode::kBadInput,
-                     "--speed max runs on simulated devices only (rig " + rig.name + " has real ones): use --speed 1");
-  if (c.speed == Speed::kRealTime && c.rate != 1.0 && !st.fullySimulated())
-    return makeError(ErrorCode::kBadInput, "a faster-than-real-time rehearsal runs on simulated devices only (rig " +
-                                               rig.name + " has real ones)");
   const eeg::StreamInfo& info = st.eeg().info();
 
   std::optional<decode::OnlineDecoder> decoder;

@@ -41,8 +41,9 @@ class Station {
   const vision::VisionSettings& visionSettings() const { return vision_; }
   const rig::Rig& rig() const { return rig_; }
   std::string eegDescription() const { return eeg_description_; }
-  // Every device the rig names is simulated (so a VirtualClock may drive the run).
-  bool fullySimulated() const;
+  // Every device a session with these options opens is simulated (so a VirtualClock, or a
+  // faster SystemClock, may drive the run): asked before anything is opened.
+  static bool fullySimulated(const rig::Rig& rig, bool need_robot);
 
  private:
   Station() = default;
