@@ -129,7 +129,7 @@ CameraView::CameraView(QWidget* parent)
   connect(calibrate_, &QPushButton::clicked, this, &CameraView::calibrateRequested);
 }
 
-void CameraView::show(const CameraSnapshot& s) {
+void CameraView::showSnapshot(const CameraSnapshot& s) {
   last_ = s;
   ++count_;
   raw_->setSnapshot(s);

@@ -10,7 +10,7 @@ EegQualityView::EegQualityView(QWidget* parent) : QWidget(parent), grid_(new QGr
   grid_->setSpacing(2);
 }
 
-void EegQualityView::show(const std::vector<std::string>& labels, const std::vector<eeg::ChannelQuality>& q) {
+void EegQualityView::showQuality(const std::vector<std::string>& labels, const std::vector<eeg::ChannelQuality>& q) {
   q_ = q;
   if (cells_.size() != labels.size()) {
     for (auto* c : cells_) delete c;

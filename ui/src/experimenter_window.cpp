@@ -272,7 +272,7 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
                     .arg(stop ? tr("; EMERGENCY STOP") : QString()));
           });
   connect(runner_, &SessionRunner::cameraSnapshot, this, [this](const CameraSnapshot& s) {
-    camera_->show(s);
+    camera_->showSnapshot(s);
     std::vector<std::pair<QString, Eigen::Vector2d>> items;
     if (s.located.disk.found) items.push_back({"disk", s.located.disk.robot_mm});
     if (s.located.red.found) items.push_back({"red", s.located.red.robot_mm});
@@ -527,7 +527,7 @@ void ExperimenterWindow::showQuality() {
     q.push_back(eeg::channelQuality(x.data(), x.size(), 1, scope_->rate()));
   }
   std::vector<std::string> labels = info_.eeg.labels;
-  quality_->show(labels, q);
+  quality_->showQuality(labels, q);
   const int bad = quality_->count(eeg::Quality::kBad), fair = quality_->count(eeg::Quality::kFair);
   devices_->setDevice(tr("EEG"), QString::fromStdString(rig_ ? rig_->eeg.text : ""),
                       n == 0        ? DeviceState::kError

@@ -49,9 +49,9 @@ void ParticipantWindow::reset() {
 void ParticipantWindow::present(const protocol::SessionEvent& e, double rate) {
   using Cue = StimulusView::Cue;
   if (e.type == "baseline") {
-    show(Cue::kBlack, e.id, e.onset_s, 0, rate);
+    showCue(Cue::kBlack, e.id, e.onset_s, 0, rate);
   } else if (e.type == "cross") {
-    show(Cue::kCross, e.id, e.onset_s, 0, rate);  // until the stimulus
+    showCue(Cue::kCross, e.id, e.onset_s, 0, rate);  // until the stimulus
   } else if (e.type == "beep") {
     ++beeps_;
     if (rate > 0) beep_->play();
@@ -61,14 +61,14 @@ void ParticipantWindow::present(const protocol::SessionEvent& e, double rate) {
                     : e.value == "RHIM"    ? Cue::kArrowRight
                     : e.value == "IMAGINE" ? Cue::kImagine
                                            : Cue::kBlack;  // REST: the black screen
-    show(cue, e.id, e.onset_s, e.duration_s, rate);
+    showCue(cue, e.id, e.onset_s, e.duration_s, rate);
   } else if (e.type == "pause" || e.type == "abort") {
-    show(Cue::kBlack, 0, e.onset_s, 0, rate);
+    showCue(Cue::kBlack, 0, e.onset_s, 0, rate);
   }
 }
 
-void ParticipantWindow::show(StimulusView::Cue cue, std::int64_t stamp_id, double onset_s, double duration_s,
-                             double rate) {
+void ParticipantWindow::showCue(StimulusView::Cue cue, std::int64_t stamp_id, double onset_s, double duration_s,
+                                double rate) {
   const std::uint64_t g = ++generation_;
   view_->setCue(cue);
   if (rate > 0 && stamp_id > 0) {

@@ -35,7 +35,7 @@ class CameraView : public QWidget {
   Q_OBJECT
  public:
   explicit CameraView(QWidget* parent = nullptr);
-  void show(const CameraSnapshot& s);
+  void showSnapshot(const CameraSnapshot& s);
   const CameraSnapshot& last() const { return last_; }
   QString statusText() const;
   int snapshots() const { return count_; }

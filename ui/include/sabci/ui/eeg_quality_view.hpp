@@ -15,7 +15,7 @@ class EegQualityView : public QWidget {
   Q_OBJECT
  public:
   explicit EegQualityView(QWidget* parent = nullptr);
-  void show(const std::vector<std::string>& labels, const std::vector<eeg::ChannelQuality>& q);
+  void showQuality(const std::vector<std::string>& labels, const std::vector<eeg::ChannelQuality>& q);
   int count(eeg::Quality q) const;
   QString tip(int channel) const;
 

@@ -49,7 +49,7 @@ class ParticipantWindow : public QWidget {
   bool event(QEvent* e) override;
 
  private:
-  void show(StimulusView::Cue cue, std::int64_t stamp_id, double onset_s, double duration_s, double rate);
+  void showCue(StimulusView::Cue cue, std::int64_t stamp_id, double onset_s, double duration_s, double rate);
   StimulusView* view_;
   QSoundEffect* beep_;
   std::function<double()> now_;
