@@ -125,8 +125,9 @@ int runTrain(const Args& a) {
   const CvResult& cv = trained.cv;
   const json& model = trained.model;
   json features = json::array();
-  for (const auto& [pair, f] : trained.features)
-    features.push_back({{"channel", e.channels[f.channel]}, {"band_hz", {f.lo_hz, f.hi_hz}}});
+  for (const auto& [pair, pair_features] : trained.features)
+    for (const auto& f : pair_features)
+      features.push_back({{"channel", e.channels[f.channel]}, {"band_hz", {f.lo_hz, f.hi_hz}}});
   if (const auto out = a.get("out")) {
     std::ofstream f(*out);
     f << model.dump(2) << "\n";

@@ -306,14 +306,9 @@ void TrainingView::train() {
           cv_ = t->cv;
           model_ = t->model;
           // what was trained on every trial: the features of each pair
-          for (std::size_t i = 0; i < pairs_.size() && i < maps_.size(); ++i) {
-            const std::string name = classes_[static_cast<std::size_t>(pairs_[i].first)] + "/" +
-                                     classes_[static_cast<std::size_t>(pairs_[i].second)];
-            std::vector<decode::Feature> f;
-            for (const auto& [pair, ft] : t->features)
-              if (pair == name) f.push_back(ft);
-            maps_[i]->setFeatures(f);
-          }
+          for (std::size_t i = 0; i < pairs_.size() && i < maps_.size(); ++i)
+            for (const auto& [pair, features] : t->features)
+              if (pair == pairs_[i]) maps_[i]->setFeatures(features);
           setBusy(false, status());
           showCv();
           emit trained(true);

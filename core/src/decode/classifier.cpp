@@ -63,17 +63,8 @@ nlohmann::json PairwiseClassifier::toJson(const EpochSet& e) const {
            e.classes.size() == 3 ? "two of three pairwise classifiers agree, else NONE" : "the single pair decides"}};
 }
 
-std::vector<Feature> PairwiseClassifier::features() const {
-  std::vector<Feature> f;
-  for (const auto& p : pipelines_) {
-    const auto pf = p->features();
-    f.insert(f.end(), pf.begin(), pf.end());
-  }
-  return f;
-}
-
-std::vector<std::pair<std::pair<int, int>, std::vector<Feature>>> PairwiseClassifier::pairFeatures() const {
-  std::vector<std::pair<std::pair<int, int>, std::vector<Feature>>> out;
+PairwiseClassifier::PairFeatures PairwiseClassifier::pairFeatures() const {
+  PairFeatures out;
   for (std::size_t i = 0; i < pipelines_.size() && i < pairs_.size(); ++i)
     out.push_back({pairs_[i], pipelines_[i]->features()});
   return out;
@@ -138,11 +129,7 @@ TrainedModel trainModel(const EpochSet& e, const std::string& pipeline, int fold
   std::vector<std::size_t> all(e.size());
   std::iota(all.begin(), all.end(), std::size_t{0});
   clf.fit(e, all);
-  for (const auto& [pair, features] : clf.pairFeatures())
-    for (const auto& f : features)
-      t.features.push_back(
-          {e.classes[static_cast<std::size_t>(pair.first)] + "/" + e.classes[static_cast<std::size_t>(pair.second)],
-           f});
+  t.features = clf.pairFeatures();
   t.model = clf.toJson(e);
   const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char stamp[32];

@@ -22,9 +22,9 @@ class PairwiseClassifier {
   // Each pair's vote for an epoch: (class a, class b, winner).
   std::vector<std::tuple<int, int, int>> votes(const EpochSet& e, std::size_t trial) const;
   nlohmann::json toJson(const EpochSet& e) const;
-  std::vector<Feature> features() const;
   // The pairs (class indices a, b) in order, each with its pipeline's features.
-  std::vector<std::pair<std::pair<int, int>, std::vector<Feature>>> pairFeatures() const;
+  using PairFeatures = std::vector<std::pair<std::pair<int, int>, std::vector<Feature>>>;
+  PairFeatures pairFeatures() const;
 
  private:
   std::string name_;
@@ -52,7 +52,7 @@ CvResult crossValidate(const EpochSet& e, const std::string& pipeline, int folds
 struct TrainedModel {
   nlohmann::json model;
   CvResult cv;
-  std::vector<std::pair<std::string, Feature>> features;  // (pair "A/B", feature) in pair order
+  PairwiseClassifier::PairFeatures features;  // of the classifier fitted on every trial
 };
 TrainedModel trainModel(const EpochSet& e, const std::string& pipeline, int folds, int repeats, std::uint64_t seed,
                         const PipelineOptions& o, nlohmann::json provenance,
