@@ -97,10 +97,8 @@ void CameraImage::paintEvent(QPaintEvent*) {
       p.setPen(QPen(Qt::white, 2));
       p.drawEllipse(c, 20 * s, 20 * s);
       QString label = it.name;
-      if (it.name != "disk")
-        label += QString::fromStdString(it.name.toStdString() == L.left_target    ? " (left)"
-                                        : it.name.toStdString() == L.right_target ? " (right)"
-                                                                                  : "");
+      if (it.name.toStdString() == L.left_target) label += " (left)";
+      if (it.name.toStdString() == L.right_target) label += " (right)";
       p.setPen(itemColour(it.name).lighter(150));
       p.drawText(
           c + QPointF(22 * s, 0),

@@ -165,11 +165,7 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
   resize(1600, 1000);
 
   QMenu* file = menuBar()->addMenu(tr("&File"));
-  file->addAction(tr("Open &rig…"), this, [this] {
-    const QString f = QFileDialog::getOpenFileName(
-        this, tr("Open rig"), QString::fromStdString((paths::resourcesDir() / "rigs").string()), tr("Rig (*.yaml)"));
-    if (!f.isEmpty()) loadRig(f);
-  });
+  file->addAction(tr("Open &rig…"), setup_, &SessionSetupForm::chooseRig);
   file->addAction(tr("Open &protocol…"), this, [this] {
     const QString f = QFileDialog::getOpenFileName(
         this, tr("Open protocol"), QString::fromStdString(paths::protocolsDir().string()), tr("Protocol (*.yaml)"));
@@ -234,10 +230,8 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
     if (!label.isEmpty())
       scope_->addMarker(static_cast<std::int64_t>(std::llround(e.onset_s * info_.eeg.sampling_rate_hz)), label);
   });
-  connect(runner_, &SessionRunner::eegChunk, this, [this](std::shared_ptr<const eeg::EegChunk> c) {
-    scope_->append(*c);
-    eeg_seen_ += static_cast<std::int64_t>(c->samples());
-  });
+  connect(runner_, &SessionRunner::eegChunk, this,
+          [this](std::shared_ptr<const eeg::EegChunk> c) { scope_->append(*c); });
   connect(runner_, &SessionRunner::decision, decisions_, &DecisionsView::addDecision);
   connect(runner_, &SessionRunner::action, this, [this](const protocol::ActionReport& a) {
     decisions_->addAction(a);
@@ -470,7 +464,7 @@ bool ExperimenterWindow::startRun() {
   decisions_->clear();
   participant_->reset();
   if (!participant_->isVisible()) participant_->showOnScreen(rig_->participant_screen);
-  eeg_seen_ = eeg_seen_at_last_ = 0;
+  eeg_seen_at_last_ = 0;  // the scope restarts its count with the run's stream
   QString error;
   if (!runner_->start(r, &error)) {
     showError(tr("Cannot start"), error);
@@ -517,8 +511,8 @@ int ExperimenterWindow::progressValue() const { return progress_->value(); }
 
 void ExperimenterWindow::showQuality() {
   // EEG rate over the last second of wall time, and the quality of the last second of each channel
-  const std::int64_t n = eeg_seen_ - eeg_seen_at_last_;
-  eeg_seen_at_last_ = eeg_seen_;
+  const std::int64_t n = scope_->samplesReceived() - eeg_seen_at_last_;
+  eeg_seen_at_last_ = scope_->samplesReceived();
   if (!runner_->running() || scope_->channels() == 0) return;
   const auto fs = static_cast<std::size_t>(scope_->rate());
   std::vector<eeg::ChannelQuality> q;

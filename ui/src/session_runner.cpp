@@ -108,14 +108,11 @@ void SessionRunner::work(study::RunConfig c) {
     info.eeg = st.eeg().info();
     info.has_robot = st.hasRobot();
     if (st.hasRobot()) info.model = std::make_shared<const kinematics::ArmModel>(st.model());  // training runs: none
-    try {
-      const protocol::Protocol p = protocol::loadProtocol(request_.protocol_file.toStdString());
-      info.protocol = QString::fromStdString(p.name);
-      info.bci = study::bciName(p.bci);
-      info.target_mm = p.target_mm;
-      if (p.home_mm) info.home_mm = *p.home_mm;
-    } catch (const LoadError&) {
-    }
+    const protocol::Protocol& p = engine.protocol();
+    info.protocol = QString::fromStdString(p.name);
+    info.bci = study::bciName(p.bci);
+    info.target_mm = p.target_mm;
+    if (p.home_mm) info.home_mm = *p.home_mm;
     if (st.hasRobot()) st.arm().addCommandListener([this](const robot::ArmCommand& cmd) { emit armCommand(cmd); });
     emit started(info);
   };

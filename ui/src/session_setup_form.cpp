@@ -98,11 +98,7 @@ SessionSetupForm::SessionSetupForm(QWidget* parent)
   h->addWidget(rig_, 1);
   h->addWidget(open);
   form->addRow(tr("Rig"), rig_row);
-  connect(open, &QPushButton::clicked, this, [this] {
-    const QString f = QFileDialog::getOpenFileName(
-        this, tr("Open rig"), QString::fromStdString((paths::resourcesDir() / "rigs").string()), tr("Rig (*.yaml)"));
-    if (!f.isEmpty()) emit rigChosen(f);
-  });
+  connect(open, &QPushButton::clicked, this, &SessionSetupForm::chooseRig);
 }
 
 void SessionSetupForm::showProtocol() {
@@ -132,6 +128,12 @@ void SessionSetupForm::showProtocol() {
 void SessionSetupForm::selectProtocol(const QString& name) {
   const int i = protocol_->findText(name);
   if (i >= 0) protocol_->setCurrentIndex(i);
+}
+
+void SessionSetupForm::chooseRig() {
+  const QString f = QFileDialog::getOpenFileName(
+      this, tr("Open rig"), QString::fromStdString((paths::resourcesDir() / "rigs").string()), tr("Rig (*.yaml)"));
+  if (!f.isEmpty()) emit rigChosen(f);
 }
 
 void SessionSetupForm::addProtocolFile(const QString& path) {

@@ -61,6 +61,7 @@ class SessionEngine {
   void abort();
   void reportDisplayed(std::int64_t event_id, double displayed_s);
 
+  const Protocol& protocol() const { return protocol_; }
   Phase phase() const { return phase_.load(); }
   // The clock the run is on: session time = clock().nowSeconds() - startClockS(); the GUI
   // schedules its device polls on it so they run on the engine's thread.

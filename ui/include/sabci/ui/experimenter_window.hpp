@@ -110,9 +110,7 @@ class ExperimenterWindow : public QMainWindow {
   QString last_error_;
   RunStarted info_;
   bool quiet_ = false, paused_ = false;
-  std::int64_t eeg_seen_ = 0;
-  double eeg_rate_wall_ = 0;
-  std::int64_t eeg_seen_at_last_ = 0;
+  std::int64_t eeg_seen_at_last_ = 0;  // the scope's sample count at the last quality update
 };
 
 }  // namespace sabci::ui

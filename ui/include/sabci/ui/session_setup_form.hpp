@@ -20,6 +20,8 @@ class SessionSetupForm : public QGroupBox {
   QString protocolPath() const;  // absolute path of the chosen protocol file
   QStringList protocolNames() const;
   void setRigPath(const QString& path);
+  // The file dialog of the form's Open… button (and File > Open rig…): rigChosen() if one is picked.
+  void chooseRig();
   QString rigPath() const { return rig_path_; }
   int run() const;            // 0: the next free run
   QString modelPath() const;  // empty: none (training runs)
