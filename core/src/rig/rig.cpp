@@ -190,10 +190,7 @@ void saveColourThresholds(const std::filesystem::path& file, const std::map<std:
     std::istringstream in(text);
     for (std::string line; std::getline(in, line);) lines.push_back(line);
   }
-  auto indent = [](const std::string& l) {
-    const auto i = l.find_first_not_of(' ');
-    return i == std::string::npos ? std::string::npos : i;
-  };
+  auto indent = [](const std::string& l) { return l.find_first_not_of(' '); };  // npos: blank
   auto isBlankOrComment = [&](const std::string& l) {
     const auto i = indent(l);
     return i == std::string::npos || l[i] == '#';
@@ -221,13 +218,12 @@ void saveColourThresholds(const std::filesystem::path& file, const std::map<std:
       const std::string& l = lines[i];
       if (!isBlankOrComment(l) && indent(l) == child_indent && l.compare(child_indent, 11, "thresholds:") == 0) {
         // drop the old entry and its deeper-indented continuation lines
-        while (i + 1 < end && (isBlankOrComment(lines[i + 1]) ? false : indent(lines[i + 1]) > child_indent)) ++i;
+        while (i + 1 < end && !isBlankOrComment(lines[i + 1]) && indent(lines[i + 1]) > child_indent) ++i;
         continue;
       }
       block.push_back(l);
     }
-    while (!block.empty() && isBlankOrComment(block.back()) && indent(block.back()) == std::string::npos)
-      block.pop_back();
+    while (!block.empty() && indent(block.back()) == std::string::npos) block.pop_back();  // trailing blank lines
     block.push_back(std::string(child_indent, ' ') + entry);
     lines.erase(lines.begin() + static_cast<std::ptrdiff_t>(vision + 1),
                 lines.begin() + static_cast<std::ptrdiff_t>(end));
