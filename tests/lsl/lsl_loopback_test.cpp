@@ -1,17 +1,14 @@
 // LSL on loopback only (127.0.0.1, ResolveScope machine, its own port range): a sabci outlet is
 // discovered and pulled by a sabci inlet; the handshake, shortinfo and timedata exchanges are
 // checked byte by byte against the formats of liblsl's tcp_server.cpp and udp_server.cpp.
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <thread>
 
+#include "lsl/loopback.hpp"
 #include "sabci/lsl/inlet.hpp"
 #include "sabci/lsl/outlet.hpp"
 
@@ -40,12 +37,8 @@ StreamInfo eegInfo(const std::string& name) {
 }
 
 std::string exchangeTcp(int port, const std::string& request, std::size_t want, double timeout_s = 2.0) {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  EXPECT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  const int fd = connectLoopback(port);
+  EXPECT_GE(fd, 0);
   ::send(fd, request.data(), request.size(), 0);
   std::string got;
   const double end = lslClock() + timeout_s;
@@ -123,27 +116,22 @@ TEST(LslOutlet, HandshakeShortinfoAndTimedataBytes) {
 
   // shortinfo and timedata over UDP (udp_server.cpp), to the service port
   const int u = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in me{};
-  me.sin_family = AF_INET;
-  me.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  sockaddr_in me = loopbackAddress(0);
   ASSERT_EQ(::bind(u, reinterpret_cast<sockaddr*>(&me), sizeof me), 0);
   socklen_t ml = sizeof me;
   ::getsockname(u, reinterpret_cast<sockaddr*>(&me), &ml);
-  sockaddr_in to{};
-  to.sin_family = AF_INET;
-  to.sin_port = htons(static_cast<uint16_t>(info.v4service_port));
-  to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  const sockaddr_in to = loopbackAddress(info.v4service_port);
   timeval tv{1, 0};
   ::setsockopt(u, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
   const std::string q = "LSL:shortinfo\r\nname='bytes'\r\n" + std::to_string(ntohs(me.sin_port)) + " 4711\r\n";
-  ::sendto(u, q.data(), q.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
+  ::sendto(u, q.data(), q.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
   char buf[65536];
   ssize_t n = ::recv(u, buf, sizeof buf, 0);
   ASSERT_GT(n, 0);
   const std::string short_reply(buf, static_cast<std::size_t>(n));
   EXPECT_EQ(short_reply.rfind("4711\r\n<?xml version=\"1.0\"?>\n<info>", 0), 0u) << short_reply.substr(0, 60);
   const std::string td = "LSL:timedata\r\n7 123.5\r\n";
-  ::sendto(u, td.data(), td.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
+  ::sendto(u, td.data(), td.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
   n = ::recv(u, buf, sizeof buf, 0);
   ASSERT_GT(n, 0);
   std::istringstream tr(std::string(buf, static_cast<std::size_t>(n)));
@@ -264,10 +252,7 @@ TEST(LslResolve, TheQueryDatagramIsLiblslsShortinfoRequest) {
   // Listen where the resolver sends (the last port of the range on 127.0.0.1) and read its query.
   const Config c = testConfig();
   const int u = ::socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in me{};
-  me.sin_family = AF_INET;
-  me.sin_port = htons(static_cast<uint16_t>(c.base_port + c.port_range - 1));
-  me.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  sockaddr_in me = loopbackAddress(c.base_port + c.port_range - 1);
   ASSERT_EQ(::bind(u, reinterpret_cast<sockaddr*>(&me), sizeof me), 0);
   std::thread r([&] { (void)resolve("name='nothing-here'", 0.3, c); });
   timeval tv{1, 0};

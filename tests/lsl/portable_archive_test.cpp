@@ -4,12 +4,9 @@
 // first sample; and an outlet answering an old "LSL:streamfeed" request with it.
 #include "sabci/lsl/portable_archive.hpp"
 
-#include <arpa/inet.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
+#include "lsl/loopback.hpp"
 #include "sabci/lsl/outlet.hpp"
 
 using namespace sabci::lsl;
@@ -69,12 +66,8 @@ TEST(LslPortableArchive, AnOutletAnswersTheOldStreamfeedRequest) {
   i.nominal_srate = 100;
   auto out = Outlet::open(i, c);
   ASSERT_TRUE(out.ok()) << out.error().message;
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<uint16_t>((*out)->info().v4data_port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  const int fd = connectLoopback((*out)->info().v4data_port);
+  ASSERT_GE(fd, 0);
   const std::string req = "LSL:streamfeed\r\n100 0\r\n";
   ::send(fd, req.data(), req.size(), 0);
   timeval tv{0, 200000};
@@ -108,20 +101,18 @@ TEST(LslPortableArchive, AnOutletAnswersTheOldStreamfeedRequest) {
 }
 
 TEST(LslPortableArchive, A110ClientAskingForProtocol100GetsTheArchive) {
-  const Config c = parseConfig("[ports]\nMulticastPort = 26891\nBasePort = 26892\nPortRange = 8\n"
-                               "[multicast]\nResolveScope = machine\n");
+  const Config c = parseConfig(
+      "[ports]\nMulticastPort = 26891\nBasePort = 26892\nPortRange = 8\n"
+      "[multicast]\nResolveScope = machine\n");
   StreamInfo i;
   i.name = "v100";
   i.channel_count = 2;
   auto out = Outlet::open(i, c);
   ASSERT_TRUE(out.ok());
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<uint16_t>((*out)->info().v4data_port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
-  const std::string req = "LSL:streamfeed/110 " + (*out)->info().uid + "\r\nProtocol-Version: 100\r\nValue-Size: 4\r\n\r\n";
+  const int fd = connectLoopback((*out)->info().v4data_port);
+  ASSERT_GE(fd, 0);
+  const std::string req =
+      "LSL:streamfeed/110 " + (*out)->info().uid + "\r\nProtocol-Version: 100\r\nValue-Size: 4\r\n\r\n";
   ::send(fd, req.data(), req.size(), 0);
   timeval tv{0, 300000};
   ::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
