@@ -208,7 +208,6 @@ void ResultsView::showReport(const QString& dir) {
 }
 
 void ResultsView::showP300() {
-  p300_points_ = 0;
   const auto rows = readCsv(report_dir_ + "/p300.csv");
   const QString ch = channel_->currentText();
   for (auto [view, column, unit] :
@@ -234,7 +233,6 @@ void ResultsView::showP300() {
       lo = std::min(lo, v);
       hi = std::max(hi, v);
       max_trial = std::max(max_trial, t);
-      ++p300_points_;
     }
     auto* x = new QValueAxis;
     x->setTitleText(tr("trial (run)"));

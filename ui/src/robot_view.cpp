@@ -199,9 +199,5 @@ void RobotView::showServos(const std::vector<robot::ServoState>& states, const r
 }
 
 int RobotView::servoRows() const { return servos_->rowCount(); }
-QString RobotView::servoCell(int row, int column) const {
-  const auto* i = servos_->item(row, column);
-  return i ? i->text() : QString();
-}
 
 }  // namespace sabci::ui

@@ -258,7 +258,7 @@ void SessionRunner::poll() {
   robot::Arm& arm = st->arm();
   if (auto states = arm.readState()) emit servoStates(*states, st->bus().counters(), arm.stopEngaged());
   if (auto q = arm.readJoints()) emit joints(*q);
-  if (!camera_wanted_ || !locator_) return;
+  if (!locator_) return;
   auto frame = st->camera().grab();
   if (!frame) return;
   CameraSnapshot s;

@@ -26,11 +26,9 @@ class ResultsView : public QWidget {
   void setRoot(const QString& root) { root_ = root; }
   // Recomputes the study's report in the background; analysed() when done.
   void analyse();
-  bool busy() const { return busy_; }
   QString runText() const;
   QString analysisText() const;
   int performanceBars() const { return bars_; }  // sessions x kinds drawn
-  int p300Points() const { return p300_points_; }
   QString reportIndex() const { return index_; }
 
  signals:
@@ -46,7 +44,7 @@ class ResultsView : public QWidget {
   QChartView *performance_, *amplitude_, *latency_;
   std::thread worker_;
   std::atomic<bool> busy_{false};
-  int bars_ = 0, p300_points_ = 0;
+  int bars_ = 0;
 };
 
 }  // namespace sabci::ui

@@ -68,7 +68,6 @@ class RobotView : public QWidget {
   ArmDrawing* drawing() const { return drawing_; }
   void showServos(const std::vector<robot::ServoState>& s, const robot::BusCounters& c, bool stop_engaged);
   int servoRows() const;
-  QString servoCell(int row, int column) const;
 
  private:
   ArmDrawing* drawing_;

@@ -77,10 +77,8 @@ class SessionRunner : public QObject, private protocol::IntentSource {
   void reportDisplayed(std::int64_t event_id);
   // The answer to intentRequested().
   void answerIntent(const QString& cls);
-  void setCameraWanted(bool on) { camera_wanted_ = on; }
   Progress progress() const;
   double sessionNow() const;  // session seconds, or -1 when no run is going
-  double rate() const { return request_.rate; }
 
  signals:
   void started(const sabci::ui::RunStarted& info);
@@ -113,7 +111,6 @@ class SessionRunner : public QObject, private protocol::IntentSource {
   protocol::SessionEngine* engine_ = nullptr;
   station::Station* station_ = nullptr;
   std::atomic<bool> poll_pending_{false};
-  std::atomic<bool> camera_wanted_{true};
   std::unique_ptr<vision::TrackedLocator> locator_;
   std::vector<double> grab_times_;  // wall seconds of recent grabs (fps)
   std::mutex intent_mutex_;

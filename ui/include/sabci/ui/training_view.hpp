@@ -63,7 +63,6 @@ class TrainingView : public QWidget {
   void train();  // in the background; trained() when done
   bool saveModel(const QString& file);
   bool loadModel(const QString& file);
-  bool busy() const { return busy_; }
   R2Heatmap* heatmap(int pair) const { return maps_[static_cast<std::size_t>(pair)]; }
   std::optional<decode::CvResult> cv() const { return cv_; }
   const std::optional<nlohmann::json>& model() const { return model_; }
