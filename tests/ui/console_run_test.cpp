@@ -49,6 +49,19 @@ bool waitFor(const std::function<bool()>& cond, int timeout_ms) {
   return true;
 }
 
+// The simulated rig with another EEG source (its relative paths fall back to resources/).
+QString simRigWithEeg(const QString& file, const std::string& eeg) {
+  std::ifstream in(paths::defaultRig());
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string rig = text.str();
+  const auto at = rig.find("eeg: sim");
+  EXPECT_NE(at, std::string::npos);
+  if (at != std::string::npos) rig.replace(at, 8, "eeg: " + eeg);
+  std::ofstream(file.toStdString()) << rig;
+  return file;
+}
+
 void setUp(ExperimenterWindow& w, const QString& protocol, const QString& root, double rate) {
   w.setQuiet(true);
   ASSERT_TRUE(w.loadRig(defaultRig(), true));
@@ -240,18 +253,8 @@ TEST(ConsoleRun, IntentPromptAnswersAnUncuedRunWithARecordedParticipant) {
   rec.root = root.filePath("recorded").toStdString();
   auto recorded = study::runProtocol(rec);
   ASSERT_TRUE(recorded.ok());
-  std::string rig;
-  {
-    std::ifstream in(paths::defaultRig());
-    std::stringstream s;
-    s << in.rdbuf();
-    rig = s.str();
-  }
-  const auto at = rig.find("eeg: sim");
-  ASSERT_NE(at, std::string::npos);
-  rig.replace(at, 8, "eeg: file:" + recorded->files.eeg.string());
-  const QString rig_file = root.filePath("playback.yaml"), protocol_file = root.filePath("ask.yaml");
-  std::ofstream(rig_file.toStdString()) << rig;
+  const QString rig_file = simRigWithEeg(root.filePath("playback.yaml"), "file:" + recorded->files.eeg.string());
+  const QString protocol_file = root.filePath("ask.yaml");
   std::ofstream(protocol_file.toStdString())
       << "name: ask\nbci: any\nbaseline_s: 2\nstimuli:\n  total: 2\n  classes: {IMAGINE: 2}\n"
          "pre_stimulus: {cross_s: 0.5}\nstimulus_s: 2\ninter_stimulus_s: [0.5, 0.5]\nclassify: true\nask_intent: "
@@ -292,16 +295,7 @@ TEST(ConsoleErrors, AFasterRehearsalIsRefusedOnARigWithRealDevices) {
   QTemporaryDir root;
   const QString bdf = root.filePath("any.bdf");
   std::ofstream(bdf.toStdString()) << "not read: the run is refused before the devices are used";
-  std::string rig;
-  {
-    std::ifstream in(paths::defaultRig());
-    std::stringstream s;
-    s << in.rdbuf();
-    rig = s.str();
-  }
-  rig.replace(rig.find("eeg: sim"), 8, "eeg: file:" + bdf.toStdString());
-  const QString rig_file = root.filePath("real.yaml");
-  std::ofstream(rig_file.toStdString()) << rig;
+  const QString rig_file = simRigWithEeg(root.filePath("real.yaml"), "file:" + bdf.toStdString());
   ExperimenterWindow w;
   setUp(w, "goal-cued", root.filePath("data"), 5.0);
   ASSERT_TRUE(w.loadRig(rig_file, true)) << w.lastError().toStdString();
