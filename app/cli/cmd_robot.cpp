@@ -76,7 +76,12 @@ int runScan(const Args& a) {
   const int max_id = static_cast<int>(a.number("max-id", 20));
   for (int id = 0; id <= std::min(max_id, 253); ++id) {
     const auto pong = bus->ping(static_cast<std::uint8_t>(id));
-    if (!pong) continue;
+    if (!pong) {
+      // a servo whose replies all fail their checksum is there, answering corruptly: listed so
+      if (pong.error().code == ErrorCode::kProtocol)
+        found.push_back({{"id", id}, {"model", nullptr}, {"position", nullptr}, {"error", pong.error().message}});
+      continue;
+    }
     const auto model = bus->read(static_cast<std::uint8_t>(id), ax18a::kModelNumberAddr, 2);
     const auto pos = bus->read(static_cast<std::uint8_t>(id), ax18a::kPresentPosition, 2);
     json s{{"id", id},
@@ -89,8 +94,8 @@ int runScan(const Args& a) {
     std::cout << found.dump(2) << "\n";
   } else {
     for (const auto& s : found)
-      std::printf("id %3d  model %s  position %s\n", s["id"].get<int>(), s["model"].dump().c_str(),
-                  s["position"].dump().c_str());
+      std::printf("id %3d  model %s  position %s%s\n", s["id"].get<int>(), s["model"].dump().c_str(),
+                  s["position"].dump().c_str(), s.contains("error") ? ("  " + s["error"].get<std::string>()).c_str() : "");
     std::printf("%zu servo(s) on %s\n", found.size(), bus->describe().c_str());
   }
   return found.empty() ? kRuntime : kOk;

@@ -4,6 +4,7 @@
 #include <csignal>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <functional>
 #include <thread>
 
 #include "cli.hpp"
@@ -105,9 +106,18 @@ int runRun(const Args& a) {
   PromptIntents prompt;
   c.intents = &prompt;
   auto previous = std::signal(SIGINT, onSigint);
+  // However runProtocol ends (a result, or an exception after on_ready), the watcher is joined
+  // and the handler restored before anything else: a joinable thread must not be destroyed.
+  struct Finish {
+    std::function<void()> f;
+    ~Finish() { f(); }
+  } finish{[&] {
+    c.on_done();
+    std::signal(SIGINT, previous);
+  }};
   auto out = study::runProtocol(c);
-  c.on_done();
-  std::signal(SIGINT, previous);
+  finish.f();
+  finish.f = [] {};
   if (!out) {
     std::cerr << "run: " << out.error().message << "\n";
     return exitFor(out.error());

@@ -66,3 +66,17 @@ TEST(CliRobot, AFaultyServoIsARuntimeErrorNamingIt) {
   EXPECT_EQ(move.status, 1);
   EXPECT_NE(move.err.find("servo 2: no reply"), std::string::npos) << move.err;
 }
+
+// Issue 16: a servo whose replies fail their checksum answers, corruptly; the scan lists it so
+// instead of leaving it out as if it were absent.
+TEST(CliRobot, ScanListsAServoAnsweringWithBadChecksums) {
+  SimBusProcess sim("--fault 3:checksum");
+  const CliRun scan = runCli("robot scan --max-id 6 --timeout 50 --json --port " + sim.path);
+  ASSERT_EQ(scan.status, 0) << scan.err;
+  const json servos = json::parse(scan.out);
+  ASSERT_EQ(servos.size(), 5u) << scan.out;
+  EXPECT_EQ(servos[2]["id"], 3);
+  EXPECT_TRUE(servos[2]["model"].is_null());
+  EXPECT_NE(servos[2]["error"].get<std::string>().find("bad checksum"), std::string::npos) << servos[2];
+  EXPECT_FALSE(servos[1].contains("error"));
+}

@@ -1,6 +1,9 @@
 // The arm over a real serial transport (a pty) and over the in-process simulated bus.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <stdlib.h>
+
 #include <random>
 #include <thread>
 
@@ -12,6 +15,7 @@
 #include "sabci/robot/pty_server.hpp"
 #include "sabci/robot/serial_port.hpp"
 #include "sabci/robot/simulated_servo_bus.hpp"
+#include "sabci/time/clock.hpp"
 
 using namespace sabci;
 using namespace sabci::robot;
@@ -116,7 +120,7 @@ TEST(ArmOverPty, FaultsAreClearErrorsNamingTheServo) {
   s = arm.waitUntilReached(3s);
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.error().code, ErrorCode::kDevice);
-  EXPECT_EQ(s.error().message, "servo 3 (J3): overload");
+  EXPECT_EQ(s.error().message, "servo 3 (J3): overload; arm held");  // failed safe
   arm.emergencyStop();  // the arm stops: every servo holds where it is
   EXPECT_FALSE(arm.moveTo({0, 250, 0}).ok());
   std::this_thread::sleep_for(100ms);
@@ -223,4 +227,132 @@ TEST(PickPlace, WholePlanIsCheckedAndExecuted) {
   const auto bad = planPickPlace(ik, arm, Arm::homeMm(), {-80, 250}, {0, -350});
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.error().message.find("move above target"), std::string::npos) << bad.error().message;
+}
+
+// Issue 16: a bus error in the middle of a pick-and-place used to return with the arm still
+// driving to its last goal, torque on. Now every servo that answers is held where it is, and
+// the one that does not is sent torque off.
+TEST(ArmOverPty, ABusErrorMidPickAndPlaceHoldsTheArmWhereItIs) {
+  PtyRig rig;
+  Arm arm(*rig.bus, model(), simRig(), rig.clock, ArmSettings{.speed_dps = 60});
+  ASSERT_TRUE(arm.connect().ok());
+  ASSERT_TRUE(arm.home(400).ok());
+  ASSERT_TRUE(arm.waitUntilReached(5s).ok());
+  kinematics::CgaIk ik(model());
+  auto plan = planPickPlace(ik, arm, Arm::homeMm(), {-80, 250}, {80, 250}, {});
+  ASSERT_TRUE(plan.ok()) << plan.error().message;
+  std::thread fault([&] {  // the shoulder's cable comes loose during the approach
+    std::this_thread::sleep_for(700ms);
+    rig.chain.setFault(2, ServoFault::kSilent);
+  });
+  const Status s = executePlan(arm, *plan, 60);
+  fault.join();
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("servo 2: no reply"), std::string::npos) << s.error().message;
+  EXPECT_NE(s.error().message.find("arm held (4 of 5 servos holding, the rest torque off)"), std::string::npos)
+      << s.error().message;
+  EXPECT_EQ(arm.faults(), 1);
+  // held: the others stand still at their present positions
+  std::vector<int> before;
+  for (std::uint8_t id : {1, 3, 4, 5}) {
+    const auto a = rig.bus->read(id, ax18a::kPresentPosition, 2), g = rig.bus->read(id, ax18a::kGoalPosition, 2);
+    ASSERT_TRUE(a.ok() && g.ok());
+    EXPECT_NEAR(p1::word(a->params), p1::word(g->params), 2) << "servo " << int(id) << " still driving";
+    before.push_back(p1::word(a->params));
+  }
+  std::this_thread::sleep_for(300ms);
+  int k = 0;
+  for (std::uint8_t id : {1, 3, 4, 5})
+    EXPECT_NEAR(p1::word(rig.bus->read(id, ax18a::kPresentPosition, 2)->params), before[k++], 2) << int(id);
+  // the silent servo was told torque off (it took the command once it answered again)
+  rig.chain.setFault(2, ServoFault::kNone);
+  const auto torque = rig.bus->read(2, ax18a::kTorqueEnable, 1);
+  ASSERT_TRUE(torque.ok());
+  EXPECT_EQ(torque->params[0], 0) << "torque still on for the servo that stopped answering";
+}
+
+namespace {
+// A half-duplex adapter without echo cancellation: every byte sent comes back before the reply.
+class EchoingTransport final : public ByteTransport {
+ public:
+  explicit EchoingTransport(SimulatedServoChain& chain) : chain_(chain) {}
+  Status write(std::span<const std::uint8_t> bytes) override {
+    rx_.insert(rx_.end(), bytes.begin(), bytes.end());
+    const auto reply = chain_.receive(bytes);
+    rx_.insert(rx_.end(), reply.begin(), reply.end());
+    return {};
+  }
+  Result<std::size_t> read(std::span<std::uint8_t> buffer, std::chrono::microseconds) override {
+    const std::size_t n = std::min(buffer.size(), rx_.size());
+    std::copy_n(rx_.begin(), n, buffer.begin());
+    rx_.erase(rx_.begin(), rx_.begin() + static_cast<std::ptrdiff_t>(n));
+    return n;
+  }
+  void discardInput() override { rx_.clear(); }
+  std::string describe() const override { return "echoing adapter"; }
+
+ private:
+  SimulatedServoChain& chain_;
+  std::vector<std::uint8_t> rx_;
+};
+}  // namespace
+
+// Before: a 2-byte READ's echo (FF FF id 04 02 addr len) parsed as a status with error bit 2
+// and two parameters, and was taken as the reply. Now the echo is recognised and skipped.
+TEST(DynamixelBus, AnEchoingAdapterIsRecognisedAndItsEchoesSkipped) {
+  time::VirtualClock clock;
+  SimulatedServoChain chain(clock, rigIds(), 700);
+  DynamixelBus bus(std::make_unique<EchoingTransport>(chain), BusTiming{std::chrono::microseconds(1000), 1});
+  const auto pong = bus.ping(1);
+  ASSERT_TRUE(pong.ok()) << pong.error().message;
+  EXPECT_EQ(pong->error, 0);  // not the echo's instruction byte 0x01 read as "input voltage error"
+  const auto pos = bus.read(3, ax18a::kPresentPosition, 2);
+  ASSERT_TRUE(pos.ok()) << pos.error().message;
+  EXPECT_EQ(pos->error, 0);
+  EXPECT_EQ(p1::word(pos->params), 700);
+  EXPECT_EQ(bus.counters().echoes, 2u);
+  EXPECT_FALSE(bus.ping(9).ok());  // a silent ID: its echo is not an answer
+}
+
+// A servo's real status that equals the request byte for byte (PING answered with the
+// input-voltage error bit, 0x01) is still a reply on an adapter that does not echo.
+TEST(DynamixelBus, AReplyEqualToTheRequestIsNotMistakenForAnEcho) {
+  time::VirtualClock clock;
+  SimulatedServoChain chain(clock, rigIds(), 512);
+  class Voltage final : public ByteTransport {
+   public:
+    Status write(std::span<const std::uint8_t> bytes) override {
+      rx_ = p1::status(bytes[2], 0x01);
+      return {};
+    }
+    Result<std::size_t> read(std::span<std::uint8_t> b, std::chrono::microseconds) override {
+      const std::size_t n = std::min(b.size(), rx_.size());
+      std::copy_n(rx_.begin(), n, b.begin());
+      rx_.clear();
+      return n;
+    }
+    void discardInput() override {}
+    std::string describe() const override { return "low voltage"; }
+    p1::Bytes rx_;
+  };
+  DynamixelBus bus(std::make_unique<Voltage>(), BusTiming{std::chrono::microseconds(1000), 0});
+  const auto pong = bus.ping(4);
+  ASSERT_TRUE(pong.ok()) << pong.error().message;
+  EXPECT_EQ(pong->error, 0x01);
+}
+
+// Every serial operation has a deadline: a port whose other end takes nothing (a wedged
+// adapter, a pty nobody reads) ends a write in kTimeout instead of a hang.
+TEST(SerialPort, AWriteNobodyTakesEndsAtItsDeadline) {
+  const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(::grantpt(master), 0);
+  ASSERT_EQ(::unlockpt(master), 0);
+  auto port = SerialPort::open(::ptsname(master), 1000000);
+  ASSERT_TRUE(port.ok()) << port.error().message;
+  std::vector<std::uint8_t> lots(64 * 1024, 0x55);  // more than a pty buffers
+  const Status s = (*port)->write(lots);
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.error().code, ErrorCode::kTimeout) << s.error().message;
+  ::close(master);
 }

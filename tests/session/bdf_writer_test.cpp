@@ -29,6 +29,14 @@ std::string bytes(const fs::path& p, std::size_t at, std::size_t n) {
   return s;
 }
 
+BdfHeaderInfo dated() {  // EDFlib refuses a header without a valid start date
+  BdfHeaderInfo info;
+  info.start.tm_year = 126;
+  info.start.tm_mon = 11;
+  info.start.tm_mday = 16;
+  return info;
+}
+
 float signal(int c, std::int64_t s) { return static_cast<float>(50.0 * std::sin(0.01 * (c + 1) * s) + c); }
 
 std::unique_ptr<BdfWriter> writeFile(const fs::path& p, int seconds, int fs_hz = 250) {
@@ -158,4 +166,90 @@ TEST(BdfWriter, RepairCountsWholeRecordsAndCutsAPartialOne) {
 TEST(BdfWriter, TalEncoding) {
   EXPECT_EQ(encodeTal(1.5, 4, "LHIM"), std::string("+1.5\x15" "4\x14LHIM\x14\0", 13));
   EXPECT_EQ(encodeTal(0.001, 0, "a\x14" "b"), std::string("+0.001\x14" "a b\x14\0", 12));
+}
+
+// Issue 16: a normal end loses nothing. 2.6 s of samples are 3 records; the last is padded,
+// annotated where the real samples end, and durationS() (the sidecar's RecordingDuration) is 2.6.
+TEST(BdfWriter, CloseWritesTheLastPartialRecordPaddedAndSaysWhereItEnds) {
+  const fs::path p = tempFile("partial.bdf");
+  std::vector<BdfChannel> ch = {{"EEG C3"}, {"EEG Cz"}};
+  auto w = BdfWriter::create(p, ch, 250, dated());
+  ASSERT_TRUE(w.ok());
+  std::vector<float> block(2 * 650);
+  for (int s = 0; s < 650; ++s) block[2 * s] = block[2 * s + 1] = static_cast<float>(s);
+  ASSERT_TRUE((*w)->write(block.data(), 650).ok());
+  EXPECT_EQ((*w)->records(), 2);
+  ASSERT_TRUE((*w)->close().ok());
+  EXPECT_EQ((*w)->records(), 3);
+  EXPECT_DOUBLE_EQ((*w)->durationS(), 2.6);
+  EXPECT_EQ((*w)->paddedSamples(), 100u);
+  edf_hdr_struct hdr{};
+  ASSERT_EQ(edfopen_file_readonly(p.c_str(), &hdr, EDFLIB_READ_ALL_ANNOTATIONS), 0) << "EDFlib error " << hdr.filetype;
+  EXPECT_EQ(hdr.datarecords_in_file, 3);
+  std::vector<double> buf(750);
+  ASSERT_EQ(edfread_physical_samples(hdr.handle, 1, 750, buf.data()), 750);
+  EXPECT_NEAR(buf[649], 649.0, 1.0 / 32);  // the last real sample
+  EXPECT_NEAR(buf[650], 0.0, 1.0 / 32);    // padding
+  ASSERT_EQ(hdr.annotations_in_file, 1);
+  edf_annotation_struct a{};
+  ASSERT_EQ(edf_get_annotation(hdr.handle, 0, &a), 0);
+  EXPECT_EQ(a.onset, 26000000LL);
+  EXPECT_NE(std::string(a.annotation).find("recording ends"), std::string::npos);
+  edfclose_file(hdr.handle);
+  fs::remove(p);
+}
+
+// An annotation longer than one record's annotation signal (3 x 256 bytes) was never written,
+// and held every later one back. Now it is split into TALs of the same onset; all arrive.
+TEST(BdfWriter, AnAnnotationLongerThanARecordIsSplitAndNothingIsHeldBack) {
+  const fs::path p = tempFile("long.bdf");
+  std::vector<BdfChannel> ch = {{"EEG C3"}};
+  auto w = BdfWriter::create(p, ch, 100, dated());
+  ASSERT_TRUE(w.ok());
+  std::string text;
+  for (int i = 0; i < 300; ++i) text += static_cast<char>('a' + i % 26);
+  text += std::string(1800, 'x');
+  (*w)->annotate(0.25, 0, text);
+  (*w)->annotate(0.5, 0, "after");
+  std::vector<float> block(100, 1.0f);
+  for (int k = 0; k < 8; ++k) ASSERT_TRUE((*w)->write(block.data(), 100).ok());
+  EXPECT_EQ((*w)->pendingAnnotations(), 0u);
+  ASSERT_TRUE((*w)->close().ok());
+  edf_hdr_struct hdr{};
+  ASSERT_EQ(edfopen_file_readonly(p.c_str(), &hdr, EDFLIB_READ_ALL_ANNOTATIONS), 0) << "EDFlib error " << hdr.filetype;
+  // pieces of at most 500 bytes, so that EDFlib (512 characters an annotation) keeps each whole
+  std::string joined;
+  bool after = false;
+  for (long long i = 0; i < hdr.annotations_in_file; ++i) {
+    edf_annotation_struct a{};
+    ASSERT_EQ(edf_get_annotation(hdr.handle, static_cast<int>(i), &a), 0);
+    if (std::string(a.annotation) == "after") after = true;
+    else if (a.onset == 2500000LL) joined += a.annotation;
+  }
+  edfclose_file(hdr.handle);
+  EXPECT_EQ(joined, text);
+  EXPECT_TRUE(after);
+  fs::remove(p);
+}
+
+// NaN and infinities have no BDF code: written as the ends of the range (NaN the bottom), counted.
+TEST(BdfWriter, NonFiniteSamplesAreClippedAndCounted) {
+  const fs::path p = tempFile("nan.bdf");
+  std::vector<BdfChannel> ch = {{"EEG C3"}};
+  auto w = BdfWriter::create(p, ch, 4, dated());
+  ASSERT_TRUE(w.ok());
+  const float v[4] = {std::nanf(""), INFINITY, -INFINITY, 12.5f};
+  ASSERT_TRUE((*w)->write(v, 4).ok());
+  ASSERT_TRUE((*w)->close().ok());
+  EXPECT_EQ((*w)->nonFiniteSamples(), 3);
+  edf_hdr_struct hdr{};
+  ASSERT_EQ(edfopen_file_readonly(p.c_str(), &hdr, EDFLIB_DO_NOT_READ_ANNOTATIONS), 0);
+  int d[4];
+  ASSERT_EQ(edfread_digital_samples(hdr.handle, 0, 4, d), 4);
+  EXPECT_EQ(d[0], -8388608);
+  EXPECT_EQ(d[1], 8388607);
+  EXPECT_EQ(d[2], -8388608);
+  EXPECT_NEAR(d[3], 400, 1);  // 12.5 µV in 1/32 µV steps
+  edfclose_file(hdr.handle);
+  fs::remove(p);
 }

@@ -52,14 +52,14 @@ TEST(Recorder, BidsNamesAndDisplayedOnsets) {
   Recorder& r = **rec;
   EXPECT_EQ(r.files().eeg, root / "sub-07/ses-2/eeg/sub-07_ses-2_task-goalcued_run-3_eeg.bdf");
   r.onEvent({1, 0.0, 15.0, "baseline", "", 0});
+  r.onDisplayed(1, 0.016);
   r.onEvent({2, 15.0, 2.0, "cross", "", 1});
   r.onEvent({3, 17.0, 4.0, "stimulus", "LHIM", 1});
-  r.onDisplayed(1, 0.016);
   r.onDisplayed(3, 17.021);
   feed(r, 16.5);  // the cross was not reported within a second: written without
   r.onDisplayed(2, 15.5);  // too late: its row is on disk already
   feed(r, 2.0);
-  r.onFinished(18.0, false);
+  r.onFinished(19.0, false);  // a live source that lags: 18.5 s arrived of 19
   const std::string ev = slurp(r.files().events);
   EXPECT_EQ(ev,
             "onset\tduration\ttrial_type\tvalue\tsample\tdisplayed_onset\n"
@@ -67,9 +67,11 @@ TEST(Recorder, BidsNamesAndDisplayedOnsets) {
             "15\t2\tcross\tn/a\t1500\tn/a\n"
             "17\t4\tstimulus\tLHIM\t1700\t17.021\n");
   EXPECT_NE(slurp(r.files().channels).find("C3\tEEG\tuV\tgood\n"), std::string::npos);
-  EXPECT_NE(slurp(r.files().sidecar).find("\"RecordingDuration\": 18.0"), std::string::npos);
+  // nothing is lost at a normal end: the last half second is a 19th record, padded, and the
+  // sidecar states the real length
+  EXPECT_NE(slurp(r.files().sidecar).find("\"RecordingDuration\": 18.5"), std::string::npos);
   EXPECT_EQ(r.samplesWritten(), 1850);
-  EXPECT_EQ(fs::file_size(r.files().eeg), 256u * 5 + 18u * (3 * 100 + 256) * 3);  // 18 whole records
+  EXPECT_EQ(fs::file_size(r.files().eeg), 256u * 5 + 19u * (3 * 100 + 256) * 3);
   // the same run again is refused, the recording untouched
   auto again = Recorder::create(setup(root));
   ASSERT_FALSE(again.ok());
@@ -94,5 +96,25 @@ TEST(Recorder, ARowWithoutItsDisplayedOnsetWaitsAtMostOneSecond) {
   EXPECT_NE(slurp(r.files().events).find("0.5\t4\tstimulus\tRHIM\t50\tn/a\n0.6\t0\tdecision\tRHIM\t60\tn/a\n"),
             std::string::npos);
   r.onFinished(2.0, false);
+  fs::remove_all(root);
+}
+
+// Issue 16: with the EEG stalled, rows waiting for their displayed onset were held in memory
+// without end. They now follow the events: written once the events are kEegLag_s + 1 s ahead.
+TEST(Recorder, RowsWaitingForTheDisplayDoNotPileUpWhileTheEegStalls) {
+  const fs::path root = fs::temp_directory_path() / ("sabci_stall_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  auto rec = Recorder::create(setup(root));
+  ASSERT_TRUE(rec.ok()) << rec.error().message;
+  Recorder& r = **rec;
+  feed(r, 1.0);  // then the EEG stops
+  for (int t = 0; t < 20; ++t) r.onEvent({t + 1, 2.0 + 4.0 * t, 4.0, "stimulus", "LHIM", t + 1});
+  const std::string ev = slurp(r.files().events);  // before the end: on disk already
+  const auto rows = std::count(ev.begin(), ev.end(), '\n') - 1;
+  EXPECT_GE(rows, 18);  // all but those within 6 s of the last event (onset 78 s)
+  EXPECT_LE(rows, 19);
+  r.onFinished(80, false);
+  const std::string all = slurp(r.files().events);
+  EXPECT_EQ(std::count(all.begin(), all.end(), '\n') - 1, 20);
   fs::remove_all(root);
 }

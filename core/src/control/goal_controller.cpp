@@ -65,8 +65,15 @@ protocol::ActionReport GoalController::act(int trial, const std::string& decisio
   r.numbers["target_x_mm"] = target.robot_mm.x();
   r.numbers["target_y_mm"] = target.robot_mm.y();
 
+  // the plan starts where the arm really is; if that cannot be read, nothing is planned or sent
   auto start = arm_.readJoints();
-  const Eigen::Vector3d from = start ? arm_.model().effector(*start) : settings_.home_mm;
+  if (!start) {
+    r.ok = false;
+    r.error = "refused: the arm's joints cannot be read (" + start.error().message + ")";
+    log::warn("control", "trial ", trial, ": ", r.task, " ", r.error);
+    return done(r);
+  }
+  const Eigen::Vector3d from = arm_.model().effector(*start);
   auto plan = robot::planPickPlace(ik_, arm_, from, loc.disk.robot_mm, target.robot_mm, settings_);
   if (!plan) {
     r.ok = false;

@@ -47,6 +47,7 @@ protocol::ActionReport ProcessController::prepare() {
   if (!s) r.error = s.error().message;
   r.moved = s.ok();
   position_ = home_;
+  pose_known_ = s.ok();
   r.axis_before = r.axis_after = axisName(axis_);
   r.distance_before_mm = r.distance_after_mm = distance();
   r.end_s = clock_.nowSeconds();
@@ -63,6 +64,20 @@ protocol::ActionReport ProcessController::act(int trial, const std::string& deci
   if (decision == "LHIM" || decision == "RHIM") {
     rests_ = 0;
     const double sign = decision == "RHIM" ? 1.0 : -1.0;
+    if (!pose_known_) {  // after a fault: from the pose read back, or not at all
+      auto q = arm_.readJoints();
+      if (!q) {
+        r.ok = false;
+        r.task = "step refused";
+        r.error = "refused: the arm's joints cannot be read (" + q.error().message + ")";
+        r.axis_after = axisName(axis_);
+        r.distance_after_mm = distance();
+        r.end_s = clock_.nowSeconds();
+        return r;
+      }
+      position_ = arm_.model().effector(*q);
+      pose_known_ = true;
+    }
     Eigen::Vector3d goal = position_;
     goal[static_cast<int>(axis_)] += sign * step_;
     std::ostringstream task;
@@ -77,6 +92,8 @@ protocol::ActionReport ProcessController::act(int trial, const std::string& deci
       r.ok = false;
       r.error = s.error().message;
       log::info("control", "trial ", trial, ": ", r.task, " refused: ", r.error);
+      // after a fault (the arm held part-way) the next step starts from where it really is
+      if (s.error().code != ErrorCode::kRefused && s.error().code != ErrorCode::kUnreachable) pose_known_ = false;
     }
   } else if (decision == "REST") {
     if (++rests_ == 2) {

@@ -1,9 +1,11 @@
 #include "sabci/eeg/lsl_source.hpp"
 
 #include <cmath>
+#include <limits>
 
 #include "sabci/common/log.hpp"
 #include "sabci/eeg/montage.hpp"
+#include "sabci/lsl/limits.hpp"
 
 namespace sabci::eeg {
 
@@ -24,6 +26,9 @@ Result<std::unique_ptr<LslSource>> LslSource::open(const std::string& spec, doub
   s->info_.name = s->stream_.name;
   s->info_.type = s->stream_.type;
   s->info_.sampling_rate_hz = s->stream_.nominal_srate;
+  if (s->stream_.channel_count < 1 || s->stream_.channel_count > lsl::limits::kMaxChannels)
+    return makeError(ErrorCode::kBadInput, "LSL: " + spec + " states " + std::to_string(s->stream_.channel_count) +
+                                               " channels (1.." + std::to_string(lsl::limits::kMaxChannels) + ")");
   for (int k = 0; k < s->stream_.channel_count; ++k) {
     const auto uk = static_cast<std::size_t>(k);
     s->info_.labels.push_back(uk < s->stream_.channel_labels.size() && !s->stream_.channel_labels[uk].empty()
@@ -37,14 +42,11 @@ Status LslSource::start(time::Nanos now) {
   auto in = lsl::Inlet::open(stream_, config_);
   if (!in) return in.error();
   inlet_ = std::move(*in);
-  auto c = inlet_->timeCorrection();
-  correction_ = c ? *c : 0.0;
   lsl_at_start_ = lsl::lslClock();
   session_at_start_ = time::toSeconds(now);
-  next_correction_ = lsl_at_start_ + 10;
   next_index_ = 0;
   last_ts_ = -1;
-  last_values_.assign(info_.labels.size(), 0.0f);
+  incidents_.clear();
   return {};
 }
 
@@ -52,40 +54,57 @@ void LslSource::stop() {
   if (inlet_) inlet_->close();
 }
 
+std::vector<EegEvent> LslSource::takeIncidents() {
+  std::vector<EegEvent> out;
+  out.swap(incidents_);
+  return out;
+}
+
 Result<std::size_t> LslSource::read(time::Nanos /*now*/, EegChunk& out) {
   if (!inlet_) return makeError(ErrorCode::kRefused, "LSL source not started");
-  if (lsl::lslClock() > next_correction_) {
-    if (auto c = inlet_->timeCorrection(0.5); c) correction_ = *c;
-    next_correction_ = lsl::lslClock() + 10;
-  }
+  // the probe thread keeps the correction fresh; reading it never waits on the network
+  const double correction = inlet_->lastTimeCorrection();
   scratch_.clear();
   inlet_->pull(scratch_);
   const std::size_t nc = info_.labels.size();
-  const double period = 1.0 / info_.sampling_rate_hz;
+  const double rate = info_.sampling_rate_hz, period = 1.0 / rate;
   if (out.data.empty()) {
     out.first_index = next_index_;
     out.channels = nc;
   }
+  // However the peer's timestamps jump, the samples never run ahead of real time: at most
+  // (time since start + kSlack_s) x rate of them, gaps included.
+  const auto admitted = static_cast<std::int64_t>((lsl::lslClock() - lsl_at_start_ + kSlack_s) * rate);
   std::size_t added = 0;
-  for (const auto& s : scratch_) {
-    // a gap (the stream went away): zeros for the missing samples, up to 10 s
+  for (std::size_t i = 0; i < scratch_.size(); ++i) {
+    const auto& s = scratch_[i];
     if (last_ts_ >= 0) {
-      const auto missing = static_cast<std::int64_t>(std::llround((s.timestamp - last_ts_) / period)) - 1;
-      if (missing > 0) {
+      const double steps = std::round((s.timestamp - last_ts_) / period) - 1;
+      if (steps > 0) {
+        // a gap: the samples it lacks, so that what follows stays at its time, bounded by real time
+        const auto later = static_cast<std::int64_t>(scratch_.size() - i);
+        const std::int64_t room = std::max<std::int64_t>(0, admitted - next_index_ - later);
+        const std::int64_t missing = steps < 1e15 ? static_cast<std::int64_t>(steps) : std::numeric_limits<std::int64_t>::max();
+        const std::int64_t fill = std::min(missing, room);
         gaps_.observe(next_index_ + missing);
-        const auto fill = std::min<std::int64_t>(missing, static_cast<std::int64_t>(10 * info_.sampling_rate_hz));
+        if (out.data.empty()) out.first_time_s = s.timestamp + correction - lsl_at_start_ + session_at_start_ - fill * period;
         out.data.insert(out.data.end(), static_cast<std::size_t>(fill) * nc, 0.0f);
+        const double onset = session_at_start_ + static_cast<double>(next_index_) * period;
+        incidents_.push_back({onset, static_cast<double>(fill) * period, "eeg_gap", next_index_});
+        if (incidents_.size() > kMaxIncidents) incidents_.erase(incidents_.begin());
+        log::warn("lsl", info_.name, ": ", missing, " samples missing (", static_cast<double>(missing) * period,
+                  " s); ", fill, " recorded as a gap", fill < missing ? " (the rest would run ahead of real time)" : "");
         next_index_ += fill;
         added += static_cast<std::size_t>(fill);
-        log::warn("lsl", info_.name, ": ", missing, " samples missing (the stream was away)");
       } else {
         gaps_.observe(next_index_);
       }
     }
-    if (out.data.size() == static_cast<std::size_t>(added) * nc && added == 0)
-      out.first_time_s = s.timestamp + correction_ - lsl_at_start_ + session_at_start_;
-    for (std::size_t c = 0; c < nc; ++c)
-      out.data.push_back(c < s.values.size() ? static_cast<float>(s.values[c]) : 0.0f);
+    if (out.data.empty()) out.first_time_s = s.timestamp + correction - lsl_at_start_ + session_at_start_;
+    for (std::size_t c = 0; c < nc; ++c) {
+      const double v = c < s.values.size() ? s.values[c] : 0.0;
+      out.data.push_back(std::isfinite(v) ? static_cast<float>(v) : 0.0f);
+    }
     last_ts_ = s.timestamp;
     ++next_index_;
     ++added;

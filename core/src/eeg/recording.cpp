@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/parse_number.hpp"
 #include "sabci/eeg/montage.hpp"
 
 namespace sabci::eeg {
@@ -19,26 +20,62 @@ std::map<std::string, int> Recording::eventCounts() const {
   return c;
 }
 
-Result<Bci2000Header> readBci2000Header(const std::filesystem::path& file) {
+namespace {
+
+Result<std::string> readAll(const std::filesystem::path& file, std::size_t max_bytes = SIZE_MAX) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return makeError(ErrorCode::kIo, "cannot open " + file.string());
-  std::string first;
-  std::getline(in, first);
+  std::string data;
+  char buf[1 << 16];
+  while (data.size() < max_bytes && in.read(buf, sizeof buf).gcount() > 0)
+    data.append(buf, std::min(static_cast<std::size_t>(in.gcount()), max_bytes - data.size()));
+  return data;
+}
+
+int recordBytes(const Bci2000Header& h) {
+  const int bytes = h.data_format == "int32" || h.data_format == "float32" ? 4 : 2;
+  return h.source_ch * bytes + h.state_vector_len;
+}
+
+}  // namespace
+
+Result<Bci2000Header> parseBci2000Header(std::string_view bytes, const std::string& name) {
+  auto bad = [&](int line, const std::string& field, const std::string& problem) -> Error {
+    return {ErrorCode::kBadInput, name + ":" + std::to_string(line) + ": " + field + ": " + problem};
+  };
+  const auto eol = bytes.find('\n');
+  std::istringstream fl(std::string(bytes.substr(0, std::min<std::size_t>(eol, 4096))));
   Bci2000Header h;
-  std::istringstream fl(first);
   std::string key;
   while (fl >> key) {
     std::string value;
     fl >> value;
-    if (key == "HeaderLen=") h.header_len = std::stoi(value);
-    else if (key == "SourceCh=") h.source_ch = std::stoi(value);
-    else if (key == "StatevectorLen=") h.state_vector_len = std::stoi(value);
-    else if (key == "DataFormat=") h.data_format = value;
+    auto number = [&](int& out, long long lo, long long hi) -> bool {
+      const auto v = parse::integer(value, lo, hi);
+      if (v) out = static_cast<int>(*v);
+      return v.has_value();
+    };
+    if (key == "HeaderLen=" && !number(h.header_len, 1, kMaxBci2000HeaderBytes))
+      return bad(1, "HeaderLen", "'" + value + "' is not a length in 1.." + std::to_string(kMaxBci2000HeaderBytes));
+    if (key == "SourceCh=" && !number(h.source_ch, 1, kMaxBci2000Channels))
+      return bad(1, "SourceCh", "'" + value + "' is not a channel count in 1.." + std::to_string(kMaxBci2000Channels));
+    if (key == "StatevectorLen=" && !number(h.state_vector_len, 0, kMaxBci2000StateVector))
+      return bad(1, "StatevectorLen", "'" + value + "' is not a length in 0.." + std::to_string(kMaxBci2000StateVector));
+    if (key == "DataFormat=") {
+      if (value != "int16" && value != "int32" && value != "float32") return bad(1, "DataFormat", "'" + value + "' (int16, int32, float32)");
+      h.data_format = value;
+    }
   }
-  if (h.header_len <= 0 || h.source_ch <= 0) return makeError(ErrorCode::kBadInput, file.string() + ":1: not a BCI2000 file");
+  if (h.header_len <= 0 || h.source_ch <= 0) return makeError(ErrorCode::kBadInput, name + ":1: not a BCI2000 file");
+  if (static_cast<std::size_t>(h.header_len) > bytes.size())
+    return bad(1, "HeaderLen", std::to_string(h.header_len) + " is past the end of the file (" + std::to_string(bytes.size()) + " bytes)");
+  std::istringstream in(std::string(bytes.substr(0, static_cast<std::size_t>(h.header_len))));
   std::string line;
+  std::getline(in, line);
   bool in_states = false;
-  while (in.tellg() < h.header_len && std::getline(in, line)) {
+  int line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.rfind("[ State Vector Definition ]", 0) == 0) {
       in_states = true;
@@ -47,42 +84,57 @@ Result<Bci2000Header> readBci2000Header(const std::filesystem::path& file) {
     if (line.rfind("[", 0) == 0) in_states = false;
     if (in_states) {
       std::istringstream ls(line);
+      std::string n, length, value, byte, bit;
+      if (!(ls >> n >> length >> value >> byte >> bit)) continue;
       Bci2000Header::State s;
-      int value;
-      if (ls >> s.name >> s.length >> value >> s.byte >> s.bit) h.states.push_back(s);
+      s.name = n;
+      const auto len = parse::integer(length, 1, 32), by = parse::integer(byte, 0, kMaxBci2000StateVector),
+                 bi = parse::integer(bit, 0, 7);
+      if (!len || !by || !bi) return bad(line_no, "State Vector Definition: " + n, "length 1..32, byte and bit 0..7 expected");
+      s.length = static_cast<int>(*len);
+      s.byte = static_cast<int>(*by);
+      s.bit = static_cast<int>(*bi);
+      if (s.byte * 8 + s.bit + s.length > h.state_vector_len * 8)
+        return bad(line_no, "State Vector Definition: " + n,
+                   "bits " + std::to_string(s.byte * 8 + s.bit) + ".." + std::to_string(s.byte * 8 + s.bit + s.length - 1) +
+                       " lie outside the state vector of " + std::to_string(h.state_vector_len) + " bytes");
+      h.states.push_back(s);
     } else if (const auto at = line.find("ChannelNames="); at != std::string::npos) {
       std::istringstream ls(line.substr(at + 13));
-      int n = 0;
-      ls >> n;
-      for (int i = 0; i < n; ++i) {
-        std::string name;
-        if (ls >> name) h.channel_names.push_back(name);
-      }
+      std::string count;
+      ls >> count;
+      const auto n = parse::integer(count, 0, kMaxBci2000Channels);
+      if (!n) return bad(line_no, "ChannelNames", "'" + count.substr(0, 32) + "' is not a count in 0.." + std::to_string(kMaxBci2000Channels));
+      h.channel_names.clear();
+      std::string chan;
+      for (long long i = 0; i < *n && ls >> chan; ++i) h.channel_names.push_back(chan);
     }
   }
   return h;
 }
 
-Result<std::vector<std::uint32_t>> readBci2000State(const std::filesystem::path& file, const Bci2000Header& h,
-                                                    const std::string& name) {
+Result<Bci2000Header> readBci2000Header(const std::filesystem::path& file) {
+  auto data = readAll(file, static_cast<std::size_t>(kMaxBci2000HeaderBytes) + 4096);
+  if (!data) return data.error();
+  return parseBci2000Header(*data, file.string());
+}
+
+Result<std::vector<std::uint32_t>> bci2000State(std::string_view bytes, const Bci2000Header& h, const std::string& name) {
   const Bci2000Header::State* st = nullptr;
   for (const auto& s : h.states)
     if (s.name == name) st = &s;
   if (!st) return makeError(ErrorCode::kNotFound, "no state " + name);
-  const int bytes = h.data_format == "int32" || h.data_format == "float32" ? 4 : 2;
-  const std::size_t record = static_cast<std::size_t>(h.source_ch) * bytes + h.state_vector_len;
-  std::ifstream in(file, std::ios::binary);
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<std::size_t>(in.tellg());
-  const std::size_t n = (size - h.header_len) / record;
-  std::vector<char> buf(record);
+  const int record_i = recordBytes(h);
+  if (record_i <= 0 || h.header_len <= 0 || st->byte * 8 + st->bit + st->length > h.state_vector_len * 8 || st->length > 32)
+    return makeError(ErrorCode::kBadInput, "state " + name + " lies outside the state vector");
+  const auto record = static_cast<std::size_t>(record_i), header = static_cast<std::size_t>(h.header_len);
+  const std::size_t n = bytes.size() > header ? (bytes.size() - header) / record : 0;
   std::vector<std::uint32_t> out(n);
-  in.seekg(h.header_len);
+  const int first = st->byte * 8 + st->bit;
   for (std::size_t i = 0; i < n; ++i) {
-    in.read(buf.data(), static_cast<std::streamsize>(record));
-    const auto* sv = reinterpret_cast<const unsigned char*>(buf.data() + record - h.state_vector_len);
+    const auto* sv = reinterpret_cast<const unsigned char*>(bytes.data() + header + (i + 1) * record -
+                                                             static_cast<std::size_t>(h.state_vector_len));
     std::uint64_t bits = 0;  // little-endian bit order, from ByteLocation*8 + BitLocation
-    const int first = st->byte * 8 + st->bit;
     for (int b = 0; b < st->length; ++b) {
       const int pos = first + b;
       if ((sv[pos / 8] >> (pos % 8)) & 1) bits |= 1ull << b;
@@ -90,6 +142,13 @@ Result<std::vector<std::uint32_t>> readBci2000State(const std::filesystem::path&
     out[i] = static_cast<std::uint32_t>(bits);
   }
   return out;
+}
+
+Result<std::vector<std::uint32_t>> readBci2000State(const std::filesystem::path& file, const Bci2000Header& h,
+                                                    const std::string& name) {
+  auto data = readAll(file);
+  if (!data) return data.error();
+  return bci2000State(*data, h, name);
 }
 
 namespace {
@@ -128,11 +187,13 @@ std::string formatName(HDRTYPE* h) {
 }
 
 void addBci2000Events(Recording& r) {
-  const auto h = readBci2000Header(r.file);
+  auto data = readAll(r.file);
+  if (!data) return;
+  const auto h = parseBci2000Header(*data, r.file.string());
   if (!h) return;
-  const auto code = readBci2000State(r.file, *h, "StimulusCode");
+  const auto code = bci2000State(*data, *h, "StimulusCode");
   if (!code) return;
-  const auto type = readBci2000State(r.file, *h, "StimulusType");
+  const auto type = bci2000State(*data, *h, "StimulusType");
   const double fs = r.info.sampling_rate_hz;
   for (std::size_t i = 0; i < code->size(); ++i) {
     if ((*code)[i] == 0 || (i > 0 && (*code)[i - 1] == (*code)[i])) continue;  // an onset: 0 -> k (or k -> k')
@@ -154,6 +215,10 @@ void addBci2000Events(Recording& r) {
 Result<Recording> loadRecording(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) return makeError(ErrorCode::kIo, file.string() + ": no such file");
+  // A BCI2000 file's header is checked by our own parser before libbiosig sees it: a bad one is
+  // refused with the line and field at fault.
+  if (auto head = readAll(file, 64); head && head->find("HeaderLen=") != std::string::npos)
+    if (auto h = readBci2000Header(file); !h) return h.error();
   StdoutToStderr quiet;
   HDRTYPE* h = sopen(file.c_str(), "r", nullptr);
   if (h == nullptr || serror2(h)) {

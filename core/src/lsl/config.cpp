@@ -1,11 +1,14 @@
 #include "sabci/lsl/config.hpp"
 
+#include <arpa/inet.h>
+
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
-#include <stdexcept>
 
+#include "common/parse_number.hpp"
+#include "sabci/common/load_error.hpp"
 #include "text.hpp"
 
 namespace sabci::lsl {
@@ -16,24 +19,39 @@ double lslClock() { return std::chrono::duration<double>(std::chrono::steady_clo
 
 namespace {
 
-std::vector<std::string> parseSet(const std::string& v) {
-  std::vector<std::string> out;
+bool isIpv4(const std::string& a) {
+  in_addr x{};
+  return ::inet_pton(AF_INET, a.c_str(), &x) == 1;
+}
+
+// A liblsl set: "{a, b, c}" ("{}" is empty).
+bool parseSet(const std::string& v, std::vector<std::string>& out) {
   const std::string t = trim(v);
-  if (t.size() < 2 || t.front() != '{' || t.back() != '}') return out;
+  if (t.size() < 2 || t.front() != '{' || t.back() != '}') return false;
+  out.clear();
   std::stringstream ss(t.substr(1, t.size() - 2));
   std::string item;
   while (std::getline(ss, item, ','))
     if (!trim(item).empty()) out.push_back(trim(item));
+  return true;
+}
+
+std::vector<std::string> ipv4Only(const std::vector<std::string>& v) {
+  std::vector<std::string> out;
+  for (const auto& a : v)
+    if (isIpv4(a)) out.push_back(a);
   return out;
 }
 
 }  // namespace
 
-Config parseConfig(const std::string& text) {
+Config parseConfig(const std::string& text, const std::string& name) {
   Config c;
   std::stringstream in(text);
   std::string line, section;
+  int line_no = 0;
   while (std::getline(in, line)) {
+    ++line_no;
     line = trim(line);
     if (line.empty() || line[0] == ';' || line[0] == '#') continue;
     if (line.front() == '[' && line.back() == ']') {
@@ -43,30 +61,51 @@ Config parseConfig(const std::string& text) {
     const auto eq = line.find('=');
     if (eq == std::string::npos) continue;
     const std::string key = section + "." + trim(line.substr(0, eq)), value = trim(line.substr(eq + 1));
-    auto integer = [&](int& out) {
-      try {
-        out = std::stoi(value);
-      } catch (const std::exception&) {
-        throw std::runtime_error("lsl_api.cfg: " + key + ": '" + value + "' is not a number");
-      }
+    auto fail = [&](const std::string& problem) { throw LoadError(name, line_no, key, problem); };
+    auto integer = [&](int& out, long long lo, long long hi) {
+      const auto v = parse::integer(value, lo, hi);
+      if (!v) fail("'" + value + "' is not a number in " + std::to_string(lo) + ".." + std::to_string(hi));
+      out = static_cast<int>(*v);
+    };
+    auto set = [&](std::vector<std::string>& out) {
+      if (!parseSet(value, out)) fail("'" + value + "' is not a set {a, b, ...}");
     };
     if (key == "ports.MulticastPort")
-      integer(c.multicast_port);
+      integer(c.multicast_port, 1, 65535);
     else if (key == "ports.BasePort")
-      integer(c.base_port);
+      integer(c.base_port, 1, 65535);
     else if (key == "ports.PortRange")
-      integer(c.port_range);
+      integer(c.port_range, 1, 65535);
     else if (key == "multicast.ResolveScope") {
       if (value != "machine" && value != "link" && value != "site" && value != "organization" && value != "global")
-        throw std::runtime_error("lsl_api.cfg: multicast.ResolveScope: '" + value + "' is not a scope");
+        fail("'" + value + "' is not a scope (machine, link, site, organization, global)");
       c.scope = value;
-    } else if (key == "lab.KnownPeers")
-      c.known_peers = parseSet(value);
+    } else if (key == "multicast.ListenAddress") {
+      if (!value.empty() && !isIpv4(value)) fail("'" + value + "' is not an IPv4 address");
+      c.listen_address = value;
+    } else if (key == "multicast.MachineAddresses")
+      set(c.machine_addresses);
+    else if (key == "multicast.LinkAddresses")
+      set(c.link_addresses);
+    else if (key == "multicast.SiteAddresses")
+      set(c.site_addresses);
+    else if (key == "multicast.OrganizationAddresses")
+      set(c.organization_addresses);
+    else if (key == "multicast.GlobalAddresses")
+      set(c.global_addresses);
+    else if (key == "multicast.AddressesOverride")
+      set(c.addresses_override);
+    else if (key == "multicast.TTLOverride")
+      integer(c.ttl_override, -1, 255);
+    else if (key == "lab.KnownPeers")
+      set(c.known_peers);
     else if (key == "lab.SessionID")
       c.session_id = value;
   }
-  if (c.port_range < 1 || c.base_port < 1 || c.base_port + c.port_range > 65536)
-    throw std::runtime_error("lsl_api.cfg: ports out of range");
+  if (static_cast<long long>(c.base_port) + c.port_range > 65536)
+    throw LoadError(name, 0, "ports.PortRange",
+                    "BasePort " + std::to_string(c.base_port) + " + PortRange " + std::to_string(c.port_range) +
+                        " goes past port 65535");
   return c;
 }
 
@@ -81,11 +120,39 @@ Config loadConfig() {
     if (!in) continue;
     std::stringstream s;
     s << in.rdbuf();
-    Config c = parseConfig(s.str());
+    Config c = parseConfig(s.str(), p.string());
     c.file = p;
     return c;
   }
   return Config{};
+}
+
+std::vector<std::string> Config::scopeAddresses() const {
+  if (machineOnly()) return {};
+  if (!addresses_override.empty()) return ipv4Only(addresses_override);
+  std::vector<std::string> out = ipv4Only(machine_addresses);
+  auto add = [&](const std::vector<std::string>& v) {
+    for (const auto& a : ipv4Only(v)) out.push_back(a);
+  };
+  add(link_addresses);
+  if (scope != "link") add(site_addresses);
+  if (scope == "organization" || scope == "global") add(organization_addresses);
+  if (scope == "global") add(global_addresses);
+  return out;
+}
+
+std::string Config::bindAddress() const {
+  if (machineOnly()) return "127.0.0.1";
+  return listen_address.empty() ? "0.0.0.0" : listen_address;
+}
+
+int Config::multicastTtl() const {
+  if (ttl_override >= 0) return ttl_override;
+  if (scope == "machine") return 0;
+  if (scope == "link") return 1;
+  if (scope == "site") return 24;
+  if (scope == "organization") return 32;
+  return 255;
 }
 
 std::vector<std::pair<std::string, int>> Config::queryTargets() const {
@@ -93,12 +160,7 @@ std::vector<std::pair<std::string, int>> Config::queryTargets() const {
   // this machine: the multicast port and each outlet's unicast service port
   t.emplace_back("127.0.0.1", multicast_port);
   for (int p = base_port; p < base_port + port_range; ++p) t.emplace_back("127.0.0.1", p);
-  if (scope != "machine") {
-    t.emplace_back("255.255.255.255", multicast_port);
-    t.emplace_back("224.0.0.1", multicast_port);
-    t.emplace_back("224.0.0.183", multicast_port);
-    if (scope != "link") t.emplace_back("239.255.172.215", multicast_port);
-  }
+  for (const auto& a : scopeAddresses()) t.emplace_back(a, multicast_port);
   for (const auto& peer : known_peers)
     for (int p = base_port; p < base_port + port_range; ++p) t.emplace_back(peer, p);
   return t;

@@ -7,7 +7,9 @@
 #include <random>
 #include <sstream>
 
+#include "common/parse_number.hpp"
 #include "net.hpp"
+#include "sabci/lsl/limits.hpp"
 #include "sabci/common/log.hpp"
 #include "text.hpp"
 
@@ -39,11 +41,15 @@ std::string queryFor(const std::string& spec) {
 std::vector<StreamInfo> resolve(const std::string& query, double timeout_s, const Config& config,
                                 std::size_t stop_after) {
   std::vector<StreamInfo> found;
-  net::Fd sock(::socket(AF_INET, SOCK_DGRAM, 0));
+  net::Fd sock(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0));
   if (!sock.ok()) return found;
   const int one = 1;
-  if (!config.machineOnly()) ::setsockopt(sock.get(), SOL_SOCKET, SO_BROADCAST, &one, sizeof one);
-  sockaddr_in me = net::address(config.machineOnly() ? "127.0.0.1" : "0.0.0.0", 0);
+  const auto targets = config.queryTargets();
+  for (const auto& [host, port] : targets)  // broadcast only when the scope's addresses include it
+    if (host == "255.255.255.255") ::setsockopt(sock.get(), SOL_SOCKET, SO_BROADCAST, &one, sizeof one);
+  const int ttl = config.multicastTtl();
+  ::setsockopt(sock.get(), IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl);
+  sockaddr_in me = net::address(config.bindAddress(), 0);
   if (::bind(sock.get(), reinterpret_cast<sockaddr*>(&me), sizeof me) != 0) return found;
   const int return_port = net::portOf(sock.get());
   std::mt19937_64 g(static_cast<std::uint64_t>(lslClock() * 1e6));
@@ -55,7 +61,7 @@ std::vector<StreamInfo> resolve(const std::string& query, double timeout_s, cons
   double next_wave = 0;
   while (lslClock() < end) {
     if (lslClock() >= next_wave) {  // repeat the query every 0.5 s (UDP may drop it)
-      for (const auto& [host, port] : config.queryTargets()) {
+      for (const auto& [host, port] : targets) {
         sockaddr_in to = net::address(host, port);
         ::sendto(sock.get(), msg.data(), msg.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
       }
@@ -78,6 +84,7 @@ std::vector<StreamInfo> resolve(const std::string& query, double timeout_s, cons
     info->from_address = net::hostOf(from);
     by_uid[info->uid] = *info;
     if (stop_after && by_uid.size() >= stop_after) break;
+    if (by_uid.size() >= 1024) break;  // however many hosts answer
   }
   for (auto& [uid, info] : by_uid) found.push_back(info);
   return found;
@@ -94,6 +101,9 @@ Result<StreamInfo> fetchFullInfo(const StreamInfo& info, double timeout_s) {
   std::string xml;
   const double end = lslClock() + timeout_s;
   while (lslClock() < end && xml.find("</info>") == std::string::npos) {
+    if (xml.size() > limits::kMaxHeaderBytes)
+      return makeError(ErrorCode::kProtocol, "LSL: " + info.name + ": full header longer than " +
+                                                 std::to_string(limits::kMaxHeaderBytes) + " bytes");
     if (!net::readable(fd.get(), 100)) continue;
     char buf[8192];
     const ssize_t n = ::recv(fd.get(), buf, sizeof buf, 0);
@@ -111,24 +121,57 @@ Result<std::unique_ptr<Inlet>> Inlet::open(const StreamInfo& info, const Config&
   in->config_ = config;
   in->info_ = info;
   in->max_buffered_ = max_buffered;
+  if (info.channel_count < 0 || info.channel_count > limits::kMaxChannels)
+    return makeError(ErrorCode::kBadInput, "LSL: " + info.name + " states " + std::to_string(info.channel_count) +
+                                               " channels (at most " + std::to_string(limits::kMaxChannels) + ")");
   if (auto s = in->connect(info); !s) return s.error();
   in->thread_ = std::thread([p = in.get()] { p->run(); });
+  in->probe_thread_ = std::thread([p = in.get()] { p->probeLoop(); });
   return in;
 }
 
 Inlet::~Inlet() { close(); }
 
 void Inlet::close() {
-  stop_ = true;
+  {
+    std::lock_guard lock(probe_mutex_);
+    stop_ = true;
+  }
+  probe_wake_.notify_all();
   if (thread_.joinable()) thread_.join();
+  if (probe_thread_.joinable()) probe_thread_.join();
   if (fd_ >= 0) ::close(fd_), fd_ = -1;
+}
+
+StreamInfo Inlet::info() const {
+  std::lock_guard lock(info_mutex_);
+  return info_;
+}
+
+void Inlet::probeLoop() {
+  for (;;) {
+    {
+      std::unique_lock lock(probe_mutex_);
+      if (stop_.load()) return;
+    }
+    if (connected_.load()) {
+      if (auto c = timeCorrection(1.0); c) {
+        correction_ = *c;
+        correction_known_ = true;
+      }
+    }
+    std::unique_lock lock(probe_mutex_);
+    probe_wake_.wait_for(lock, std::chrono::duration<double>(correction_known_ ? kProbeInterval_s : 0.5),
+                         [&] { return stop_.load(); });
+    if (stop_.load()) return;
+  }
 }
 
 Status Inlet::connect(const StreamInfo& target) {
   const std::string host = !target.from_address.empty() ? target.from_address
                            : !target.v4address.empty()  ? target.v4address
                                                         : "127.0.0.1";
-  net::Fd fd(::socket(AF_INET, SOCK_STREAM, 0));
+  net::Fd fd(::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0));
   sockaddr_in a = net::address(host, target.v4data_port);
   if (!fd.ok() || ::connect(fd.get(), reinterpret_cast<sockaddr*>(&a), sizeof a) != 0)
     return makeError(ErrorCode::kIo, "LSL: cannot connect to " + target.name + " at " + host + ":" +
@@ -153,6 +196,9 @@ Status Inlet::connect(const StreamInfo& target) {
     const ssize_t n = ::recv(fd.get(), tmp, sizeof tmp, 0);
     if (n <= 0) return makeError(ErrorCode::kIo, "LSL: " + target.name + " closed the feed during the handshake");
     buf.append(tmp, static_cast<std::size_t>(n));
+    if (buf.size() > limits::kMaxHandshakeBytes && buf.find("\r\n\r\n") == std::string::npos)
+      return makeError(ErrorCode::kProtocol, "LSL: " + target.name + ": handshake reply longer than " +
+                                                 std::to_string(limits::kMaxHandshakeBytes) + " bytes");
   }
   const auto head_end = buf.find("\r\n\r\n");
   std::istringstream head(buf.substr(0, head_end));
@@ -167,9 +213,19 @@ Status Inlet::connect(const StreamInfo& target) {
     const auto colon = line.find(':');
     if (colon == std::string::npos) continue;
     const std::string k = trim(line.substr(0, colon)), v = trim(line.substr(colon + 1));
-    if (k == "Byte-Order") byte_order = std::stoi(v);
-    if (k == "Data-Protocol-Version") version = std::stoi(v);
+    auto number = [&](int& out, const char* what) -> Status {
+      const auto n = parse::integer(v, 0, 100000);
+      if (!n) return makeError(ErrorCode::kProtocol, "LSL: " + target.name + ": bad " + what + " '" + v.substr(0, 32) + "'");
+      out = static_cast<int>(*n);
+      return {};
+    };
+    if (k == "Byte-Order")
+      if (auto st = number(byte_order, "Byte-Order"); !st) return st;
+    if (k == "Data-Protocol-Version")
+      if (auto st = number(version, "Data-Protocol-Version"); !st) return st;
   }
+  if (byte_order != 1234 && byte_order != 4321)
+    return makeError(ErrorCode::kProtocol, "LSL: " + target.name + ": Byte-Order " + std::to_string(byte_order));
   if (version < 110) return makeError(ErrorCode::kProtocol, "LSL: " + target.name + " offers only the 1.00 feed");
   reverse_ = byte_order != 1234;
   std::vector<std::uint8_t> data(buf.begin() + static_cast<std::ptrdiff_t>(head_end + 4), buf.end());
@@ -191,6 +247,9 @@ Status Inlet::connect(const StreamInfo& target) {
       const ssize_t k = ::recv(fd.get(), tmp, sizeof tmp, 0);
       if (k <= 0) return makeError(ErrorCode::kIo, "LSL: feed closed before the test patterns");
       data.insert(data.end(), tmp, tmp + k);
+      if (data.size() > limits::kMaxSampleBytes)
+        return makeError(ErrorCode::kProtocol, "LSL: " + target.name + ": a test-pattern sample longer than " +
+                                                   std::to_string(limits::kMaxSampleBytes) + " bytes");
     }
     if (!(got == testPattern(target.format, n, offset)))
       return makeError(ErrorCode::kProtocol, "LSL: " + target.name + ": the test-pattern sample " +
@@ -199,13 +258,27 @@ Status Inlet::connect(const StreamInfo& target) {
   if (fd_ >= 0) ::close(fd_);
   fd_ = fd.release();
   pending_ = std::move(data);
-  info_ = target;
+  {
+    std::lock_guard lock(info_mutex_);
+    info_ = target;
+  }
   connected_ = true;
   return {};
 }
 
 void Inlet::run() {
-  const auto n = static_cast<std::size_t>(info_.channel_count);
+  // nothing a peer sends may end the process: whatever escapes ends this stream, logged
+  try {
+    readLoop();
+  } catch (const std::exception& e) {
+    log::error("lsl", "inlet reader stopped: ", e.what());
+    connected_ = false;
+  }
+}
+
+void Inlet::readLoop() {
+  const StreamInfo first = info();
+  const auto n = static_cast<std::size_t>(first.channel_count);
   std::vector<std::uint8_t> tmp(1 << 16);
   double last_timestamp = -1;
   while (!stop_.load()) {
@@ -213,12 +286,14 @@ void Inlet::run() {
       if (fd_ >= 0) ::close(fd_), fd_ = -1;
       pending_.clear();
       // recovery: the same stream (name and source id), possibly a new instance
-      std::string q = "name='" + info_.name + "'";
-      if (!info_.source_id.empty()) q += " and source_id='" + info_.source_id + "'";
+      std::string q = "name='" + first.name + "'";
+      if (!first.source_id.empty()) q += " and source_id='" + first.source_id + "'";
       auto found = resolve(q, 0.5, config_, 1);
-      if (!found.empty() && connect(found.front())) {
+      // the same stream again: its shape must not change under the samples already read
+      if (!found.empty() && found.front().channel_count == first.channel_count &&
+          found.front().format == first.format && connect(found.front())) {
         ++reconnects_;
-        log::info("lsl", "stream ", info_.name, " is back");
+        log::info("lsl", "stream ", first.name, " is back");
       }
       continue;
     }
@@ -227,16 +302,18 @@ void Inlet::run() {
     std::size_t at = 0;
     std::vector<Sample> got;
     for (;;) {
-      auto used = decodeSample(info_.format, n, std::span<const std::uint8_t>(pending_).subspan(at), s, reverse_);
+      auto used = decodeSample(first.format, n, std::span<const std::uint8_t>(pending_).subspan(at), s, reverse_);
       if (!used) {
-        log::warn("lsl", info_.name, ": ", used.error().message, "; reconnecting");
+        log::warn("lsl", first.name, ": ", used.error().message, "; reconnecting");
+        ++protocol_errors_;
         connected_ = false;
         break;
       }
       if (*used == 0) break;
       at += *used;
-      if (s.timestamp == kDeducedTimestamp && last_timestamp >= 0 && info_.nominal_srate > 0)
-        s.timestamp = last_timestamp + 1.0 / info_.nominal_srate;
+      if (!std::isfinite(s.timestamp)) s.timestamp = kDeducedTimestamp;  // a NaN/inf time is no time
+      if (s.timestamp == kDeducedTimestamp && last_timestamp >= 0 && first.nominal_srate > 0)
+        s.timestamp = last_timestamp + 1.0 / first.nominal_srate;
       last_timestamp = s.timestamp;
       got.push_back(s);
     }
@@ -253,10 +330,16 @@ void Inlet::run() {
       arrived_.notify_all();
     }
     if (!connected_.load()) continue;
+    if (pending_.size() > limits::kMaxSampleBytes) {
+      log::warn("lsl", first.name, ": a sample longer than ", limits::kMaxSampleBytes, " bytes; reconnecting");
+      ++protocol_errors_;
+      connected_ = false;
+      continue;
+    }
     if (!net::readable(fd_, 100)) continue;
     const ssize_t k = ::recv(fd_, tmp.data(), tmp.size(), 0);
     if (k <= 0) {
-      log::warn("lsl", "stream ", info_.name, " went away; waiting for it to come back");
+      log::warn("lsl", "stream ", first.name, " went away; waiting for it to come back");
       ::close(fd_);
       fd_ = -1;
       pending_.clear();
@@ -284,12 +367,16 @@ bool Inlet::wait(double timeout_s) {
 }
 
 Result<double> Inlet::timeCorrection(double timeout_s) {
-  net::Fd sock(::socket(AF_INET, SOCK_DGRAM, 0));
-  sockaddr_in me = net::address(config_.machineOnly() ? "127.0.0.1" : "0.0.0.0", 0);
+  const StreamInfo target = info();
+  net::Fd sock(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0));
+  sockaddr_in me = net::address(config_.bindAddress(), 0);
   if (!sock.ok() || ::bind(sock.get(), reinterpret_cast<sockaddr*>(&me), sizeof me) != 0)
     return makeError(ErrorCode::kIo, "LSL: no UDP socket for time probes");
-  const std::string host = !info_.from_address.empty() ? info_.from_address : "127.0.0.1";
-  sockaddr_in to = net::address(host, info_.v4service_port);
+  const std::string host = !target.from_address.empty() ? target.from_address : "127.0.0.1";
+  sockaddr_in to = net::address(host, target.v4service_port);
+  // only the outlet's service socket may answer (connect() filters every other sender)
+  if (::connect(sock.get(), reinterpret_cast<sockaddr*>(&to), sizeof to) != 0)
+    return makeError(ErrorCode::kIo, "LSL: cannot reach " + target.name + "'s service port");
   double best_rtt = INFINITY, best_offset = 0;
   const double end = lslClock() + timeout_s;
   for (int probe = 0; probe < 8 && lslClock() < end; ++probe) {
@@ -298,7 +385,7 @@ Result<double> Inlet::timeCorrection(double timeout_s) {
     m.precision(16);
     m << "LSL:timedata\r\n" << probe << " " << t0 << "\r\n";
     const std::string msg = m.str();
-    ::sendto(sock.get(), msg.data(), msg.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
+    ::send(sock.get(), msg.data(), msg.size(), 0);
     while (lslClock() < end && net::readable(sock.get(), 64)) {
       char buf[512];
       const ssize_t n = ::recv(sock.get(), buf, sizeof buf - 1, 0);
@@ -307,14 +394,16 @@ Result<double> Inlet::timeCorrection(double timeout_s) {
       std::istringstream r(std::string(buf, static_cast<std::size_t>(n)));
       long long id = -1;
       double rt0 = 0, t1 = 0, t2 = 0;
-      if (!(r >> id >> rt0 >> t1 >> t2)) continue;
+      if (!(r >> id >> rt0 >> t1 >> t2) || !std::isfinite(rt0) || !std::isfinite(t1) || !std::isfinite(t2)) continue;
+      if (id != probe) continue;  // a late answer to an earlier probe
+      rt0 = t0;                   // our own send time, not the one echoed
       const double rtt = (t3 - rt0) - (t2 - t1);
       const double offset = ((t1 - rt0) + (t2 - t3)) / 2.0;  // remote minus local
       if (rtt < best_rtt) best_rtt = rtt, best_offset = offset;
       if (id == probe) break;
     }
   }
-  if (!std::isfinite(best_rtt)) return makeError(ErrorCode::kTimeout, "LSL: no time-probe reply from " + info_.name);
+  if (!std::isfinite(best_rtt)) return makeError(ErrorCode::kTimeout, "LSL: no time-probe reply from " + target.name);
   return -best_offset;
 }
 

@@ -3,7 +3,9 @@
 #include <random>
 #include <sstream>
 
+#include "common/parse_number.hpp"
 #include "net.hpp"
+#include "sabci/lsl/limits.hpp"
 #include "sabci/common/log.hpp"
 #include "sabci/lsl/portable_archive.hpp"
 #include "text.hpp"
@@ -18,8 +20,11 @@ struct Outlet::Session {
   std::condition_variable wake;
   std::deque<Sample> queue;
   std::size_t max = 1000;
-  bool closed = false;
-  bool wants_data = true;
+  bool closed = false;      // no more samples wanted (ended, dropped, or the outlet closes)
+  bool wants_data = false;  // a feed past its handshake
+  std::atomic<bool> finished{false};  // the thread has returned and may be joined
+  int fd = -1;
+  std::thread thread;
 };
 
 namespace {
@@ -73,9 +78,9 @@ bool readUntil(int fd, std::string& buf, const std::string& delim) {
 Result<std::unique_ptr<Outlet>> Outlet::open(StreamInfo info, Config config, double buffer_s) {
   std::unique_ptr<Outlet> o(new Outlet());
   o->config_ = config;
-  const std::string bind_host = config.machineOnly() ? "127.0.0.1" : "0.0.0.0";
+  const std::string bind_host = config.bindAddress();
   // the unicast UDP service socket and the TCP data server, each on a free port of the range
-  net::Fd udp(::socket(AF_INET, SOCK_DGRAM, 0)), tcp(::socket(AF_INET, SOCK_STREAM, 0));
+  net::Fd udp(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0)), tcp(::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0));
   if (!udp.ok() || !tcp.ok())
     return makeError(ErrorCode::kIo, std::string("LSL outlet: socket: ") + std::strerror(errno));
   const int one = 1;
@@ -83,23 +88,31 @@ Result<std::unique_ptr<Outlet>> Outlet::open(StreamInfo info, Config config, dou
   info.v4service_port = bindInRange(udp.get(), bind_host, config);
   info.v4data_port = bindInRange(tcp.get(), bind_host, config);
   if (info.v4service_port < 0 || info.v4data_port < 0)
-    return makeError(ErrorCode::kIo, "LSL outlet: no free port in " + std::to_string(config.base_port) + ".." +
+    return makeError(ErrorCode::kIo, "LSL outlet: no free port on " + bind_host + " in " +
+                                         std::to_string(config.base_port) + ".." +
                                          std::to_string(config.base_port + config.port_range - 1));
-  if (::listen(tcp.get(), 8) != 0) return makeError(ErrorCode::kIo, "LSL outlet: listen failed");
-  // discovery on the multicast port (shared with every other outlet of this host)
-  net::Fd mc(::socket(AF_INET, SOCK_DGRAM, 0));
+  if (::listen(tcp.get(), 16) != 0) return makeError(ErrorCode::kIo, "LSL outlet: listen failed");
+  // Discovery on the multicast port (shared with every other outlet of this host). Multicast and
+  // broadcast datagrams reach only a socket bound to the wildcard address, so outside machine
+  // scope it binds 0.0.0.0 but receives only the groups joined (IP_MULTICAST_ALL off).
+  net::Fd mc(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0));
   ::setsockopt(mc.get(), SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-  sockaddr_in ma = net::address(bind_host, config.multicast_port);
+  const std::string mc_host = config.machineOnly() ? "127.0.0.1" : "0.0.0.0";
+  sockaddr_in ma = net::address(mc_host, config.multicast_port);
+  std::string groups;
   if (::bind(mc.get(), reinterpret_cast<sockaddr*>(&ma), sizeof ma) != 0) {
     log::warn("lsl", "multicast port ", config.multicast_port,
               " not available: discovery through the service port only");
     mc.reset();
   } else if (!config.machineOnly()) {
-    for (const char* group : {"224.0.0.1", "224.0.0.183", "239.255.172.215"}) {
+    const int off = 0;
+    ::setsockopt(mc.get(), IPPROTO_IP, IP_MULTICAST_ALL, &off, sizeof off);
+    for (const auto& group : config.scopeAddresses()) {
       ip_mreq m{};
-      ::inet_pton(AF_INET, group, &m.imr_multiaddr);
-      m.imr_interface.s_addr = htonl(INADDR_ANY);
-      ::setsockopt(mc.get(), IPPROTO_IP, IP_ADD_MEMBERSHIP, &m, sizeof m);
+      if (::inet_pton(AF_INET, group.c_str(), &m.imr_multiaddr) != 1) continue;
+      if ((ntohl(m.imr_multiaddr.s_addr) >> 28) != 0xE) continue;  // broadcast needs no membership
+      m.imr_interface = net::address(bind_host, 0).sin_addr;      // ListenAddress's interface, or any
+      if (::setsockopt(mc.get(), IPPROTO_IP, IP_ADD_MEMBERSHIP, &m, sizeof m) == 0) groups += " " + group;
     }
   }
   info.uid = randomUid();
@@ -117,8 +130,10 @@ Result<std::unique_ptr<Outlet>> Outlet::open(StreamInfo info, Config config, dou
   o->udp_multicast_ = mc.release();
   o->udp_thread_ = std::thread([p = o.get()] { p->serveUdp(); });
   o->tcp_thread_ = std::thread([p = o.get()] { p->serveTcp(); });
-  log::info("lsl", "outlet ", info.name, " (", info.type, ", ", info.channel_count, " ch) on data port ",
-            info.v4data_port, ", service port ", info.v4service_port);
+  log::info("lsl", "outlet ", info.name, " (", info.type, ", ", info.channel_count, " ch, scope ", config.scope,
+            ") on ", bind_host, ": data port ", info.v4data_port, ", service port ", info.v4service_port,
+            o->udp_multicast_ >= 0 ? ", discovery on " + mc_host + ":" + std::to_string(config.multicast_port) : "",
+            groups.empty() ? std::string() : ", groups" + groups);
   return o;
 }
 
@@ -126,26 +141,30 @@ Outlet::~Outlet() { close(); }
 
 void Outlet::close() {
   if (stop_.exchange(true)) return;
-  {
-    std::lock_guard lock(mutex_);
-    for (auto& s : sessions_) {
-      std::lock_guard l(s->mutex);
-      s->closed = true;
-      s->wake.notify_all();
-    }
-  }
   if (tcp_ >= 0) ::shutdown(tcp_, SHUT_RDWR);
   if (udp_thread_.joinable()) udp_thread_.join();
   if (tcp_thread_.joinable()) tcp_thread_.join();
-  std::vector<std::thread> clients;
+  std::vector<std::shared_ptr<Session>> sessions;
   {
     std::lock_guard lock(mutex_);
-    clients.swap(client_threads_);
+    sessions.swap(sessions_);
   }
-  for (auto& t : clients)
-    if (t.joinable()) t.join();
+  for (auto& s : sessions) {
+    {
+      std::lock_guard l(s->mutex);
+      s->closed = true;
+      if (s->fd >= 0) ::shutdown(s->fd, SHUT_RDWR);  // a send in progress returns at once
+      s->wake.notify_all();
+    }
+    if (s->thread.joinable()) s->thread.join();
+  }
   for (int* fd : {&udp_service_, &udp_multicast_, &tcp_})
     if (*fd >= 0) ::close(*fd), *fd = -1;
+}
+
+Outlet::Counters Outlet::counters() const {
+  std::lock_guard lock(mutex_);
+  return counters_;
 }
 
 int Outlet::consumers() const {
@@ -164,7 +183,10 @@ void Outlet::push(Sample s) {
   for (auto& session : sessions_) {
     std::lock_guard l(session->mutex);
     if (session->closed || !session->wants_data) continue;
-    if (session->queue.size() >= session->max) session->queue.pop_front();  // the oldest goes, as in liblsl
+    if (session->queue.size() >= session->max) {  // the oldest goes, as in liblsl
+      session->queue.pop_front();
+      ++counters_.samples_dropped;
+    }
     session->queue.push_back(s);
     session->wake.notify_one();
   }
@@ -184,74 +206,150 @@ void Outlet::pushString(const std::string& marker, double timestamp) {
   push(std::move(s));
 }
 
+bool Outlet::replyAllowed(std::uint32_t address, double now) {
+  std::lock_guard lock(mutex_);
+  if (reply_budget_.size() > 4096) reply_budget_.clear();  // bounded however many senders there are
+  auto& [second, n] = reply_budget_[address];
+  if (now - second >= 1.0) second = now, n = 0;
+  if (n >= kRepliesPerSecond) {
+    ++counters_.rate_limited;
+    return false;
+  }
+  ++n;
+  return true;
+}
+
 void Outlet::serveUdp() {
   std::vector<pollfd> fds;
   for (int fd : {udp_service_, udp_multicast_})
     if (fd >= 0) fds.push_back({fd, POLLIN, 0});
-  char buf[65536];
+  std::vector<char> buf(65536);
+  auto bad = [&] {
+    std::lock_guard lock(mutex_);
+    ++counters_.bad_requests;
+  };
   while (!stop_.load()) {
     if (::poll(fds.data(), fds.size(), 100) <= 0) continue;
     for (const auto& p : fds) {
       if (!(p.revents & POLLIN)) continue;
       sockaddr_in from{};
       socklen_t len = sizeof from;
-      const ssize_t n = ::recvfrom(p.fd, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &len);
-      if (n <= 0) continue;
+      const ssize_t n = ::recvfrom(p.fd, buf.data(), buf.size(), 0, reinterpret_cast<sockaddr*>(&from), &len);
+      if (n <= 0 || len != sizeof from || from.sin_family != AF_INET || from.sin_port == 0) continue;
       const double t1 = lslClock();
-      std::istringstream req(std::string(buf, static_cast<std::size_t>(n)));
+      std::istringstream req(std::string(buf.data(), static_cast<std::size_t>(n)));
       std::string method;
       std::getline(req, method);
       method = trim(method);
       if (method == "LSL:shortinfo") {
-        std::string query;
+        std::string query, tail;
         std::getline(req, query);
-        int return_port = 0;
-        std::string query_id;
-        req >> return_port >> query_id;
-        if (return_port <= 0 || return_port > 65535 || !matchesQuery(info_, trim(query))) continue;
+        std::getline(req, tail);
+        std::istringstream t(tail);
+        std::string port_text, query_id;
+        t >> port_text >> query_id;
+        const auto return_port = parse::integer(port_text, 1, 65535);
+        if (!return_port || query_id.empty() || query_id.size() > 64) {
+          bad();
+          continue;
+        }
+        if (!matchesQuery(info_, trim(query))) continue;
+        if (!replyAllowed(from.sin_addr.s_addr, t1)) continue;
         const std::string reply = query_id + "\r\n" + shortinfo_;
-        sockaddr_in to = from;
-        to.sin_port = htons(static_cast<uint16_t>(return_port));
+        sockaddr_in to = from;  // the sender's own address; never another host
+        to.sin_port = htons(static_cast<uint16_t>(*return_port));
         ::sendto(p.fd, reply.data(), reply.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof to);
       } else if (method == "LSL:timedata" && p.fd == udp_service_) {
-        long long wave_id = 0;
-        double t0 = 0;
-        req >> wave_id >> t0;
+        std::string line;
+        std::getline(req, line);
+        std::istringstream t(line);
+        std::string id_text, t0_text;
+        t >> id_text >> t0_text;
+        const auto wave_id = parse::integer(id_text);
+        const auto t0 = parse::real(t0_text);
+        if (!wave_id || !t0) {
+          bad();
+          continue;
+        }
+        if (!replyAllowed(from.sin_addr.s_addr, t1)) continue;
         std::ostringstream reply;
         reply.precision(16);
-        reply << " " << wave_id << " " << t0 << " " << t1 << " " << lslClock();
+        reply << " " << *wave_id << " " << *t0 << " " << t1 << " " << lslClock();
         const std::string r = reply.str();
         ::sendto(p.fd, r.data(), r.size(), 0, reinterpret_cast<sockaddr*>(&from), len);
+      } else {
+        bad();
       }
     }
   }
 }
 
+void Outlet::reapFinished() {
+  std::vector<std::shared_ptr<Session>> done;
+  {
+    std::lock_guard lock(mutex_);
+    for (auto it = sessions_.begin(); it != sessions_.end();)
+      if ((*it)->finished.load()) {
+        done.push_back(*it);
+        it = sessions_.erase(it);
+      } else {
+        ++it;
+      }
+  }
+  for (auto& s : done)
+    if (s->thread.joinable()) s->thread.join();
+}
+
 void Outlet::serveTcp() {
   while (!stop_.load()) {
+    reapFinished();
     if (!net::readable(tcp_, 100)) continue;
-    const int fd = ::accept(tcp_, nullptr, nullptr);
+    const int fd = ::accept4(tcp_, nullptr, nullptr, SOCK_CLOEXEC);
     if (fd < 0) continue;
     const int one = 1;
     ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+    // a consumer that takes nothing for kSendTimeout ends its own send with EAGAIN
+    timeval tv{};
+    tv.tv_sec = limits::kSendTimeout.count() / 1000;
+    tv.tv_usec = (limits::kSendTimeout.count() % 1000) * 1000;
+    ::setsockopt(fd, SOL_SOCKET, SO_SNDTIMEO, &tv, sizeof tv);
     auto s = std::make_shared<Session>();
     s->max = max_buffered_;
+    s->fd = fd;
     std::lock_guard lock(mutex_);
-    // finished sessions go
-    std::erase_if(sessions_, [](const std::shared_ptr<Session>& x) {
-      std::lock_guard l(x->mutex);
-      return x->closed;
-    });
-    sessions_.push_back(s);
-    client_threads_.emplace_back([this, s, fd] { serveClient(s, fd); });
+    if (static_cast<int>(sessions_.size()) >= limits::kMaxConsumers) {
+      ++counters_.refused_connections;
+      ::close(fd);
+      continue;
+    }
+    try {
+      s->thread = std::thread([this, s] { serveClient(s); });
+    } catch (const std::system_error&) {
+      ++counters_.refused_connections;
+      ::close(fd);
+      continue;
+    }
+    sessions_.push_back(std::move(s));
   }
 }
 
-void Outlet::serveClient(std::shared_ptr<Session> s, int raw_fd) {
-  net::Fd fd(raw_fd);
+void Outlet::serveClient(std::shared_ptr<Session> s) {
+  net::Fd fd(s->fd);
   auto finish = [&] {
-    std::lock_guard l(s->mutex);
-    s->closed = true;
+    {
+      std::lock_guard l(s->mutex);
+      s->closed = true;
+      s->fd = -1;
+      fd.reset();
+    }
+    s->finished = true;
+  };
+  auto malformed = [&] {
+    {
+      std::lock_guard lock(mutex_);
+      ++counters_.bad_requests;
+    }
+    finish();
   };
   std::string buf;
   if (!readUntil(fd.get(), buf, "\r\n")) return finish();
@@ -272,23 +370,22 @@ void Outlet::serveClient(std::shared_ptr<Session> s, int raw_fd) {
   int max_buffered = -1;
   if (method == "LSL:streamfeed") {
     // the 1.00 feed: "<max buffered> <chunk granularity>" and then the portable archive
-    if (!readUntil(fd.get(), rest, "\r\n")) return finish();
+    if (!readUntil(fd.get(), rest, "\r\n")) return malformed();
     std::istringstream params(rest);
-    params >> max_buffered;
+    std::string first;
+    params >> first;
+    max_buffered = static_cast<int>(parse::integer(first, 0, INT32_MAX).value_or(-1));
     v100 = true;
   } else if (method.rfind("LSL:streamfeed/", 0) == 0) {
     // LSL:streamfeed/110 [UID] then header lines until an empty line
     std::istringstream line(method);
     std::string what, uid;
     line >> what >> uid;
-    int version = 0;
-    try {
-      version = std::stoi(what.substr(what.find('/') + 1));
-    } catch (const std::exception&) {
-      return finish();
-    }
+    const auto requested = parse::integer(what.substr(what.find('/') + 1), 0, 100000);
+    if (!requested) return malformed();
+    const int version = static_cast<int>(*requested);
     // the headers end with an empty line (right after the request line when there are none)
-    if (!readUntil(fd.get(), buf, "\r\n\r\n")) return finish();
+    if (!readUntil(fd.get(), buf, "\r\n\r\n")) return malformed();
     const auto first_eol = buf.find("\r\n"), blank = buf.find("\r\n\r\n");
     rest = blank > first_eol ? buf.substr(first_eol + 2, blank - first_eol) : std::string();
     auto status = [&](const std::string& text) {
@@ -307,19 +404,19 @@ void Outlet::serveClient(std::shared_ptr<Session> s, int raw_fd) {
       const std::string key = lower(trim(h.substr(0, colon)));
       std::string value = lower(trim(h.substr(colon + 1)));
       if (const auto semi = value.find(';'); semi != std::string::npos) value = trim(value.substr(0, semi));
-      try {
-        if (key == "native-byte-order")
-          byte_order = std::stoi(value);
-        else if (key == "supports-subnormals")
-          subnormals = value != "0" && value != "false";
-        else if (key == "value-size")
-          value_size = std::stoi(value);
-        else if (key == "max-buffer-length")
-          max_buffered = std::stoi(value);
-        else if (key == "protocol-version")
-          client_version = std::stoi(value);
-      } catch (const std::exception&) {
-      }
+      auto number = [&](int& target, long long lo, long long hi) {
+        if (const auto v = parse::integer(value, lo, hi)) target = static_cast<int>(*v);
+      };
+      if (key == "native-byte-order")
+        number(byte_order, 0, 9999);
+      else if (key == "supports-subnormals")
+        subnormals = value != "0" && value != "false";
+      else if (key == "value-size")
+        number(value_size, 0, 64);
+      else if (key == "max-buffer-length")
+        number(max_buffered, 0, INT32_MAX);
+      else if (key == "protocol-version")
+        number(client_version, 0, 100000);
     }
     // as liblsl: the lesser protocol, and 1.00 when the value sizes differ
     v100 = client_version < 110 ||
@@ -343,14 +440,13 @@ void Outlet::serveClient(std::shared_ptr<Session> s, int raw_fd) {
     encodeSample(info_.format, n, testPattern(info_.format, n, 4), out, reverse);
     encodeSample(info_.format, n, testPattern(info_.format, n, 2), out, reverse);
   }
-  if (!net::sendAll(fd.get(), out.data(), out.size())) return finish();
   {
+    // a consumer may ask for less buffering than the outlet keeps, never for more
     std::lock_guard l(s->mutex);
-    if (max_buffered == 0)
-      s->wants_data = false;
-    else if (max_buffered > 0)
-      s->max = static_cast<std::size_t>(max_buffered);
+    s->wants_data = max_buffered != 0;
+    if (max_buffered > 0) s->max = std::min(s->max, static_cast<std::size_t>(max_buffered));
   }
+  if (!net::sendAll(fd.get(), out.data(), out.size())) return finish();
   std::vector<Sample> batch;
   while (!stop_.load()) {
     {
@@ -375,7 +471,15 @@ void Outlet::serveClient(std::shared_ptr<Session> s, int raw_fd) {
       else
         encodeSample(info_.format, n, smp, out, reverse);
     }
-    if (!net::sendAll(fd.get(), out.data(), out.size())) break;
+    if (!net::sendAll(fd.get(), out.data(), out.size())) {
+      if (errno == EAGAIN || errno == EWOULDBLOCK) {  // stalled past kSendTimeout
+        std::lock_guard lock(mutex_);
+        ++counters_.dropped_consumers;
+        log::warn("lsl", info_.name, ": a consumer took no data for ",
+                  limits::kSendTimeout.count() / 1000.0, " s and was dropped");
+      }
+      break;
+    }
   }
   finish();
 }

@@ -1,5 +1,7 @@
 #include "sabci/lsl/sample_codec.hpp"
 
+#include "sabci/lsl/limits.hpp"
+
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -166,7 +168,7 @@ Result<std::size_t> decodeSample(ChannelFormat f, std::size_t channels, std::spa
           break;
       }
       at += lenbytes;
-      if (len > (1u << 26))
+      if (len > limits::kMaxStringBytes)
         return makeError(ErrorCode::kProtocol, "LSL sample: string of " + std::to_string(len) + " bytes");
       if (!have(len)) return std::size_t{0};
       out.strings.emplace_back(reinterpret_cast<const char*>(&in[at]), static_cast<std::size_t>(len));

@@ -1,8 +1,11 @@
 #include "sabci/lsl/stream_info.hpp"
 
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
+#include "common/parse_number.hpp"
+#include "sabci/lsl/limits.hpp"
 #include "text.hpp"
 
 namespace sabci::lsl {
@@ -38,19 +41,45 @@ std::string escape(const std::string& s) {
   return o;
 }
 
+// UTF-8 of a code point (XML character references may name any of them).
+void appendUtf8(std::string& o, unsigned long cp) {
+  if (cp < 0x80) {
+    o += static_cast<char>(cp);
+  } else if (cp < 0x800) {
+    o += static_cast<char>(0xC0 | (cp >> 6));
+    o += static_cast<char>(0x80 | (cp & 0x3F));
+  } else if (cp < 0x10000) {
+    o += static_cast<char>(0xE0 | (cp >> 12));
+    o += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    o += static_cast<char>(0x80 | (cp & 0x3F));
+  } else {
+    o += static_cast<char>(0xF0 | (cp >> 18));
+    o += static_cast<char>(0x80 | ((cp >> 12) & 0x3F));
+    o += static_cast<char>(0x80 | ((cp >> 6) & 0x3F));
+    o += static_cast<char>(0x80 | (cp & 0x3F));
+  }
+}
+
+// The five predefined entities and character references (&#65; &#x41;). Anything else, or a
+// reference that is not a valid code point (&#; &#99999999999; &#xD800;), stays as written.
 std::string unescape(const std::string& s) {
   std::string o;
+  o.reserve(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) {
     if (s[i] != '&') {
       o += s[i];
       continue;
     }
     const auto semi = s.find(';', i);
-    if (semi == std::string::npos) {
+    if (semi == std::string::npos || semi - i > 12) {
       o += s[i];
       continue;
     }
     const std::string ent = s.substr(i + 1, semi - i - 1);
+    std::optional<long long> cp;
+    if (ent.size() > 1 && ent[0] == '#')
+      cp = ent[1] == 'x' ? parse::integer(std::string_view(ent).substr(2), 1, 0x10FFFF, 16)
+                         : parse::integer(std::string_view(ent).substr(1), 1, 0x10FFFF, 10);
     if (ent == "amp")
       o += '&';
     else if (ent == "lt")
@@ -61,10 +90,12 @@ std::string unescape(const std::string& s) {
       o += '"';
     else if (ent == "apos")
       o += '\'';
-    else if (!ent.empty() && ent[0] == '#')
-      o += static_cast<char>(std::stoi(ent.substr(ent[1] == 'x' ? 2 : 1), nullptr, ent[1] == 'x' ? 16 : 10));
-    else
-      o += "&" + ent + ";";
+    else if (cp && (*cp < 0xD800 || *cp > 0xDFFF) && ent.find_first_of(" +-", 1) == std::string::npos)
+      appendUtf8(o, static_cast<unsigned long>(*cp));
+    else {
+      o += s[i];
+      continue;
+    }
     i = semi;
   }
   return o;
@@ -158,49 +189,66 @@ std::string toXml(const StreamInfo& i, bool with_desc) {
 }
 
 Result<StreamInfo> parseXml(const std::string& xml) {
+  auto bad = [](const std::string& what) -> Error { return {ErrorCode::kProtocol, "LSL header: " + what}; };
+  if (xml.size() > limits::kMaxHeaderBytes) return bad("longer than " + std::to_string(limits::kMaxHeaderBytes) + " bytes");
   StreamInfo i;
   std::string body;
-  if (!child(xml, "info", body)) return makeError(ErrorCode::kProtocol, "LSL header: no <info> element");
+  if (!child(xml, "info", body)) return bad("no <info> element");
   auto text = [&](const char* name, std::string& out) { return child(body, name, out); };
+  // a field that is present must be a number in range; an absent or empty one keeps its default
+  auto integer = [&](const char* name, int& out, long long lo, long long hi) -> bool {
+    std::string v;
+    if (!text(name, v) || parse::trimmed(v).empty()) return true;
+    const auto n = parse::integer(v, lo, hi);
+    if (n) out = static_cast<int>(*n);
+    return n.has_value();
+  };
+  auto real = [&](const char* name, double& out, double lo, double hi) -> bool {
+    std::string v;
+    if (!text(name, v) || parse::trimmed(v).empty()) return true;
+    const auto x = parse::real(v, lo, hi);
+    if (x) out = *x;
+    return x.has_value();
+  };
+  if (!text("name", i.name) || i.name.empty()) return bad("empty <name>");
+  text("type", i.type);
   std::string v;
-  try {
-    if (!text("name", i.name) || i.name.empty()) return makeError(ErrorCode::kProtocol, "LSL header: empty <name>");
-    text("type", i.type);
-    if (!text("channel_count", v)) return makeError(ErrorCode::kProtocol, "LSL header: no <channel_count>");
-    i.channel_count = std::stoi(v);
-    if (i.channel_count < 0) return makeError(ErrorCode::kProtocol, "LSL header: negative channel_count");
-    if (!text("channel_format", v)) return makeError(ErrorCode::kProtocol, "LSL header: no <channel_format>");
-    auto f = parseFormat(v);
-    if (!f) return f.error();
-    i.format = *f;
-    text("source_id", i.source_id);
-    if (text("nominal_srate", v)) i.nominal_srate = std::stod(v);
-    if (i.nominal_srate < 0) return makeError(ErrorCode::kProtocol, "LSL header: negative nominal_srate");
-    if (text("version", v)) i.version = static_cast<int>(std::stod(v) * 100 + 0.5);
-    if (text("created_at", v) && !v.empty()) i.created_at = std::stod(v);
-    if (!text("uid", i.uid) || i.uid.empty()) return makeError(ErrorCode::kProtocol, "LSL header: empty <uid>");
-    text("session_id", i.session_id);
-    text("hostname", i.hostname);
-    text("v4address", i.v4address);
-    if (text("v4data_port", v) && !v.empty()) i.v4data_port = std::stoi(v);
-    if (text("v4service_port", v) && !v.empty()) i.v4service_port = std::stoi(v);
-    text("v6address", i.v6address);
-    if (text("v6data_port", v) && !v.empty()) i.v6data_port = std::stoi(v);
-    if (text("v6service_port", v) && !v.empty()) i.v6service_port = std::stoi(v);
-  } catch (const std::exception& e) {
-    return makeError(ErrorCode::kProtocol, std::string("LSL header: bad number: ") + e.what());
-  }
-  for (int p : {i.v4data_port, i.v4service_port, i.v6data_port, i.v6service_port})
-    if (p < 0 || p > 65535) return makeError(ErrorCode::kProtocol, "LSL header: port out of range");
+  if (!text("channel_count", v)) return bad("no <channel_count>");
+  const auto count = parse::integer(v, 0, limits::kMaxChannels);
+  if (!count) return bad("<channel_count> '" + v.substr(0, 32) + "' is not a count in 0.." + std::to_string(limits::kMaxChannels));
+  i.channel_count = static_cast<int>(*count);
+  if (!text("channel_format", v)) return bad("no <channel_format>");
+  auto f = parseFormat(v);
+  if (!f) return f.error();
+  i.format = *f;
+  text("source_id", i.source_id);
+  if (!real("nominal_srate", i.nominal_srate, 0, limits::kMaxRateHz))
+    return bad("<nominal_srate> is not a rate in 0.." + std::to_string(static_cast<int>(limits::kMaxRateHz)) + " Hz");
+  double version = 1.10;
+  if (!real("version", version, 0, 100)) return bad("<version> is not a version number");
+  i.version = static_cast<int>(version * 100 + 0.5);
+  if (!real("created_at", i.created_at, -1e12, 1e12)) return bad("<created_at> is not a time");
+  if (!text("uid", i.uid) || i.uid.empty()) return bad("empty <uid>");
+  text("session_id", i.session_id);
+  text("hostname", i.hostname);
+  text("v4address", i.v4address);
+  text("v6address", i.v6address);
+  if (!integer("v4data_port", i.v4data_port, 0, 65535) || !integer("v4service_port", i.v4service_port, 0, 65535) ||
+      !integer("v6data_port", i.v6data_port, 0, 65535) || !integer("v6service_port", i.v6service_port, 0, 65535))
+    return bad("port out of range");
+  for (const std::string* field : {&i.name, &i.type, &i.source_id, &i.uid, &i.session_id, &i.hostname, &i.v4address,
+                                   &i.v6address})
+    if (field->size() > limits::kMaxFieldBytes) return bad("a field longer than " + std::to_string(limits::kMaxFieldBytes) + " bytes");
   std::string desc;
   if (child(body, "desc", desc)) {
     std::size_t at = 0;
-    std::string channel;
-    while ((at = desc.find("<channel>", at)) != std::string::npos) {
+    while ((at = desc.find("<channel>", at)) != std::string::npos &&
+           i.channel_labels.size() < static_cast<std::size_t>(i.channel_count)) {
       const auto end = desc.find("</channel>", at);
       if (end == std::string::npos) break;
       std::string label;
       child(desc.substr(at, end - at), "label", label);
+      if (label.size() > limits::kMaxFieldBytes) label.resize(limits::kMaxFieldBytes);
       i.channel_labels.push_back(label);
       at = end;
     }

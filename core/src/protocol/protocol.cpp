@@ -34,11 +34,14 @@ Protocol parseProtocol(const std::string& text, const std::string& name) {
   auto duration = [&](const YAML::Node& map, const char* key, const std::string& field, double fallback) {
     const double v = f.get<double>(map, key, field, fallback);
     if (!(v >= 0)) f.fail(map[key] ? map[key] : map, field, "must not be negative");
+    if (!(v <= kMaxDuration_s))
+      f.fail(map[key] ? map[key] : map, field, "must be at most " + std::to_string(static_cast<int>(kMaxDuration_s)) + " s");
     return v;
   };
   p.baseline_s = duration(r, "baseline_s", "baseline_s", p.baseline_s);
   p.runs_per_session = f.get<int>(r, "runs_per_session", "runs_per_session", 1);
-  if (p.runs_per_session < 1) f.fail(r["runs_per_session"], "runs_per_session", "must be at least 1");
+  if (p.runs_per_session < 1 || p.runs_per_session > kMaxRuns)
+    f.fail(r["runs_per_session"], "runs_per_session", "must be 1.." + std::to_string(kMaxRuns));
 
   const YAML::Node st = f.require(r, "stimuli", "stimuli");
   f.allowOnly(st, {"total", "classes", "order"}, "stimuli");
@@ -50,7 +53,10 @@ Protocol parseProtocol(const std::string& text, const std::string& name) {
       f.fail(kv.first, field, "unknown class (LHIM, RHIM, REST, IMAGINE)");
     const int n = f.as<int>(kv.second, field);
     if (n < 0) f.fail(kv.second, field, "must not be negative");
+    if (n > kMaxStimuli) f.fail(kv.second, field, "must be at most " + std::to_string(kMaxStimuli));
     p.classes.emplace_back(c, n);
+    if (p.stimulusCount() > kMaxStimuli)
+      f.fail(kv.second, field, "the classes add up to more than " + std::to_string(kMaxStimuli) + " stimuli");
   }
   if (p.stimulusCount() == 0) f.fail(cl, "stimuli.classes", "no stimuli");
   if (!p.cued() && p.classes.size() > 1) f.fail(cl, "stimuli.classes", "IMAGINE (uncued) cannot be mixed with cued classes");
@@ -80,7 +86,9 @@ Protocol parseProtocol(const std::string& text, const std::string& name) {
     } else {
       p.inter_stimulus_min_s = p.inter_stimulus_max_s = f.as<double>(isi, "inter_stimulus_s");
     }
-    if (p.inter_stimulus_min_s < 0) f.fail(isi, "inter_stimulus_s", "must not be negative");
+    if (!(p.inter_stimulus_min_s >= 0)) f.fail(isi, "inter_stimulus_s", "must not be negative");
+    if (!(p.inter_stimulus_max_s <= kMaxDuration_s))
+      f.fail(isi, "inter_stimulus_s", "must be at most " + std::to_string(static_cast<int>(kMaxDuration_s)) + " s");
     if (p.inter_stimulus_max_s < p.inter_stimulus_min_s) f.fail(isi, "inter_stimulus_s", "max is below min");
   }
   p.classify = f.get<bool>(r, "classify", "classify", false);
@@ -90,7 +98,9 @@ Protocol parseProtocol(const std::string& text, const std::string& name) {
     const YAML::Node n = r[key];
     if (!n) return std::nullopt;
     if (!n.IsSequence() || n.size() != 3) f.fail(n, key, "expected [x, y, z] mm");
-    return Eigen::Vector3d(f.as<double>(n[0], key), f.as<double>(n[1], key), f.as<double>(n[2], key));
+    const Eigen::Vector3d v(f.as<double>(n[0], key), f.as<double>(n[1], key), f.as<double>(n[2], key));
+    if (!v.allFinite() || v.cwiseAbs().maxCoeff() > 10000) f.fail(n, key, "expected finite coordinates within ±10 m");
+    return v;
   };
   p.home_mm = point("home_mm");
   p.target_mm = point("target_mm");

@@ -92,6 +92,8 @@ void SessionEngine::pump() {
     log::warn("session", "EEG: ", n.error().message);
     return;
   }
+  for (const auto& incident : eeg_.takeIncidents())  // a gap in the stream, with its length
+    record(incident.label, "", incident.duration_s, 0, incident.onset_s - t0_);
   if (*n == 0) return;
   samples_ += static_cast<std::int64_t>(*n);
   if (decoder_) decoder_->process(chunk_.data.data(), chunk_.samples());

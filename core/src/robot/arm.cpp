@@ -141,7 +141,34 @@ Status Arm::checkGoal(const ArmAngles& q, double wrist) const {
   return {};
 }
 
+namespace {
+bool isFault(ErrorCode c) {
+  return c == ErrorCode::kIo || c == ErrorCode::kTimeout || c == ErrorCode::kProtocol || c == ErrorCode::kDevice;
+}
+}  // namespace
+
+Status Arm::failSafe(Status s) {
+  if (s || !isFault(s.error().code) || stop_.load()) return s;  // refusals sent nothing; a stop holds already
+  ++faults_;
+  const int held = holdWhereItIs();
+  log::error("robot", s.error().message, ": arm held (", held, " of ", servos_.size(), " servos holding)");
+  notify({clock_.nowSeconds(), "hold (fault)", {}, {}});
+  const auto all = static_cast<int>(servos_.size());
+  return makeError(s.error().code, s.error().message + "; arm held" +
+                                       (held == all ? std::string()
+                                                    : " (" + std::to_string(held) + " of " + std::to_string(all) +
+                                                          " servos holding, the rest torque off)"));
+}
+
 Status Arm::moveJoints(const ArmAngles& q, double wrist, double speed_dps) {
+  return failSafe(moveJointsOnce(q, wrist, speed_dps));
+}
+
+Status Arm::gripper(bool close) { return failSafe(gripperOnce(close)); }
+
+Status Arm::waitUntilReached(time::Nanos timeout, int tolerance) { return failSafe(waitOnce(timeout, tolerance)); }
+
+Status Arm::moveJointsOnce(const ArmAngles& q, double wrist, double speed_dps) {
   if (stop_.load()) return makeError(ErrorCode::kRefused, "emergency stop engaged");
   if (Status ok = checkGoal(q, wrist); !ok) return ok;
   if (speed_dps <= 0) speed_dps = settings_.speed_dps;
@@ -191,7 +218,7 @@ Status Arm::moveTo(const Eigen::Vector3d& target, double speed_dps) {
 
 Status Arm::home(double speed_dps) { return moveTo(homeMm(), speed_dps); }
 
-Status Arm::gripper(bool close) {
+Status Arm::gripperOnce(bool close) {
   if (stop_.load()) return makeError(ErrorCode::kRefused, "emergency stop engaged");
   const rig::Servo* s = model_.gripperJoint().empty() ? nullptr : servo(model_.gripperJoint());
   if (!s) return makeError(ErrorCode::kBadInput, "the arm has no gripper servo");
@@ -208,7 +235,7 @@ Status Arm::gripper(bool close) {
   return {};
 }
 
-Status Arm::waitUntilReached(time::Nanos timeout, int tolerance) {
+Status Arm::waitOnce(time::Nanos timeout, int tolerance) {
   if (timeout <= time::Nanos::zero()) timeout = settings_.move_timeout;
   if (tolerance <= 0) tolerance = settings_.tolerance_ticks;
   const time::Nanos deadline = clock_.now() + timeout;
@@ -251,9 +278,7 @@ Status Arm::recover() {
   return {};
 }
 
-void Arm::emergencyStop() {
-  stop_.store(true);
-  clock_.interrupt();  // end a wait at once
+int Arm::holdWhereItIs() {
   std::vector<p1::SyncEntry> hold;
   for (const auto& s : servos_) {
     auto r = bus_.read(u8(s.id), ax18a::kPresentPosition, 2);
@@ -264,8 +289,17 @@ void Arm::emergencyStop() {
       (void)bus_.write(u8(s.id), ax18a::kTorqueEnable, std::span(&off, 1));
     }
   }
-  (void)bus_.syncWrite(ax18a::kGoalPosition, 2, hold);
-  log::warn("robot", "EMERGENCY STOP: ", hold.size(), " servos held in place");
+  if (!hold.empty()) (void)bus_.syncWrite(ax18a::kGoalPosition, 2, hold);
+  goals_.clear();
+  for (const auto& h : hold) goals_.emplace_back(h.id, p1::word(h.data));
+  return static_cast<int>(hold.size());
+}
+
+void Arm::emergencyStop() {
+  stop_.store(true);
+  clock_.interrupt();  // end a wait at once
+  const int held = holdWhereItIs();
+  log::warn("robot", "EMERGENCY STOP: ", held, " servos held in place");
   notify({clock_.nowSeconds(), "emergency stop", {}, {}});
 }
 

@@ -21,7 +21,7 @@ Result<ServoReply> DynamixelBus::transact(std::uint8_t id, const p1::Bytes& pack
     if (Status s = transport_->write(packet); !s) return s.error();
     const auto deadline = Clock::now() + timing_.reply_timeout;
     const auto checksum_before = parser_.checksumErrors();
-    bool got = false;
+    bool got = false, candidate = false;  // candidate: a packet equal to the request (echo or reply)
     ServoReply reply;
     while (!got) {
       const auto now = Clock::now();
@@ -32,12 +32,26 @@ Result<ServoReply> DynamixelBus::transact(std::uint8_t id, const p1::Bytes& pack
       if (*n == 0) break;  // timeout (a loopback transport answers at once or never)
       parser_.feed(std::span(buf.data(), *n));
       while (auto pkt = parser_.next()) {
-        if (pkt->id != id) continue;  // an echo or another servo's late reply
+        if (pkt->id != id) continue;  // another servo's late reply
+        const bool same = packet.size() >= 6 && pkt->code == packet[4] &&
+                          pkt->params == p1::Bytes(packet.begin() + 5, packet.end() - 1);
+        if (same && !candidate && echo_ != Echo::kNo) {  // our own packet back
+          ++counters_.echoes;
+          candidate = true;
+          reply.error = pkt->code;
+          reply.params = std::move(pkt->params);
+          continue;
+        }
+        if (echo_ == Echo::kUnknown) echo_ = candidate ? Echo::kYes : Echo::kNo;
         reply.error = pkt->code;
         reply.params = std::move(pkt->params);
         got = true;
         break;
       }
+    }
+    if (!got && candidate && echo_ == Echo::kUnknown) {
+      got = true;  // nothing after it: not an echo (yet unknown whether the adapter echoes)
+      --counters_.echoes;
     }
     counters_.checksum_errors += parser_.checksumErrors() - checksum_before;
     counters_.discarded_bytes = parser_.discardedBytes();

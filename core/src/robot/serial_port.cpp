@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 
 namespace sabci::robot {
@@ -66,14 +67,21 @@ Result<std::unique_ptr<SerialPort>> SerialPort::open(const std::string& path, in
     ioctl(fd, TIOCSSERIAL, &ss);
   }
   tcflush(fd, TCIOFLUSH);
-  return std::unique_ptr<SerialPort>(new SerialPort(fd, path));
+  return std::unique_ptr<SerialPort>(new SerialPort(fd, path, baud));
 }
 
 SerialPort::~SerialPort() { ::close(fd_); }
 
 Status SerialPort::write(std::span<const std::uint8_t> bytes) {
+  // A deadline: 100 ms plus twice the bytes' time on the wire (10 bits a byte), so a wedged
+  // adapter or a full pty ends in an error instead of a hang.
+  const auto wire_us = static_cast<long long>(bytes.size()) * 20'000'000LL / baud_;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(100) + std::chrono::microseconds(wire_us);
   std::size_t done = 0;
   while (done < bytes.size()) {
+    if (std::chrono::steady_clock::now() > deadline)
+      return makeError(ErrorCode::kTimeout, "write to " + path_ + ": " + std::to_string(bytes.size() - done) +
+                                                " bytes not taken within the deadline");
     const ssize_t n = ::write(fd_, bytes.data() + done, bytes.size() - done);
     if (n > 0) {
       done += static_cast<std::size_t>(n);

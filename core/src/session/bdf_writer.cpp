@@ -6,6 +6,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "common/fixed_number.hpp"
 #include "sabci/common/log.hpp"
 
@@ -51,6 +53,8 @@ Result<std::unique_ptr<BdfWriter>> BdfWriter::create(const std::filesystem::path
                                                      std::vector<BdfChannel> channels, double rate_hz,
                                                      BdfHeaderInfo info) {
   const double per = rate_hz * info.record_s;
+  if (info.annotation_samples < 32 || info.annotation_samples > 65536)
+    return makeError(ErrorCode::kBadInput, "BDF: the annotation signal needs 32..65536 samples a record");
   if (channels.empty() || per < 1 || std::abs(per - std::round(per)) > 1e-9)
     return makeError(ErrorCode::kBadInput, "BDF: a record must hold a whole number of samples of at least one channel");
   std::unique_ptr<BdfWriter> w(new BdfWriter());
@@ -123,7 +127,23 @@ BdfWriter::~BdfWriter() {
 }
 
 void BdfWriter::annotate(double onset_s, double duration_s, const std::string& text) {
-  annotations_.push_back(encodeTal(onset_s, duration_s, text));
+  // A TAL must fit one record's annotation signal beside the time-keeping TAL: a longer text is
+  // split into TALs of the same onset (readers list them as consecutive annotations).
+  const std::size_t capacity = 3 * static_cast<std::size_t>(info_.annotation_samples);
+  const std::size_t keeping = ("+" + seconds(1e7) + "\x14\x14").size() + 1;  // the largest time-keeping TAL
+  const std::size_t empty = encodeTal(onset_s, duration_s, "").size();
+  if (capacity <= keeping + empty) return;  // create() refuses such a header; nothing could be written
+  // pieces of at most 500 bytes: EDFlib (and readers like it) keep 512 characters of each
+  const std::size_t room = std::min<std::size_t>(500, capacity - keeping - empty);
+  std::size_t at = 0;
+  do {
+    std::size_t n = std::min(room, text.size() - at);
+    // never cut a UTF-8 character in two
+    while (n > 0 && at + n < text.size() && (static_cast<unsigned char>(text[at + n]) & 0xC0) == 0x80) --n;
+    if (n == 0 && at < text.size()) n = std::min(room, text.size() - at);
+    annotations_.push_back(encodeTal(onset_s, duration_s, text.substr(at, n)));
+    at += n;
+  } while (at < text.size());
 }
 
 Status BdfWriter::write(const float* data, std::size_t samples) {
@@ -131,6 +151,7 @@ Status BdfWriter::write(const float* data, std::size_t samples) {
   const std::size_t nc = channels_.size();
   for (std::size_t s = 0; s < samples; ++s) {
     std::memcpy(&buffer_[filled_ * nc], data + s * nc, nc * sizeof(float));
+    ++samples_;
     if (++filled_ == per_record_) {
       if (auto st = writeRecord(); !st) return st;
       filled_ = 0;
@@ -144,8 +165,15 @@ Status BdfWriter::writeRecord() {
   unsigned char* out = record_.data();
   for (std::size_t c = 0; c < nc; ++c)  // a record holds each signal's samples in turn
     for (std::size_t s = 0; s < per_record_; ++s) {
-      const double d = std::round((buffer_[s * nc + c] - offset_[c]) / gain_[c]);
-      const auto v = static_cast<std::int32_t>(std::clamp(d, double(kDigitalMin), double(kDigitalMax)));
+      const float x = buffer_[s * nc + c];
+      std::int32_t v;
+      if (std::isfinite(x)) {
+        const double d = std::round((x - offset_[c]) / gain_[c]);
+        v = static_cast<std::int32_t>(std::clamp(d, double(kDigitalMin), double(kDigitalMax)));
+      } else {  // the format has no NaN: +inf the top, -inf and NaN the bottom of the range, counted
+        v = x > 0 ? kDigitalMax : kDigitalMin;
+        ++nonfinite_;
+      }
       *out++ = static_cast<unsigned char>(v & 0xFF);
       *out++ = static_cast<unsigned char>((v >> 8) & 0xFF);
       *out++ = static_cast<unsigned char>((v >> 16) & 0xFF);
@@ -163,22 +191,55 @@ Status BdfWriter::writeRecord() {
   if (std::fwrite(record_.data(), 1, record_.size(), f_) != record_.size() || std::fflush(f_) != 0)
     return makeError(ErrorCode::kIo, "cannot write " + file_.string() + ": " + std::strerror(errno));
   ++records_;
+  // on the disk, not only in the page cache, every sync_every records (a power cut loses at most that)
+  if (info_.sync_every_records > 0 && records_ % info_.sync_every_records == 0) ::fsync(::fileno(f_));
   return {};
 }
 
 Status BdfWriter::close() {
   if (!f_) return {};
-  if (!annotations_.empty())
-    log::warn("session", file_.filename().string(), ": ", annotations_.size(),
-              " annotation(s) after the last data record (they are in _events.tsv)");
+  Status st;
+  // The last partial second is written too, padded with zeros; the annotation says where the
+  // real samples end, and durationS() gives it for the sidecar.
+  if (filled_ > 0) {
+    const std::size_t nc = channels_.size();
+    const double end_s = durationS();
+    std::fill(buffer_.begin() + static_cast<std::ptrdiff_t>(filled_ * nc), buffer_.end(), 0.0f);
+    annotate(end_s, 0, "recording ends (the rest of this record is padding)");
+    if (auto w = writeRecord(); !w) st = w;
+    padded_ = per_record_ - filled_;
+    filled_ = 0;
+  }
+  // Annotations still waiting get records of their own (all padding), so none is lost.
+  for (int extra = 0; !annotations_.empty() && extra < 1000 && st; ++extra) {
+    std::fill(buffer_.begin(), buffer_.end(), 0.0f);
+    if (padded_ == 0) annotate(durationS(), 0, "recording ends (the rest of this record is padding)");
+    if (auto w = writeRecord(); !w) st = w;
+    padded_ += per_record_;
+  }
   std::string n;
   field(n, std::to_string(records_), 8);
-  Status st;
   if (std::fseek(f_, 236, SEEK_SET) != 0 || std::fwrite(n.data(), 1, 8, f_) != 8)
     st = makeError(ErrorCode::kIo, "cannot finish " + file_.string());
+  if (std::fflush(f_) != 0 || ::fsync(::fileno(f_)) != 0)
+    if (st) st = makeError(ErrorCode::kIo, "cannot sync " + file_.string() + ": " + std::strerror(errno));
   if (std::fclose(f_) != 0 && st) st = makeError(ErrorCode::kIo, "cannot close " + file_.string());
   f_ = nullptr;
+  if (nonfinite_ > 0)
+    log::warn("session", file_.filename().string(), ": ", nonfinite_,
+              " NaN/infinite sample(s) written as the ends of the range");
   return st;
+}
+
+void BdfWriter::keepAtMost(std::int64_t total) {
+  const std::int64_t excess = std::min<std::int64_t>(samples_ - total, static_cast<std::int64_t>(filled_));
+  if (excess <= 0) return;
+  filled_ -= static_cast<std::size_t>(excess);
+  samples_ -= excess;
+}
+
+double BdfWriter::durationS() const {
+  return static_cast<double>(samples_) * info_.record_s / static_cast<double>(per_record_);
 }
 
 Result<BdfRepair> repairBdf(const std::filesystem::path& file) {

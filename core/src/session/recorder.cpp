@@ -1,5 +1,7 @@
 #include "sabci/session/recorder.hpp"
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstring>
 #include <ctime>
@@ -213,7 +215,11 @@ void Recorder::flushHeld(bool all) {
   std::size_t k = 0;
   for (; k < held_.size(); ++k) {
     const Held& h = held_[k];
-    const bool ready = !shownOnScreen(h.e.type) || h.displayed >= 0 || all || last_time_s_ - h.e.onset_s > 1.0;
+    // waits for its displayed onset at most 1 s of session time: by the EEG, or, when the EEG
+    // stalls (lags the events by more than kEegLag_s), by the events; never more than kMaxHeld rows
+    const double now_s = std::max(last_time_s_, latest_event_s_ - kEegLag_s);
+    const bool ready = !shownOnScreen(h.e.type) || h.displayed >= 0 || all || now_s - h.e.onset_s > 1.0 ||
+                       held_.size() - k > kMaxHeld;
     if (!ready) break;
     writeEventRow(h.e, h.displayed >= 0 ? num(h.displayed) : "n/a");
   }
@@ -226,6 +232,7 @@ void Recorder::onEvent(const protocol::SessionEvent& e) {
   // In the BDF+ annotations: the stimulus by its class, other events by their type (and value).
   const std::string text = e.type == "stimulus" ? e.value : e.value.empty() ? e.type : e.type + ":" + e.value;
   bdf_->annotate(e.onset_s, e.duration_s, text);
+  latest_event_s_ = std::max(latest_event_s_, e.onset_s);
   if (setup_.expect_displayed) {
     held_.push_back({e, -1});
     flushHeld(false);
@@ -248,6 +255,11 @@ void Recorder::onEeg(const eeg::EegChunk& chunk) {
   samples_ += static_cast<std::int64_t>(chunk.samples());
   last_time_s_ = static_cast<double>(samples_) / setup_.rate_hz;
   flushHeld(false);
+  // the tables reach the disk as often as the EEG does (BdfHeaderInfo::sync_every_records)
+  if (const std::int64_t r = bdf_->records(); r >= synced_records_ + 5) {
+    syncTables();
+    synced_records_ = r;
+  }
 }
 
 void Recorder::onDecision(const protocol::TrialDecision& d) {
@@ -328,10 +340,17 @@ void Recorder::logVision(int trial, double time_s, const vision::Frame& frame, c
                  cell(loc.right_target), cell(snapshot)});
 }
 
+void Recorder::syncTables() {
+  for (std::FILE* f : {events_, decisions_, robot_, vision_, log_})
+    if (f && std::fflush(f) == 0) ::fsync(::fileno(f));
+}
+
 void Recorder::onFinished(double end_s, bool aborted) {
   std::lock_guard lock(mutex_);
   if (closed_) return;
   flushHeld(true);
+  // the run ends at end_s: a sample taken at or after it belongs to no second of the session
+  if (bdf_) bdf_->keepAtMost(std::llround(end_s * setup_.rate_hz));
   log::info("session", "run ", aborted ? "aborted" : "finished", " at ", end_s, " s; ", samples_, " samples");
   closeAll();
 }
@@ -341,11 +360,12 @@ void Recorder::closeAll() {
   closed_ = true;
   if (bdf_) {
     if (auto s = bdf_->close(); !s) log::error("session", s.error().message);
-    writeSidecar(static_cast<double>(bdf_->records()) * 1.0);
+    writeSidecar(bdf_->durationS());  // the samples recorded, not the padded last record
   }
   if (!decisions_header_ && decisions_) line(decisions_, {"trial", "onset", "cue", "intent", "decision"});
   if (sink_ >= 0) log::removeSink(sink_);
   sink_ = -1;
+  syncTables();
   for (std::FILE** f : {&events_, &decisions_, &robot_, &vision_, &log_})
     if (*f) {
       std::fclose(*f);

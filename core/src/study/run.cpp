@@ -41,6 +41,8 @@ nlohmann::json loadModel(const std::filesystem::path& file) {
     const int line =
         1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n'));
     throw LoadError(file.string(), line, "model", "not valid JSON");
+  } catch (const nlohmann::json::exception& e) {  // e.g. a number beyond double (1e520)
+    throw LoadError(file.string(), 0, "model", std::string("not readable JSON: ") + e.what());
   }
 }
 

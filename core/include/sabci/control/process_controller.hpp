@@ -34,6 +34,7 @@ class ProcessController final : public protocol::Controller {
   robot::Arm& arm_;
   time::Clock& clock_;
   Eigen::Vector3d home_, position_;
+  bool pose_known_ = true;  // false after a fault until the joints are read back
   std::optional<Eigen::Vector3d> target_;
   double step_;
   Axis axis_ = Axis::kY;

@@ -29,6 +29,10 @@ struct OnlineDecision {
 
 class OnlineDecoder {
  public:
+  // Every field is checked (kBadInput naming the field): at most kMaxClasses classes, pairs of
+  // them, kMaxFeatures features a pair, sub-epochs of at most kMaxWindow_s, designable bands.
+  static constexpr std::size_t kMaxClasses = 8, kMaxFeatures = 256;
+  static constexpr double kMaxWindow_s = 30.0;
   static Result<OnlineDecoder> fromModel(const nlohmann::json& model, const std::vector<std::string>& stream_channels,
                                          double fs, double mains_hz = 60.0);
   // Feed samples (sample-major, all stream channels). Allocation-free after construction.

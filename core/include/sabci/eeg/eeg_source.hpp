@@ -50,6 +50,9 @@ class EegSource {
   virtual Result<std::size_t> read(time::Nanos now, EegChunk& out) = 0;
   // Events the source carries (file annotations, ...) that occurred up to the last read.
   virtual std::vector<EegEvent> takeEvents() { return {}; }
+  // What happened to the stream itself since the last call (a gap: label "eeg_gap", its onset
+  // and duration on the session clock), for the session's event log.
+  virtual std::vector<EegEvent> takeIncidents() { return {}; }
 };
 
 }  // namespace sabci::eeg

@@ -3,7 +3,10 @@
 // "type=EEG,source_id=..."), channel labels from the stream's full header, samples mapped from
 // the outlet's clock to the session clock with LSL time correction (refreshed every 10 s).
 // When the stream goes away and comes back the inlet reconnects; the samples missing meanwhile
-// are counted as a gap and filled with zeros so that the recording's time axis stays true.
+// (from the stream's timestamps) are recorded as zeros so that the recording's time axis stays
+// true, and the gap is an incident ("eeg_gap", onset and length) for the session's events.
+// Timestamps are the peer's word: gaps never make the samples run ahead of real time (at most
+// (elapsed + kSlack_s) x rate samples exist at any moment), so a forged jump costs nothing.
 #include <memory>
 
 #include "sabci/eeg/eeg_source.hpp"
@@ -20,9 +23,12 @@ class LslSource final : public EegSource {
   Status start(time::Nanos now) override;
   void stop() override;
   Result<std::size_t> read(time::Nanos now, EegChunk& out) override;
+  std::vector<EegEvent> takeIncidents() override;
+  static constexpr double kSlack_s = 1.0;
+  static constexpr std::size_t kMaxIncidents = 1000;  // kept between two session pumps
 
   const GapDetector& gaps() const { return gaps_; }
-  double timeCorrectionS() const { return correction_; }
+  double timeCorrectionS() const { return inlet_ ? inlet_->lastTimeCorrection() : 0.0; }
   const lsl::StreamInfo& stream() const { return stream_; }
 
  private:
@@ -31,13 +37,12 @@ class LslSource final : public EegSource {
   lsl::Config config_;
   StreamInfo info_;
   std::unique_ptr<lsl::Inlet> inlet_;
-  double correction_ = 0, next_correction_ = 0;
   double lsl_at_start_ = 0, session_at_start_ = 0;
   std::int64_t next_index_ = 0;
   double last_ts_ = -1;
   GapDetector gaps_;
   std::vector<lsl::Sample> scratch_;
-  std::vector<float> last_values_;
+  std::vector<EegEvent> incidents_;
 };
 
 }  // namespace sabci::eeg

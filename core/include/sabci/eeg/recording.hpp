@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sabci/common/result.hpp"
@@ -42,9 +43,15 @@ struct Bci2000Header {
   std::vector<State> states;
   std::vector<std::string> channel_names;  // the ChannelNames parameter, if present
 };
+// The header of a BCI2000 .dat file (its first line's HeaderLen= SourceCh= StatevectorLen=
+// DataFormat=, the State Vector Definition, ChannelNames). Everything is checked against the
+// file: sizes in range, each state inside the state vector; kBadInput "file:line: field: ...".
+Result<Bci2000Header> parseBci2000Header(std::string_view bytes, const std::string& name);
 Result<Bci2000Header> readBci2000Header(const std::filesystem::path& file);
-// Values of one state for every sample.
+// Values of one state for every whole sample record after the header.
+Result<std::vector<std::uint32_t>> bci2000State(std::string_view bytes, const Bci2000Header& h, const std::string& state);
 Result<std::vector<std::uint32_t>> readBci2000State(const std::filesystem::path& file, const Bci2000Header& h,
                                                     const std::string& state);
+constexpr int kMaxBci2000HeaderBytes = 16 << 20, kMaxBci2000Channels = 4096, kMaxBci2000StateVector = 4096;
 
 }  // namespace sabci::eeg

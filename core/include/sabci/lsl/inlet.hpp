@@ -6,6 +6,12 @@
 // smallest round trip, as liblsl's time_receiver), and recovery: when the feed breaks, the
 // stream is resolved again by its name and source id and the feed resumes; the samples missed
 // meanwhile are counted as a gap.
+//
+// The reader thread never lets an exception out; everything a peer states is bounded
+// (limits.hpp): a header, handshake or sample beyond the bounds ends that connection with the
+// reason logged and counted. Time probes run on their own thread (every kProbeInterval_s) and
+// accept replies only from the outlet's own address and service port, so neither an unanswered
+// probe nor a forged reply reaches the thread that reads the samples or the session's.
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -42,17 +48,26 @@ class Inlet {
   // Waits up to timeout_s for at least one sample.
   bool wait(double timeout_s);
   // Remote -> local clock: add to the outlet's timestamps (8 probes, smallest round trip).
+  // Blocks up to timeout_s: for the CLI and tests; a session reads lastTimeCorrection().
   Result<double> timeCorrection(double timeout_s = 2.0);
-  const StreamInfo& info() const { return info_; }
+  // The newest correction the probe thread measured (0 until the first; never blocks).
+  double lastTimeCorrection() const { return correction_.load(); }
+  bool timeCorrectionKnown() const { return correction_known_.load(); }
+  static constexpr double kProbeInterval_s = 5.0;
+  StreamInfo info() const;  // the stream connected to (a copy: the reader thread may reconnect)
   bool connected() const { return connected_.load(); }
   int reconnects() const { return reconnects_.load(); }
   std::int64_t lostSamples() const { return lost_.load(); }  // dropped for a full buffer
+  std::int64_t protocolErrors() const { return protocol_errors_.load(); }  // connections ended for bad bytes
   void close();
 
  private:
   Inlet() = default;
   Status connect(const StreamInfo& target);
   void run();
+  void readLoop();
+  void probeLoop();
+  mutable std::mutex info_mutex_;
   StreamInfo info_;
   Config config_;
   std::size_t max_buffered_ = 0;
@@ -61,7 +76,12 @@ class Inlet {
   std::vector<std::uint8_t> pending_;  // bytes read but not yet a whole sample
   std::atomic<bool> stop_{false}, connected_{false};
   std::atomic<int> reconnects_{0};
-  std::atomic<std::int64_t> lost_{0};
+  std::atomic<std::int64_t> lost_{0}, protocol_errors_{0};
+  std::atomic<double> correction_{0.0};
+  std::atomic<bool> correction_known_{false};
+  std::mutex probe_mutex_;
+  std::condition_variable probe_wake_;
+  std::thread probe_thread_;
   std::mutex mutex_;
   std::condition_variable arrived_;
   std::deque<Sample> queue_;

@@ -8,9 +8,24 @@
 // The 1.00 feed (Boost portable archives, lsl/portable_archive.hpp) is answered too: to an old
 // "LSL:streamfeed" request, or to a 1.10 request from a client of another value size or
 // protocol version 100 (liblsl's UseProtocolVersion = 100), as liblsl's server does.
+//
+// Facing the network (every peer is hostile until it has proven otherwise):
+// - every socket binds Config::bindAddress() (127.0.0.1 in machine scope); the multicast
+//   listener joins only the groups of the configured scope, on ListenAddress's interface; the
+//   addresses bound are named in the log;
+// - UDP replies go only to the sender's own address (at the return port its query names, as
+//   liblsl's resolvers receive on another socket than they send from), at most kRepliesPerSecond
+//   per sender address: a spoofed query cannot aim the outlet at a third host, nor make it a
+//   reflector of more than a few kB/s;
+// - at most limits::kMaxConsumers TCP sessions at once (more are closed at once and counted);
+//   each has its own thread, joined when it ends; a consumer's Max-Buffer-Length is capped by
+//   the outlet's own buffer; a consumer that takes no bytes for limits::kSendTimeout is dropped
+//   and counted, so it can delay neither push() nor close().
 #include <atomic>
 #include <condition_variable>
+#include <cstdint>
 #include <deque>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -40,12 +55,24 @@ class Outlet {
   int consumers() const;
   void close();
 
+  struct Counters {
+    std::int64_t refused_connections = 0;  // over kMaxConsumers, or no thread could be started
+    std::int64_t dropped_consumers = 0;    // stalled past kSendTimeout
+    std::int64_t bad_requests = 0;         // malformed datagrams or handshakes
+    std::int64_t rate_limited = 0;         // UDP replies not sent (sender over its budget)
+    std::int64_t samples_dropped = 0;      // oldest samples dropped from full consumer queues
+  };
+  Counters counters() const;
+  static constexpr int kRepliesPerSecond = 20;
+
  private:
   struct Session;
   Outlet() = default;
   void serveUdp();
   void serveTcp();
-  void serveClient(std::shared_ptr<Session> s, int fd);
+  void serveClient(std::shared_ptr<Session> s);
+  bool replyAllowed(std::uint32_t address, double now);
+  void reapFinished();
   std::string shortinfo_, fullinfo_;
   StreamInfo info_;
   Config config_;
@@ -54,8 +81,9 @@ class Outlet {
   std::atomic<bool> stop_{false};
   std::thread udp_thread_, tcp_thread_;
   mutable std::mutex mutex_;
-  std::vector<std::shared_ptr<Session>> sessions_;
-  std::vector<std::thread> client_threads_;
+  std::vector<std::shared_ptr<Session>> sessions_;  // each owns its thread
+  Counters counters_;
+  std::map<std::uint32_t, std::pair<double, int>> reply_budget_;  // sender -> (second, replies in it)
 };
 
 }  // namespace sabci::lsl

@@ -33,6 +33,10 @@ struct Protocol {
 
 // Throws LoadError "file:line: field: problem"; nothing half-loaded escapes.
 Protocol loadProtocol(const std::filesystem::path& file);
+// Bounds on what a protocol file may ask for (a study's sessions are far inside them).
+constexpr double kMaxDuration_s = 3600;  // any one phase, and the inter-stimulus interval
+constexpr int kMaxStimuli = 1000, kMaxRuns = 100;
+
 Protocol parseProtocol(const std::string& yaml_text, const std::string& name);
 
 // The stimuli of one run in presentation order: seeded random (same seed, same order) or as listed.

@@ -60,6 +60,11 @@ class Arm {
   Status setTorque(bool on);
   // Refused (kRefused) before any byte is sent if a joint is out of its limits, a tick value out
   // of range, or the effector/elbow below the table.
+  //
+  // Fails safe: any bus or servo error (kIo, kTimeout, kProtocol, kDevice) during a move, a
+  // gripper command or a wait holds every servo where it is (goal = position read back), or turns
+  // a servo's torque off where it no longer answers; the error returned says so ("...; arm held").
+  // A move always starts from positions read back, never from an assumed pose.
   Status moveJoints(const kinematics::ArmAngles& urdf_q, double wrist_rad = 0.0, double speed_dps = 0.0);
   Status moveTo(const Eigen::Vector3d& target_mm, double speed_dps = 0.0);
   Status home(double speed_dps = 0.0);  // the paper's home [0, 155.5, 284.3] mm
@@ -67,6 +72,10 @@ class Arm {
   Status waitUntilReached(time::Nanos timeout = time::Nanos::zero(), int tolerance_ticks = 0);
   // Rewrite the torque limit of servos in alarm shutdown (overload, overheating).
   Status recover();
+  // Hold every servo where it is now (torque off for one that cannot be read); the count held.
+  // What the fail-safe and the emergency stop both do.
+  int holdWhereItIs();
+  std::int64_t faults() const { return faults_.load(); }  // fail-safe holds so far
 
   // Thread-safe. Sets the stop (every later command is refused until releaseStop()), then holds
   // every servo where it is (goal = present position), or turns its torque off if it cannot be read.
@@ -91,6 +100,10 @@ class Arm {
 
  private:
   void notify(const ArmCommand& c);
+  Status moveJointsOnce(const kinematics::ArmAngles& urdf_q, double wrist_rad, double speed_dps);
+  Status gripperOnce(bool close);
+  Status waitOnce(time::Nanos timeout, int tolerance);
+  Status failSafe(Status s);  // holds the arm on a bus/servo error and says so
   Status deviceError(const rig::Servo& s, std::uint8_t error) const;
   const rig::Servo* servo(const std::string& joint) const;
   ServoBus& bus_;
@@ -101,6 +114,7 @@ class Arm {
   std::vector<rig::Servo> servos_;
   std::vector<std::pair<int, int>> goals_;  // last commanded (id, ticks)
   std::atomic<bool> stop_{false};
+  std::atomic<std::int64_t> faults_{0};
   std::vector<std::function<void(const ArmCommand&)>> listeners_;
 };
 

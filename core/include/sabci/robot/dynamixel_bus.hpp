@@ -3,6 +3,13 @@
 // matching status packet with a per-request timeout and a bounded number of retries.
 // Thread-safe: one transaction at a time (an emergency stop from another thread waits for
 // the transaction on the wire, at most one timeout).
+//
+// Adapters that echo what they send (a half-duplex line without echo cancellation) return each
+// instruction packet before the reply. A packet byte-identical to the request is taken as the
+// echo and skipped; whether the adapter echoes is learnt from the first exchanges (an identical
+// packet followed by a reply: it echoes; a reply first: it does not), so that a real status
+// that happens to equal the request (PING answered with the input-voltage error bit) is not
+// lost on an adapter that does not echo.
 #include <chrono>
 #include <memory>
 #include <mutex>
@@ -41,6 +48,7 @@ class DynamixelBus final : public ServoBus {
   mutable std::mutex mutex_;
   protocol1::PacketParser parser_;
   BusCounters counters_;
+  enum class Echo { kUnknown, kYes, kNo } echo_ = Echo::kUnknown;
 };
 
 }  // namespace sabci::robot

@@ -19,9 +19,10 @@ class SerialPort final : public ByteTransport {
   std::string describe() const override { return path_; }
 
  private:
-  SerialPort(int fd, std::string path) : fd_(fd), path_(std::move(path)) {}
+  SerialPort(int fd, std::string path, int baud) : fd_(fd), path_(std::move(path)), baud_(baud) {}
   int fd_;
   std::string path_;
+  int baud_;
 };
 
 }  // namespace sabci::robot

@@ -25,6 +25,7 @@ struct BusCounters {
   std::uint64_t checksum_errors = 0;  // rejected packets
   std::uint64_t discarded_bytes = 0;  // noise
   std::uint64_t servo_errors = 0;     // replies with a non-zero error byte
+  std::uint64_t echoes = 0;           // our own request read back (half-duplex adapters that echo)
 };
 
 class ServoBus {

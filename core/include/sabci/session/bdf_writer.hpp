@@ -4,7 +4,9 @@
 // data records as -1 ("unknown", which EDF+ allows while recording), each data record is written
 // and flushed as soon as its samples are complete, and annotations travel as TALs in the
 // "BDF Annotations" signal of the next record written. After a crash, repairBdf() counts the
-// whole records on disk, cuts a partial one and writes the count into the header.
+// whole records on disk, cuts a partial one and writes the count into the header. Records are
+// fsynced every few seconds (sync_every_records) and at close, so a power cut, not only a
+// crash of the program, loses at most those seconds.
 #include <cstdint>
 #include <cstdio>
 #include <ctime>
@@ -31,6 +33,7 @@ struct BdfHeaderInfo {
   std::tm start{};                           // local start date and time
   double record_s = 1.0;
   int annotation_samples = 256;  // per record (3 bytes each)
+  int sync_every_records = 5;    // fsync after every this many records (0: only at close)
 };
 
 class BdfWriter {
@@ -43,12 +46,20 @@ class BdfWriter {
 
   // Sample-major samples of every channel (µV); whole records are written and flushed at once.
   Status write(const float* data, std::size_t samples);
-  // An annotation (onset in seconds from the file's start); written with the next record.
+  // An annotation (onset in seconds from the file's start); written with the next record. A
+  // text too long for one record's annotation signal is split into TALs of the same onset.
   void annotate(double onset_s, double duration_s, const std::string& text);
-  // Writes the record count into the header; the partial record left in memory is dropped.
+  // Writes the last partial record padded with zeros (annotated "recording ends" where the real
+  // samples end), records for annotations still waiting, the record count; fsyncs and closes.
   Status close();
+  // Forgets samples beyond the first `total` ones that are still in memory (the session's end
+  // falls inside the partial record: samples taken after it are not the session's).
+  void keepAtMost(std::int64_t total);
 
   std::int64_t records() const { return records_; }
+  double durationS() const;  // of the samples written (the padding of the last record left out)
+  std::int64_t nonFiniteSamples() const { return nonfinite_; }  // NaN/inf written as the range's ends
+  std::size_t paddedSamples() const { return padded_; }
   std::size_t pendingAnnotations() const { return annotations_.size(); }
   std::size_t recordSamples() const { return per_record_; }
 
@@ -62,7 +73,8 @@ class BdfWriter {
   std::size_t per_record_ = 0;  // samples per channel per record
   std::vector<float> buffer_;   // the record being filled, sample-major
   std::size_t filled_ = 0;
-  std::int64_t records_ = 0;
+  std::int64_t records_ = 0, samples_ = 0, nonfinite_ = 0;
+  std::size_t padded_ = 0;
   std::deque<std::string> annotations_;  // encoded TALs waiting for a record
   std::vector<unsigned char> record_;
   std::vector<double> gain_, offset_;

@@ -95,7 +95,11 @@ class Recorder final : public protocol::SessionObserver {
     double displayed = -1;
   };
   std::vector<Held> held_;  // stimulus rows waiting for their displayed onset
-  double last_time_s_ = 0;
+  static constexpr std::size_t kMaxHeld = 64;
+  static constexpr double kEegLag_s = 5.0;
+  double last_time_s_ = 0, latest_event_s_ = 0;
+  std::int64_t synced_records_ = 0;
+  void syncTables();  // fflush + fsync of every table
   std::int64_t samples_ = 0;
   bool closed_ = false;
 };

@@ -21,7 +21,13 @@ using Nanos = std::chrono::nanoseconds;
 using EventId = std::uint64_t;
 using Callback = std::function<void()>;
 
-constexpr Nanos fromSeconds(double s) { return Nanos(static_cast<std::int64_t>(s * 1e9 + (s >= 0 ? 0.5 : -0.5))); }
+// Saturating: NaN is 0, beyond ±9e9 s (286 years) the largest time either way, never an undefined cast.
+constexpr Nanos fromSeconds(double s) {
+  if (s != s) return Nanos(0);
+  if (s > 9e9) return Nanos::max();
+  if (s < -9e9) return Nanos::min();
+  return Nanos(static_cast<std::int64_t>(s * 1e9 + (s >= 0 ? 0.5 : -0.5)));
+}
 constexpr double toSeconds(Nanos t) { return static_cast<double>(t.count()) / 1e9; }  // correctly rounded
 
 class Clock {
