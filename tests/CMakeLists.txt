@@ -26,7 +26,9 @@ file(GLOB_RECURSE SABCI_CORE_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/vision/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/decode/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/protocol/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/session/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/control/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lsl/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lsl/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*.cpp)
+list(FILTER SABCI_CORE_TEST_SOURCES EXCLUDE REGEX "/fuzz/make_seeds\\.cpp$")
 add_executable(sabci_core_tests ${SABCI_CORE_TEST_SOURCES})
 find_library(EDFLIB_LIBRARY edf REQUIRED)  # EDFlib: an independent BDF+/EDF+ writer for round trips
 target_link_libraries(sabci_core_tests PRIVATE sabci::core GTest::gtest_main GTest::gmock yaml-cpp
@@ -54,6 +56,16 @@ add_test(NAME FatigueStudy COMMAND sabci_cli_tests --gtest_filter=FatigueStudy.*
 if(SABCI_BUILD_GUI)
   add_subdirectory(ui)
 endif()
+# Writes the seed corpora of tests/fuzz/corpus from the project's own files and formats
+# (run by hand when a format changes: build/<preset>/tests/fuzz_make_seeds tests/fuzz/corpus).
+add_executable(fuzz_make_seeds EXCLUDE_FROM_ALL fuzz/make_seeds.cpp)
+target_link_libraries(fuzz_make_seeds PRIVATE sabci::core ${OpenCV_LIBS})
+target_compile_definitions(fuzz_make_seeds PRIVATE SABCI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           SABCI_SHARED_EEG="${SABCI_SHARED_EEG_DIR}")
 
 # The CLI is headless: it must not link any Qt library, whatever the build.
 add_test(NAME Cli.DoesNotLinkQt COMMAND sh -c "ldd '$<TARGET_FILE:sabci-cli>' | grep -i -q 'libqt' && exit 1 || exit 0")
+
+# scripts/setup-deps names every package this build loaded a CMake config from or compiled
+# against (issue 16: Qt6Charts needs Qt6OpenGL's config, from a package nobody installed).
+add_test(NAME Deps.FromSetupDeps COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-deps ${CMAKE_BINARY_DIR})

@@ -6,6 +6,7 @@
 #include "sabci/control/goal_controller.hpp"
 #include "sabci/control/process_controller.hpp"
 #include "sabci/kinematics/cga_ik.hpp"
+#include "sabci/robot/simulated_servo_bus.hpp"
 #include "sabci/sim/sim_experimenter.hpp"
 #include "sabci/station/station.hpp"
 
@@ -161,4 +162,40 @@ TEST(SimExperimenter, LayoutsAreSeparatedAndReachableForBothTargets) {
     previous = t;
   }
   EXPECT_GT(checked, 20);
+}
+
+// Issue 16: when the joints could not be read, the goal controller planned from home and its
+// first move was an unchecked jump from wherever the arm really was. Now nothing is planned or
+// sent; and a process-control step after a fault starts from the pose read back.
+TEST(GoalController, UnreadableJointsRefuseThePlanAndSendNothing) {
+  SimRig rig;
+  GoalController gc(rig.st->arm(), rig.st->camera(), rig.st->visionSettings(), rig.clock);
+  ASSERT_TRUE(gc.prepare().ok);
+  auto* sim = dynamic_cast<robot::SimulatedServoBus*>(&rig.st->bus());
+  ASSERT_NE(sim, nullptr);
+  sim->servos().setFault(2, robot::ServoFault::kSilent);
+  const std::size_t sent = rig.commands.size();
+  auto r = gc.act(1, "RHIM");
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("refused: the arm's joints cannot be read"), std::string::npos) << r.error;
+  EXPECT_FALSE(r.moved);
+  EXPECT_EQ(rig.commands.size(), sent);
+}
+
+TEST(ProcessController, AfterAFaultTheNextStepStartsFromThePoseReadBack) {
+  SimRig rig;
+  ProcessController pc(rig.st->arm(), rig.clock, kHome, kTarget);
+  ASSERT_TRUE(pc.prepare().ok);
+  auto* sim = dynamic_cast<robot::SimulatedServoBus*>(&rig.st->bus());
+  ASSERT_NE(sim, nullptr);
+  sim->servos().setFault(3, robot::ServoFault::kSilent);
+  auto r = pc.act(1, "RHIM");
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("arm held"), std::string::npos) << r.error;
+  // the servo answers again: the next step is from where the arm is, not from an assumed y+10
+  sim->servos().setFault(3, robot::ServoFault::kNone);
+  const Eigen::Vector3d there = rig.effector();
+  r = pc.act(2, "RHIM");
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_LT((pc.effector() - (there + Eigen::Vector3d(0, 10, 0))).norm(), 1e-6);
 }

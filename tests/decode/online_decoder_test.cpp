@@ -62,3 +62,37 @@ TEST(OnlineDecoder, RefusesModelsItCannotRun) {
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.error().message.find("no channel C3"), std::string::npos);
 }
+
+// Issue 16: model files are outside input. band_hz with one number read out of bounds, a pair's
+// class not in `classes` wrote out of bounds in takeDecision(), length_s 0 divided by zero, -1
+// was undefined behaviour, 1e7 allocated 80 GB, and the filter design's exceptions escaped.
+TEST(OnlineDecoder, EveryModelFieldIsCheckedAndNamed) {
+  const nlohmann::json good = {{"pipeline", "paper"}, {"classes", {"LHIM", "RHIM"}},
+                               {"pairs", {{{"classes", {"LHIM", "RHIM"}},
+                                           {"sub_epochs", {{"length_s", 2.0}, {"step_s", 0.0625}}},
+                                           {"features", {{{"channel", "C3"}, {"band_hz", {8, 12}}}}},
+                                           {"lda", {{"w", {1.0}}, {"b", 0.0}}}}}}};
+  const std::vector<std::string> chans = {"C3", "C4", "Cz"};
+  ASSERT_TRUE(OnlineDecoder::fromModel(good, chans, 250).ok());
+  auto error = [&](const std::string& pointer, const nlohmann::json& value) {
+    nlohmann::json m = good;
+    m[nlohmann::json::json_pointer(pointer)] = value;
+    auto d = OnlineDecoder::fromModel(m, chans, 250);
+    return d ? std::string("accepted") : d.error().message;
+  };
+  EXPECT_EQ(error("/pairs/0/features/0/band_hz", {8}),
+            "model: pairs[0].features[0].band_hz: expected a list of 2..2 entries");
+  EXPECT_EQ(error("/pairs/0/classes", {"LHIM", "FOOT"}), "model: pairs[0].classes: 'FOOT' is not one of the model's classes");
+  EXPECT_NE(error("/pairs/0/sub_epochs/length_s", 0).find("pairs[0].sub_epochs.length_s: must be a finite number"),
+            std::string::npos);
+  EXPECT_NE(error("/pairs/0/sub_epochs/length_s", -1).find("length_s"), std::string::npos);
+  EXPECT_NE(error("/pairs/0/sub_epochs/length_s", 1e7).find("length_s"), std::string::npos);
+  EXPECT_NE(error("/pairs/0/features/0/band_hz", {12, 8}).find("band_hz: expected [low, high] Hz"), std::string::npos);
+  EXPECT_NE(error("/pairs/0/features/0/band_hz", {0, 8}).find("band_hz"), std::string::npos);
+  EXPECT_NE(error("/pairs/0/features/0/band_hz", {8, 500}).find("band_hz"), std::string::npos);
+  EXPECT_EQ(error("/pairs/0/lda/w", {1.0, 2.0}), "model: pairs[0].lda.w: expected a list of 1..1 entries");
+  EXPECT_NE(error("/pairs/0/lda/b", "zero").find("pairs[0].lda.b: expected a number"), std::string::npos);
+  EXPECT_EQ(error("/classes", {"LHIM", "LHIM"}), "model: classes: 'LHIM' twice");
+  EXPECT_EQ(error("/pairs", nlohmann::json::array()), "model: pairs: expected a list of 1..28 entries");
+  EXPECT_EQ(error("/pairs/0/features/0/channel", 7), "model: pairs[0].features[0].channel: expected a string");
+}

@@ -114,3 +114,44 @@ TEST(FilePlayback, RealTimePacingAndEventsOnTheSessionClock) {
   EXPECT_EQ(total, 20000u);
   EXPECT_EQ(fast.value()->takeEvents().size(), 30u);
 }
+
+// Issue 16: BCI2000 headers whose states lie outside the state vector read out of bounds
+// (`sabci-cli eeg info` segfaulted), a 0-byte record divided by zero, a HeaderLen past the end
+// underflowed, non-numbers threw from stoi, and ChannelNames= 2147483647 looped for minutes.
+TEST(Bci2000Header, EverythingItStatesIsCheckedAgainstTheFile) {
+  auto header = [](const std::string& first, const std::string& rest, std::size_t pad = 64) {
+    std::string h = first + "\r\n" + rest;  // "HeaderLen= 0000": four characters for the length
+    const std::string len = std::to_string(h.size());
+    h.replace(h.find("HeaderLen= ") + 11, 4, len + std::string(4 - len.size(), ' '));
+    return h + std::string(pad, '\0');
+  };
+  const std::string states = "[ State Vector Definition ]\r\nStimulusCode 5 0 0 0\r\n";
+  auto ok = parseBci2000Header(header("HeaderLen= 0000 SourceCh= 2 StatevectorLen= 1", states), "ok.dat");
+  ASSERT_TRUE(ok.ok()) << ok.error().message;
+  ASSERT_EQ(ok->states.size(), 1u);
+  auto err = [&](const std::string& first, const std::string& rest) {
+    auto h = parseBci2000Header(header(first, rest), "bad.dat");
+    return h ? std::string("accepted") : h.error().message;
+  };
+  EXPECT_EQ(err("HeaderLen= 0000 SourceCh= 2 StatevectorLen= 1", "[ State Vector Definition ]\r\nStimulusCode 16 0 0 0\r\n"),
+            "bad.dat:3: State Vector Definition: StimulusCode: bits 0..15 lie outside the state vector of 1 bytes");
+  EXPECT_EQ(err("HeaderLen= 0000 SourceCh= 2 StatevectorLen= 1", "[ State Vector Definition ]\r\nX 1 0 7 9\r\n"),
+            "bad.dat:3: State Vector Definition: X: length 1..32, byte and bit 0..7 expected");
+  EXPECT_EQ(err("HeaderLen= 0000 SourceCh= x StatevectorLen= 1", states),
+            "bad.dat:1: SourceCh: 'x' is not a channel count in 1..4096");
+  EXPECT_EQ(err("HeaderLen= 0000 SourceCh= 2 StatevectorLen= 99999999999", states),
+            "bad.dat:1: StatevectorLen: '99999999999' is not a length in 0..4096");
+  EXPECT_EQ(err("HeaderLen= 0000 SourceCh= 2 StatevectorLen= 1", "[ Parameter Definition ]\r\nSource list ChannelNames= 2147483647 C3 C4\r\n"),
+            "bad.dat:3: ChannelNames: '2147483647' is not a count in 0..4096");
+  auto past = parseBci2000Header("HeaderLen= 99999 SourceCh= 2 StatevectorLen= 1\r\n", "past.dat");
+  ASSERT_FALSE(past.ok());
+  EXPECT_NE(past.error().message.find("past the end of the file"), std::string::npos) << past.error().message;
+  // a record of 0 bytes cannot be formed (SourceCh >= 1), and a state read stays inside each record
+  const std::string data = header("HeaderLen= 0000 SourceCh= 1 StatevectorLen= 1", states, 0) + std::string("\x01\x00\x1f", 3);
+  auto h = parseBci2000Header(data, "rec.dat");
+  ASSERT_TRUE(h.ok()) << h.error().message;
+  auto code = bci2000State(data, *h, "StimulusCode");
+  ASSERT_TRUE(code.ok());
+  ASSERT_EQ(code->size(), 1u);  // one record of 2 + 1 bytes
+  EXPECT_EQ((*code)[0], 0x1fu);
+}

@@ -3,6 +3,10 @@
 #include "sabci/common/load_error.hpp"
 #include "sabci/common/paths.hpp"
 #include "sabci/protocol/protocol.hpp"
+#include "sabci/time/clock.hpp"
+
+#include <cmath>
+#include <limits>
 
 using namespace sabci;
 using namespace sabci::protocol;
@@ -73,4 +77,28 @@ TEST(Protocol, BadFilesAreRefusedWithFileLineField) {
   EXPECT_EQ(errorOf(kHead + "stimuli: {classes: {IMAGINE: 3, LHIM: 2}}\n"),
             "bad.yaml:3: stimuli.classes: IMAGINE (uncued) cannot be mixed with cued classes");
   EXPECT_EQ(errorOf("bci: any\nstimuli: {classes: {LHIM: 2}}\n"), "bad.yaml:1: name: missing");
+}
+
+// Issue 16: counts that overflowed int and defeated the total check; .inf that was accepted and
+// put the first trial at t = 0 through an undefined cast.
+TEST(Protocol, CountsAndDurationsAreBounded) {
+  EXPECT_EQ(errorOf(kHead + "stimuli: {classes: {LHIM: 2147483647, RHIM: 2147483647, REST: 2}}\n"),
+            "bad.yaml:3: stimuli.classes.LHIM: must be at most 1000");
+  EXPECT_EQ(errorOf(kHead + "stimuli: {classes: {LHIM: 600, RHIM: 600}}\n"),
+            "bad.yaml:3: stimuli.classes.RHIM: the classes add up to more than 1000 stimuli");
+  EXPECT_EQ(errorOf(kHead + "baseline_s: .inf\nstimuli: {classes: {LHIM: 2}}\n"),
+            "bad.yaml:3: baseline_s: must be at most 3600 s");
+  EXPECT_EQ(errorOf(kHead + "stimuli: {classes: {LHIM: 2}}\nstimulus_s: .nan\n"),
+            "bad.yaml:4: stimulus_s: must not be negative");
+  EXPECT_EQ(errorOf(kHead + "stimuli: {classes: {LHIM: 2}}\ninter_stimulus_s: [1, .inf]\n"),
+            "bad.yaml:4: inter_stimulus_s: must be at most 3600 s");
+  EXPECT_EQ(errorOf(kHead + "stimuli: {classes: {LHIM: 2}}\nruns_per_session: 100000\n"),
+            "bad.yaml:4: runs_per_session: must be 1..100");
+  EXPECT_EQ(errorOf(kHead + "stimuli: {classes: {LHIM: 2}}\nhome_mm: [0, .inf, 3]\n"),
+            "bad.yaml:4: home_mm: expected finite coordinates within ±10 m");
+  // and time itself saturates instead of an undefined cast
+  EXPECT_EQ(sabci::time::fromSeconds(std::numeric_limits<double>::infinity()), sabci::time::Nanos::max());
+  EXPECT_EQ(sabci::time::fromSeconds(-1e300), sabci::time::Nanos::min());
+  EXPECT_EQ(sabci::time::fromSeconds(std::nan("")), sabci::time::Nanos(0));
+  EXPECT_EQ(sabci::time::fromSeconds(1.5), sabci::time::Nanos(1500000000));
 }

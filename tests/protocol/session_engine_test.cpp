@@ -195,3 +195,32 @@ TEST(SessionEngine, AClassifiedProtocolNeedsAModel) {
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.error().code, ErrorCode::kBadInput);
 }
+
+// Issue 16: a gap in the stream is recorded as what it is: the source's incidents become
+// events of the session (type eeg_gap, at the gap's onset, with its length).
+TEST(SessionEngine, AGapInTheStreamIsAnEventWithItsLength) {
+  struct GappySource final : eeg::EegSource {
+    ZeroSource inner;
+    bool told = false;
+    const eeg::StreamInfo& info() const override { return inner.info(); }
+    Status start(time::Nanos now) override { return inner.start(now); }
+    void stop() override {}
+    Result<std::size_t> read(time::Nanos now, eeg::EegChunk& out) override { return inner.read(now, out); }
+    std::vector<eeg::EegEvent> takeIncidents() override {
+      if (told || inner.info().labels.empty()) return {};
+      told = true;
+      return {{2.5, 1.25, "eeg_gap", 2500}};
+    }
+  };
+  const Protocol p = training();
+  time::VirtualClock clock;
+  GappySource src;
+  SessionEngine engine(p, planRun(p, 3), clock, src);
+  Log log;
+  engine.addObserver(&log);
+  ASSERT_TRUE(engine.run().ok());
+  const auto gaps = log.of("eeg_gap");
+  ASSERT_EQ(gaps.size(), 1u);
+  EXPECT_DOUBLE_EQ(gaps[0].onset_s, 2.5);
+  EXPECT_DOUBLE_EQ(gaps[0].duration_s, 1.25);
+}

@@ -9,6 +9,7 @@
 
 #include "common/parse_number.hpp"
 #include "net.hpp"
+#include "sabci/lsl/feed_handshake.hpp"
 #include "sabci/lsl/limits.hpp"
 #include "sabci/common/log.hpp"
 #include "text.hpp"
@@ -201,32 +202,12 @@ Status Inlet::connect(const StreamInfo& target) {
                                                  std::to_string(limits::kMaxHandshakeBytes) + " bytes");
   }
   const auto head_end = buf.find("\r\n\r\n");
-  std::istringstream head(buf.substr(0, head_end));
-  std::string status;
-  std::getline(head, status);
-  status = trim(status);
-  if (status.find(" 200 ") == std::string::npos)
-    return makeError(ErrorCode::kProtocol, "LSL: " + target.name + " refused the feed: " + status);
-  int byte_order = 1234, version = 110;
-  std::string line;
-  while (std::getline(head, line)) {
-    const auto colon = line.find(':');
-    if (colon == std::string::npos) continue;
-    const std::string k = trim(line.substr(0, colon)), v = trim(line.substr(colon + 1));
-    auto number = [&](int& out, const char* what) -> Status {
-      const auto n = parse::integer(v, 0, 100000);
-      if (!n) return makeError(ErrorCode::kProtocol, "LSL: " + target.name + ": bad " + what + " '" + v.substr(0, 32) + "'");
-      out = static_cast<int>(*n);
-      return {};
-    };
-    if (k == "Byte-Order")
-      if (auto st = number(byte_order, "Byte-Order"); !st) return st;
-    if (k == "Data-Protocol-Version")
-      if (auto st = number(version, "Data-Protocol-Version"); !st) return st;
-  }
-  if (byte_order != 1234 && byte_order != 4321)
-    return makeError(ErrorCode::kProtocol, "LSL: " + target.name + ": Byte-Order " + std::to_string(byte_order));
-  if (version < 110) return makeError(ErrorCode::kProtocol, "LSL: " + target.name + " offers only the 1.00 feed");
+  const auto reply = parseFeedReply(buf.substr(0, head_end));
+  if (!reply) return makeError(ErrorCode::kProtocol, "LSL: " + target.name + ": " + reply.error().message);
+  if (reply->status != 200)
+    return makeError(ErrorCode::kProtocol, "LSL: " + target.name + " refused the feed: " + reply->status_line);
+  if (reply->version < 110) return makeError(ErrorCode::kProtocol, "LSL: " + target.name + " offers only the 1.00 feed");
+  const int byte_order = reply->byte_order;
   reverse_ = byte_order != 1234;
   std::vector<std::uint8_t> data(buf.begin() + static_cast<std::ptrdiff_t>(head_end + 4), buf.end());
   const auto n = static_cast<std::size_t>(target.channel_count);

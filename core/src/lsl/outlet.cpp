@@ -5,6 +5,7 @@
 
 #include "common/parse_number.hpp"
 #include "net.hpp"
+#include "sabci/lsl/feed_handshake.hpp"
 #include "sabci/lsl/limits.hpp"
 #include "sabci/common/log.hpp"
 #include "sabci/lsl/portable_archive.hpp"
@@ -368,68 +369,41 @@ void Outlet::serveClient(std::shared_ptr<Session> s) {
   std::vector<std::uint8_t> out;
   bool v100 = false, reverse = false;
   int max_buffered = -1;
+  Result<FeedRequest> req = makeError(ErrorCode::kProtocol, "");
   if (method == "LSL:streamfeed") {
     // the 1.00 feed: "<max buffered> <chunk granularity>" and then the portable archive
     if (!readUntil(fd.get(), rest, "\r\n")) return malformed();
-    std::istringstream params(rest);
-    std::string first;
-    params >> first;
-    max_buffered = static_cast<int>(parse::integer(first, 0, INT32_MAX).value_or(-1));
-    v100 = true;
+    req = parseFeedRequest(method + "\r\n" + rest.substr(0, rest.find("\r\n")));
   } else if (method.rfind("LSL:streamfeed/", 0) == 0) {
-    // LSL:streamfeed/110 [UID] then header lines until an empty line
-    std::istringstream line(method);
-    std::string what, uid;
-    line >> what >> uid;
-    const auto requested = parse::integer(what.substr(what.find('/') + 1), 0, 100000);
-    if (!requested) return malformed();
-    const int version = static_cast<int>(*requested);
-    // the headers end with an empty line (right after the request line when there are none)
-    if (!readUntil(fd.get(), buf, "\r\n\r\n")) return malformed();
-    const auto first_eol = buf.find("\r\n"), blank = buf.find("\r\n\r\n");
-    rest = blank > first_eol ? buf.substr(first_eol + 2, blank - first_eol) : std::string();
+    // LSL:streamfeed/110 [UID] then header lines until an empty line (right after the request
+    // line when there are none)
+    if (buf.find("\r\n\r\n") == std::string::npos && !readUntil(fd.get(), buf, "\r\n\r\n")) return malformed();
+    req = parseFeedRequest(buf.substr(0, buf.find("\r\n\r\n")));
+  } else {
+    return malformed();
+  }
+  if (!req) return malformed();
+  max_buffered = req->max_buffered;
+  if (req->version == 100 && method == "LSL:streamfeed") {
+    v100 = true;
+  } else {
     auto status = [&](const std::string& text) {
       const std::string m = "LSL/110 " + text + "\r\n";
       net::sendAll(fd.get(), m.data(), m.size());
     };
-    if (version / 100 > 1) return status("505 Version not supported"), finish();
-    if (!uid.empty() && uid != info_.uid) return status("404 Not found"), finish();
-    int byte_order = 1234, value_size = static_cast<int>(formatBytes(info_.format)), client_version = version;
-    bool subnormals = true;
-    std::istringstream headers(rest);
-    std::string h;
-    while (std::getline(headers, h)) {
-      const auto colon = h.find(':');
-      if (colon == std::string::npos) continue;
-      const std::string key = lower(trim(h.substr(0, colon)));
-      std::string value = lower(trim(h.substr(colon + 1)));
-      if (const auto semi = value.find(';'); semi != std::string::npos) value = trim(value.substr(0, semi));
-      auto number = [&](int& target, long long lo, long long hi) {
-        if (const auto v = parse::integer(value, lo, hi)) target = static_cast<int>(*v);
-      };
-      if (key == "native-byte-order")
-        number(byte_order, 0, 9999);
-      else if (key == "supports-subnormals")
-        subnormals = value != "0" && value != "false";
-      else if (key == "value-size")
-        number(value_size, 0, 64);
-      else if (key == "max-buffer-length")
-        number(max_buffered, 0, INT32_MAX);
-      else if (key == "protocol-version")
-        number(client_version, 0, 100000);
-    }
+    if (req->version / 100 > 1) return status("505 Version not supported"), finish();
+    if (!req->uid.empty() && req->uid != info_.uid) return status("404 Not found"), finish();
+    const int own_size = static_cast<int>(formatBytes(info_.format));
+    const int value_size = req->value_size >= 0 ? req->value_size : own_size;
     // as liblsl: the lesser protocol, and 1.00 when the value sizes differ
-    v100 = client_version < 110 ||
-           (info_.format != ChannelFormat::kString && value_size != static_cast<int>(formatBytes(info_.format)));
-    reverse = !v100 && byte_order == 4321;
+    v100 = req->client_version < 110 || (info_.format != ChannelFormat::kString && value_size != own_size);
+    reverse = !v100 && req->byte_order == 4321;
     std::ostringstream resp;
     resp << "LSL/110 200 OK\r\nUID: " << info_.uid << "\r\nByte-Order: " << (reverse ? 4321 : 1234)
-         << "\r\nSuppress-Subnormals: " << (subnormals || v100 ? 0 : 1)
+         << "\r\nSuppress-Subnormals: " << (req->subnormals || v100 ? 0 : 1)
          << "\r\nData-Protocol-Version: " << (v100 ? 100 : 110) << "\r\n\r\n";
     const std::string r = resp.str();
     out.assign(r.begin(), r.end());
-  } else {
-    return finish();
   }
   if (v100) {
     archive::header(out);

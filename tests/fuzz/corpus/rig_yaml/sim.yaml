@@ -1,0 +1,25 @@
+# The simulated rig: every device is sabci's own simulator, so a whole study can be rehearsed
+# on any machine. Copy this file to describe a real rig (see HACKING.md).
+name: Simulated rig
+eeg: sim                    # sim | file:PATH | lsl:STREAM_NAME
+robot: sim                  # sim | dynamixel:/dev/ttyUSB0@1000000
+camera: sim                 # sim | v4l2:0 | file:PATH (video, image or folder)
+sim_profile: default        # resources/participants/NAME.yaml, for eeg: sim
+seed: 1
+participant_screen: 0       # screen index of the stimulus window
+urdf: robot/ax18a_arm.urdf  # relative to this file, or to resources/
+# The paper's 19-channel cap (section 3.2), in recording order.
+montage: [FP1, FP2, F3, F4, C3, C4, P3, P4, O1, O2, F7, F8, T3, T4, T5, T6, Cz, Fz, Pz]
+# URDF joint -> Dynamixel ID; ticks = 512 + direction * (angle_deg + offset_deg) / (300/1024)
+servos:
+  J0: {id: 1}   # base rotation
+  J2: {id: 2}   # shoulder pitch
+  J3: {id: 3}   # elbow pitch
+  J4: {id: 4}   # wrist rotation
+  J5: {id: 5}   # gripper
+# Vision: the camera's calibration (OpenCV YAML from cv::calibrateCamera), the simulated
+# camera's pose (overhead | paper | tilt45 | side), and colour thresholds to override the
+# defaults, e.g.  thresholds: {red: {h: [172, 7], s_min: 120, v_min: 60}}
+vision:
+  calibration: vision/sim_camera.yaml
+  sim_camera: paper
