@@ -129,3 +129,25 @@ TEST(LslPortableArchive, A110ClientAskingForProtocol100GetsTheArchive) {
   ASSERT_GE(got.size(), end + 7);
   EXPECT_EQ(got.substr(end + 4, 3), std::string("\x7f\x01\x09", 3));
 }
+
+// Found by the lsl_archive fuzzer (tests/fuzz/regressions/lsl_archive/string-length-wraps): a
+// string length near 2^64 wrapped `at + len` past the end check, and assign() threw
+// std::length_error out of the reader (std::terminate on the inlet's thread).
+TEST(LslPortableArchive, AStringLengthThatWrapsIsRefused) {
+  Bytes b;
+  archive::header(b);
+  b.push_back(8);  // an 8-byte length: 0xFFFF...F0
+  for (int i = 0; i < 8; ++i) b.push_back(i == 0 ? 0xF0 : 0xFF);
+  b.insert(b.end(), {'a', 'b', 'c'});
+  archive::Reader r(b);
+  ASSERT_TRUE(r.header());
+  std::string s;
+  EXPECT_FALSE(r.string(s));
+  // and the longest string a peer may send is bounded
+  Bytes big;
+  archive::header(big);
+  archive::string(big, std::string((1 << 20) + 1, 'x'));
+  archive::Reader r2(big);
+  ASSERT_TRUE(r2.header());
+  EXPECT_FALSE(r2.string(s));
+}

@@ -1,5 +1,7 @@
 #include "sabci/lsl/portable_archive.hpp"
 
+#include "sabci/lsl/limits.hpp"
+
 #include <cmath>
 #include <cstring>
 
@@ -121,7 +123,8 @@ bool Reader::integer(std::uint64_t& bits, bool& negative) {
 bool Reader::string(std::string& s) {
   std::uint64_t len;
   bool neg;
-  if (!integer(len, neg) || neg || at_ + len > in_.size()) return false;
+  // len is the peer's word: compared with what is left (at_ + len could wrap past 2^64)
+  if (!integer(len, neg) || neg || len > in_.size() - at_ || len > limits::kMaxStringBytes) return false;
   s.assign(reinterpret_cast<const char*>(in_.data() + at_), static_cast<std::size_t>(len));
   at_ += len;
   return true;
