@@ -145,7 +145,8 @@ TEST(Arm, NoCommandEverLeavesForAGoalOutsideLimitsOrWorkspace) {
   std::uniform_real_distribution<double> u(-700, 700);
   int refused = 0, moved = 0;
   for (int i = 0; i < 3000; ++i) {
-    const Eigen::Vector3d t(u(rng), u(rng), u(rng) * 0.6);
+    const double z = u(rng) * 0.6, y = u(rng), x = u(rng);  // one by one (argument order is unspecified)
+    const Eigen::Vector3d t(x, y, z);
     const std::size_t before = sent.size();
     const Status s = arm.moveTo(t);
     if (!s.ok()) {

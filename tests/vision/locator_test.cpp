@@ -42,7 +42,10 @@ TEST(Locator, ItemCentresWithin1point5mmAtThe95thPercentile) {
   std::vector<double> disk_err, target_err;
   int scenes = 0, failures = 0;
   for (int i = 0; i < 40; ++i) {
-    const CameraModel cam = CameraModel::orbit(Intrinsics{}, tilt(rng), az(rng), dist(rng), roll(rng));
+    // drawn one by one: the order of a call's arguments is unspecified (GCC and clang differ,
+    // which gave the two compilers different scenes); this is the order GCC used
+    const double roll_deg = roll(rng), dist_mm = dist(rng), az_deg = az(rng), tilt_deg = tilt(rng);
+    const CameraModel cam = CameraModel::orbit(Intrinsics{}, tilt_deg, az_deg, dist_mm, roll_deg);
     const TableItems items = randomItems(rng);
     Photometry ph;
     ph.light_gain = gain(rng);
