@@ -52,6 +52,8 @@ gtest_discover_tests(sabci_cli_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-WholeStu
 # Each simulated study is recorded once (SetUpTestSuite) and checked by several tests: one process each.
 add_test(NAME WholeStudy COMMAND sabci_cli_tests --gtest_filter=WholeStudy.*)
 add_test(NAME FatigueStudy COMMAND sabci_cli_tests --gtest_filter=FatigueStudy.*)
+# the longest tests first, so that a fresh tree's first ctest (no timings yet) packs the cores
+set_tests_properties(WholeStudy FatigueStudy PROPERTIES COST 1000)
 
 if(SABCI_BUILD_GUI)
   add_subdirectory(ui)
