@@ -57,12 +57,7 @@ int tryConnect(int port, int timeout_ms) {
 }  // namespace
 
 TEST(CliLslHostile, ARealTimeRunOutlastsAHostilePeer) {
-  const std::string dir = "/tmp/sabci_lsl_hostile_" + std::to_string(::getpid());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::ofstream(dir + "/lsl_api.cfg") << "[ports]\nMulticastPort = 27171\nBasePort = 27172\nPortRange = 16\n"
-                                         "[multicast]\nResolveScope = machine\n";
-  ::setenv("LSLAPICFG", (dir + "/lsl_api.cfg").c_str(), 1);
+  const std::string dir = machineLocalLsl("/tmp/sabci_lsl_hostile_" + std::to_string(::getpid()), 27171, 16);
   std::ofstream(dir + "/short.yaml") << "name: short\nbci: any\nbaseline_s: 3\nstimuli:\n  total: 6\n"
                                         "  classes: {LHIM: 3, RHIM: 3}\npre_stimulus: {cross_s: 1}\n"
                                         "stimulus_s: 2\ninter_stimulus_s: [1, 1]\nclassify: false\n";

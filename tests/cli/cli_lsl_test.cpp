@@ -21,12 +21,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 TEST(CliLsl, ARunPublishesItsStreamsAndAnotherRecordsFromThem) {
-  const std::string dir = "/tmp/sabci_lsl_" + std::to_string(::getpid());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  std::ofstream(dir + "/lsl_api.cfg") << "[ports]\nMulticastPort = 26771\nBasePort = 26772\nPortRange = 24\n"
-                                         "[multicast]\nResolveScope = machine\n";
-  ::setenv("LSLAPICFG", (dir + "/lsl_api.cfg").c_str(), 1);
+  const std::string dir = machineLocalLsl("/tmp/sabci_lsl_" + std::to_string(::getpid()), 26771, 24);
   std::ofstream(dir + "/publish.yaml") << "name: publish\nbci: any\nbaseline_s: 3\nstimuli:\n  total: 6\n"
                                           "  classes: {LHIM: 3, RHIM: 3}\npre_stimulus: {cross_s: 0.5}\n"
                                           "stimulus_s: 1\ninter_stimulus_s: [0.5, 0.5]\nclassify: false\n";

@@ -3,6 +3,8 @@
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <sys/wait.h>
 
@@ -43,4 +45,16 @@ inline CliRun runCli(const std::string& args, const std::string& stdin_text = ""
   std::remove((base + ".err").c_str());
   std::remove((base + ".in").c_str());
   return r;
+}
+
+// A fresh scratch folder holding an lsl_api.cfg for machine-local discovery on a port range of
+// the test's own (MulticastPort = base, BasePort = base + 1), named by LSLAPICFG for every
+// sabci-cli the test starts and for its own resolver.
+inline std::string machineLocalLsl(const std::string& dir, int base, int range) {
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/lsl_api.cfg") << "[ports]\nMulticastPort = " << base << "\nBasePort = " << base + 1
+                                      << "\nPortRange = " << range << "\n[multicast]\nResolveScope = machine\n";
+  ::setenv("LSLAPICFG", (dir + "/lsl_api.cfg").c_str(), 1);
+  return dir;
 }

@@ -272,38 +272,12 @@ TEST(ArmOverPty, ABusErrorMidPickAndPlaceHoldsTheArmWhereItIs) {
   EXPECT_EQ(torque->params[0], 0) << "torque still on for the servo that stopped answering";
 }
 
-namespace {
-// A half-duplex adapter without echo cancellation: every byte sent comes back before the reply.
-class EchoingTransport final : public ByteTransport {
- public:
-  explicit EchoingTransport(SimulatedServoChain& chain) : chain_(chain) {}
-  Status write(std::span<const std::uint8_t> bytes) override {
-    rx_.insert(rx_.end(), bytes.begin(), bytes.end());
-    const auto reply = chain_.receive(bytes);
-    rx_.insert(rx_.end(), reply.begin(), reply.end());
-    return {};
-  }
-  Result<std::size_t> read(std::span<std::uint8_t> buffer, std::chrono::microseconds) override {
-    const std::size_t n = std::min(buffer.size(), rx_.size());
-    std::copy_n(rx_.begin(), n, buffer.begin());
-    rx_.erase(rx_.begin(), rx_.begin() + static_cast<std::ptrdiff_t>(n));
-    return n;
-  }
-  void discardInput() override { rx_.clear(); }
-  std::string describe() const override { return "echoing adapter"; }
-
- private:
-  SimulatedServoChain& chain_;
-  std::vector<std::uint8_t> rx_;
-};
-}  // namespace
-
 // Before: a 2-byte READ's echo (FF FF id 04 02 addr len) parsed as a status with error bit 2
 // and two parameters, and was taken as the reply. Now the echo is recognised and skipped.
 TEST(DynamixelBus, AnEchoingAdapterIsRecognisedAndItsEchoesSkipped) {
   time::VirtualClock clock;
-  SimulatedServoChain chain(clock, rigIds(), 700);
-  DynamixelBus bus(std::make_unique<EchoingTransport>(chain), BusTiming{std::chrono::microseconds(1000), 1});
+  auto chain = std::make_shared<SimulatedServoChain>(clock, rigIds(), 700);
+  DynamixelBus bus(std::make_unique<ChainTransport>(chain, /*echo=*/true), BusTiming{std::chrono::microseconds(1000), 1});
   const auto pong = bus.ping(1);
   ASSERT_TRUE(pong.ok()) << pong.error().message;
   EXPECT_EQ(pong->error, 0);  // not the echo's instruction byte 0x01 read as "input voltage error"
@@ -318,8 +292,6 @@ TEST(DynamixelBus, AnEchoingAdapterIsRecognisedAndItsEchoesSkipped) {
 // A servo's real status that equals the request byte for byte (PING answered with the
 // input-voltage error bit, 0x01) is still a reply on an adapter that does not echo.
 TEST(DynamixelBus, AReplyEqualToTheRequestIsNotMistakenForAnEcho) {
-  time::VirtualClock clock;
-  SimulatedServoChain chain(clock, rigIds(), 512);
   class Voltage final : public ByteTransport {
    public:
     Status write(std::span<const std::uint8_t> bytes) override {

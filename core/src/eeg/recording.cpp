@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "common/parse_number.hpp"
@@ -186,14 +187,11 @@ std::string formatName(HDRTYPE* h) {
   }
 }
 
-void addBci2000Events(Recording& r) {
-  auto data = readAll(r.file);
-  if (!data) return;
-  const auto h = parseBci2000Header(*data, r.file.string());
-  if (!h) return;
-  const auto code = bci2000State(*data, *h, "StimulusCode");
+// The stimulus states of a BCI2000 file as events, from its bytes and checked header.
+void addBci2000Events(Recording& r, std::string_view data, const Bci2000Header& h) {
+  const auto code = bci2000State(data, h, "StimulusCode");
   if (!code) return;
-  const auto type = bci2000State(*data, *h, "StimulusType");
+  const auto type = bci2000State(data, h, "StimulusType");
   const double fs = r.info.sampling_rate_hz;
   for (std::size_t i = 0; i < code->size(); ++i) {
     if ((*code)[i] == 0 || (i > 0 && (*code)[i - 1] == (*code)[i])) continue;  // an onset: 0 -> k (or k -> k')
@@ -204,9 +202,9 @@ void addBci2000Events(Recording& r) {
     r.events.push_back({s / fs, dur, "StimulusCode=" + std::to_string((*code)[i]), s});
     if (type) r.events.push_back({s / fs, dur, "StimulusType=" + std::to_string((*type)[i]), s});
   }
-  if (!h->channel_names.empty() && h->channel_names.size() == r.info.labels.size()) {
-    r.raw_labels = h->channel_names;
-    for (std::size_t c = 0; c < r.info.labels.size(); ++c) r.info.labels[c] = montage::normalise(h->channel_names[c]);
+  if (!h.channel_names.empty() && h.channel_names.size() == r.info.labels.size()) {
+    r.raw_labels = h.channel_names;
+    for (std::size_t c = 0; c < r.info.labels.size(); ++c) r.info.labels[c] = montage::normalise(h.channel_names[c]);
   }
 }
 
@@ -216,9 +214,18 @@ Result<Recording> loadRecording(const std::filesystem::path& file) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) return makeError(ErrorCode::kIo, file.string() + ": no such file");
   // A BCI2000 file's header is checked by our own parser before libbiosig sees it: a bad one is
-  // refused with the line and field at fault.
-  if (auto head = readAll(file, 64); head && head->find("HeaderLen=") != std::string::npos)
-    if (auto h = readBci2000Header(file); !h) return h.error();
+  // refused with the line and field at fault. The file is read once for both the check and the
+  // stimulus states.
+  std::string bci2000_bytes;
+  std::optional<Bci2000Header> bci2000;
+  if (auto head = readAll(file, 64); head && head->find("HeaderLen=") != std::string::npos) {
+    auto bytes = readAll(file);
+    if (!bytes) return bytes.error();
+    auto h = parseBci2000Header(*bytes, file.string());
+    if (!h) return h.error();
+    bci2000_bytes = std::move(*bytes);
+    bci2000 = std::move(*h);
+  }
   StdoutToStderr quiet;
   HDRTYPE* h = sopen(file.c_str(), "r", nullptr);
   if (h == nullptr || serror2(h)) {
@@ -272,7 +279,7 @@ Result<Recording> loadRecording(const std::filesystem::path& file) {
   }
   sclose(h);
   destructHDR(h);
-  if (r.format == "BCI2000") addBci2000Events(r);
+  if (r.format == "BCI2000" && bci2000) addBci2000Events(r, bci2000_bytes, *bci2000);
   return r;
 }
 

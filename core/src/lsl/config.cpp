@@ -2,6 +2,7 @@
 
 #include <arpa/inet.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
@@ -43,13 +44,28 @@ std::vector<std::string> ipv4Only(const std::vector<std::string>& v) {
   return out;
 }
 
+// liblsl's set-valued keys and the members they fill
+struct SetKey {
+  const char* key;
+  std::vector<std::string> Config::*member;
+};
+constexpr SetKey kSetKeys[] = {
+    {"multicast.MachineAddresses", &Config::machine_addresses},
+    {"multicast.LinkAddresses", &Config::link_addresses},
+    {"multicast.SiteAddresses", &Config::site_addresses},
+    {"multicast.OrganizationAddresses", &Config::organization_addresses},
+    {"multicast.GlobalAddresses", &Config::global_addresses},
+    {"multicast.AddressesOverride", &Config::addresses_override},
+    {"lab.KnownPeers", &Config::known_peers},
+};
+
 }  // namespace
 
 Config parseConfig(const std::string& text, const std::string& name) {
   Config c;
   std::stringstream in(text);
   std::string line, section;
-  int line_no = 0;
+  int line_no = 0, ports_line = 0;  // ports_line: where BasePort or PortRange was set last
   while (std::getline(in, line)) {
     ++line_no;
     line = trim(line);
@@ -67,43 +83,29 @@ Config parseConfig(const std::string& text, const std::string& name) {
       if (!v) fail("'" + value + "' is not a number in " + std::to_string(lo) + ".." + std::to_string(hi));
       out = static_cast<int>(*v);
     };
-    auto set = [&](std::vector<std::string>& out) {
-      if (!parseSet(value, out)) fail("'" + value + "' is not a set {a, b, ...}");
-    };
-    if (key == "ports.MulticastPort")
+    const auto set_key = std::find_if(std::begin(kSetKeys), std::end(kSetKeys),
+                                      [&](const SetKey& s) { return key == s.key; });
+    if (set_key != std::end(kSetKeys)) {
+      if (!parseSet(value, c.*(set_key->member))) fail("'" + value + "' is not a set {a, b, ...}");
+    } else if (key == "ports.MulticastPort")
       integer(c.multicast_port, 1, 65535);
-    else if (key == "ports.BasePort")
-      integer(c.base_port, 1, 65535);
-    else if (key == "ports.PortRange")
-      integer(c.port_range, 1, 65535);
-    else if (key == "multicast.ResolveScope") {
+    else if (key == "ports.BasePort" || key == "ports.PortRange") {
+      integer(key == "ports.BasePort" ? c.base_port : c.port_range, 1, 65535);
+      ports_line = line_no;
+    } else if (key == "multicast.ResolveScope") {
       if (value != "machine" && value != "link" && value != "site" && value != "organization" && value != "global")
         fail("'" + value + "' is not a scope (machine, link, site, organization, global)");
       c.scope = value;
     } else if (key == "multicast.ListenAddress") {
       if (!value.empty() && !isIpv4(value)) fail("'" + value + "' is not an IPv4 address");
       c.listen_address = value;
-    } else if (key == "multicast.MachineAddresses")
-      set(c.machine_addresses);
-    else if (key == "multicast.LinkAddresses")
-      set(c.link_addresses);
-    else if (key == "multicast.SiteAddresses")
-      set(c.site_addresses);
-    else if (key == "multicast.OrganizationAddresses")
-      set(c.organization_addresses);
-    else if (key == "multicast.GlobalAddresses")
-      set(c.global_addresses);
-    else if (key == "multicast.AddressesOverride")
-      set(c.addresses_override);
-    else if (key == "multicast.TTLOverride")
+    } else if (key == "multicast.TTLOverride")
       integer(c.ttl_override, -1, 255);
-    else if (key == "lab.KnownPeers")
-      set(c.known_peers);
     else if (key == "lab.SessionID")
       c.session_id = value;
   }
   if (static_cast<long long>(c.base_port) + c.port_range > 65536)
-    throw LoadError(name, 0, "ports.PortRange",
+    throw LoadError(name, ports_line, "ports.PortRange",
                     "BasePort " + std::to_string(c.base_port) + " + PortRange " + std::to_string(c.port_range) +
                         " goes past port 65535");
   return c;

@@ -207,8 +207,7 @@ Status Inlet::connect(const StreamInfo& target) {
   if (reply->status != 200)
     return makeError(ErrorCode::kProtocol, "LSL: " + target.name + " refused the feed: " + reply->status_line);
   if (reply->version < 110) return makeError(ErrorCode::kProtocol, "LSL: " + target.name + " offers only the 1.00 feed");
-  const int byte_order = reply->byte_order;
-  reverse_ = byte_order != 1234;
+  reverse_ = reply->byte_order != 1234;
   std::vector<std::uint8_t> data(buf.begin() + static_cast<std::ptrdiff_t>(head_end + 4), buf.end());
   const auto n = static_cast<std::size_t>(target.channel_count);
   for (int offset : {4, 2}) {
@@ -375,13 +374,13 @@ Result<double> Inlet::timeCorrection(double timeout_s) {
       std::istringstream r(std::string(buf, static_cast<std::size_t>(n)));
       long long id = -1;
       double rt0 = 0, t1 = 0, t2 = 0;
-      if (!(r >> id >> rt0 >> t1 >> t2) || !std::isfinite(rt0) || !std::isfinite(t1) || !std::isfinite(t2)) continue;
+      // the echoed send time is read past and not trusted: our own t0 is used
+      if (!(r >> id >> rt0 >> t1 >> t2) || !std::isfinite(t1) || !std::isfinite(t2)) continue;
       if (id != probe) continue;  // a late answer to an earlier probe
-      rt0 = t0;                   // our own send time, not the one echoed
-      const double rtt = (t3 - rt0) - (t2 - t1);
-      const double offset = ((t1 - rt0) + (t2 - t3)) / 2.0;  // remote minus local
+      const double rtt = (t3 - t0) - (t2 - t1);
+      const double offset = ((t1 - t0) + (t2 - t3)) / 2.0;  // remote minus local
       if (rtt < best_rtt) best_rtt = rtt, best_offset = offset;
-      if (id == probe) break;
+      break;
     }
   }
   if (!std::isfinite(best_rtt)) return makeError(ErrorCode::kTimeout, "LSL: no time-probe reply from " + target.name);

@@ -13,7 +13,6 @@
 
 namespace sabci::lsl {
 
-using text::lower;
 using text::trim;
 
 struct Outlet::Session {

@@ -150,14 +150,14 @@ bool isFault(ErrorCode c) {
 Status Arm::failSafe(Status s) {
   if (s || !isFault(s.error().code) || stop_.load()) return s;  // refusals sent nothing; a stop holds already
   ++faults_;
-  const int held = holdWhereItIs();
-  log::error("robot", s.error().message, ": arm held (", held, " of ", servos_.size(), " servos holding)");
+  const int held = holdWhereItIs(), all = static_cast<int>(servos_.size());
+  const std::string message = s.error().message + "; arm held" +
+                              (held == all ? std::string()
+                                           : " (" + std::to_string(held) + " of " + std::to_string(all) +
+                                                 " servos holding, the rest torque off)");
+  log::error("robot", message);
   notify({clock_.nowSeconds(), "hold (fault)", {}, {}});
-  const auto all = static_cast<int>(servos_.size());
-  return makeError(s.error().code, s.error().message + "; arm held" +
-                                       (held == all ? std::string()
-                                                    : " (" + std::to_string(held) + " of " + std::to_string(all) +
-                                                          " servos holding, the rest torque off)"));
+  return makeError(s.error().code, message);
 }
 
 Status Arm::moveJoints(const ArmAngles& q, double wrist, double speed_dps) {

@@ -5,33 +5,20 @@
 #include <deque>
 
 namespace sabci::robot {
-namespace {
 
-// In-process wire: what is written is answered at once by the simulated servos; silence is
-// an empty read, so a missing reply costs no wall-clock time.
-class ChainTransport final : public ByteTransport {
- public:
-  explicit ChainTransport(std::shared_ptr<SimulatedServoChain> chain) : chain_(std::move(chain)) {}
-  Status write(std::span<const std::uint8_t> bytes) override {
-    const auto reply = chain_->receive(bytes);
-    inbox_.insert(inbox_.end(), reply.begin(), reply.end());
-    return {};
-  }
-  Result<std::size_t> read(std::span<std::uint8_t> buffer, std::chrono::microseconds) override {
-    const std::size_t n = std::min(buffer.size(), inbox_.size());
-    std::copy_n(inbox_.begin(), n, buffer.begin());
-    inbox_.erase(inbox_.begin(), inbox_.begin() + static_cast<std::ptrdiff_t>(n));
-    return n;
-  }
-  void discardInput() override { inbox_.clear(); }
-  std::string describe() const override { return "simulated servos"; }
+Status ChainTransport::write(std::span<const std::uint8_t> bytes) {
+  if (echo_) inbox_.insert(inbox_.end(), bytes.begin(), bytes.end());  // the line hears itself first
+  const auto reply = chain_->receive(bytes);
+  inbox_.insert(inbox_.end(), reply.begin(), reply.end());
+  return {};
+}
 
- private:
-  std::shared_ptr<SimulatedServoChain> chain_;
-  std::deque<std::uint8_t> inbox_;
-};
-
-}  // namespace
+Result<std::size_t> ChainTransport::read(std::span<std::uint8_t> buffer, std::chrono::microseconds) {
+  const std::size_t n = std::min(buffer.size(), inbox_.size());
+  std::copy_n(inbox_.begin(), n, buffer.begin());
+  inbox_.erase(inbox_.begin(), inbox_.begin() + static_cast<std::ptrdiff_t>(n));
+  return n;
+}
 
 SimulatedServoBus::SimulatedServoBus(time::Clock& clock, const std::vector<std::uint8_t>& ids, int initial_ticks,
                                      BusTiming timing)

@@ -199,23 +199,17 @@ Status BdfWriter::writeRecord() {
 Status BdfWriter::close() {
   if (!f_) return {};
   Status st;
-  // The last partial second is written too, padded with zeros; the annotation says where the
-  // real samples end, and durationS() gives it for the sidecar.
-  if (filled_ > 0) {
-    const std::size_t nc = channels_.size();
-    const double end_s = durationS();
+  // The last partial second is written too, padded with zeros, and so are records of padding
+  // for annotations still waiting, so none is lost; one annotation says where the real samples
+  // end (durationS() gives it for the sidecar).
+  if (filled_ > 0 || !annotations_.empty())
+    annotate(durationS(), 0, "recording ends (the rest of this record is padding)");
+  const std::size_t nc = channels_.size();
+  for (int extra = 0; (filled_ > 0 || !annotations_.empty()) && extra < 1000 && st; ++extra) {
     std::fill(buffer_.begin() + static_cast<std::ptrdiff_t>(filled_ * nc), buffer_.end(), 0.0f);
-    annotate(end_s, 0, "recording ends (the rest of this record is padding)");
     if (auto w = writeRecord(); !w) st = w;
-    padded_ = per_record_ - filled_;
+    padded_ += per_record_ - filled_;
     filled_ = 0;
-  }
-  // Annotations still waiting get records of their own (all padding), so none is lost.
-  for (int extra = 0; !annotations_.empty() && extra < 1000 && st; ++extra) {
-    std::fill(buffer_.begin(), buffer_.end(), 0.0f);
-    if (padded_ == 0) annotate(durationS(), 0, "recording ends (the rest of this record is padding)");
-    if (auto w = writeRecord(); !w) st = w;
-    padded_ += per_record_;
   }
   std::string n;
   field(n, std::to_string(records_), 8);

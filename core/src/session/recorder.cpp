@@ -255,8 +255,8 @@ void Recorder::onEeg(const eeg::EegChunk& chunk) {
   samples_ += static_cast<std::int64_t>(chunk.samples());
   last_time_s_ = static_cast<double>(samples_) / setup_.rate_hz;
   flushHeld(false);
-  // the tables reach the disk as often as the EEG does (BdfHeaderInfo::sync_every_records)
-  if (const std::int64_t r = bdf_->records(); r >= synced_records_ + 5) {
+  // the tables reach the disk as often as the EEG does
+  if (const std::int64_t r = bdf_->records(); r >= synced_records_ + kSyncEveryRecords) {
     syncTables();
     synced_records_ = r;
   }

@@ -16,7 +16,6 @@ constexpr std::size_t kMaxSampleBytes = 16 << 20;         // bytes waiting for o
 constexpr std::size_t kMaxFieldBytes = 1024;              // name, type, source_id, hostname, ...
 constexpr double kMaxRateHz = 1e6;                        // <nominal_srate>
 constexpr int kMaxConsumers = 16;                         // TCP sessions served at once per outlet
-constexpr std::size_t kMaxDatagramReply = 4096;           // a UDP reply never exceeds this ...
 constexpr std::chrono::milliseconds kSendTimeout{2000};   // a consumer that takes no bytes this long is dropped
 
 }  // namespace sabci::lsl::limits

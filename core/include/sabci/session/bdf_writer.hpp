@@ -27,13 +27,16 @@ struct BdfChannel {
   std::string transducer, prefiltering;
 };
 
+// fsync after every this many records by default: a power cut loses at most these seconds
+constexpr int kSyncEveryRecords = 5;
+
 struct BdfHeaderInfo {
   std::string patient = "X X X X";           // EDF+: code sex birthdate name
   std::string recording_tail = "X X sabci";  // after "Startdate dd-MMM-yyyy "
   std::tm start{};                           // local start date and time
   double record_s = 1.0;
   int annotation_samples = 256;  // per record (3 bytes each)
-  int sync_every_records = 5;    // fsync after every this many records (0: only at close)
+  int sync_every_records = kSyncEveryRecords;  // fsync after every this many records (0: only at close)
 };
 
 class BdfWriter {
