@@ -104,7 +104,7 @@ Result<ArmAngles> Arm::readJoints() {
 }
 
 Status Arm::setTorque(bool on) {
-  if (on && stop_.load()) return makeError(ErrorCode::kRefused, "emergency stop engaged");
+  if (on && bus_.engaged()) return makeError(ErrorCode::kRefused, "emergency stop engaged");
   const std::uint8_t v = on ? 1 : 0;
   for (const auto& s : servos_) {
     auto r = bus_.write(u8(s.id), ax18a::kTorqueEnable, std::span(&v, 1));
@@ -148,7 +148,7 @@ bool isFault(ErrorCode c) {
 }  // namespace
 
 Status Arm::failSafe(Status s) {
-  if (s || !isFault(s.error().code) || stop_.load()) return s;  // refusals sent nothing; a stop holds already
+  if (s || !isFault(s.error().code) || bus_.engaged()) return s;  // refusals sent nothing; a stop holds already
   ++faults_;
   const int held = holdWhereItIs(), all = static_cast<int>(servos_.size());
   const std::string message = s.error().message + "; arm held" +
@@ -169,7 +169,7 @@ Status Arm::gripper(bool close) { return failSafe(gripperOnce(close)); }
 Status Arm::waitUntilReached(time::Nanos timeout, int tolerance) { return failSafe(waitOnce(timeout, tolerance)); }
 
 Status Arm::moveJointsOnce(const ArmAngles& q, double wrist, double speed_dps) {
-  if (stop_.load()) return makeError(ErrorCode::kRefused, "emergency stop engaged");
+  if (bus_.engaged()) return makeError(ErrorCode::kRefused, "emergency stop engaged");
   if (Status ok = checkGoal(q, wrist); !ok) return ok;
   if (speed_dps <= 0) speed_dps = settings_.speed_dps;
   struct Goal {
@@ -202,11 +202,15 @@ Status Arm::moveJointsOnce(const ArmAngles& q, double wrist, double speed_dps) {
     p1::putWord(data, units);
     entries.push_back({u8(g.servo->id), data});
   }
-  if (stop_.load()) return makeError(ErrorCode::kRefused, "emergency stop engaged");
+  // The latch refuses this if a stop was engaged since the check above (from another thread).
   if (Status s = bus_.syncWrite(ax18a::kGoalPosition, 4, entries); !s) return s;
-  goals_.clear();
-  for (const auto& g : goals) goals_.emplace_back(g.servo->id, g.ticks);
-  notify({clock_.nowSeconds(), "move", q, goals_});
+  std::vector<std::pair<int, int>> sent;
+  for (const auto& g : goals) sent.emplace_back(g.servo->id, g.ticks);
+  {
+    std::lock_guard lock(goals_mutex_);
+    goals_ = sent;
+  }
+  notify({clock_.nowSeconds(), "move", q, sent});
   return {};
 }
 
@@ -219,7 +223,7 @@ Status Arm::moveTo(const Eigen::Vector3d& target, double speed_dps) {
 Status Arm::home(double speed_dps) { return moveTo(homeMm(), speed_dps); }
 
 Status Arm::gripperOnce(bool close) {
-  if (stop_.load()) return makeError(ErrorCode::kRefused, "emergency stop engaged");
+  if (bus_.engaged()) return makeError(ErrorCode::kRefused, "emergency stop engaged");
   const rig::Servo* s = model_.gripperJoint().empty() ? nullptr : servo(model_.gripperJoint());
   if (!s) return makeError(ErrorCode::kBadInput, "the arm has no gripper servo");
   const double angle = close ? model_.gripperUpper() : model_.gripperLower();
@@ -230,8 +234,12 @@ Status Arm::gripperOnce(bool close) {
   auto r = bus_.write(u8(s->id), ax18a::kGoalPosition, data);
   if (!r) return r.error();
   if (r->error) return deviceError(*s, r->error);
-  goals_.assign(1, {s->id, *ticks});
-  notify({clock_.nowSeconds(), close ? "gripper close" : "gripper open", {}, goals_});
+  const std::vector<std::pair<int, int>> sent{{s->id, *ticks}};
+  {
+    std::lock_guard lock(goals_mutex_);
+    goals_ = sent;
+  }
+  notify({clock_.nowSeconds(), close ? "gripper close" : "gripper open", {}, sent});
   return {};
 }
 
@@ -240,10 +248,10 @@ Status Arm::waitOnce(time::Nanos timeout, int tolerance) {
   if (tolerance <= 0) tolerance = settings_.tolerance_ticks;
   const time::Nanos deadline = clock_.now() + timeout;
   for (;;) {
-    if (stop_.load()) return makeError(ErrorCode::kAborted, "emergency stop");
+    if (bus_.engaged()) return makeError(ErrorCode::kAborted, "emergency stop");
     bool all = true;
     std::string lagging;
-    for (const auto& [id, goal] : goals_) {
+    for (const auto& [id, goal] : goals()) {
       auto r = bus_.read(u8(id), ax18a::kPresentPosition, 2);
       if (!r) return r.error();
       for (const auto& s : servos_)
@@ -278,27 +286,37 @@ Status Arm::recover() {
   return {};
 }
 
-int Arm::holdWhereItIs() {
+std::vector<std::pair<int, int>> Arm::goals() const {
+  std::lock_guard lock(goals_mutex_);
+  return goals_;
+}
+
+int Arm::holdWhereItIs() { return holdOn(bus_); }
+
+int Arm::holdOn(ServoBus& bus) {
   std::vector<p1::SyncEntry> hold;
   for (const auto& s : servos_) {
-    auto r = bus_.read(u8(s.id), ax18a::kPresentPosition, 2);
+    auto r = bus.read(u8(s.id), ax18a::kPresentPosition, 2);
     if (r) {
       hold.push_back({u8(s.id), r->params});
     } else {
       const std::uint8_t off = 0;
-      (void)bus_.write(u8(s.id), ax18a::kTorqueEnable, std::span(&off, 1));
+      (void)bus.write(u8(s.id), ax18a::kTorqueEnable, std::span(&off, 1));
     }
   }
-  if (!hold.empty()) (void)bus_.syncWrite(ax18a::kGoalPosition, 2, hold);
+  // Goal only (length 2): the speed each servo was given stays; the goal is where it is.
+  if (!hold.empty()) (void)bus.syncWrite(ax18a::kGoalPosition, 2, hold);
+  std::lock_guard lock(goals_mutex_);
   goals_.clear();
   for (const auto& h : hold) goals_.emplace_back(h.id, p1::word(h.data));
   return static_cast<int>(hold.size());
 }
 
 void Arm::emergencyStop() {
-  stop_.store(true);
+  bus_.request();      // refused from now on, before the hold's bytes
   clock_.interrupt();  // end a wait at once
-  const int held = holdWhereItIs();
+  int held = 0;
+  bus_.engage([&](ServoBus& behind) { held = holdOn(behind); });
   log::warn("robot", "EMERGENCY STOP: ", held, " servos held in place");
   notify({clock_.nowSeconds(), "emergency stop", {}, {}});
 }

@@ -217,6 +217,7 @@ p1::Bytes SimulatedServoChain::receive(std::span<const std::uint8_t> bytes) {
   parser_.feed(bytes);
   p1::Bytes out;
   while (auto pkt = parser_.next()) {
+    if (on_instruction_) on_instruction_(*pkt);
     if (pkt->code == p1::kSyncWrite && pkt->id == p1::kBroadcastId) {
       if (pkt->params.size() < 2) continue;
       const std::uint8_t address = pkt->params[0], length = pkt->params[1];
@@ -250,6 +251,11 @@ std::vector<std::uint8_t> SimulatedServoChain::ids() const {
 std::uint64_t SimulatedServoChain::rejectedPackets() const {
   std::lock_guard lock(mutex_);
   return parser_.checksumErrors();
+}
+
+void SimulatedServoChain::onInstruction(std::function<void(const p1::Packet&)> f) {
+  std::lock_guard lock(mutex_);
+  on_instruction_ = std::move(f);
 }
 
 void SimulatedServoChain::onGoal(std::function<void(std::uint8_t, int)> f) {

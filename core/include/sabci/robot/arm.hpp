@@ -6,6 +6,7 @@
 // the table).
 #include <atomic>
 #include <functional>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,7 @@
 #include "sabci/kinematics/cga_ik.hpp"
 #include "sabci/rig/rig.hpp"
 #include "sabci/robot/servo_bus.hpp"
+#include "sabci/robot/stop_latch.hpp"
 #include "sabci/time/clock.hpp"
 
 namespace sabci::robot {
@@ -77,15 +79,20 @@ class Arm {
   int holdWhereItIs();
   std::int64_t faults() const { return faults_.load(); }  // fail-safe holds so far
 
-  // Thread-safe. Sets the stop (every later command is refused until releaseStop()), then holds
-  // every servo where it is (goal = present position), or turns its torque off if it cannot be read.
+  // The one emergency stop (CLI Ctrl-C, the console's button and keys, `sabci-cli robot`).
+  // Thread-safe. Engages the latch on the bus (StopLatch: from then on no goal, speed or
+  // torque-on write reaches a servo, whatever thread sends it, until releaseStop()), ends a wait
+  // at once, and holds every servo where it is (goal = present position), or turns its torque off
+  // if it cannot be read.
   void emergencyStop();
-  // Async-signal-safe (a SIGINT handler may call it): only engages the stop, so every later
+  // Async-signal-safe (a SIGINT handler may call it): only engages the latch, so every later
   // command is refused and a wait ends within one poll period; the caller then holds the arm
   // with emergencyStop() from normal code.
-  void requestStop() { stop_.store(true); }
-  void releaseStop() { stop_.store(false); }
-  bool stopEngaged() const { return stop_.load(); }
+  void requestStop() noexcept { bus_.request(); }
+  void releaseStop() { bus_.release(); }
+  bool stopEngaged() const noexcept { return bus_.engaged(); }
+  // The bus as the arm sends on it: behind the stop latch. Nothing else in sabci writes to servos.
+  StopLatch& bus() { return bus_; }
 
   const std::vector<rig::Servo>& servos() const { return servos_; }
   const kinematics::ArmModel& model() const { return model_; }
@@ -104,16 +111,18 @@ class Arm {
   Status gripperOnce(bool close);
   Status waitOnce(time::Nanos timeout, int tolerance);
   Status failSafe(Status s);  // holds the arm on a bus/servo error and says so
+  int holdOn(ServoBus& bus);  // holdWhereItIs on `bus` (the latch's inner bus during a stop)
+  std::vector<std::pair<int, int>> goals() const;
   Status deviceError(const rig::Servo& s, std::uint8_t error) const;
   const rig::Servo* servo(const std::string& joint) const;
-  ServoBus& bus_;
+  StopLatch bus_;
   const kinematics::ArmModel& model_;
   kinematics::CgaIk ik_;
   time::Clock& clock_;
   ArmSettings settings_;
   std::vector<rig::Servo> servos_;
+  mutable std::mutex goals_mutex_;           // a stop's hold may come from another thread
   std::vector<std::pair<int, int>> goals_;  // last commanded (id, ticks)
-  std::atomic<bool> stop_{false};
   std::atomic<std::int64_t> faults_{0};
   std::vector<std::function<void(const ArmCommand&)>> listeners_;
 };

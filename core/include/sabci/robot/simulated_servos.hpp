@@ -69,6 +69,8 @@ class SimulatedServoChain {
   std::uint64_t rejectedPackets() const;
   // Called for every accepted goal position (id, ticks), e.g. to check what reached the servos.
   void onGoal(std::function<void(std::uint8_t, int)> f);
+  // Called for every instruction packet received, in wire order (under the chain's lock).
+  void onInstruction(std::function<void(const protocol1::Packet&)> f);
 
  private:
   SimulatedServo* find(std::uint8_t id);
@@ -78,6 +80,7 @@ class SimulatedServoChain {
   mutable std::mutex mutex_;
   std::vector<SimulatedServo> servos_;
   protocol1::PacketParser parser_;
+  std::function<void(const protocol1::Packet&)> on_instruction_;
 };
 
 }  // namespace sabci::robot
