@@ -1,10 +1,16 @@
 // sabci-cli run | recover (CLI.md, "EEG, training, sessions").
+#include <poll.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <cctype>
+#include <condition_variable>
 #include <csignal>
+#include <deque>
+#include <mutex>
+#include <optional>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <functional>
 #include <thread>
 
 #include "cli.hpp"
@@ -30,26 +36,114 @@ int exitFor(const Error& e) {
 }
 
 // Uncued goal-selection runs with a real participant: the experimenter types the class the
-// participant says they intended, after each decision and before the robot acts.
-class PromptIntents final : public protocol::IntentSource {
+// participant says they intended, after each decision and before the robot acts. The question
+// is asked on its own thread: the run goes on reading, recording and decoding EEG meanwhile.
+class PromptIntents final : public study::RunObserver {
  public:
-  std::string intent(int trial) override {
+  explicit PromptIntents(study::Run& run) : run_(run), thread_([this] { loop(); }) {}
+  ~PromptIntents() override {
+    {
+      std::lock_guard lock(mutex_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  void onIntentRequested(int trial) override {
+    {
+      std::lock_guard lock(mutex_);
+      asked_.push_back(trial);
+    }
+    cv_.notify_all();
+  }
+
+ private:
+  // One line from stdin, polled so that the end of the run ends the wait; nullopt at EOF or end.
+  std::optional<std::string> readLine() {
+    std::string line;
     for (;;) {
-      std::cerr << "trial " << trial << ": the participant's intended class (LHIM, RHIM or REST): " << std::flush;
-      std::string line;
-      if (!std::getline(std::cin, line)) return "";
-      std::string word;
-      for (char ch : line)
-        if (!std::isspace(static_cast<unsigned char>(ch)))
-          word += static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-      if (word == "LHIM" || word == "RHIM" || word == "REST") return word;
-      std::cerr << "  '" << line << "' is not LHIM, RHIM or REST\n";
+      {
+        std::lock_guard lock(mutex_);
+        if (done_) return std::nullopt;
+      }
+      pollfd pfd{0, POLLIN, 0};
+      if (::poll(&pfd, 1, 100) <= 0) continue;
+      char ch = 0;
+      const ssize_t n = ::read(0, &ch, 1);
+      if (n <= 0) return line.empty() ? std::nullopt : std::optional<std::string>(line);
+      if (ch == '\n') return line;
+      if (line.size() < 256) line += ch;
     }
   }
+  void loop() {
+    for (;;) {
+      int trial = 0;
+      {
+        std::unique_lock lock(mutex_);
+        cv_.wait(lock, [this] { return done_ || !asked_.empty(); });
+        if (done_) return;
+        trial = asked_.front();
+        asked_.pop_front();
+      }
+      for (;;) {
+        if (eof_) {
+          run_.answerIntent(trial, "");
+          break;
+        }
+        std::cerr << "trial " << trial << ": the participant's intended class (LHIM, RHIM or REST): " << std::flush;
+        const auto line = readLine();
+        if (!line) {
+          eof_ = true;
+          continue;
+        }
+        std::string word;
+        for (char ch : *line)
+          if (!std::isspace(static_cast<unsigned char>(ch)))
+            word += static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+        if (word == "LHIM" || word == "RHIM" || word == "REST") {
+          run_.answerIntent(trial, word);
+          break;
+        }
+        std::cerr << "  '" << *line << "' is not LHIM, RHIM or REST\n";
+      }
+    }
+  }
+  study::Run& run_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<int> asked_;
+  bool done_ = false, eof_ = false;
+  std::thread thread_;
 };
 
 std::atomic<bool> g_interrupted{false};
 extern "C" void onSigint(int) { g_interrupted.store(true); }
+
+// Ctrl-C: the one emergency stop (the arm held at once) and the run aborted cleanly (its files
+// closed), from a watcher thread: the handler itself only sets a flag.
+class InterruptWatcher {
+ public:
+  explicit InterruptWatcher(study::Run& run) : previous_(std::signal(SIGINT, onSigint)), thread_([this, &run] {
+    while (!done_.load()) {
+      if (g_interrupted.exchange(false)) {
+        std::cerr << "run: interrupted: stopping the arm and aborting the run\n";
+        run.emergencyStop();
+        run.abort();
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }) {}
+  ~InterruptWatcher() {
+    done_ = true;
+    thread_.join();
+    std::signal(SIGINT, previous_);
+  }
+
+ private:
+  std::atomic<bool> done_{false};
+  void (*previous_)(int);
+  std::thread thread_;
+};
 
 int runRun(const Args& a) {
   study::RunConfig c;
@@ -83,41 +177,20 @@ int runRun(const Args& a) {
   c.lsl_markers = a.has("lsl-markers");
   c.lsl_eeg = a.has("lsl-eeg");
 
-  // Ctrl-C: the arm stops at once and the run is aborted cleanly (its files closed), from a
-  // watcher thread: the handler itself only sets a flag.
-  std::atomic<bool> done{false};
-  std::thread watcher;
-  c.on_ready = [&](protocol::SessionEngine& engine, station::Station& st) {
-    watcher = std::thread([&done, &engine, &st] {
-      while (!done.load()) {
-        if (g_interrupted.exchange(false)) {
-          std::cerr << "run: interrupted: stopping the arm and aborting the run\n";
-          if (st.hasRobot()) st.arm().emergencyStop();
-          engine.abort();
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-      }
-    });
-  };
-  c.on_done = [&] {
-    done = true;
-    if (watcher.joinable()) watcher.join();
-  };
-  PromptIntents prompt;
-  c.intents = &prompt;
-  auto previous = std::signal(SIGINT, onSigint);
-  // However runProtocol ends (a result, or an exception after on_ready), the watcher is joined
-  // and the handler restored before anything else: a joinable thread must not be destroyed.
-  struct Finish {
-    std::function<void()> f;
-    ~Finish() { f(); }
-  } finish{[&] {
-    c.on_done();
-    std::signal(SIGINT, previous);
-  }};
-  auto out = study::runProtocol(c);
-  finish.f();
-  finish.f = [] {};
+  c.answers_intents = true;
+  auto opened = study::Run::open(c);
+  if (!opened) {
+    std::cerr << "run: " << opened.error().message << "\n";
+    return exitFor(opened.error());
+  }
+  study::Run& the_run = **opened;
+  Result<study::RunOutcome> out = makeError(ErrorCode::kAborted, "not run");
+  {
+    PromptIntents prompt(the_run);
+    the_run.addObserver(&prompt);
+    InterruptWatcher watcher(the_run);
+    out = the_run.start();
+  }
   if (!out) {
     std::cerr << "run: " << out.error().message << "\n";
     return exitFor(out.error());

@@ -101,7 +101,8 @@ TEST(GoalController, RhimPlacesTheDiskOnTheTargetWithTheGreaterX) {
     items.red = {110, 140};    // robot x = -90
     items.green = {300, 150};  // robot x = +100
     rig.st->world()->setItems(items);
-    GoalController gc(rig.st->arm(), rig.st->camera(), rig.st->visionSettings(), rig.clock);
+    vision::TrackedLocator locator(rig.st->visionSettings());
+    GoalController gc(rig.st->arm(), rig.st->camera(), locator, rig.clock);
     ASSERT_TRUE(gc.prepare().ok);
     int located = 0;
     gc.on_vision = [&](int, const vision::Frame&, const vision::LocateResult& l) { located += l.ok; };
@@ -120,7 +121,8 @@ TEST(GoalController, RhimPlacesTheDiskOnTheTargetWithTheGreaterX) {
 
 TEST(GoalController, RestStaysHomeAndAHiddenMarkerIsRefusedWithTheReason) {
   SimRig rig;
-  GoalController gc(rig.st->arm(), rig.st->camera(), rig.st->visionSettings(), rig.clock);
+  vision::TrackedLocator locator(rig.st->visionSettings());
+  GoalController gc(rig.st->arm(), rig.st->camera(), locator, rig.clock);
   ASSERT_TRUE(gc.prepare().ok);
   const std::size_t sent = rig.commands.size();
   auto r = gc.act(1, "REST");
@@ -169,7 +171,8 @@ TEST(SimExperimenter, LayoutsAreSeparatedAndReachableForBothTargets) {
 // sent; and a process-control step after a fault starts from the pose read back.
 TEST(GoalController, UnreadableJointsRefuseThePlanAndSendNothing) {
   SimRig rig;
-  GoalController gc(rig.st->arm(), rig.st->camera(), rig.st->visionSettings(), rig.clock);
+  vision::TrackedLocator locator(rig.st->visionSettings());
+  GoalController gc(rig.st->arm(), rig.st->camera(), locator, rig.clock);
   ASSERT_TRUE(gc.prepare().ok);
   auto* sim = dynamic_cast<robot::SimulatedServoBus*>(&rig.st->bus());
   ASSERT_NE(sim, nullptr);

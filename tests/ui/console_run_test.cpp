@@ -251,7 +251,9 @@ TEST(ConsoleRun, IntentPromptAnswersAnUncuedRunWithARecordedParticipant) {
   rec.protocol_file = paths::protocolsDir() / "training.yaml";
   rec.rig_file = paths::defaultRig();
   rec.root = root.filePath("recorded").toStdString();
-  auto recorded = study::runProtocol(rec);
+  auto opened = study::Run::open(rec);
+  ASSERT_TRUE(opened.ok());
+  auto recorded = (*opened)->start();
   ASSERT_TRUE(recorded.ok());
   const QString rig_file = simRigWithEeg(root.filePath("playback.yaml"), "file:" + recorded->files.eeg.string());
   const QString protocol_file = root.filePath("ask.yaml");

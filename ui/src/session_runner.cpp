@@ -1,8 +1,5 @@
 #include "sabci/ui/session_runner.hpp"
 
-#include <QDir>
-#include <QTimer>
-#include <chrono>
 #include <opencv2/imgproc.hpp>
 
 #include "sabci/common/load_error.hpp"
@@ -13,8 +10,6 @@ namespace sabci::ui {
 
 namespace {
 
-double wallNow() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
-
 QImage toQImage(const cv::Mat& bgr) {
   if (bgr.empty()) return {};
   cv::Mat rgb;
@@ -24,20 +19,40 @@ QImage toQImage(const cv::Mat& bgr) {
 
 }  // namespace
 
-// The session's observer: every callback (engine thread) becomes a queued signal.
-class SessionRunner::Bridge final : public protocol::SessionObserver {
+// The run's observer: every callback (the run's thread) becomes a queued signal.
+class SessionRunner::Bridge final : public study::RunObserver {
  public:
   explicit Bridge(SessionRunner& r) : r_(r) {}
   void onEvent(const protocol::SessionEvent& e) override { emit r_.sessionEvent(e); }
   void onEeg(const eeg::EegChunk& c) override { emit r_.eegChunk(std::make_shared<const eeg::EegChunk>(c)); }
   void onDecision(const protocol::TrialDecision& d) override { emit r_.decision(d); }
   void onAction(const protocol::ActionReport& a) override { emit r_.action(a); }
+  void onIntentRequested(int trial) override {
+    asked_ = trial;
+    emit r_.intentRequested(trial);
+  }
+  void onArmCommand(const robot::ArmCommand& c) override { emit r_.armCommand(c); }
+  void onStopChanged(bool engaged) override { emit r_.stopChanged(engaged); }
+  void onDevices(const study::DeviceSnapshot& s) override {
+    if (!s.has_robot) return;
+    if (!s.servos.empty()) emit r_.servoStates(s.servos, s.counters, s.stop_engaged);
+    if (s.joints) emit r_.joints(*s.joints);
+    if (!s.located) return;
+    CameraSnapshot c;
+    c.located = *s.located;
+    c.raw = toQImage(s.frame);
+    c.top = toQImage(c.located.top_view);
+    c.located.top_view.release();
+    c.fps = s.camera_fps;
+    emit r_.cameraSnapshot(c);
+  }
+  std::atomic<int> asked_{0};
 
  private:
   SessionRunner& r_;
 };
 
-SessionRunner::SessionRunner(QObject* parent) : QObject(parent), poll_timer_(new QTimer(this)) {
+SessionRunner::SessionRunner(QObject* parent) : QObject(parent) {
   qRegisterMetaType<RunStarted>();
   qRegisterMetaType<protocol::SessionEvent>();
   qRegisterMetaType<std::shared_ptr<const eeg::EegChunk>>();
@@ -49,8 +64,6 @@ SessionRunner::SessionRunner(QObject* parent) : QObject(parent), poll_timer_(new
   qRegisterMetaType<CameraSnapshot>();
   qRegisterMetaType<kinematics::ArmAngles>();
   qRegisterMetaType<std::shared_ptr<const study::RunOutcome>>();
-  poll_timer_->setInterval(200);  // 5 device polls per wall second
-  connect(poll_timer_, &QTimer::timeout, this, [this] { schedulePoll(); });
 }
 
 SessionRunner::~SessionRunner() {
@@ -77,200 +90,142 @@ bool SessionRunner::start(const RunRequest& r, QString* error) {
   c.speed = r.rate <= 0 ? study::Speed::kMax : study::Speed::kRealTime;
   c.rate = r.rate <= 0 ? 1.0 : r.rate;
   c.expect_displayed = r.rate > 0;  // frames are only meaningful on a wall clock
+  c.answers_intents = true;
+  // About five device snapshots per wall second (one per session second in simulated time).
+  c.monitor.period_s = r.rate <= 0 ? 1.0 : 0.2 * r.rate;
+  c.monitor.camera = true;
   bridge_ = std::make_unique<Bridge>(*this);
-  c.observers = {bridge_.get()};
-  c.intents = this;
   {
-    std::lock_guard lock(intent_mutex_);
-    intent_cancelled_ = false;
-    intent_waiting_ = false;
+    std::lock_guard lock(mutex_);
+    abort_requested_ = false;
   }
-  locator_.reset();
-  grab_times_.clear();
   running_ = true;
-  poll_timer_->start();
   worker_ = std::thread([this, c] { work(c); });
   return true;
 }
 
 void SessionRunner::work(study::RunConfig c) {
-  c.on_ready = [this](protocol::SessionEngine& engine, station::Station& st) {
-    {
-      std::lock_guard lock(mutex_);
-      engine_ = &engine;
-      station_ = &st;
-    }
-    locator_ = std::make_unique<vision::TrackedLocator>(st.visionSettings());
-    RunStarted info;
-    info.trials = engine.trialCount();
-    info.planned_s = engine.plannedTotalS();
-    info.rate = request_.rate;
-    info.eeg = st.eeg().info();
-    info.has_robot = st.hasRobot();
-    if (st.hasRobot()) info.model = std::make_shared<const kinematics::ArmModel>(st.model());  // training runs: none
-    const protocol::Protocol& p = engine.protocol();
-    info.protocol = QString::fromStdString(p.name);
-    info.bci = study::bciName(p.bci);
-    info.target_mm = p.target_mm;
-    if (p.home_mm) info.home_mm = *p.home_mm;
-    if (st.hasRobot()) st.arm().addCommandListener([this](const robot::ArmCommand& cmd) { emit armCommand(cmd); });
-    emit started(info);
-  };
-  c.on_done = [this] {
-    std::lock_guard lock(mutex_);
-    engine_ = nullptr;
-    station_ = nullptr;
-  };
   QString error;
   std::shared_ptr<study::RunOutcome> outcome;
   try {
-    auto r = study::runProtocol(c);
-    if (r)
-      outcome = std::make_shared<study::RunOutcome>(std::move(*r));
-    else
-      error = QString::fromStdString(r.error().message);
+    auto opened = study::Run::open(c);
+    if (!opened) {
+      error = QString::fromStdString(opened.error().message);
+    } else {
+      std::shared_ptr<study::Run> run = std::move(*opened);
+      run->addObserver(bridge_.get());
+      const study::RunInfo& ri = run->info();
+      RunStarted info;
+      info.protocol = QString::fromStdString(ri.protocol);
+      info.bci = QString::fromStdString(ri.bci);
+      info.trials = ri.trials;
+      info.planned_s = ri.planned_s;
+      info.rate = request_.rate;
+      info.eeg = ri.eeg;
+      info.has_robot = ri.has_robot;
+      if (ri.model) info.model = std::make_shared<const kinematics::ArmModel>(*ri.model);  // training runs: none
+      info.target_mm = ri.target_mm;
+      info.home_mm = ri.home_mm;
+      bool aborted_early = false;
+      {
+        std::lock_guard lock(mutex_);
+        run_ = run;
+        aborted_early = abort_requested_;
+      }
+      emit started(info);
+      if (aborted_early) run->abort();
+      auto r = run->start();
+      if (r)
+        outcome = std::make_shared<study::RunOutcome>(std::move(*r));
+      else
+        error = QString::fromStdString(r.error().message);
+    }
   } catch (const LoadError& e) {
     error = QString::fromStdString(e.what());
   } catch (const std::exception& e) {
     error = QString::fromStdString(e.what());
   }
+  std::shared_ptr<study::Run> last;
   {
     std::lock_guard lock(mutex_);
-    engine_ = nullptr;
-    station_ = nullptr;
+    last = std::move(run_);  // destroyed here, on the worker, not under the lock of a control
   }
+  last.reset();
   running_ = false;
-  QMetaObject::invokeMethod(poll_timer_, &QTimer::stop, Qt::QueuedConnection);
   if (outcome)
     emit finished(outcome);
   else
     emit failed(error);
 }
 
+namespace {
+std::shared_ptr<study::Run> current(std::mutex& m, const std::shared_ptr<study::Run>& run) {
+  std::lock_guard lock(m);
+  return run;
+}
+}  // namespace
+
 void SessionRunner::pause() {
-  std::lock_guard lock(mutex_);
-  if (engine_) engine_->pause();
+  if (auto run = current(mutex_, run_)) run->pause();
 }
 
 void SessionRunner::resume() {
-  std::lock_guard lock(mutex_);
-  if (!engine_) return;
-  if (station_ && station_->hasRobot() && station_->arm().stopEngaged()) return;  // release the stop first
-  engine_->resume();
+  if (auto run = current(mutex_, run_)) (void)run->resume();  // refused while the stop is engaged
 }
 
 void SessionRunner::abort() {
+  std::shared_ptr<study::Run> run;
   {
-    std::lock_guard lock(intent_mutex_);
-    intent_cancelled_ = true;
+    std::lock_guard lock(mutex_);
+    abort_requested_ = true;
+    run = run_;
   }
-  intent_cv_.notify_all();
-  std::lock_guard lock(mutex_);
-  if (engine_) engine_->abort();
+  if (run) run->abort();
 }
 
 void SessionRunner::emergencyStop() {
-  std::lock_guard lock(mutex_);
-  if (!engine_) return;
-  if (station_->hasRobot()) {
-    robot::Arm& arm = station_->arm();
-    arm.requestStop();  // at once: every later command refused, a move's wait ends
-    // then hold every servo where it is, on the engine's thread
-    engine_->clock().schedule(engine_->clock().now(), [&arm] { arm.emergencyStop(); });
+  if (auto run = current(mutex_, run_)) {
+    run->emergencyStop();
+    log::warn("console", "EMERGENCY STOP: arm held, session paused");
   }
-  engine_->pause();
-  log::warn("console", "EMERGENCY STOP: arm halted, session paused");
-  emit stopChanged(true);
 }
 
 void SessionRunner::releaseStop() {
-  std::lock_guard lock(mutex_);
-  if (!engine_ || !station_->hasRobot()) return;
-  station_->arm().releaseStop();
-  log::info("console", "emergency stop released");
-  emit stopChanged(false);
+  if (auto run = current(mutex_, run_)) run->releaseStop();
 }
 
 bool SessionRunner::stopEngaged() const {
-  std::lock_guard lock(mutex_);
-  return engine_ && station_->hasRobot() && station_->arm().stopEngaged();
+  auto run = current(mutex_, run_);
+  return run && run->stopEngaged();
 }
 
 void SessionRunner::reportDisplayed(std::int64_t event_id) {
-  std::lock_guard lock(mutex_);
-  if (!engine_) return;
-  engine_->reportDisplayed(event_id, engine_->clock().nowSeconds() - engine_->startClockS());
+  if (auto run = current(mutex_, run_)) run->reportDisplayed(event_id);
 }
 
 double SessionRunner::sessionNow() const {
-  std::lock_guard lock(mutex_);
-  return engine_ ? engine_->clock().nowSeconds() - engine_->startClockS() : -1.0;
+  auto run = current(mutex_, run_);
+  return run ? run->sessionNow() : -1.0;
 }
 
 Progress SessionRunner::progress() const {
-  std::lock_guard lock(mutex_);
   Progress p;
-  if (!engine_) return p;
-  p.trial = engine_->currentTrial();
-  p.trials = engine_->trialCount();
-  p.remaining_s = engine_->plannedRemainingS();
-  p.total_s = engine_->plannedTotalS();
-  p.session_s = engine_->clock().nowSeconds() - engine_->startClockS();
-  p.phase = protocol::phaseName(engine_->phase());
+  auto run = current(mutex_, run_);
+  if (!run) return p;
+  const study::Progress rp = run->progress();
+  p.trial = rp.trial;
+  p.trials = rp.trials;
+  p.remaining_s = rp.remaining_s;
+  p.total_s = rp.total_s;
+  p.session_s = rp.session_s;
+  p.phase = protocol::phaseName(rp.phase);
   return p;
 }
 
 void SessionRunner::answerIntent(const QString& cls) {
-  {
-    std::lock_guard lock(intent_mutex_);
-    if (!intent_waiting_) return;
-    intent_answer_ = cls.toStdString();
-    intent_waiting_ = false;
-  }
-  intent_cv_.notify_all();
-}
-
-std::string SessionRunner::intent(int trial) {
-  std::unique_lock lock(intent_mutex_);
-  if (intent_cancelled_) return "NONE";
-  intent_waiting_ = true;
-  intent_answer_.clear();
-  emit intentRequested(trial);
-  intent_cv_.wait(lock, [this] { return !intent_waiting_ || intent_cancelled_; });
-  intent_waiting_ = false;
-  return intent_answer_.empty() ? "NONE" : intent_answer_;
-}
-
-void SessionRunner::schedulePoll() {
-  std::lock_guard lock(mutex_);
-  if (!engine_ || poll_pending_.exchange(true)) return;
-  engine_->clock().schedule(engine_->clock().now(), [this] { poll(); });
-}
-
-void SessionRunner::poll() {
-  poll_pending_ = false;
-  station::Station* st = nullptr;
-  {
-    std::lock_guard lock(mutex_);
-    st = station_;
-  }
-  if (!st || !st->hasRobot()) return;
-  robot::Arm& arm = st->arm();
-  if (auto states = arm.readState()) emit servoStates(*states, st->bus().counters(), arm.stopEngaged());
-  if (auto q = arm.readJoints()) emit joints(*q);
-  if (!locator_) return;
-  auto frame = st->camera().grab();
-  if (!frame) return;
-  CameraSnapshot s;
-  s.located = locator_->update(frame->bgr, true);
-  s.raw = toQImage(frame->bgr);
-  s.top = toQImage(s.located.top_view);
-  s.located.top_view.release();
-  const double now = wallNow();
-  grab_times_.push_back(now);
-  while (grab_times_.size() > 1 && now - grab_times_.front() > 2.0) grab_times_.erase(grab_times_.begin());
-  if (grab_times_.size() > 1) s.fps = (grab_times_.size() - 1) / (grab_times_.back() - grab_times_.front());
-  emit cameraSnapshot(s);
+  auto run = current(mutex_, run_);
+  if (!run || !bridge_) return;
+  run->answerIntent(bridge_->asked_.load(), cls.toStdString());
 }
 
 }  // namespace sabci::ui

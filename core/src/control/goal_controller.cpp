@@ -4,9 +4,9 @@
 
 namespace sabci::control {
 
-GoalController::GoalController(robot::Arm& arm, vision::Camera& camera, vision::VisionSettings vision,
+GoalController::GoalController(robot::Arm& arm, vision::Camera& camera, vision::TrackedLocator& locator,
                                time::Clock& clock, robot::PickPlaceSettings settings)
-    : arm_(arm), camera_(camera), locator_(std::move(vision)), clock_(clock), ik_(arm.model()), settings_(settings) {}
+    : arm_(arm), camera_(camera), locator_(locator), clock_(clock), ik_(arm.model()), settings_(settings) {}
 
 protocol::ActionReport GoalController::prepare() {
   protocol::ActionReport r;

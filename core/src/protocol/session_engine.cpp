@@ -32,6 +32,8 @@ const char* phaseName(Phase p) {
       return "pre-stimulus";
     case Phase::kStimulus:
       return "stimulus";
+    case Phase::kIntent:
+      return "intent";
     case Phase::kAction:
       return "action";
     case Phase::kInterStimulus:
@@ -114,6 +116,7 @@ Status SessionEngine::run() {
   if (protocol_.classify && !controller_)
     return makeError(ErrorCode::kBadInput, "protocol " + protocol_.name + " acts on decisions: a controller is needed");
   t0_ = clock_.nowSeconds();
+  for (auto* o : observers_) o->onStarted(t0_);
   if (auto s = eeg_.start(clock_.now()); !s) return s;
   schedulePump();
   phase_ = Phase::kBaseline;
@@ -194,11 +197,37 @@ void SessionEngine::stimulusEnd(std::size_t k, double onset_s) {
     d.decision = "NONE";
   }
   record("decision", d.decision, 0, t.trial);
-  if (protocol_.ask_intent) {
-    d.intent = intents_ ? intents_->intent(t.trial) : "";
-    if (finished_) return;  // aborted while the question was open
-    record("intent", d.intent.empty() ? "n/a" : d.intent, 0, t.trial);
+  if (protocol_.ask_intent && intents_) {
+    // The question is posted; its answer is an event (intentAnswered). The pump keeps going.
+    phase_ = Phase::kIntent;
+    intent_k_ = k;
+    intent_decision_ = std::move(d);
+    intent_trial_ = t.trial;
+    intents_->askIntent(t.trial);
+    return;
   }
+  act(k, std::move(d));
+}
+
+void SessionEngine::answerIntent(int trial, std::string cls) {
+  clock_.schedule(clock_.now(), [this, trial, cls = std::move(cls)]() mutable { intentAnswered(trial, std::move(cls)); });
+}
+
+void SessionEngine::intentAnswered(int trial, std::string cls) {
+  if (finished_ || phase_ == Phase::kFinished || trial == 0 || intent_trial_.load() != trial) return;
+  if (!cls.empty() && cls != "LHIM" && cls != "RHIM" && cls != "REST") {
+    log::warn("session", "trial ", trial, ": intent '", cls, "' is not LHIM, RHIM or REST; still asking");
+    return;
+  }
+  intent_trial_ = 0;
+  TrialDecision d = std::move(intent_decision_);
+  d.intent = std::move(cls);
+  act(intent_k_, std::move(d));
+}
+
+void SessionEngine::act(std::size_t k, TrialDecision d) {
+  const TrialPlan& t = plan_[k];
+  if (protocol_.ask_intent) record("intent", d.intent.empty() ? "n/a" : d.intent, 0, t.trial);
   decisions_.push_back(d);
   for (auto* o : observers_) o->onDecision(d);
 
@@ -230,6 +259,7 @@ void SessionEngine::afterTrial(std::size_t k) {
 void SessionEngine::finish(bool aborted) {
   if (finished_ || phase_ == Phase::kFinished) return;
   aborted_ = aborted;
+  intent_trial_ = 0;  // a question still open is closed unanswered
   for (auto id : pending_) clock_.cancel(id);
   pending_.clear();
   // The recording ends on the next whole second (whole BDF+ data records).

@@ -287,7 +287,7 @@ void Recorder::watchArm(robot::Arm& arm) {
   arm.addCommandListener([this, model](const robot::ArmCommand& c) {
     std::lock_guard lock(mutex_);
     if (closed_) return;
-    std::vector<std::string> row = {num(c.time_s), c.what};
+    std::vector<std::string> row = {num(c.time_s - clock_zero_s_.load()), c.what};
     if (c.what == "move") {
       const auto t2 = model->toTable2(c.urdf_q);
       for (double v : t2) row.push_back(num(v * 180.0 / M_PI, 3));

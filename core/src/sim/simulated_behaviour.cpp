@@ -4,7 +4,7 @@
 
 namespace sabci::sim {
 
-SimulatedBehaviour::SimulatedBehaviour(eeg::SimulatedParticipant& participant, const protocol::SessionEngine& engine,
+SimulatedBehaviour::SimulatedBehaviour(eeg::SimulatedParticipant& participant, protocol::SessionEngine& engine,
                                        std::uint64_t seed, const control::ProcessController* process)
     : participant_(participant), engine_(engine), process_(process), rng_(seed ^ 0xB5297A4D3F84D5B5ull) {}
 
@@ -45,7 +45,7 @@ void SimulatedBehaviour::onAction(const protocol::ActionReport& r) {
   if (r.trial > 0 && !r.ok) last_refused_ = true;
 }
 
-std::string SimulatedBehaviour::intent(int trial) { return imagined(trial); }
+void SimulatedBehaviour::askIntent(int trial) { engine_.answerIntent(trial, imagined(trial)); }
 
 std::string SimulatedBehaviour::imagined(int trial) const {
   auto it = imagined_.find(trial);

@@ -1,6 +1,7 @@
 #include "sabci/study/run.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -82,22 +83,54 @@ class NoRobot final : public protocol::Controller {
 
 }  // namespace
 
-Result<RunOutcome> runProtocol(const RunConfig& c) {
-  const protocol::Protocol proto = protocol::loadProtocol(c.protocol_file);
-  const rig::Rig rig = rig::loadRig(c.rig_file);
+// Everything a run owns, in the order it is built (and torn down in reverse).
+struct Run::Parts final : protocol::IntentSource {
+  RunConfig config;
+  protocol::Protocol proto, run_proto;
+  rig::Rig rig;
+  std::unique_ptr<time::Clock> clock;
+  std::unique_ptr<station::Station> station;
+  std::optional<decode::OnlineDecoder> decoder;
+  std::unique_ptr<session::Recorder> recorder;
+  std::unique_ptr<protocol::SessionEngine> engine;
+  std::unique_ptr<vision::TrackedLocator> locator;  // the run's one: the controller's and the monitor's
+  std::unique_ptr<protocol::Controller> controller;
+  std::unique_ptr<sim::SimExperimenter> experimenter;
+  std::unique_ptr<sim::SimulatedBehaviour> behaviour;
+  std::unique_ptr<lsl::SessionStreams> streams;
+  std::unique_ptr<DeviceMonitor> monitor;
+  std::vector<RunObserver*> observers;  // fixed once start() runs
+
+  void askIntent(int trial) override {
+    for (auto* o : observers) o->onIntentRequested(trial);
+  }
+  // On the run's thread, in order with everything else the observers hear.
+  void post(std::function<void()> f) { clock->schedule(clock->now(), std::move(f)); }
+};
+
+Run::Run(std::unique_ptr<Parts> parts) : p_(std::move(parts)) {}
+
+Run::~Run() = default;
+
+Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
+  auto p = std::make_unique<Parts>();
+  p->config = c;
+  p->proto = protocol::loadProtocol(c.protocol_file);
+  p->rig = rig::loadRig(c.rig_file);
+  const protocol::Protocol& proto = p->proto;
   std::optional<nlohmann::json> model;
   if (!c.model_file.empty()) model = loadModel(c.model_file);
   if (proto.classify && !model)
     return makeError(ErrorCode::kBadInput, "protocol " + proto.name + " classifies every stimulus: give --model");
   const bool classify = proto.classify || model.has_value();
-  protocol::Protocol run_proto = proto;
-  run_proto.classify = classify;
+  p->run_proto = proto;
+  p->run_proto.classify = classify;
 
-  std::unique_ptr<time::Clock> clock;
   if (c.speed == Speed::kMax)
-    clock = std::make_unique<time::VirtualClock>();
+    p->clock = std::make_unique<time::VirtualClock>();
   else
-    clock = std::make_unique<time::SystemClock>(c.rate);
+    p->clock = std::make_unique<time::SystemClock>(c.rate);
+  time::Clock& clock = *p->clock;
 
   const std::string task = session::bidsLabel(proto.name);
   const int run = c.run > 0 ? c.run : session::nextFreeRun(c.root, c.participant, c.session, task);
@@ -109,23 +142,23 @@ Result<RunOutcome> runProtocol(const RunConfig& c) {
   so.need_robot = proto.bci != protocol::Bci::kAny;
   so.as_fast_as_possible = c.speed == Speed::kMax;
   // refused before any device is opened
-  const bool simulated = station::Station::fullySimulated(rig, so.need_robot);
+  const bool simulated = station::Station::fullySimulated(p->rig, so.need_robot);
   if (c.speed == Speed::kMax && !simulated)
-    return makeError(ErrorCode::kBadInput,
-                     "--speed max runs on simulated devices only (rig " + rig.name + " has real ones): use --speed 1");
+    return makeError(ErrorCode::kBadInput, "--speed max runs on simulated devices only (rig " + p->rig.name +
+                                               " has real ones): use --speed 1");
   if (c.speed == Speed::kRealTime && c.rate != 1.0 && !simulated)
     return makeError(ErrorCode::kBadInput, "a faster-than-real-time rehearsal runs on simulated devices only (rig " +
-                                               rig.name + " has real ones)");
-  auto opened = station::Station::open(rig, *clock, so);
+                                               p->rig.name + " has real ones)");
+  auto opened = station::Station::open(p->rig, clock, so);
   if (!opened) return opened.error();
-  station::Station& st = **opened;
+  p->station = std::move(*opened);
+  station::Station& st = *p->station;
   const eeg::StreamInfo& info = st.eeg().info();
 
-  std::optional<decode::OnlineDecoder> decoder;
   if (model) {
     auto d = decode::OnlineDecoder::fromModel(*model, info.labels, info.sampling_rate_hz);
     if (!d) return makeError(ErrorCode::kBadInput, c.model_file.string() + ": " + d.error().message);
-    decoder = std::move(*d);
+    p->decoder = std::move(*d);
   }
 
   session::RecordingSetup rs;
@@ -144,31 +177,31 @@ Result<RunOutcome> runProtocol(const RunConfig& c) {
   rs.expect_displayed = c.expect_displayed;
   auto recorder = session::Recorder::create(rs);
   if (!recorder) return recorder.error();
-  session::Recorder& rec = **recorder;
+  p->recorder = std::move(*recorder);
+  session::Recorder& rec = *p->recorder;
 
-  protocol::SessionEngine engine(run_proto, protocol::planRun(proto, seed), *clock, st.eeg());
+  p->engine = std::make_unique<protocol::SessionEngine>(p->run_proto, protocol::planRun(proto, seed), clock, st.eeg());
+  protocol::SessionEngine& engine = *p->engine;
   engine.addObserver(&rec);
-  if (decoder) engine.setDecoder(&*decoder);
+  if (p->decoder) engine.setDecoder(&*p->decoder);
 
   // The controller of the protocol's BCI.
-  std::unique_ptr<protocol::Controller> controller;
   control::ProcessController* process = nullptr;
-  std::unique_ptr<sim::SimExperimenter> experimenter;
   if (st.hasRobot()) {
     rec.watchArm(st.arm());
+    p->locator = std::make_unique<vision::TrackedLocator>(st.visionSettings());
     if (proto.bci == protocol::Bci::kProcessControl) {
       auto pc = std::make_unique<control::ProcessController>(
-          st.arm(), *clock, proto.home_mm.value_or(robot::Arm::homeMm()), proto.target_mm);
+          st.arm(), clock, proto.home_mm.value_or(robot::Arm::homeMm()), proto.target_mm);
       process = pc.get();
-      controller = std::move(pc);
+      p->controller = std::move(pc);
     } else {
       const robot::PickPlaceSettings pps;
-      auto gc = std::make_unique<control::GoalController>(st.arm(), st.camera(), st.visionSettings(), *clock, pps);
-      time::Clock* clk = clock.get();
-      gc->on_vision = [&rec, clk, &engine](int trial, const vision::Frame& f, const vision::LocateResult& l) {
-        rec.logVision(trial, clk->nowSeconds() - engine.startClockS(), f, l);
+      auto gc = std::make_unique<control::GoalController>(st.arm(), st.camera(), *p->locator, clock, pps);
+      gc->on_vision = [&rec, &clock, &engine](int trial, const vision::Frame& f, const vision::LocateResult& l) {
+        rec.logVision(trial, clock.nowSeconds() - engine.startClockS(), f, l);
       };
-      if (sim::SimWorld* world = st.world(); world && rig.camera.isSimulated()) {
+      if (sim::SimWorld* world = st.world(); world && p->rig.camera.isSimulated()) {
         // The simulated experimenter: a fresh reachable layout before the run and after each task.
         const kinematics::CgaIk ik(st.model());
         robot::Arm* arm = &st.arm();
@@ -179,59 +212,159 @@ Result<RunOutcome> runProtocol(const RunConfig& c) {
               return false;
           return true;
         };
-        experimenter = std::make_unique<sim::SimExperimenter>(seed, feasible);
-        world->setItems(experimenter->shuffle(world->items()));
-        sim::SimExperimenter* ex = experimenter.get();
+        p->experimenter = std::make_unique<sim::SimExperimenter>(seed, feasible);
+        world->setItems(p->experimenter->shuffle(world->items()));
+        sim::SimExperimenter* ex = p->experimenter.get();
         gc->on_task_done = [world, ex](int) { world->setItems(ex->shuffle(world->items())); };
       }
-      controller = std::move(gc);
+      p->controller = std::move(gc);
     }
+    Parts* parts = p.get();
+    st.arm().addCommandListener([parts](const robot::ArmCommand& cmd) {
+      for (auto* o : parts->observers) o->onArmCommand(cmd);
+    });
   } else if (classify) {
-    controller = std::make_unique<NoRobot>(*clock);
+    p->controller = std::make_unique<NoRobot>(clock);
   }
-  if (controller) engine.setController(controller.get());
+  if (p->controller) engine.setController(p->controller.get());
 
-  std::unique_ptr<sim::SimulatedBehaviour> behaviour;
-  if (eeg::SimulatedParticipant* p = st.simulatedParticipant()) {
-    p->setRepetition(run);
-    behaviour = std::make_unique<sim::SimulatedBehaviour>(*p, engine, seed, process);
-    engine.addObserver(behaviour.get());
-    engine.setIntentSource(behaviour.get());
-  }
-  if (c.intents && !behaviour) engine.setIntentSource(c.intents);
-  if (proto.ask_intent && !behaviour && !c.intents)
+  if (eeg::SimulatedParticipant* sp = st.simulatedParticipant()) {
+    sp->setRepetition(run);
+    p->behaviour = std::make_unique<sim::SimulatedBehaviour>(*sp, engine, seed, process);
+    engine.addObserver(p->behaviour.get());
+    engine.setIntentSource(p->behaviour.get());
+  } else if (c.answers_intents) {
+    engine.setIntentSource(p.get());
+  } else if (proto.ask_intent) {
     return makeError(ErrorCode::kBadInput, "protocol " + proto.name + " asks the participant's intent: no one to ask");
-  std::unique_ptr<lsl::SessionStreams> streams;
+  }
   if (c.lsl_markers || c.lsl_eeg) {
     auto ss = lsl::SessionStreams::open(info, c.lsl_eeg);
     if (!ss) return ss.error();
-    streams = std::move(*ss);
-    engine.addObserver(streams.get());
+    p->streams = std::move(*ss);
+    engine.addObserver(p->streams.get());
   }
-  for (auto* o : c.observers) engine.addObserver(o);
-  if (c.on_ready) c.on_ready(engine, st);
+  p->monitor = std::make_unique<DeviceMonitor>(st, clock, p->locator.get(), c.monitor);
 
-  log::info("session", "run ", run, " of ", proto.name, " (", engine.trialCount(), " stimuli, about ",
-            engine.plannedTotalS(), " s) on rig ", rig.name);
+  RunInfo ri;
+  ri.protocol = proto.name;
+  ri.bci = bciName(proto.bci);
+  ri.run = run;
+  ri.trials = engine.trialCount();
+  ri.planned_s = engine.plannedTotalS();
+  ri.speed = c.speed;
+  ri.rate = c.speed == Speed::kMax ? 0.0 : c.rate;
+  ri.eeg = info;
+  ri.rig = p->rig.name;
+  ri.has_robot = st.hasRobot();
+  if (st.hasRobot()) ri.model = &st.model();
+  ri.target_mm = proto.target_mm;
+  if (proto.home_mm) ri.home_mm = *proto.home_mm;
+  auto r = std::unique_ptr<Run>(new Run(std::move(p)));
+  r->info_ = std::move(ri);
+  return r;
+}
+
+void Run::addObserver(RunObserver* o) {
+  if (started_.load() || !o) return;
+  p_->observers.push_back(o);
+  p_->engine->addObserver(o);
+}
+
+Result<RunOutcome> Run::start() {
+  if (started_.exchange(true)) return makeError(ErrorCode::kRefused, "the run has already been started");
+  protocol::SessionEngine& engine = *p_->engine;
+  struct MonitorHook final : protocol::SessionObserver {
+    Parts& p;
+    explicit MonitorHook(Parts& parts) : p(parts) {}
+    void onStarted(double zero) override {
+      p.monitor->start(zero, [this](const DeviceSnapshot& s) {
+        for (auto* o : p.observers) o->onDevices(s);
+      });
+    }
+    void onFinished(double, bool) override { p.monitor->stop(); }
+  } hook(*p_);
+  engine.addObserver(&hook);
+  log::info("session", "run ", info_.run, " of ", info_.protocol, " (", info_.trials, " stimuli, about ",
+            info_.planned_s, " s) on rig ", info_.rig);
+  running_ = true;
   const auto wall0 = std::chrono::steady_clock::now();
   const Status ran = engine.run();
-  if (c.on_done) c.on_done();
+  running_ = false;
   if (!ran) return ran.error();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   RunOutcome out;
-  out.protocol = proto.name;
-  out.bci = bciName(proto.bci);
-  out.run = run;
+  out.protocol = info_.protocol;
+  out.bci = info_.bci;
+  out.run = info_.run;
   out.trials = engine.trialCount();
   out.aborted = engine.aborted();
   out.decisions = engine.decisions();
   out.actions = engine.actions();
-  out.performance = analysis::runPerformance(proto, out.decisions, out.actions);
-  out.files = rec.files();
+  out.performance = analysis::runPerformance(p_->proto, out.decisions, out.actions);
+  out.files = p_->recorder->files();
   out.virtual_s = engine.endS();
   out.wall_s = wall;
   return out;
+}
+
+void Run::pause() { p_->engine->pause(); }
+
+Status Run::resume() {
+  if (stopEngaged()) return makeError(ErrorCode::kRefused, "the emergency stop is engaged: release it first");
+  p_->engine->resume();
+  return {};
+}
+
+void Run::abort() { p_->engine->abort(); }
+
+void Run::emergencyStop() {
+  if (p_->station->hasRobot()) p_->station->arm().emergencyStop();  // the latch, then the hold, on this thread
+  p_->engine->pause();
+  log::warn("session", "EMERGENCY STOP: arm held, session pauses at the trial boundary");
+  Parts* p = p_.get();
+  p->post([p] {
+    for (auto* o : p->observers) o->onStopChanged(true);
+  });
+}
+
+void Run::releaseStop() {
+  if (!stopEngaged()) return;
+  p_->station->arm().releaseStop();
+  log::info("session", "emergency stop released");
+  Parts* p = p_.get();
+  p->post([p] {
+    for (auto* o : p->observers) o->onStopChanged(false);
+  });
+}
+
+bool Run::stopEngaged() const { return p_->station->hasRobot() && p_->station->arm().stopEngaged(); }
+
+void Run::answerIntent(int trial, std::string cls) { p_->engine->answerIntent(trial, std::move(cls)); }
+
+void Run::reportDisplayed(std::int64_t event_id) {
+  if (!running_.load()) return;
+  p_->engine->reportDisplayed(event_id, sessionNow());
+}
+
+double Run::sessionNow() const {
+  if (!running_.load()) return -1.0;
+  return p_->clock->nowSeconds() - p_->engine->startClockS();
+}
+
+Progress Run::progress() const {
+  const protocol::SessionEngine& e = *p_->engine;
+  Progress pr;
+  pr.trial = e.currentTrial();
+  pr.trials = e.trialCount();
+  pr.remaining_s = e.plannedRemainingS();
+  pr.total_s = e.plannedTotalS();
+  pr.session_s = std::max(0.0, sessionNow());
+  pr.phase = e.phase();
+  pr.stop_engaged = stopEngaged();
+  pr.intent_question = e.openIntentQuestion();
+  return pr;
 }
 
 }  // namespace sabci::study

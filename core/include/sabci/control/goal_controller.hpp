@@ -17,7 +17,8 @@ namespace sabci::control {
 
 class GoalController final : public protocol::Controller {
  public:
-  GoalController(robot::Arm& arm, vision::Camera& camera, vision::VisionSettings vision, time::Clock& clock,
+  // `locator`: the run's one (the device monitor tracks with it between decisions).
+  GoalController(robot::Arm& arm, vision::Camera& camera, vision::TrackedLocator& locator, time::Clock& clock,
                  robot::PickPlaceSettings settings = {});
 
   std::string bciName() const override { return "goal-selection"; }
@@ -32,7 +33,7 @@ class GoalController final : public protocol::Controller {
  private:
   robot::Arm& arm_;
   vision::Camera& camera_;
-  vision::TrackedLocator locator_;
+  vision::TrackedLocator& locator_;
   time::Clock& clock_;
   kinematics::CgaIk ik_;
   robot::PickPlaceSettings settings_;

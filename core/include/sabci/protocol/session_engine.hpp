@@ -34,7 +34,7 @@ struct TrialPlan {
 // Seeded: the same protocol and seed give the same cues and rests.
 std::vector<TrialPlan> planRun(const Protocol& p, std::uint64_t seed);
 
-enum class Phase { kIdle, kBaseline, kPreStimulus, kStimulus, kAction, kInterStimulus, kPaused, kFinished };
+enum class Phase { kIdle, kBaseline, kPreStimulus, kStimulus, kIntent, kAction, kInterStimulus, kPaused, kFinished };
 const char* phaseName(Phase p);
 
 struct EngineSettings {
@@ -60,6 +60,10 @@ class SessionEngine {
   void resume();
   void abort();
   void reportDisplayed(std::int64_t event_id, double displayed_s);
+  // The participant's stated intent for `trial` (LHIM, RHIM, REST; empty: not known), after
+  // IntentSource::askIntent. Ignored unless that trial's question is open.
+  void answerIntent(int trial, std::string cls);
+  int openIntentQuestion() const { return intent_trial_.load(); }  // the trial asked, or 0
 
   const Protocol& protocol() const { return protocol_; }
   Phase phase() const { return phase_.load(); }
@@ -72,7 +76,7 @@ class SessionEngine {
   double plannedRemainingS() const;
   double plannedTotalS() const;
   bool aborted() const { return aborted_; }
-  double startClockS() const { return t0_; }
+  double startClockS() const { return t0_.load(); }
   double endS() const {
     return end_s_;
   }  // where the recording ended (session time)  // session time = clock time - this
@@ -88,6 +92,8 @@ class SessionEngine {
   void schedulePump();
   void startTrial(std::size_t k);
   void stimulusEnd(std::size_t k, double onset_s);
+  void intentAnswered(int trial, std::string cls);
+  void act(std::size_t k, TrialDecision d);
   void afterTrial(std::size_t k);
   void finish(bool aborted);
   std::int64_t sampleAt(double t) const;
@@ -108,7 +114,10 @@ class SessionEngine {
   std::atomic<bool> pause_requested_{false};
   std::size_t next_trial_ = 0;  // while paused: the trial to start on resume
   bool finished_ = false, aborted_ = false;
-  double t0_ = 0;
+  std::atomic<double> t0_{0};  // read by other threads (progress, displayed onsets)
+  std::atomic<int> intent_trial_{0};
+  std::size_t intent_k_ = 0;
+  TrialDecision intent_decision_;  // the decision waiting for the intent
   double end_s_ = 0;  // clock time of the recording's first sample
   std::int64_t next_event_id_ = 1;
   std::int64_t samples_ = 0;

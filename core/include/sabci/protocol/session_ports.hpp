@@ -53,6 +53,9 @@ struct ActionReport {
 class SessionObserver {
  public:
   virtual ~SessionObserver() = default;
+  // The session starts: session time 0 is `clock_zero_s` on the run's clock (devices that stamp
+  // clock time, the arm's commands, are converted with it).
+  virtual void onStarted(double /*clock_zero_s*/) {}
   virtual void onEvent(const SessionEvent&) {}
   // The onset at which the stimulus frame was actually shown (after the buffer swap).
   virtual void onDisplayed(std::int64_t /*event_id*/, double /*displayed_s*/) {}
@@ -76,8 +79,10 @@ class Controller {
 class IntentSource {
  public:
   virtual ~IntentSource() = default;
-  // After the decision of `trial`, before the robot acts: the class the participant intended.
-  virtual std::string intent(int trial) = 0;
+  // After the decision of `trial`, before the robot acts: ask for the class the participant
+  // intended. Never blocks: the answer comes back through SessionEngine::answerIntent (from any
+  // thread, at once or much later) while EEG keeps being read, recorded, decoded and shown.
+  virtual void askIntent(int trial) = 0;
 };
 
 }  // namespace sabci::protocol

@@ -9,6 +9,7 @@
 // <root>/sub-<id>/ses-<n>/camera/<stem>_trial-<k>.png  (what the camera saw at each decision)
 // <root>/sub-<id>/ses-<n>/sabci/<stem>_protocol.yaml, _rig.yaml, _model.json, _log.txt
 // with <stem> = sub-<id>_ses-<n>_task-<task>_run-<k>.
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -58,6 +59,7 @@ class Recorder final : public protocol::SessionObserver {
   static Result<std::unique_ptr<Recorder>> create(RecordingSetup setup);
   ~Recorder() override;
 
+  void onStarted(double clock_zero_s) override { clock_zero_s_ = clock_zero_s; }
   void onEvent(const protocol::SessionEvent& e) override;
   void onDisplayed(std::int64_t id, double displayed_s) override;
   void onEeg(const eeg::EegChunk& chunk) override;
@@ -90,6 +92,7 @@ class Recorder final : public protocol::SessionObserver {
   bool decisions_header_ = false;
   std::mutex mutex_;  // robot commands may come from another thread (emergency stop)
   robot::Arm* arm_ = nullptr;
+  std::atomic<double> clock_zero_s_{0};  // the arm stamps clock time; every file has session time
   struct Held {
     protocol::SessionEvent e;
     double displayed = -1;

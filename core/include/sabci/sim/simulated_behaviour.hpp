@@ -15,12 +15,12 @@ namespace sabci::sim {
 
 class SimulatedBehaviour final : public protocol::SessionObserver, public protocol::IntentSource {
  public:
-  SimulatedBehaviour(eeg::SimulatedParticipant& participant, const protocol::SessionEngine& engine, std::uint64_t seed,
+  SimulatedBehaviour(eeg::SimulatedParticipant& participant, protocol::SessionEngine& engine, std::uint64_t seed,
                      const control::ProcessController* process = nullptr);
 
   void onEvent(const protocol::SessionEvent& e) override;
   void onAction(const protocol::ActionReport& r) override;
-  std::string intent(int trial) override;
+  void askIntent(int trial) override;  // answered at once: what it imagined
 
   // The class it imagined for `trial` (empty if not yet).
   std::string imagined(int trial) const;
@@ -28,7 +28,7 @@ class SimulatedBehaviour final : public protocol::SessionObserver, public protoc
  private:
   std::string choose();
   eeg::SimulatedParticipant& participant_;
-  const protocol::SessionEngine& engine_;
+  protocol::SessionEngine& engine_;
   const control::ProcessController* process_;
   std::mt19937_64 rng_;
   std::map<int, std::string> imagined_;

@@ -1,19 +1,24 @@
 #pragma once
-// One run of a study, end to end (what `sabci-cli run` and the console's Start do): the rig's
-// devices opened, the protocol's timeline on a clock (a VirtualClock at --speed max, the wall
-// clock at --speed 1), the model's online decoder, the BCI's controller, the simulated
-// participant's behaviour (on a simulated rig), and the recorder writing the BIDS-EEG files.
-#include <chrono>
+// One run of a study as one object (ARCHITECTURE.md, module `study`): `sabci-cli run` and the
+// console's Start are thin fronts over it. open() loads the files and opens the rig's devices;
+// start() runs the protocol's timeline on the calling thread (a VirtualClock at --speed max,
+// the wall clock at --speed 1) with the model's online decoder, the BCI's controller, the
+// simulated participant's behaviour (on a simulated rig), the recorder writing the BIDS-EEG
+// files and the device monitor. Every control is thread-safe and may come from any thread
+// while start() runs: pause, resume, abort, the one emergency stop, intent answers, displayed
+// stimulus onsets, progress snapshots. Observers are told everything on the run's thread.
+#include <atomic>
 #include <filesystem>
-#include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "sabci/analysis/performance.hpp"
 #include "sabci/protocol/session_engine.hpp"
+#include "sabci/robot/arm.hpp"
 #include "sabci/session/recorder.hpp"
-#include "sabci/station/station.hpp"
+#include "sabci/study/device_monitor.hpp"
 
 namespace sabci::study {
 
@@ -31,21 +36,52 @@ struct RunConfig {
   std::uint64_t seed = 1;
   std::string sim_profile;  // empty: the rig's
   bool expect_displayed = false;
-  bool lsl_markers = false;                           // publish sabci-markers and sabci-decisions
-  bool lsl_eeg = false;                               // and the EEG the session reads, as sabci-eeg
-  std::vector<protocol::SessionObserver*> observers;  // GUI, LSL markers, ...
-  protocol::IntentSource* intents =
-      nullptr;  // uncued goal-selection with a real participant (a simulated one answers itself)
-  // Called once everything is open, before the baseline starts (the GUI keeps the engine and
-  // station to pause, abort and e-stop).
-  std::function<void(protocol::SessionEngine&, station::Station&)> on_ready;
-  // Called when the run is over, while the engine and station still exist.
-  std::function<void()> on_done;
+  bool lsl_markers = false;  // publish sabci-markers and sabci-decisions
+  bool lsl_eeg = false;      // and the EEG the session reads, as sabci-eeg
+  // Uncued goal-selection with a real participant: the front end answers
+  // RunObserver::onIntentRequested through Run::answerIntent (a simulated one answers itself).
+  bool answers_intents = false;
+  MonitorSettings monitor;  // device snapshots for a console
+};
+
+// What a front end needs to know once the run is open.
+struct RunInfo {
+  std::string protocol;
+  std::string bci;  // process-control | goal-selection | any
+  int run = 0;
+  int trials = 0;
+  double planned_s = 0;
+  Speed speed = Speed::kMax;
+  double rate = 1;
+  eeg::StreamInfo eeg;
+  std::string rig;
+  bool has_robot = false;
+  const kinematics::ArmModel* model = nullptr;  // with a robot; lives as long as the Run
+  std::optional<Eigen::Vector3d> target_mm;     // process control
+  Eigen::Vector3d home_mm = robot::Arm::homeMm();
+};
+
+class RunObserver : public protocol::SessionObserver {
+ public:
+  // The question of an uncued goal-selection trial is open: answer with Run::answerIntent.
+  virtual void onIntentRequested(int /*trial*/) {}
+  // Every command sent to the arm (on the thread that sent it: a stop may come from any thread).
+  virtual void onArmCommand(const robot::ArmCommand&) {}
+  virtual void onStopChanged(bool /*engaged*/) {}
+  virtual void onDevices(const DeviceSnapshot&) {}
+};
+
+struct Progress {
+  int trial = 0, trials = 0;
+  double remaining_s = 0, total_s = 0, session_s = 0;
+  protocol::Phase phase = protocol::Phase::kIdle;
+  bool stop_engaged = false;
+  int intent_question = 0;  // the trial whose intent is asked, or 0
 };
 
 struct RunOutcome {
   std::string protocol;
-  std::string bci;  // process-control | goal-selection | any
+  std::string bci;
   int run = 0;
   int trials = 0;
   bool aborted = false;
@@ -56,9 +92,43 @@ struct RunOutcome {
   std::vector<protocol::ActionReport> actions;
 };
 
-// Throws LoadError (file:line: field) for bad protocol, rig or model files before anything
-// starts; device and run failures are errors.
-Result<RunOutcome> runProtocol(const RunConfig& config);
+class Run {
+ public:
+  // Throws LoadError (file:line: field) for bad protocol, rig or model files before anything
+  // opens; refusals (a real device at --speed max, no one to ask the intent) and device
+  // failures are errors.
+  static Result<std::unique_ptr<Run>> open(const RunConfig& config);
+  ~Run();
+  Run(const Run&) = delete;
+  Run& operator=(const Run&) = delete;
+
+  const RunInfo& info() const { return info_; }
+  void addObserver(RunObserver* o);  // before start()
+
+  // Runs the whole run on the calling thread; returns when it is finished or aborted. Once.
+  Result<RunOutcome> start();
+
+  // Thread-safe, from any thread, before, during or after start().
+  void pause();
+  Status resume();  // refused while the emergency stop is engaged
+  void abort();
+  // The one emergency stop: the arm's latch engaged and every servo held (robot::Arm), the
+  // session paused at the trial boundary. releaseStop() frees the arm; resume() goes on.
+  void emergencyStop();
+  void releaseStop();
+  bool stopEngaged() const;
+  void answerIntent(int trial, std::string cls);
+  void reportDisplayed(std::int64_t event_id);  // the stimulus frame was shown now
+  Progress progress() const;
+  double sessionNow() const;  // session seconds (negative before start)
+
+ private:
+  struct Parts;
+  explicit Run(std::unique_ptr<Parts> parts);
+  std::unique_ptr<Parts> p_;
+  RunInfo info_;
+  std::atomic<bool> started_{false}, running_{false};
+};
 
 const char* bciName(protocol::Bci b);
 

@@ -1,15 +1,14 @@
 #pragma once
-// One run of a study driven from the console: study::runProtocol on a worker thread (exactly
-// what `sabci-cli run` does), its session observed and forwarded as Qt signals (queued to the
-// GUI thread), and the controls the experimenter needs while it runs: pause, resume, abort, the
+// One run of a study driven from the console: a study::Run (exactly what `sabci-cli run`
+// drives) opened and started on a worker thread, its observer callbacks forwarded as Qt signals
+// (queued to the GUI thread), and its thread-safe controls: pause, resume, abort, the one
 // emergency stop, frame-stamped stimulus onsets, and the participant's stated intent in uncued
-// goal-selection runs. Device polls (servo states, camera frames) are scheduled on the session's
-// clock, so they run on the engine's thread between its steps and never race the controllers.
+// goal-selection runs. The runner never touches the engine or a device: servo states and camera
+// frames come from the run's device monitor.
 #include <QImage>
 #include <QObject>
 #include <QString>
 #include <atomic>
-#include <condition_variable>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -57,7 +56,7 @@ struct Progress {
   QString phase;
 };
 
-class SessionRunner : public QObject, private protocol::IntentSource {
+class SessionRunner : public QObject {
   Q_OBJECT
  public:
   explicit SessionRunner(QObject* parent = nullptr);
@@ -98,26 +97,15 @@ class SessionRunner : public QObject, private protocol::IntentSource {
 
  private:
   class Bridge;
-  std::string intent(int trial) override;  // engine thread: waits for answerIntent()
   void work(study::RunConfig config);
-  void poll();  // engine thread
-  void schedulePoll();
 
   RunRequest request_;
   std::thread worker_;
   std::atomic<bool> running_{false};
   std::unique_ptr<Bridge> bridge_;
-  mutable std::mutex mutex_;  // guards engine_ and station_ (valid between on_ready and on_done)
-  protocol::SessionEngine* engine_ = nullptr;
-  station::Station* station_ = nullptr;
-  std::atomic<bool> poll_pending_{false};
-  std::unique_ptr<vision::TrackedLocator> locator_;
-  std::vector<double> grab_times_;  // wall seconds of recent grabs (fps)
-  std::mutex intent_mutex_;
-  std::condition_variable intent_cv_;
-  std::string intent_answer_;
-  bool intent_waiting_ = false, intent_cancelled_ = false;
-  class QTimer* poll_timer_;
+  mutable std::mutex mutex_;  // guards run_ (set once open, cleared when the run is over)
+  std::shared_ptr<study::Run> run_;
+  bool abort_requested_ = false;  // an abort before the run was open
 };
 
 }  // namespace sabci::ui

@@ -1,0 +1,58 @@
+#pragma once
+// The run's device monitor (ARCHITECTURE.md, "Time and threads"): the only reader of devices
+// besides the controllers. It runs as events on the run's clock, so it never races a controller
+// on the bus or the camera: servo states and joint angles read back, the bus counters and the
+// stop latch, and (when asked) a camera frame located by the run's one locator. Every snapshot
+// goes to the run's observers (the console draws from them; nothing above core reads a device).
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sabci/kinematics/arm_model.hpp"
+#include "sabci/robot/arm.hpp"
+#include "sabci/station/station.hpp"
+#include "sabci/time/clock.hpp"
+#include "sabci/vision/locator.hpp"
+
+namespace sabci::study {
+
+struct DeviceSnapshot {
+  double session_s = 0;
+  bool has_robot = false;
+  std::vector<robot::ServoState> servos;  // empty when the read failed (servo_error says why)
+  std::string servo_error;
+  robot::BusCounters counters;
+  bool stop_engaged = false;
+  std::optional<kinematics::ArmAngles> joints;  // read back
+  cv::Mat frame;                                // BGR, empty without a camera poll
+  std::optional<vision::LocateResult> located;  // with its top view
+  double camera_fps = 0;                        // grabs per second of session time
+};
+
+struct MonitorSettings {
+  double period_s = 0;          // 0: no monitor (a headless run has no one to show it to)
+  bool camera = false;          // grab and locate a frame at every poll
+};
+
+class DeviceMonitor {
+ public:
+  DeviceMonitor(station::Station& station, time::Clock& clock, vision::TrackedLocator* locator, MonitorSettings s);
+  // From `clock_zero_s` (the session start) on, a poll every period; each snapshot to `publish`.
+  void start(double clock_zero_s, std::function<void(const DeviceSnapshot&)> publish);
+  void stop();  // on the clock's thread
+
+ private:
+  void poll();
+  station::Station& station_;
+  time::Clock& clock_;
+  vision::TrackedLocator* locator_;
+  MonitorSettings settings_;
+  double zero_s_ = 0;
+  std::function<void(const DeviceSnapshot&)> publish_;
+  time::EventId next_ = 0;
+  bool running_ = false;
+  std::vector<double> grabs_s_;  // session seconds of recent grabs
+};
+
+}  // namespace sabci::study
