@@ -27,7 +27,7 @@ file(GLOB_RECURSE SABCI_CORE_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/protocol/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/session/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/control/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lsl/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/study/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*.cpp)
 list(FILTER SABCI_CORE_TEST_SOURCES EXCLUDE REGEX "/fuzz/make_seeds\\.cpp$")
 add_executable(sabci_core_tests ${SABCI_CORE_TEST_SOURCES})
 find_library(EDFLIB_LIBRARY edf REQUIRED)  # EDFlib: an independent BDF+/EDF+ writer for round trips
