@@ -91,15 +91,61 @@ void SessionEngine::pump() {
   chunk_.data.clear();
   auto n = eeg_.read(clock_.now(), chunk_);
   if (!n) {
-    log::warn("session", "EEG: ", n.error().message);
+    if (eeg_failures_++ == 0) log::warn("session", "EEG: ", n.error().message);
+    if (eeg_failures_ == settings_.eeg_failures && !eeg_fault_)
+      fault("eeg", n.error().message + " (" + std::to_string(eeg_failures_) + " reads in a row)", true);
     return;
   }
+  eeg_failures_ = 0;
   for (const auto& incident : eeg_.takeIncidents())  // a gap in the stream, with its length
     record(incident.label, "", incident.duration_s, 0, incident.onset_s - t0_);
+  watchEeg(*n > 0);
   if (*n == 0) return;
   samples_ += static_cast<std::int64_t>(*n);
   if (decoder_) decoder_->process(chunk_.data.data(), chunk_.samples());
   for (auto* o : observers_) o->onEeg(chunk_);
+}
+
+void SessionEngine::watchEeg(bool got_samples) {
+  const double now = clock_.nowSeconds();
+  if (!got_samples) {
+    flowing_since_s_ = -1;
+    if (!eeg_fault_ && now - last_sample_s_ >= settings_.eeg_stall_s)
+      fault("eeg", "no samples for " + std::to_string(static_cast<int>(settings_.eeg_stall_s)) + " s", true);
+    return;
+  }
+  last_sample_s_ = now;
+  if (!eeg_fault_) return;
+  if (flowing_since_s_ < 0) flowing_since_s_ = now;
+  if (now - flowing_since_s_ < settings_.eeg_recovered_s) return;
+  eeg_fault_ = false;
+  record("device_recovered", "eeg: data again", 0, 0);
+  log::info("session", "EEG: data again; the session goes on");
+  if (phase_ == Phase::kPaused || pause_requested_.load()) doResume(false);
+}
+
+void SessionEngine::reportFault(std::string device, std::string what) {
+  clock_.schedule(clock_.now(), [this, device = std::move(device), what = std::move(what)] {
+    fault(device, what, false);
+  });
+}
+
+void SessionEngine::fault(const std::string& device, const std::string& what, bool resumes_itself) {
+  if (finished_ || phase_ == Phase::kFinished) return;
+  ++faults_;
+  const std::string advice = device == "eeg" ? "check the amplifier and its stream; the session goes on when data returns"
+                             : device == "robot"
+                                 ? "the arm is held: check the servo cables and power, then resume"
+                                 : "check the device, then resume";
+  record("device_fault", device + ": " + what + "; " + advice, 0, trial_.load());
+  log::error("session", device, " failed: ", what, "; the session pauses (", advice, ")");
+  if (device == "eeg" && resumes_itself) {
+    eeg_fault_ = true;
+    flowing_since_s_ = -1;
+  } else {
+    other_fault_ = true;
+  }
+  pause_requested_ = true;
 }
 
 void SessionEngine::schedulePump() {
@@ -116,6 +162,7 @@ Status SessionEngine::run() {
   if (protocol_.classify && !controller_)
     return makeError(ErrorCode::kBadInput, "protocol " + protocol_.name + " acts on decisions: a controller is needed");
   t0_ = clock_.nowSeconds();
+  last_sample_s_ = t0_;
   for (auto* o : observers_) o->onStarted(t0_);
   if (auto s = eeg_.start(clock_.now()); !s) return s;
   schedulePump();
@@ -279,14 +326,21 @@ void SessionEngine::finish(bool aborted) {
 void SessionEngine::pause() { pause_requested_ = true; }
 
 void SessionEngine::resume() {
-  clock_.schedule(clock_.now(), [this] {
-    pause_requested_ = false;
-    if (phase_ != Phase::kPaused || finished_) return;
-    record("resume", "", 0, 0);
-    phase_ = Phase::kInterStimulus;
-    const std::size_t k = next_trial_;
-    pending_.push_back(clock_.scheduleIn(time::fromSeconds(settings_.resume_delay_s), [this, k] { startTrial(k); }));
-  });
+  clock_.schedule(clock_.now(), [this] { doResume(true); });
+}
+
+void SessionEngine::doResume(bool by_experimenter) {
+  if (by_experimenter) {
+    other_fault_ = false;
+  } else if (other_fault_ || (resume_guard_ && !resume_guard_())) {
+    return;  // another device's fault, or the emergency stop, waits for the experimenter
+  }
+  pause_requested_ = false;
+  if (phase_ != Phase::kPaused || finished_) return;
+  record("resume", "", 0, 0);
+  phase_ = Phase::kInterStimulus;
+  const std::size_t k = next_trial_;
+  pending_.push_back(clock_.scheduleIn(time::fromSeconds(settings_.resume_delay_s), [this, k] { startTrial(k); }));
 }
 
 void SessionEngine::abort() {

@@ -247,13 +247,19 @@ Status Arm::waitOnce(time::Nanos timeout, int tolerance) {
   if (timeout <= time::Nanos::zero()) timeout = settings_.move_timeout;
   if (tolerance <= 0) tolerance = settings_.tolerance_ticks;
   const time::Nanos deadline = clock_.now() + timeout;
+  int failed_polls = 0;
   for (;;) {
     if (bus_.engaged()) return makeError(ErrorCode::kAborted, "emergency stop");
-    bool all = true;
+    bool all = true, failed = false;
     std::string lagging;
     for (const auto& [id, goal] : goals()) {
       auto r = bus_.read(u8(id), ax18a::kPresentPosition, 2);
-      if (!r) return r.error();
+      if (!r) {
+        if (++failed_polls >= settings_.poll_failures)
+          return makeError(r.error().code, r.error().message + " (" + std::to_string(failed_polls) + " polls in a row)");
+        failed = true;
+        break;
+      }
       for (const auto& s : servos_)
         if (s.id == id && (r->error & p1::kShutdownErrors)) return deviceError(s, r->error);
       const int at = p1::word(r->params);
@@ -262,7 +268,8 @@ Status Arm::waitOnce(time::Nanos timeout, int tolerance) {
         lagging = "servo " + std::to_string(id) + " at " + std::to_string(at) + " ticks, goal " + std::to_string(goal);
       }
     }
-    if (all) return {};
+    if (!failed) failed_polls = 0;
+    if (all && !failed) return {};
     if (clock_.now() >= deadline)
       return makeError(ErrorCode::kTimeout, "goal not reached in " + std::to_string(time::toSeconds(timeout)) +
                                                 " s: " + lagging);

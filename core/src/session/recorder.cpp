@@ -282,7 +282,6 @@ void Recorder::onDecision(const protocol::TrialDecision& d) {
 }
 
 void Recorder::watchArm(robot::Arm& arm) {
-  arm_ = &arm;
   const kinematics::ArmModel* model = &arm.model();
   arm.addCommandListener([this, model](const robot::ArmCommand& c) {
     std::lock_guard lock(mutex_);
@@ -299,27 +298,21 @@ void Recorder::watchArm(robot::Arm& arm) {
   });
 }
 
-void Recorder::onAction(const protocol::ActionReport& r) {
-  std::vector<robot::ServoState> state;
+void Recorder::logArmState(const protocol::ActionReport& r, const Result<std::vector<robot::ServoState>>& state) {
   std::string error = r.ok ? "" : r.error;
-  if (arm_) {  // the servos' state after the action (outside the lock: this talks to the bus)
-    auto s = arm_->readState();
-    if (s)
-      state = *s;
-    else
-      error += (error.empty() ? "" : "; ") + ("state: " + s.error().message);
-  }
+  if (!state) error += (error.empty() ? "" : "; ") + ("state: " + state.error().message);
   std::lock_guard lock(mutex_);
   if (closed_) return;
   std::vector<std::pair<int, int>> present, load, temperature;
   std::string device_errors;
-  for (const auto& s : state) {
-    present.push_back({s.id, s.position});
-    load.push_back({s.id, s.load});
-    temperature.push_back({s.id, s.temperature_c});
-    if (s.error)
-      device_errors += (device_errors.empty() ? "" : ",") + std::to_string(s.id) + ":" + std::to_string(s.error);
-  }
+  if (state)
+    for (const auto& s : *state) {
+      present.push_back({s.id, s.position});
+      load.push_back({s.id, s.load});
+      temperature.push_back({s.id, s.temperature_c});
+      if (s.error)
+        device_errors += (device_errors.empty() ? "" : ",") + std::to_string(s.id) + ":" + std::to_string(s.error);
+    }
   if (!device_errors.empty()) error += (error.empty() ? "" : "; ") + ("servo errors " + device_errors);
   line(robot_, {num(r.end_s), "action " + r.task, "n/a", "n/a", "n/a", "n/a", cell(ticksText(present)),
                 cell(ticksText(load)), cell(ticksText(temperature)), cell(error)});

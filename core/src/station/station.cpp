@@ -53,12 +53,17 @@ Result<std::unique_ptr<Station>> Station::open(const rig::Rig& rig, time::Clock&
   if (auto s = st->arm_->connect(); !s) return s.error();
   if (auto s = st->arm_->setTorque(true); !s) return s.error();
 
-  // World and camera
-  st->world_ = std::make_unique<sim::SimWorld>(*st->model_);
-  st->world_->watch(*st->arm_);
+  // Camera, and the simulated world only for a simulated camera to film; it follows the arm
+  // only when that is simulated too (a real arm's commands are not what a real disk does).
   st->vision_ = vision::settingsFromRig(rig);
-  sim::SimWorld* world = st->world_.get();
-  auto cam = vision::openCamera(rig, [world] { return world->items(); });
+  std::function<vision::TableItems()> items;
+  if (rig.camera.isSimulated()) {
+    st->world_ = std::make_unique<sim::SimWorld>(*st->model_);
+    if (rig.robot.isSimulated()) st->world_->watch(*st->arm_);
+    sim::SimWorld* world = st->world_.get();
+    items = [world] { return world->items(); };
+  }
+  auto cam = vision::openCamera(rig, items);
   if (!cam) return cam.error();
   st->camera_ = std::move(*cam);
   return st;

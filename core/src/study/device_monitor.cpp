@@ -19,6 +19,11 @@ void DeviceMonitor::stop() {
   clock_.cancel(next_);
 }
 
+Result<std::vector<robot::ServoState>> DeviceMonitor::readServos() {
+  if (!station_.hasRobot()) return std::vector<robot::ServoState>{};
+  return station_.arm().readState();
+}
+
 void DeviceMonitor::poll() {
   if (!running_) return;
   DeviceSnapshot s;

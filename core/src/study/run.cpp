@@ -274,16 +274,30 @@ void Run::addObserver(RunObserver* o) {
 Result<RunOutcome> Run::start() {
   if (started_.exchange(true)) return makeError(ErrorCode::kRefused, "the run has already been started");
   protocol::SessionEngine& engine = *p_->engine;
-  struct MonitorHook final : protocol::SessionObserver {
+  // The run's own watch: the device monitor's life, and the failure policy's escalation of an
+  // arm that failed safe during an action (held; the session pauses until the experimenter resumes).
+  struct RunHook final : protocol::SessionObserver {
     Parts& p;
-    explicit MonitorHook(Parts& parts) : p(parts) {}
+    std::int64_t arm_faults = 0;
+    explicit RunHook(Parts& parts) : p(parts) {}
     void onStarted(double zero) override {
       p.monitor->start(zero, [this](const DeviceSnapshot& s) {
         for (auto* o : p.observers) o->onDevices(s);
       });
     }
+    void onAction(const protocol::ActionReport& r) override {
+      p.recorder->logArmState(r, p.monitor->readServos());  // the recorder never reads a device
+      if (!p.station->hasRobot()) return;
+      const std::int64_t now = p.station->arm().faults();
+      if (now > arm_faults) p.engine->reportFault("robot", r.error.empty() ? "a servo failed" : r.error);
+      arm_faults = now;
+    }
     void onFinished(double, bool) override { p.monitor->stop(); }
   } hook(*p_);
+  if (p_->station->hasRobot()) {
+    robot::Arm* arm = &p_->station->arm();
+    engine.setResumeGuard([arm] { return !arm->stopEngaged(); });
+  }
   engine.addObserver(&hook);
   log::info("session", "run ", info_.run, " of ", info_.protocol, " (", info_.trials, " stimuli, about ",
             info_.planned_s, " s) on rig ", info_.rig);
@@ -352,6 +366,10 @@ double Run::sessionNow() const {
   if (!running_.load()) return -1.0;
   return p_->clock->nowSeconds() - p_->engine->startClockS();
 }
+
+std::int64_t Run::faults() const { return p_->engine->faults(); }
+
+station::Station& Run::devicesForTesting() { return *p_->station; }
 
 Progress Run::progress() const {
   const protocol::SessionEngine& e = *p_->engine;

@@ -10,7 +10,7 @@
 #include <memory>
 
 #include "sabci/eeg/eeg_source.hpp"
-#include "sabci/eeg/ring_buffer.hpp"
+#include "sabci/eeg/gap_detector.hpp"
 #include "sabci/lsl/inlet.hpp"
 
 namespace sabci::eeg {

@@ -11,6 +11,7 @@
 // BDF+ file holds whole 1 s data records.
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <random>
@@ -37,9 +38,16 @@ std::vector<TrialPlan> planRun(const Protocol& p, std::uint64_t seed);
 enum class Phase { kIdle, kBaseline, kPreStimulus, kStimulus, kIntent, kAction, kInterStimulus, kPaused, kFinished };
 const char* phaseName(Phase p);
 
+// The failure policy (docs/failure-policy.md): a device that keeps failing pauses the session
+// (at the trial boundary; a stimulus is never cut) with a `device_fault` event that says what
+// failed and what to do. An EEG source resumes the session by itself once its data has flowed
+// again for `eeg_recovered_s`; any other device waits for the experimenter.
 struct EngineSettings {
   double pump_period_s = 0.1;
-  double resume_delay_s = 1.0;  // rest after resume before the next pre-stimulus
+  double resume_delay_s = 1.0;   // rest after resume before the next pre-stimulus
+  int eeg_failures = 10;         // consecutive failed reads (1 s at the pump period) escalate
+  double eeg_stall_s = 2.0;      // no sample for this long (clock time) escalates
+  double eeg_recovered_s = 2.0;  // data again for this long: the EEG fault is over
 };
 
 class SessionEngine {
@@ -51,6 +59,9 @@ class SessionEngine {
   void setDecoder(decode::OnlineDecoder* d) { decoder_ = d; }  // needed when the protocol classifies
   void setController(Controller* c) { controller_ = c; }
   void setIntentSource(IntentSource* s) { intents_ = s; }
+  // Consulted before the session resumes by itself (an EEG fault over): false keeps it paused
+  // (the arm's emergency stop is engaged). Set before run().
+  void setResumeGuard(std::function<bool()> g) { resume_guard_ = std::move(g); }
 
   // Runs the whole run on the calling thread; returns when it is finished or aborted.
   Status run();
@@ -63,6 +74,10 @@ class SessionEngine {
   // The participant's stated intent for `trial` (LHIM, RHIM, REST; empty: not known), after
   // IntentSource::askIntent. Ignored unless that trial's question is open.
   void answerIntent(int trial, std::string cls);
+  // A device failed beyond its retries (the failure policy): recorded as a `device_fault` event
+  // with what to do, and the session pauses at the trial boundary. Thread-safe.
+  void reportFault(std::string device, std::string what);
+  std::int64_t faults() const { return faults_.load(); }
   int openIntentQuestion() const { return intent_trial_.load(); }  // the trial asked, or 0
 
   const Protocol& protocol() const { return protocol_; }
@@ -93,6 +108,9 @@ class SessionEngine {
   void startTrial(std::size_t k);
   void stimulusEnd(std::size_t k, double onset_s);
   void intentAnswered(int trial, std::string cls);
+  void fault(const std::string& device, const std::string& what, bool resumes_itself);
+  void watchEeg(bool got_samples);
+  void doResume(bool by_experimenter);
   void act(std::size_t k, TrialDecision d);
   void afterTrial(std::size_t k);
   void finish(bool aborted);
@@ -116,6 +134,12 @@ class SessionEngine {
   bool finished_ = false, aborted_ = false;
   std::atomic<double> t0_{0};  // read by other threads (progress, displayed onsets)
   std::atomic<int> intent_trial_{0};
+  std::atomic<std::int64_t> faults_{0};
+  int eeg_failures_ = 0;
+  double last_sample_s_ = 0, flowing_since_s_ = -1;  // clock seconds
+  bool eeg_fault_ = false;    // the EEG's fault is open (it paused the run)
+  bool other_fault_ = false;  // another device's fault paused the run: the experimenter resumes
+  std::function<bool()> resume_guard_;
   std::size_t intent_k_ = 0;
   TrialDecision intent_decision_;  // the decision waiting for the intent
   double end_s_ = 0;  // clock time of the recording's first sample

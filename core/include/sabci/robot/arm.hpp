@@ -26,6 +26,9 @@ struct ArmSettings {
   int tolerance_ticks = 4;       // "reached"
   time::Nanos poll_period = std::chrono::milliseconds(20);
   time::Nanos move_timeout = std::chrono::seconds(10);
+  // A wait gives up (and fails safe) after this many polls in a row without a valid reply
+  // (each poll already retried by the bus); one lost reply does not end a move.
+  int poll_failures = 3;
 };
 
 struct ServoState {

@@ -64,11 +64,12 @@ class Recorder final : public protocol::SessionObserver {
   void onDisplayed(std::int64_t id, double displayed_s) override;
   void onEeg(const eeg::EegChunk& chunk) override;
   void onDecision(const protocol::TrialDecision& d) override;
-  void onAction(const protocol::ActionReport& r) override;
   void onFinished(double end_s, bool aborted) override;
 
-  // The robot log: every command the arm sends, and its state after every action.
+  // The robot log: every command the arm sends (listened to, never read from the bus), and its
+  // state after every action as the run's device monitor read it.
   void watchArm(robot::Arm& arm);
+  void logArmState(const protocol::ActionReport& r, const Result<std::vector<robot::ServoState>>& state);
   void logVision(int trial, double time_s, const vision::Frame& frame, const vision::LocateResult& loc);
 
   const RecordedFiles& files() const { return files_; }
@@ -91,7 +92,6 @@ class Recorder final : public protocol::SessionObserver {
   log::SinkId sink_ = -1;
   bool decisions_header_ = false;
   std::mutex mutex_;  // robot commands may come from another thread (emergency stop)
-  robot::Arm* arm_ = nullptr;
   std::atomic<double> clock_zero_s_{0};  // the arm stamps clock time; every file has session time
   struct Held {
     protocol::SessionEvent e;

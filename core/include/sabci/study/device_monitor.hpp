@@ -41,6 +41,8 @@ class DeviceMonitor {
   // From `clock_zero_s` (the session start) on, a poll every period; each snapshot to `publish`.
   void start(double clock_zero_s, std::function<void(const DeviceSnapshot&)> publish);
   void stop();  // on the clock's thread
+  // The servos' state now (after an action, for the robot log); on the clock's thread.
+  Result<std::vector<robot::ServoState>> readServos();
 
  private:
   void poll();

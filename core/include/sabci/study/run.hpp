@@ -121,6 +121,10 @@ class Run {
   void reportDisplayed(std::int64_t event_id);  // the stimulus frame was shown now
   Progress progress() const;
   double sessionNow() const;  // session seconds (negative before start)
+  std::int64_t faults() const;  // device faults escalated by the failure policy
+
+  // For tests and tools that inject faults into simulated devices; front ends never use it.
+  station::Station& devicesForTesting();
 
  private:
   struct Parts;

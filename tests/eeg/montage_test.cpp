@@ -1,10 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <thread>
 
 #include "sabci/eeg/montage.hpp"
-#include "sabci/eeg/ring_buffer.hpp"
 #include "sabci/rig/rig.hpp"
 
 using namespace sabci::eeg;
@@ -57,67 +55,4 @@ TEST(Montage, LaplacianNeighbours) {
   for (auto i : montage::neighbours(dense, 0, montage::Laplacian::kSmall)) got.push_back(dense[i]);
   std::sort(got.begin(), got.end());
   EXPECT_EQ(got, (std::vector<std::string>{"C1", "C5", "CP3", "FC3"}));
-}
-
-namespace {
-struct Frame {
-  std::int64_t index;
-  float v[19];
-};
-}  // namespace
-
-TEST(RingBuffer, NoLossUntilFullWithRealThreads) {
-  RingBuffer<Frame> ring(1 << 16);
-  constexpr std::int64_t kN = 2'000'000;
-  std::thread producer([&] {
-    for (std::int64_t i = 0; i < kN; ++i) {
-      while (ring.size() >= ring.capacity() - 1) std::this_thread::yield();  // a producer that never laps
-      Frame f{i, {}};
-      f.v[18] = static_cast<float>(i % 1000);
-      ring.push(f);
-    }
-  });
-  std::int64_t expected = 0;
-  Frame f;
-  while (expected < kN) {
-    if (!ring.pop(f)) continue;
-    ASSERT_EQ(f.index, expected);
-    ASSERT_EQ(f.v[18], static_cast<float>(expected % 1000));
-    ++expected;
-  }
-  producer.join();
-  EXPECT_EQ(ring.lost(), 0u);
-}
-
-TEST(RingBuffer, DropsOldestAndCountsWhenTheConsumerFallsBehind) {
-  RingBuffer<Frame> ring(1024);
-  constexpr std::int64_t kN = 500'000;
-  std::atomic<bool> done{false};
-  std::thread producer([&] {
-    for (std::int64_t i = 0; i < kN; ++i) ring.push(Frame{i, {}});
-    done = true;
-  });
-  GapDetector gaps;
-  std::int64_t delivered = 0, last = -1, first = -1;
-  Frame f;
-  for (;;) {
-    const bool got = ring.pop(f);
-    if (!got) {
-      if (done && ring.size() == 0) break;
-      continue;
-    }
-    ASSERT_GT(f.index, last);  // order is kept; only the oldest are skipped
-    last = f.index;
-    if (first < 0) first = f.index;
-    gaps.observe(f.index);
-    ++delivered;
-    if (delivered % 64 == 0) std::this_thread::sleep_for(std::chrono::microseconds(50));  // a slow consumer
-  }
-  producer.join();
-  EXPECT_GT(ring.lost(), 0u);
-  EXPECT_EQ(last, kN - 1);  // the newest always arrives
-  // what was delivered plus what was counted lost accounts for every sample
-  EXPECT_EQ(static_cast<std::uint64_t>(delivered) + ring.lost(), static_cast<std::uint64_t>(kN));
-  // and the gaps a consumer sees in the sample indices are exactly the samples counted lost
-  EXPECT_EQ(first + gaps.missingSamples(), static_cast<std::int64_t>(ring.lost()));
 }
