@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sabci/common/log.hpp"
+#include "sabci/decode/online_decoder.hpp"
 
 namespace sabci::protocol {
 

@@ -9,8 +9,9 @@
 #include "sabci/common/log.hpp"
 #include "sabci/control/goal_controller.hpp"
 #include "sabci/control/process_controller.hpp"
+#include "sabci/decode/online_decoder.hpp"
 #include "sabci/kinematics/cga_ik.hpp"
-#include "sabci/lsl/session_streams.hpp"
+#include "sabci/session/lsl_streams.hpp"
 #include "sabci/robot/pick_place.hpp"
 #include "sabci/sim/sim_experimenter.hpp"
 #include "sabci/sim/simulated_behaviour.hpp"
@@ -97,7 +98,7 @@ struct Run::Parts final : protocol::IntentSource {
   std::unique_ptr<protocol::Controller> controller;
   std::unique_ptr<sim::SimExperimenter> experimenter;
   std::unique_ptr<sim::SimulatedBehaviour> behaviour;
-  std::unique_ptr<lsl::SessionStreams> streams;
+  std::unique_ptr<session::LslStreams> streams;
   std::unique_ptr<DeviceMonitor> monitor;
   std::vector<RunObserver*> observers;  // fixed once start() runs
 
@@ -239,7 +240,7 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
     return makeError(ErrorCode::kBadInput, "protocol " + proto.name + " asks the participant's intent: no one to ask");
   }
   if (c.lsl_markers || c.lsl_eeg) {
-    auto ss = lsl::SessionStreams::open(info, c.lsl_eeg);
+    auto ss = session::LslStreams::open(info, c.lsl_eeg);
     if (!ss) return ss.error();
     p->streams = std::move(*ss);
     engine.addObserver(p->streams.get());

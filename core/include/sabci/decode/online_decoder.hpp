@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sabci/common/result.hpp"
+#include "sabci/common/vocabulary.hpp"
 #include "sabci/decode/lda.hpp"
 #include "sabci/dsp/iir.hpp"
 
@@ -18,12 +19,7 @@ namespace sabci::decode {
 
 struct OnlineDecision {
   std::string decision;  // a class name or "NONE"
-  // per pair: classes, votes for the second class of the pair, sub-epochs, winner
-  struct Pair {
-    std::string a, b;
-    int votes_b = 0, sub_epochs = 0;
-    std::string winner;
-  };
+  using Pair = PairVotes;  // per pair: classes, votes for the second class, sub-epochs, winner
   std::vector<Pair> pairs;
 };
 

@@ -18,11 +18,14 @@
 #include <string>
 #include <vector>
 
-#include "sabci/decode/online_decoder.hpp"
 #include "sabci/eeg/eeg_source.hpp"
 #include "sabci/protocol/protocol.hpp"
 #include "sabci/protocol/session_ports.hpp"
 #include "sabci/time/clock.hpp"
+
+namespace sabci::decode {
+class OnlineDecoder;
+}
 
 namespace sabci::protocol {
 

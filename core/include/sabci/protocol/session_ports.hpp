@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "sabci/decode/online_decoder.hpp"
+#include "sabci/common/vocabulary.hpp"
 #include "sabci/eeg/eeg_source.hpp"
 
 namespace sabci::protocol {
@@ -32,7 +32,7 @@ struct TrialDecision {
   std::string cue;       // LHIM/RHIM/REST, or IMAGINE when uncued
   std::string intent;    // uncued goal-selection: the participant's stated class; else empty
   std::string decision;  // LHIM/RHIM/REST or NONE
-  std::vector<decode::OnlineDecision::Pair> pairs;
+  std::vector<PairVotes> pairs;
 };
 
 // What the controller did with a decision.

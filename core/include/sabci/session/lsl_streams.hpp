@@ -1,5 +1,6 @@
 #pragma once
-// sabci's own LSL outlets during a run (`sabci-cli run --lsl-markers`), so that LabRecorder and
+// sabci's own LSL outlets during a run (a sink of the session, like the recorder; lsl/ stays a
+// generic implementation of the protocol) (`sabci-cli run --lsl-markers`), so that LabRecorder and
 // viewers see the session: `sabci-markers` (type Markers, one string channel: every event of
 // _events.tsv as "type" or "type:value", e.g. "stimulus:LHIM", "decision:REST"),
 // `sabci-decisions` (type Markers: "trial=3 cue=LHIM intent=n/a decision=LHIM"), and optionally
@@ -10,26 +11,26 @@
 #include "sabci/lsl/outlet.hpp"
 #include "sabci/protocol/session_ports.hpp"
 
-namespace sabci::lsl {
+namespace sabci::session {
 
-class SessionStreams final : public protocol::SessionObserver {
+class LslStreams final : public protocol::SessionObserver {
  public:
-  static Result<std::unique_ptr<SessionStreams>> open(const eeg::StreamInfo& eeg, bool with_eeg,
-                                                      const Config& config = loadConfig());
+  static Result<std::unique_ptr<LslStreams>> open(const eeg::StreamInfo& eeg, bool with_eeg,
+                                                      const lsl::Config& config = lsl::loadConfig());
   void onEvent(const protocol::SessionEvent& e) override;
   void onDecision(const protocol::TrialDecision& d) override;
   void onEeg(const eeg::EegChunk& c) override;
 
-  Outlet& markers() { return *markers_; }
-  Outlet& decisions() { return *decisions_; }
-  Outlet* eeg() { return eeg_.get(); }
+  lsl::Outlet& markers() { return *markers_; }
+  lsl::Outlet& decisions() { return *decisions_; }
+  lsl::Outlet* eeg() { return eeg_.get(); }
 
  private:
-  SessionStreams() = default;
+  LslStreams() = default;
   double base_ = 0;  // lslClock() at session time 0
   double rate_ = 1000;
   std::int64_t eeg_index_ = 0;
-  std::unique_ptr<Outlet> markers_, decisions_, eeg_;
+  std::unique_ptr<lsl::Outlet> markers_, decisions_, eeg_;
 };
 
-}  // namespace sabci::lsl
+}  // namespace sabci::session

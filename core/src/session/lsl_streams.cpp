@@ -1,10 +1,16 @@
-#include "sabci/lsl/session_streams.hpp"
+#include "sabci/session/lsl_streams.hpp"
 
-namespace sabci::lsl {
+namespace sabci::session {
 
-Result<std::unique_ptr<SessionStreams>> SessionStreams::open(const eeg::StreamInfo& eeg, bool with_eeg,
-                                                             const Config& config) {
-  std::unique_ptr<SessionStreams> s(new SessionStreams());
+using lsl::Outlet;
+using lsl::StreamInfo;
+using lsl::ChannelFormat;
+using lsl::Config;
+using lsl::lslClock;
+
+Result<std::unique_ptr<LslStreams>> LslStreams::open(const eeg::StreamInfo& eeg, bool with_eeg,
+                                                     const Config& config) {
+  std::unique_ptr<LslStreams> s(new LslStreams());
   StreamInfo m;
   m.name = "sabci-markers";
   m.type = "Markers";
@@ -35,17 +41,17 @@ Result<std::unique_ptr<SessionStreams>> SessionStreams::open(const eeg::StreamIn
   return s;
 }
 
-void SessionStreams::onEvent(const protocol::SessionEvent& e) {
+void LslStreams::onEvent(const protocol::SessionEvent& e) {
   markers_->pushString(e.value.empty() ? e.type : e.type + ":" + e.value, base_ + e.onset_s);
 }
 
-void SessionStreams::onDecision(const protocol::TrialDecision& d) {
+void LslStreams::onDecision(const protocol::TrialDecision& d) {
   decisions_->pushString("trial=" + std::to_string(d.trial) + " cue=" + d.cue +
                              " intent=" + (d.intent.empty() ? "n/a" : d.intent) + " decision=" + d.decision,
                          base_ + d.onset_s);
 }
 
-void SessionStreams::onEeg(const eeg::EegChunk& c) {
+void LslStreams::onEeg(const eeg::EegChunk& c) {
   if (!eeg_) return;
   std::vector<double> v(c.channels);
   for (std::size_t s = 0; s < c.samples(); ++s) {
@@ -54,4 +60,4 @@ void SessionStreams::onEeg(const eeg::EegChunk& c) {
   }
 }
 
-}  // namespace sabci::lsl
+}  // namespace sabci::session
