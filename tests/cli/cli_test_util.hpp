@@ -1,6 +1,7 @@
 #pragma once
 // Run the real sabci-cli binary and capture its exit status and output.
 #include <array>
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -15,7 +16,7 @@ struct CliRun {
 };
 
 inline CliRun runCli(const std::string& args, const std::string& stdin_text = "") {
-  static int counter = 0;
+  static std::atomic<int> counter{0};  // tests call it from several threads
   const std::string base = "/tmp/sabci_cli_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
   std::string cmd = std::string(SABCI_CLI) + " " + args + " >" + base + ".out 2>" + base + ".err";
   if (!stdin_text.empty()) {

@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <stdlib.h>
 
+#include <mutex>
 #include <random>
 #include <thread>
 
@@ -71,13 +72,21 @@ TEST(ArmOverPty, ScanMoveAndConverge) {
 
   Arm arm(*rig.bus, model(), simRig(), rig.clock, ArmSettings{.speed_dps = 400});
   ASSERT_TRUE(arm.connect().ok());
-  std::vector<std::pair<int, int>> arrived;
-  rig.chain.onGoal([&](std::uint8_t id, int ticks) { arrived.emplace_back(id, ticks); });
+  std::mutex arrived_mutex;  // the pty server's thread applies the goals
+  std::vector<std::pair<int, int>> arrived_on_server;
+  rig.chain.onGoal([&](std::uint8_t id, int ticks) {
+    std::lock_guard lock(arrived_mutex);
+    arrived_on_server.emplace_back(id, ticks);
+  });
   const Eigen::Vector3d target(0, 300, -49);
   const auto sol = kinematics::CgaIk(model()).solveAny(target);
   ASSERT_TRUE(sol.ok());
   ASSERT_TRUE(arm.moveTo(target).ok());
   ASSERT_TRUE(rig.bus->ping(1).ok());  // a round trip: the broadcast before it has been applied
+  const std::vector<std::pair<int, int>> arrived = [&] {
+    std::lock_guard lock(arrived_mutex);
+    return arrived_on_server;
+  }();
   // one SYNC_WRITE: the goals of J0, J2, J3, J4 arrive as the IK's ticks
   ASSERT_EQ(arrived.size(), 4u);
   for (int k = 0; k < 3; ++k) {

@@ -182,9 +182,7 @@ TEST(Run, TheOneEmergencyStopHoldsTheArmAndPausesUntilReleased) {
   c.rig_file = paths::defaultRig();
   c.model_file = paths::resourcesDir() / "models" / "sim-default.json";
   c.root = dir / "data";
-  c.speed = study::Speed::kRealTime;
-  c.rate = 25;  // a rehearsal on the simulated rig, 25 times faster than real time
-  c.monitor.period_s = 0.5;
+  c.monitor.period_s = 0.5;  // simulated time: the controls still come from another thread
   auto opened = study::Run::open(c);
   ASSERT_TRUE(opened.ok()) << opened.error().message;
   study::Run& run = **opened;
@@ -212,7 +210,6 @@ TEST(Run, TheOneEmergencyStopHoldsTheArmAndPausesUntilReleased) {
       EXPECT_LE(p.trial, p.trials);
       std::this_thread::sleep_for(5ms);
     }
-    std::this_thread::sleep_for(200ms);
     run.releaseStop();
     EXPECT_TRUE(run.resume().ok());
   });
