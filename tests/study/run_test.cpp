@@ -241,3 +241,38 @@ TEST(Run, TheOneEmergencyStopHoldsTheArmAndPausesUntilReleased) {
   EXPECT_TRUE(logged);
   fs::remove_all(dir);
 }
+
+TEST(Run, AnAbortDuringARobotTaskIsTheLastEvent) {
+  const fs::path dir = scratch("abort_move");
+  study::RunConfig c;
+  c.protocol_file = paths::protocolsDir() / "goal-cued.yaml";
+  c.rig_file = paths::defaultRig();
+  c.model_file = paths::resourcesDir() / "models" / "sim-default.json";
+  c.root = dir / "data";
+  auto opened = study::Run::open(c);
+  ASSERT_TRUE(opened.ok()) << opened.error().message;
+  study::Run& run = **opened;
+  // The experimenter aborts as the arm starts a pick-and-place: the abort runs while the task
+  // is under way (the arm's wait runs the clock).
+  struct AbortAtATask final : study::RunObserver {
+    study::Run* run = nullptr;
+    int trial = 0;
+    void onDecision(const protocol::TrialDecision& d) override {
+      if (trial == 0 && (d.decision == "LHIM" || d.decision == "RHIM")) {
+        trial = d.trial;
+        run->abort();
+      }
+    }
+  } aborting;
+  aborting.run = &run;
+  run.addObserver(&aborting);
+  auto out = run.start();
+  ASSERT_TRUE(out.ok()) << out.error().message;
+  ASSERT_GT(aborting.trial, 0);
+  EXPECT_TRUE(out->aborted);
+  const auto events = analysis::readTsv(out->files.events);
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().at("trial_type"), "abort");
+  for (const auto& a : out->actions) EXPECT_LT(a.trial, aborting.trial);  // the interrupted task is not reported
+  fs::remove_all(dir);
+}

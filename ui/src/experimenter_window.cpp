@@ -43,6 +43,20 @@
 namespace sabci::ui {
 
 namespace {
+DeviceState toState(study::Health h) {
+  switch (h) {
+    case study::Health::kOk:
+      return DeviceState::kOk;
+    case study::Health::kWarning:
+      return DeviceState::kWarning;
+    case study::Health::kError:
+      return DeviceState::kError;
+  }
+  return DeviceState::kIdle;
+}
+}  // namespace
+
+namespace {
 
 QString minutes(double s) {
   const int t = static_cast<int>(std::max(0.0, s) + 0.5);
@@ -244,24 +258,16 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
   connect(runner_, &SessionRunner::servoStates, this,
           [this](const std::vector<robot::ServoState>& s, const robot::BusCounters& c, bool stop) {
             robot_->showServos(s, c, stop);
-            int max_temp = 0, max_load = 0, errors = 0, torque = 0;
-            for (const auto& x : s) {
-              max_temp = std::max(max_temp, x.temperature_c);
-              max_load = std::max(max_load, std::abs(x.load));
-              errors += x.error != 0;
-              torque += x.torque;
-            }
-            const DeviceState st = stop || errors  ? DeviceState::kError
-                                   : max_temp > 70 ? DeviceState::kWarning
-                                                   : DeviceState::kOk;
+            const study::ServoSummary sum = study::summarise(s);  // the rule is core's (study/device_health)
             devices_->setDevice(
-                tr("Robot"), QString::fromStdString(rig_ ? rig_->robot.text : ""), st,
+                tr("Robot"), QString::fromStdString(rig_ ? rig_->robot.text : ""),
+                toState(study::servoHealth(s, false, stop)),
                 tr("%1 servos, torque on %2, max load %3 %, max %4 °C, %5 with errors, %6 bad packets%7")
-                    .arg(s.size())
-                    .arg(torque)
-                    .arg(max_load / 10.0, 0, 'f', 1)
-                    .arg(max_temp)
-                    .arg(errors)
+                    .arg(sum.servos)
+                    .arg(sum.torque_on)
+                    .arg(sum.max_load / 10.0, 0, 'f', 1)
+                    .arg(sum.max_temperature_c)
+                    .arg(sum.with_errors)
                     .arg(c.checksum_errors)
                     .arg(stop ? tr("; EMERGENCY STOP") : QString()));
           });
@@ -273,7 +279,7 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
     if (s.located.green.found) items.push_back({"green", s.located.green.robot_mm});
     robot_->drawing()->setItems(items);
     devices_->setDevice(tr("Camera"), QString::fromStdString(rig_ ? rig_->camera.text : ""),
-                        s.located.ok && !s.located.stale ? DeviceState::kOk : DeviceState::kWarning,
+                        toState(study::cameraHealth(s.located.ok, s.located.stale)),
                         camera_->statusText());
   });
   connect(runner_, &SessionRunner::intentRequested, this, [this](int trial) {
@@ -295,7 +301,7 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
     const auto* p = participant_.get();
     devices_->setDevice(
         tr("Display"), tr("screen %1").arg(rig_ ? rig_->participant_screen : 0),
-        p->droppedFrames() > 0 ? DeviceState::kWarning : DeviceState::kOk,
+        toState(study::displayHealth(p->droppedFrames())),
         tr("%1 Hz; %2 onsets stamped, %3 dropped frames, last onset %4 ms after the software time; %5 beeps")
             .arg(p->refreshHz(), 0, 'f', 0)
             .arg(p->framesStamped())
@@ -307,10 +313,7 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
   progress_timer->setInterval(250);
   connect(progress_timer, &QTimer::timeout, this, &ExperimenterWindow::showProgress);
   progress_timer->start();
-  auto* quality_timer = new QTimer(this);
-  quality_timer->setInterval(1000);
-  connect(quality_timer, &QTimer::timeout, this, &ExperimenterWindow::showQuality);
-  quality_timer->start();
+  connect(runner_, &SessionRunner::deviceHealth, this, &ExperimenterWindow::showEegHealth);
   setRunning(false);
 }
 
@@ -464,7 +467,6 @@ bool ExperimenterWindow::startRun() {
   decisions_->clear();
   participant_->reset();
   if (!participant_->isVisible()) participant_->showOnScreen(rig_->participant_screen);
-  eeg_seen_at_last_ = 0;  // the scope restarts its count with the run's stream
   QString error;
   if (!runner_->start(r, &error)) {
     showError(tr("Cannot start"), error);
@@ -509,29 +511,21 @@ void ExperimenterWindow::showProgress() {
 QString ExperimenterWindow::progressText() const { return progress_->text(); }
 int ExperimenterWindow::progressValue() const { return progress_->value(); }
 
-void ExperimenterWindow::showQuality() {
-  // EEG rate over the last second of wall time, and the quality of the last second of each channel
-  const std::int64_t n = scope_->samplesReceived() - eeg_seen_at_last_;
-  eeg_seen_at_last_ = scope_->samplesReceived();
-  if (!runner_->running() || scope_->channels() == 0) return;
-  const auto fs = static_cast<std::size_t>(scope_->rate());
-  std::vector<eeg::ChannelQuality> q;
-  for (std::size_t c = 0; c < scope_->channels(); ++c) {
-    const auto x = scope_->recent(c, fs);
-    q.push_back(eeg::channelQuality(x.data(), x.size(), 1, scope_->rate()));
+void ExperimenterWindow::showEegHealth(const DeviceHealthSnapshot& h) {
+  // the EEG's rate and each channel's quality over its last second, as the run's monitor judged them
+  if (!runner_->running()) return;
+  if (!h.eeg_quality.empty()) quality_->showQuality(info_.eeg.labels, h.eeg_quality);
+  int bad = 0, fair = 0;
+  for (const auto& q : h.eeg_quality) {
+    bad += q.quality == eeg::Quality::kBad;
+    fair += q.quality == eeg::Quality::kFair;
   }
-  std::vector<std::string> labels = info_.eeg.labels;
-  quality_->showQuality(labels, q);
-  const int bad = quality_->count(eeg::Quality::kBad), fair = quality_->count(eeg::Quality::kFair);
-  devices_->setDevice(tr("EEG"), QString::fromStdString(rig_ ? rig_->eeg.text : ""),
-                      n == 0        ? DeviceState::kError
-                      : bad || fair ? DeviceState::kWarning
-                                    : DeviceState::kOk,
+  devices_->setDevice(tr("EEG"), QString::fromStdString(rig_ ? rig_->eeg.text : ""), toState(h.eeg),
                       tr("%1 channels, %2 samples/s received (%3 Hz nominal); %4 good, %5 fair, %6 bad")
-                          .arg(scope_->channels())
-                          .arg(n)
-                          .arg(scope_->rate())
-                          .arg(static_cast<int>(q.size()) - bad - fair)
+                          .arg(info_.eeg.labels.size())
+                          .arg(h.eeg_rate, 0, 'f', 0)
+                          .arg(info_.eeg.sampling_rate_hz)
+                          .arg(static_cast<int>(h.eeg_quality.size()) - bad - fair)
                           .arg(fair)
                           .arg(bad));
 }

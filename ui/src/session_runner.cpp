@@ -34,6 +34,15 @@ class SessionRunner::Bridge final : public study::RunObserver {
   void onArmCommand(const robot::ArmCommand& c) override { emit r_.armCommand(c); }
   void onStopChanged(bool engaged) override { emit r_.stopChanged(engaged); }
   void onDevices(const study::DeviceSnapshot& s) override {
+    DeviceHealthSnapshot h;
+    h.robot = s.robot_health;
+    h.camera = s.camera_health;
+    h.eeg = s.eeg_health;
+    h.has_robot = s.has_robot;
+    h.has_camera = s.located.has_value();
+    h.eeg_rate = s.eeg_rate;
+    h.eeg_quality = s.eeg_quality;
+    emit r_.deviceHealth(h);
     if (!s.has_robot) return;
     if (!s.servos.empty()) emit r_.servoStates(s.servos, s.counters, s.stop_engaged);
     if (s.joints) emit r_.joints(*s.joints);
@@ -62,6 +71,7 @@ SessionRunner::SessionRunner(QObject* parent) : QObject(parent) {
   qRegisterMetaType<std::vector<robot::ServoState>>();
   qRegisterMetaType<robot::BusCounters>();
   qRegisterMetaType<CameraSnapshot>();
+  qRegisterMetaType<DeviceHealthSnapshot>();
   qRegisterMetaType<kinematics::ArmAngles>();
   qRegisterMetaType<std::shared_ptr<const study::RunOutcome>>();
 }

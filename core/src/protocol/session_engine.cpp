@@ -281,7 +281,8 @@ void SessionEngine::act(std::size_t k, TrialDecision d) {
 
   phase_ = Phase::kAction;
   ActionReport r = toSession(controller_->act(t.trial, d.decision));  // the clock runs on while the robot moves
-  if (finished_) return;
+  // An abort that came during the task (the clock ran on inside it) ended the log: nothing follows it.
+  if (finished_ || phase_ == Phase::kFinished) return;
   actions_.push_back(r);
   for (auto* o : observers_) o->onAction(r);
   record("action", r.ok ? r.task : r.task + " (" + r.error + ")", r.end_s - r.start_s, t.trial, r.start_s);

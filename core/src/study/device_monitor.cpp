@@ -1,10 +1,47 @@
 #include "sabci/study/device_monitor.hpp"
 
+#include <algorithm>
+
 namespace sabci::study {
 
 DeviceMonitor::DeviceMonitor(station::Station& station, time::Clock& clock, vision::TrackedLocator* locator,
                              MonitorSettings s)
-    : station_(station), clock_(clock), locator_(locator), settings_(s) {}
+    : station_(station), clock_(clock), locator_(locator), settings_(s) {
+  const eeg::StreamInfo& info = station.eeg().info();
+  channels_ = info.channelCount();
+  window_ = static_cast<std::size_t>(std::max(1.0, info.sampling_rate_hz));
+  if (settings_.period_s > 0) last_.assign(channels_ * window_, 0.0f);
+}
+
+void DeviceMonitor::onEeg(const eeg::EegChunk& chunk) {
+  received_ += static_cast<std::int64_t>(chunk.samples());
+  if (last_.empty() || chunk.channels != channels_) return;
+  for (std::size_t i = 0; i < chunk.samples(); ++i) {
+    std::copy_n(chunk.data.begin() + static_cast<std::ptrdiff_t>(i * channels_), channels_,
+                last_.begin() + static_cast<std::ptrdiff_t>(head_ * channels_));
+    head_ = (head_ + 1) % window_;
+    filled_ = std::min(filled_ + 1, window_);
+  }
+}
+
+void DeviceMonitor::measureEeg(DeviceSnapshot& s) {
+  const double nominal = station_.eeg().info().sampling_rate_hz;
+  if (last_poll_s_ >= 0 && s.session_s > last_poll_s_)
+    s.eeg_rate = static_cast<double>(received_ - received_at_poll_) / (s.session_s - last_poll_s_);
+  else
+    s.eeg_rate = nominal;  // the first poll: nothing to compare yet
+  received_at_poll_ = received_;
+  last_poll_s_ = s.session_s;
+  if (filled_ == window_) {
+    ordered_.resize(last_.size());
+    const auto split = static_cast<std::ptrdiff_t>(head_ * channels_);  // the oldest sample
+    std::copy(last_.begin() + split, last_.end(), ordered_.begin());
+    std::copy(last_.begin(), last_.begin() + split, ordered_.begin() + (last_.end() - (last_.begin() + split)));
+    for (std::size_t c = 0; c < channels_; ++c)
+      s.eeg_quality.push_back(eeg::channelQuality(ordered_.data() + c, window_, channels_, nominal, settings_.mains_hz));
+  }
+  s.eeg_health = eegHealth(s.eeg_rate, nominal, s.eeg_quality, settings_.rules);
+}
 
 void DeviceMonitor::start(double clock_zero_s, std::function<void(const DeviceSnapshot&)> publish) {
   if (settings_.period_s <= 0) return;
@@ -29,6 +66,7 @@ void DeviceMonitor::poll() {
   DeviceSnapshot s;
   s.session_s = clock_.nowSeconds() - zero_s_;
   s.has_robot = station_.hasRobot();
+  measureEeg(s);
   if (s.has_robot) {
     robot::Arm& arm = station_.arm();
     if (auto states = arm.readState())
@@ -38,9 +76,11 @@ void DeviceMonitor::poll() {
     s.counters = arm.bus().counters();
     s.stop_engaged = arm.stopEngaged();
     if (auto q = arm.readJoints()) s.joints = *q;
+    s.robot_health = servoHealth(s.servos, !s.servo_error.empty(), s.stop_engaged, settings_.rules);
     if (settings_.camera && locator_) {
       if (auto frame = station_.camera().grab()) {
         s.located = locator_->update(frame->bgr, true);
+        s.camera_health = cameraHealth(s.located->ok, s.located->stale);
         s.frame = frame->bgr;
         grabs_s_.push_back(s.session_s);
         while (grabs_s_.size() > 1 && s.session_s - grabs_s_.front() > 2.0) grabs_s_.erase(grabs_s_.begin());

@@ -293,6 +293,7 @@ Result<RunOutcome> Run::start() {
       if (now > arm_faults) p.engine->reportFault("robot", r.error.empty() ? "a servo failed" : r.error);
       arm_faults = now;
     }
+    void onEeg(const eeg::EegChunk& c) override { p.monitor->onEeg(c); }
     void onFinished(double, bool) override { p.monitor->stop(); }
   } hook(*p_);
   if (p_->station->hasRobot()) {

@@ -83,7 +83,7 @@ class ExperimenterWindow : public QMainWindow {
   void onFinished(std::shared_ptr<const study::RunOutcome> o);
   void onFailed(const QString& error);
   void showProgress();
-  void showQuality();
+  void showEegHealth(const DeviceHealthSnapshot& h);
   void showError(const QString& title, const QString& text);
   void setRunning(bool on);
 
@@ -110,7 +110,6 @@ class ExperimenterWindow : public QMainWindow {
   QString last_error_;
   RunStarted info_;
   bool quiet_ = false, paused_ = false;
-  std::int64_t eeg_seen_at_last_ = 0;  // the scope's sample count at the last quality update
 };
 
 }  // namespace sabci::ui

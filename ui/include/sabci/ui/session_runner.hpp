@@ -50,6 +50,14 @@ struct CameraSnapshot {
   double fps = 0;                // grabs per wall second
 };
 
+// The health of the run's devices as the device monitor judged it (study/device_health).
+struct DeviceHealthSnapshot {
+  study::Health robot = study::Health::kOk, camera = study::Health::kOk, eeg = study::Health::kOk;
+  bool has_robot = false, has_camera = false;
+  double eeg_rate = 0;  // samples per second of session time
+  std::vector<eeg::ChannelQuality> eeg_quality;
+};
+
 struct Progress {
   int trial = 0, trials = 0;
   double remaining_s = 0, total_s = 0, session_s = 0;
@@ -90,6 +98,7 @@ class SessionRunner : public QObject {
                    bool stop_engaged);
   void joints(const sabci::kinematics::ArmAngles& q);  // read back from the servos
   void cameraSnapshot(const sabci::ui::CameraSnapshot& s);
+  void deviceHealth(const sabci::ui::DeviceHealthSnapshot& h);
   void intentRequested(int trial);
   void finished(std::shared_ptr<const sabci::study::RunOutcome> outcome);
   void failed(const QString& error);
