@@ -203,6 +203,9 @@ Status Arm::moveJointsOnce(const ArmAngles& q, double wrist, double speed_dps) {
     entries.push_back({u8(g.servo->id), data});
   }
   // The latch refuses this if a stop was engaged since the check above (from another thread).
+  // Sent and told under one lock with the stop: the listeners (the robot log) hear the commands in
+  // the order they left, so a move sent before the hold is never logged after the stop.
+  std::lock_guard send(send_mutex_);
   if (Status s = bus_.syncWrite(ax18a::kGoalPosition, 4, entries); !s) return s;
   std::vector<std::pair<int, int>> sent;
   for (const auto& g : goals) sent.emplace_back(g.servo->id, g.ticks);
@@ -231,6 +234,7 @@ Status Arm::gripperOnce(bool close) {
   if (!ticks) return makeError(ErrorCode::kRefused, "gripper goal outside the servo's range");
   p1::Bytes data;
   p1::putWord(data, *ticks);
+  std::lock_guard send(send_mutex_);  // in order with a stop (moveJointsOnce)
   auto r = bus_.write(u8(s->id), ax18a::kGoalPosition, data);
   if (!r) return r.error();
   if (r->error) return deviceError(*s, r->error);
@@ -322,6 +326,7 @@ int Arm::holdOn(ServoBus& bus) {
 void Arm::emergencyStop() {
   bus_.request();      // refused from now on, before the hold's bytes
   clock_.interrupt();  // end a wait at once
+  std::lock_guard send(send_mutex_);  // a move on the wire is told before the stop
   int held = 0;
   bus_.engage([&](ServoBus& behind) { held = holdOn(behind); });
   log::warn("robot", "EMERGENCY STOP: ", held, " servos held in place");

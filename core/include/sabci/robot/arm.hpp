@@ -101,7 +101,8 @@ class Arm {
   const kinematics::ArmModel& model() const { return model_; }
   const ArmSettings& settings() const { return settings_; }
   // Told of every command sent (robot log, the simulated world, the GUI); called on the thread
-  // that sent it (emergencyStop() may come from any thread). Add before the session starts.
+  // that sent it (emergencyStop() may come from any thread), in the order the commands left.
+  // A listener must not call the arm. Add before the session starts.
   void addCommandListener(std::function<void(const ArmCommand&)> f) { listeners_.push_back(std::move(f)); }
 
   // Checks a goal without sending it (the planner uses this for every waypoint).
@@ -124,6 +125,7 @@ class Arm {
   time::Clock& clock_;
   ArmSettings settings_;
   std::vector<rig::Servo> servos_;
+  std::mutex send_mutex_;                    // a goal sent and told, or the stop: one at a time
   mutable std::mutex goals_mutex_;           // a stop's hold may come from another thread
   std::vector<std::pair<int, int>> goals_;  // last commanded (id, ticks)
   std::atomic<std::int64_t> faults_{0};
