@@ -31,7 +31,12 @@ class SessionRunner::Bridge final : public study::RunObserver {
     asked_ = trial;
     emit r_.intentRequested(trial);
   }
-  void onArmCommand(const robot::ArmCommand& c) override { emit r_.armCommand(c); }
+  // Always posted, also when the stop is sent from the GUI thread (a direct emit would overtake
+  // the moves posted before it): the views hear the commands in the order they left.
+  void onArmCommand(const robot::ArmCommand& c) override {
+    SessionRunner* r = &r_;
+    QMetaObject::invokeMethod(r, [r, c] { emit r->armCommand(c); }, Qt::QueuedConnection);
+  }
   void onStopChanged(bool engaged) override { emit r_.stopChanged(engaged); }
   void onDevices(const study::DeviceSnapshot& s) override {
     DeviceHealthSnapshot h;
