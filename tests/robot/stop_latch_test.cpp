@@ -82,10 +82,6 @@ struct Wire {
     }
     return held ? after : -1;
   }
-  int motion() {
-    std::lock_guard lock(mutex);
-    return static_cast<int>(std::count(log.begin(), log.end(), kMotion));
-  }
   void clear() {
     std::lock_guard lock(mutex);
     log.clear();
