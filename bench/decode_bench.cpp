@@ -5,29 +5,14 @@
 
 #include <chrono>
 
+#include "paper_model.hpp"
 #include "sabci/decode/online_decoder.hpp"
 #include "sabci/eeg/simulated_participant.hpp"
 #include "sabci/rig/rig.hpp"
 
 using namespace sabci;
 
-namespace {
-nlohmann::json paperModel() {
-  const char* classes[3] = {"LHIM", "REST", "RHIM"};
-  const char* chans[4] = {"C3", "C4", "P3", "Cz"};
-  nlohmann::json pairs = nlohmann::json::array();
-  for (int a = 0; a < 3; ++a)
-    for (int b = a + 1; b < 3; ++b) {
-      nlohmann::json f = nlohmann::json::array();
-      for (int k = 0; k < 4; ++k) f.push_back({{"channel", chans[k]}, {"band_hz", {9.0 + 2 * k, 13.0 + 2 * k}}});
-      pairs.push_back({{"classes", {classes[a], classes[b]}},
-                       {"features", f},
-                       {"sub_epochs", {{"length_s", 2.0}, {"step_s", 0.0625}, {"anchor", "ending"}}},
-                       {"lda", {{"w", {1.0, -1.0, 0.5, -0.5}}, {"b", 0.1}}}});
-    }
-  return {{"pipeline", "paper"}, {"classes", {"LHIM", "REST", "RHIM"}}, {"pairs", pairs}};
-}
-}  // namespace
+using bench::paperModel;
 
 static void BM_OnlinePaperDecoderOneSecond(benchmark::State& state) {
   eeg::SimulatedParticipant p(eeg::loadProfileByName("default"), rig::paperMontage(), 1000.0, 1);

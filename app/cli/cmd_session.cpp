@@ -87,7 +87,7 @@ class PromptIntents final : public study::RunObserver {
       }
       for (;;) {
         if (eof_) {
-          run_.answerIntent(trial, "");
+          run_.answerIntent(trial, std::nullopt);
           break;
         }
         std::cerr << "trial " << trial << ": the participant's intended class (LHIM, RHIM or REST): " << std::flush;
@@ -100,8 +100,8 @@ class PromptIntents final : public study::RunObserver {
         for (char ch : *line)
           if (!std::isspace(static_cast<unsigned char>(ch)))
             word += static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-        if (word == "LHIM" || word == "RHIM" || word == "REST") {
-          run_.answerIntent(trial, word);
+        if (const auto cls = parseMiClass(word)) {
+          run_.answerIntent(trial, *cls);
           break;
         }
         std::cerr << "  '" << *line << "' is not LHIM, RHIM or REST\n";

@@ -10,15 +10,15 @@ namespace {
 Protocol make(Bci bci, const std::string& cls) {
   Protocol p;
   p.bci = bci;
-  p.classes = {{cls, 4}};
+  p.classes = {{*parseCue(cls), 4}};
   return p;
 }
 TrialDecision d(int trial, const std::string& cue, const std::string& decision, const std::string& intent = "") {
   TrialDecision t;
   t.trial = trial;
-  t.cue = cue;
-  t.decision = decision;
-  t.intent = intent;
+  t.cue = *parseCue(cue);
+  t.decision = *parseDecision(decision);
+  t.intent = parseMiClass(intent);
   return t;
 }
 }  // namespace

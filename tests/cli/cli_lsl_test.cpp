@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "cli_test_util.hpp"
+#include "support/sim_rig.hpp"
 #include "sabci/eeg/recording.hpp"
 
 namespace fs = std::filesystem;
@@ -28,17 +29,7 @@ TEST(CliLsl, ARunPublishesItsStreamsAndAnotherRecordsFromThem) {
   std::ofstream(dir + "/record.yaml") << "name: record\nbci: any\nbaseline_s: 2\nstimuli:\n  total: 1\n"
                                          "  classes: {REST: 1}\npre_stimulus: {cross_s: 0.5}\n"
                                          "stimulus_s: 1\ninter_stimulus_s: [0.5, 0.5]\nclassify: false\n";
-  {
-    std::ifstream in(std::string(SABCI_SOURCE_DIR) + "/resources/rigs/sim.yaml");
-    std::stringstream s;
-    s << in.rdbuf();
-    std::string rig = s.str();
-    const auto at = rig.find("eeg: sim");
-    ASSERT_NE(at, std::string::npos);
-    rig.replace(at, 8, "eeg: lsl:sabci-eeg");
-    // the rig's relative paths (URDF, calibration) fall back to resources/
-    std::ofstream(dir + "/lsl_rig.yaml") << rig;
-  }
+  sabci::test::simRigWithEeg(dir + "/lsl_rig.yaml", "lsl:sabci-eeg");
   const std::string lsl_rig = dir + "/lsl_rig.yaml";
 
   const pid_t pid = fork();

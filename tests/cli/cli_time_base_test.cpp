@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "cli_test_util.hpp"
+#include "support/sim_rig.hpp"
 #include "sabci/analysis/performance.hpp"
 
 namespace fs = std::filesystem;
@@ -26,14 +27,7 @@ TEST(CliTimeBase, ARunWhoseDevicesOpenLateKeepsEveryFileOnSessionTime) {
   std::ofstream(dir + "/steps.yaml") << "name: steps\nbci: process-control\nbaseline_s: 2\nstimuli:\n  total: 3\n"
                                         "  classes: {LHIM: 1, RHIM: 1, REST: 1}\npre_stimulus: {cross_s: 0.5}\n"
                                         "stimulus_s: 2\ninter_stimulus_s: [1.5, 1.5]\nclassify: true\n";
-  {
-    std::ifstream in(std::string(SABCI_SOURCE_DIR) + "/resources/rigs/sim.yaml");
-    std::stringstream s;
-    s << in.rdbuf();
-    std::string rig = s.str();
-    rig.replace(rig.find("eeg: sim"), 8, "eeg: lsl:sabci-eeg");
-    std::ofstream(dir + "/lsl_rig.yaml") << rig;
-  }
+  sabci::test::simRigWithEeg(dir + "/lsl_rig.yaml", "lsl:sabci-eeg");
   // The run starts first and waits (up to 5 s) for its EEG stream, which appears 2.5 s later.
   CliRun recorded;
   std::thread run([&] {

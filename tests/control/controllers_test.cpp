@@ -25,6 +25,22 @@ struct SimRig {
     st = std::move(*s);
     st->arm().addCommandListener([this](const robot::ArmCommand& c) { commands.push_back(c); });
   }
+  // A controller's task run to its end on the virtual clock (its `done` is told from a clock event).
+  template <class Start>
+  protocol::ActionReport until(Start start) {
+    std::optional<protocol::ActionReport> out;
+    start([&](protocol::ActionReport r) { out = std::move(r); });
+    const auto limit = clock.now() + std::chrono::seconds(120);
+    while (!out && clock.now() < limit) clock.runUntil(clock.now() + std::chrono::milliseconds(10));
+    EXPECT_TRUE(out.has_value()) << "the task did not end";
+    return out.value_or(protocol::ActionReport{});
+  }
+  protocol::ActionReport prepare(protocol::Controller& c) {
+    return until([&](protocol::Controller::Done d) { c.prepare(std::move(d)); });
+  }
+  protocol::ActionReport act(protocol::Controller& c, int trial, Decision decision) {
+    return until([&](protocol::Controller::Done d) { c.act(trial, decision, std::move(d)); });
+  }
   // Where the servos are once they settle (the wait ends within 4 ticks of the goal; they go on
   // to it). One tick is 0.29°, about 2.4 mm at the arm's 460 mm reach: 5 mm is "there".
   Eigen::Vector3d effector() {
@@ -43,45 +59,45 @@ const Eigen::Vector3d kTarget{0, 300, -49};
 TEST(ProcessController, StepsTenMillimetresAlongTheAxisAndTwoRestsChangeIt) {
   SimRig rig;
   ProcessController pc(rig.st->arm(), rig.clock, kHome, kTarget);
-  ASSERT_TRUE(pc.prepare().ok);
+  ASSERT_TRUE(rig.prepare(pc).ok);
   EXPECT_LT((rig.effector() - kHome).norm(), 5.0);
-  auto r = pc.act(1, "RHIM");  // y + 10
+  auto r = rig.act(pc, 1, MiClass::kRightHand);  // y + 10
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_EQ(r.task, "step y+10");
   EXPECT_TRUE(pc.effector().isApprox(kHome + Eigen::Vector3d(0, 10, 0)));
   EXPECT_LT((rig.effector() - pc.effector()).norm(), 5.0);  // the servos got there
   EXPECT_LT(r.distance_after_mm, r.distance_before_mm);    // closer to [0, 300, -49]
-  EXPECT_EQ(pc.act(2, "REST").task, "hold");
+  EXPECT_EQ(rig.act(pc, 2, MiClass::kRest).task, "hold");
   EXPECT_EQ(pc.axis(), Axis::kY);
-  r = pc.act(3, "REST");
+  r = rig.act(pc, 3, MiClass::kRest);
   EXPECT_EQ(r.task, "axis y->z");
   EXPECT_EQ(pc.axis(), Axis::kZ);
-  r = pc.act(4, "LHIM");  // z - 10
+  r = rig.act(pc, 4, MiClass::kLeftHand);  // z - 10
   EXPECT_TRUE(pc.effector().isApprox(kHome + Eigen::Vector3d(0, 10, -10)));
   // REST, NONE, REST is not two in a row
-  pc.act(5, "REST");
-  EXPECT_EQ(pc.act(6, "NONE").task, "hold (no decision)");
-  EXPECT_EQ(pc.act(7, "REST").task, "hold");
+  rig.act(pc, 5, MiClass::kRest);
+  EXPECT_EQ(rig.act(pc, 6, Decision{}).task, "hold (no decision)");
+  EXPECT_EQ(rig.act(pc, 7, MiClass::kRest).task, "hold");
   EXPECT_EQ(pc.axis(), Axis::kZ);
-  EXPECT_EQ(pc.act(8, "REST").task, "axis z->x");
-  pc.act(9, "REST");
-  EXPECT_EQ(pc.act(10, "REST").task, "axis x->y");
+  EXPECT_EQ(rig.act(pc, 8, MiClass::kRest).task, "axis z->x");
+  rig.act(pc, 9, MiClass::kRest);
+  EXPECT_EQ(rig.act(pc, 10, MiClass::kRest).task, "axis x->y");
   EXPECT_EQ(pc.axis(), Axis::kY);
 }
 
 TEST(ProcessController, AnUnreachableStepIsRefusedAndNothingIsSent) {
   SimRig rig;
   ProcessController pc(rig.st->arm(), rig.clock, kHome, kTarget);
-  ASSERT_TRUE(pc.prepare().ok);
+  ASSERT_TRUE(rig.prepare(pc).ok);
   // Up the z axis until the arm cannot follow: every refused step leaves the effector in place.
-  pc.act(1, "REST");
-  pc.act(2, "REST");
+  rig.act(pc, 1, MiClass::kRest);
+  rig.act(pc, 2, MiClass::kRest);
   ASSERT_EQ(pc.axis(), Axis::kZ);
   int refused = 0;
   for (int k = 0; k < 40 && refused == 0; ++k) {
     const Eigen::Vector3d before = pc.effector();
     const std::size_t sent = rig.commands.size();
-    auto r = pc.act(3 + k, "RHIM");
+    auto r = rig.act(pc, 3 + k, MiClass::kRightHand);
     if (!r.ok) {
       ++refused;
       EXPECT_TRUE(pc.effector().isApprox(before));
@@ -94,7 +110,7 @@ TEST(ProcessController, AnUnreachableStepIsRefusedAndNothingIsSent) {
 }
 
 TEST(GoalController, RhimPlacesTheDiskOnTheTargetWithTheGreaterX) {
-  for (const std::string decision : {"RHIM", "LHIM"}) {
+  for (const MiClass decision : {MiClass::kRightHand, MiClass::kLeftHand}) {
     SimRig rig;
     vision::TableItems items;
     items.disk = {200, 250};
@@ -103,14 +119,14 @@ TEST(GoalController, RhimPlacesTheDiskOnTheTargetWithTheGreaterX) {
     rig.st->world()->setItems(items);
     vision::TrackedLocator locator(rig.st->visionSettings());
     GoalController gc(rig.st->arm(), rig.st->camera(), locator, rig.clock);
-    ASSERT_TRUE(gc.prepare().ok);
+    ASSERT_TRUE(rig.prepare(gc).ok);
     int located = 0;
     gc.on_vision = [&](int, const vision::Frame&, const vision::LocateResult& l) { located += l.ok; };
-    auto r = gc.act(1, decision);
+    auto r = rig.act(gc, 1, decision);
     ASSERT_TRUE(r.ok) << r.error;
     EXPECT_EQ(located, 1);
-    const Eigen::Vector2d expected = decision == "RHIM" ? items.green : items.red;
-    EXPECT_EQ(r.task, decision == "RHIM" ? "pick-place right (green)" : "pick-place left (red)");
+    const Eigen::Vector2d expected = decision == MiClass::kRightHand ? items.green : items.red;
+    EXPECT_EQ(r.task, decision == MiClass::kRightHand ? "pick-place right (green)" : "pick-place left (red)");
     const auto after = rig.st->world()->items();
     EXPECT_TRUE(after.disk_present);
     EXPECT_LT((after.disk - expected).norm(), 5.0) << decision << ": disk at " << after.disk.transpose();
@@ -123,9 +139,9 @@ TEST(GoalController, RestStaysHomeAndAHiddenMarkerIsRefusedWithTheReason) {
   SimRig rig;
   vision::TrackedLocator locator(rig.st->visionSettings());
   GoalController gc(rig.st->arm(), rig.st->camera(), locator, rig.clock);
-  ASSERT_TRUE(gc.prepare().ok);
+  ASSERT_TRUE(rig.prepare(gc).ok);
   const std::size_t sent = rig.commands.size();
-  auto r = gc.act(1, "REST");
+  auto r = rig.act(gc, 1, MiClass::kRest);
   EXPECT_TRUE(r.ok);
   EXPECT_EQ(r.task, "stay home");
   EXPECT_EQ(rig.commands.size(), sent);
@@ -133,7 +149,7 @@ TEST(GoalController, RestStaysHomeAndAHiddenMarkerIsRefusedWithTheReason) {
   vision::TableItems items;
   items.disk_present = false;
   rig.st->world()->setItems(items);
-  r = gc.act(2, "RHIM");
+  r = rig.act(gc, 2, MiClass::kRightHand);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("disk"), std::string::npos) << r.error;
   EXPECT_EQ(rig.commands.size(), sent);
@@ -173,12 +189,12 @@ TEST(GoalController, UnreadableJointsRefuseThePlanAndSendNothing) {
   SimRig rig;
   vision::TrackedLocator locator(rig.st->visionSettings());
   GoalController gc(rig.st->arm(), rig.st->camera(), locator, rig.clock);
-  ASSERT_TRUE(gc.prepare().ok);
+  ASSERT_TRUE(rig.prepare(gc).ok);
   auto* sim = dynamic_cast<robot::SimulatedServoBus*>(&rig.st->bus());
   ASSERT_NE(sim, nullptr);
   sim->servos().setFault(2, robot::ServoFault::kSilent);
   const std::size_t sent = rig.commands.size();
-  auto r = gc.act(1, "RHIM");
+  auto r = rig.act(gc, 1, MiClass::kRightHand);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("refused: the arm's joints cannot be read"), std::string::npos) << r.error;
   EXPECT_FALSE(r.moved);
@@ -188,17 +204,17 @@ TEST(GoalController, UnreadableJointsRefuseThePlanAndSendNothing) {
 TEST(ProcessController, AfterAFaultTheNextStepStartsFromThePoseReadBack) {
   SimRig rig;
   ProcessController pc(rig.st->arm(), rig.clock, kHome, kTarget);
-  ASSERT_TRUE(pc.prepare().ok);
+  ASSERT_TRUE(rig.prepare(pc).ok);
   auto* sim = dynamic_cast<robot::SimulatedServoBus*>(&rig.st->bus());
   ASSERT_NE(sim, nullptr);
   sim->servos().setFault(3, robot::ServoFault::kSilent);
-  auto r = pc.act(1, "RHIM");
+  auto r = rig.act(pc, 1, MiClass::kRightHand);
   ASSERT_FALSE(r.ok);
   EXPECT_NE(r.error.find("arm held"), std::string::npos) << r.error;
   // the servo answers again: the next step is from where the arm is, not from an assumed y+10
   sim->servos().setFault(3, robot::ServoFault::kNone);
   const Eigen::Vector3d there = rig.effector();
-  r = pc.act(2, "RHIM");
+  r = rig.act(pc, 2, MiClass::kRightHand);
   ASSERT_TRUE(r.ok) << r.error;
   EXPECT_LT((pc.effector() - (there + Eigen::Vector3d(0, 10, 0))).norm(), 1e-6);
 }

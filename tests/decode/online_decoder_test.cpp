@@ -38,8 +38,8 @@ TEST(OnlineDecoder, RunsASavedPaperModelOnTheStream) {
     if (dec->decisionReady()) {
       const OnlineDecision d = dec->takeDecision();
       ++decided;
-      correct += d.decision == cues[next_cue].second;
-      agree += d.decision == e->classes[static_cast<std::size_t>(clf.predict(*e, next_cue))];
+      correct += name(d.decision) == cues[next_cue].second;
+      agree += name(d.decision) == e->classes[static_cast<std::size_t>(clf.predict(*e, next_cue))];
       ASSERT_EQ(d.pairs.size(), 1u);
       EXPECT_EQ(d.pairs[0].sub_epochs, 17);  // 2 s windows every 62.5 ms inside a 3 s epoch
       ++next_cue;
@@ -82,7 +82,10 @@ TEST(OnlineDecoder, EveryModelFieldIsCheckedAndNamed) {
   };
   EXPECT_EQ(error("/pairs/0/features/0/band_hz", {8}),
             "model: pairs[0].features[0].band_hz: expected a list of 2..2 entries");
-  EXPECT_EQ(error("/pairs/0/classes", {"LHIM", "FOOT"}), "model: pairs[0].classes: 'FOOT' is not one of the model's classes");
+  EXPECT_EQ(error("/pairs/0/classes", {"LHIM", "REST"}), "model: pairs[0].classes: 'REST' is not one of the model's classes");
+  // the online decoder drives a controller: only the participant's classes
+  EXPECT_EQ(error("/pairs/0/classes", {"LHIM", "FOOT"}), "model: pairs[0].classes: 'FOOT' is not LHIM, RHIM or REST");
+  EXPECT_EQ(error("/classes", {"LHIM", "FOOT"}), "model: classes: 'FOOT' is not LHIM, RHIM or REST");
   EXPECT_NE(error("/pairs/0/sub_epochs/length_s", 0).find("pairs[0].sub_epochs.length_s: must be a finite number"),
             std::string::npos);
   EXPECT_NE(error("/pairs/0/sub_epochs/length_s", -1).find("length_s"), std::string::npos);
@@ -93,6 +96,6 @@ TEST(OnlineDecoder, EveryModelFieldIsCheckedAndNamed) {
   EXPECT_EQ(error("/pairs/0/lda/w", {1.0, 2.0}), "model: pairs[0].lda.w: expected a list of 1..1 entries");
   EXPECT_NE(error("/pairs/0/lda/b", "zero").find("pairs[0].lda.b: expected a number"), std::string::npos);
   EXPECT_EQ(error("/classes", {"LHIM", "LHIM"}), "model: classes: 'LHIM' twice");
-  EXPECT_EQ(error("/pairs", nlohmann::json::array()), "model: pairs: expected a list of 1..28 entries");
+  EXPECT_EQ(error("/pairs", nlohmann::json::array()), "model: pairs: expected a list of 1..3 entries");
   EXPECT_EQ(error("/pairs/0/features/0/channel", 7), "model: pairs[0].features[0].channel: expected a string");
 }

@@ -38,7 +38,8 @@ ErdMeasurement measureErd(const ParticipantProfile& prof, std::uint64_t seed) {
   EXPECT_TRUE(p.start(time::Nanos(0)).ok());
   const int trials = 60;  // 20 of each class, interleaved
   std::vector<Intent> intents;
-  for (int k = 0; k < trials; ++k) intents.push_back(static_cast<Intent>(k % 3));
+  constexpr Intent kOrder[3] = {Intent::kRest, Intent::kLeftHand, Intent::kRightHand};
+  for (int k = 0; k < trials; ++k) intents.push_back(kOrder[k % 3]);
   for (int k = 0; k < trials; ++k) p.imagine(intents[k], 2.0 + 7.0 * k, 4.0);
   EegChunk c;
   p.generate(static_cast<std::size_t>((2.0 + 7.0 * trials) * 1000), c);
@@ -52,7 +53,7 @@ ErdMeasurement measureErd(const ParticipantProfile& prof, std::uint64_t seed) {
     }
   }
   // ERD is multiplicative: the ratio of medians is robust to the occasional artefact.
-  auto drop = [&](Intent i, int e) { return 1.0 - median(power[static_cast<int>(i)][e]) / median(power[0][e]); };
+  auto drop = [&](Intent i, int e) { return 1.0 - median(power[static_cast<int>(i)][e]) / median(power[static_cast<int>(Intent::kRest)][e]); };
   return {drop(Intent::kRightHand, 0), drop(Intent::kRightHand, 1), drop(Intent::kLeftHand, 0),
           drop(Intent::kLeftHand, 1)};
 }

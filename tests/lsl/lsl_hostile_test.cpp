@@ -112,6 +112,16 @@ TEST(LslHostile, ConfigValuesOutOfRangeNameTheirLine) {
     EXPECT_EQ(e.field(), "ports.PortRange");
   }
   EXPECT_THROW((void)parseConfig("[ports]\nBasePort = 65000\nPortRange = 1000\n"), LoadError);
+  // a resolve queries every port of the range on every peer: 22545 ports took 0.5 s of a fuzzer's
+  // run each (and would flood the peers); the range is bounded like the other sizes
+  try {
+    (void)parseConfig("[ports]\nBasePort = 20000\nPortRange = 22545\n");
+    FAIL() << "accepted";
+  } catch (const LoadError& e) {
+    EXPECT_EQ(e.line(), 3);
+    EXPECT_EQ(e.field(), "ports.PortRange");
+  }
+  EXPECT_EQ(parseConfig("[ports]\nPortRange = 1024\n").port_range, 1024);
   EXPECT_THROW((void)parseConfig("[multicast]\nListenAddress = lab-pc\n"), LoadError);
   EXPECT_THROW((void)parseConfig("[multicast]\nTTLOverride = 256\n"), LoadError);
   // liblsl's keys: the scope's addresses, IPv6 ones skipped; machine scope binds loopback only

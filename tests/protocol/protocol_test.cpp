@@ -46,7 +46,7 @@ TEST(Protocol, SeededOrderHas10OfEachClass) {
   const auto a = stimulusOrder(t, 3), b = stimulusOrder(t, 3), c = stimulusOrder(t, 4);
   EXPECT_EQ(a, b);
   EXPECT_NE(a, c);
-  for (const char* k : {"LHIM", "RHIM", "REST"}) EXPECT_EQ(std::count(a.begin(), a.end(), k), 10);
+  for (const MiClass k : kMiClasses) EXPECT_EQ(std::count(a.begin(), a.end(), Cue{k}), 10) << k;
 }
 
 namespace {

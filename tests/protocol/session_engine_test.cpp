@@ -54,7 +54,7 @@ struct Log final : SessionObserver {
   std::vector<SessionEvent> of(const std::string& type) const {
     std::vector<SessionEvent> out;
     for (const auto& e : events)
-      if (e.type == type) out.push_back(e);
+      if (name(e.type) == type) out.push_back(e);
     return out;
   }
 };
@@ -66,17 +66,20 @@ struct SlowController final : Controller {
   std::vector<std::string> seen;
   SlowController(time::Clock& c, double t) : clock(c), task_s(t) {}
   std::string bciName() const override { return "test"; }
-  ActionReport prepare() override { return {}; }
-  ActionReport act(int trial, const std::string& d) override {
-    seen.push_back(d);
+  time::EventId pending = 0;
+  void prepare(Done done) override { done({}); }
+  void act(int trial, Decision d, Done done) override {
+    seen.emplace_back(name(d));
     ActionReport r;
     r.trial = trial;
     r.task = "task";
     r.start_s = clock.nowSeconds();
-    clock.runUntil(clock.now() + time::fromSeconds(task_s));
-    r.end_s = clock.nowSeconds();
-    return r;
+    pending = clock.scheduleIn(time::fromSeconds(task_s), [this, r, done = std::move(done)]() mutable {
+      r.end_s = clock.nowSeconds();
+      done(r);
+    });
   }
+  void cancel() override { clock.cancel(pending); }
 };
 
 Protocol training() {
@@ -106,7 +109,7 @@ TEST(PlanRun, SeededOrderAndRestsWithinTheProtocolRange) {
     EXPECT_GE(a[i].inter_stimulus_s, 2.0);
     EXPECT_LE(a[i].inter_stimulus_s, 4.0);
     differs |= a[i].cue != c[i].cue || a[i].inter_stimulus_s != c[i].inter_stimulus_s;
-    ++counts[a[i].cue];
+    ++counts[std::string(name(a[i].cue))];
   }
   EXPECT_TRUE(differs);
   EXPECT_EQ(counts, (std::map<std::string, int>{{"LHIM", 2}, {"REST", 2}, {"RHIM", 2}}));
@@ -131,7 +134,8 @@ TEST(SessionEngine, TimelineFollowsTheProtocolToTheMillisecond) {
   for (std::size_t i = 0; i < 6; ++i) {
     EXPECT_NEAR(cross[i].onset_s, expected, 1e-9) << i;
     EXPECT_NEAR(stim[i].onset_s, expected + 2.0, 1e-9) << i;
-    EXPECT_EQ(stim[i].value, plan[i].cue);
+    EXPECT_EQ(stim[i].value, name(plan[i].cue));
+    EXPECT_EQ(stim[i].cue, plan[i].cue);
     EXPECT_EQ(stim[i].trial, static_cast<int>(i) + 1);
     expected += 2.0 + 4.0 + plan[i].inter_stimulus_s;
   }

@@ -1,6 +1,8 @@
 // The arm over a real serial transport (a pty) and over the in-process simulated bus.
 #include <gtest/gtest.h>
 
+#include "support/sim_rig.hpp"
+
 #include <fcntl.h>
 #include <stdlib.h>
 
@@ -10,6 +12,7 @@
 
 #include "sabci/common/paths.hpp"
 #include "sabci/kinematics/servo_ticks.hpp"
+#include "sabci/robot/arm_task.hpp"
 #include "sabci/robot/ax18a.hpp"
 #include "sabci/robot/dynamixel_bus.hpp"
 #include "sabci/robot/pick_place.hpp"
@@ -24,19 +27,9 @@ using namespace std::chrono_literals;
 namespace p1 = protocol1;
 
 namespace {
-const kinematics::ArmModel& model() {
-  static const auto m = kinematics::ArmModel::fromUrdfFile(paths::resourcesDir() / "robot" / "ax18a_arm.urdf");
-  return m;
-}
-const rig::Rig& simRig() {
-  static const rig::Rig r = rig::loadRig(paths::defaultRig());
-  return r;
-}
-std::vector<std::uint8_t> rigIds() {
-  std::vector<std::uint8_t> ids;
-  for (const auto& s : simRig().servos) ids.push_back(static_cast<std::uint8_t>(s.id));
-  return ids;
-}
+const kinematics::ArmModel& model() { return test::armModel(); }
+using test::simRig;
+std::vector<std::uint8_t> rigIds() { return test::simServoIds(); }
 
 // The real driver on one end of a pty, the simulated servos on the other.
 struct PtyRig {
@@ -337,4 +330,80 @@ TEST(SerialPort, AWriteNobodyTakesEndsAtItsDeadline) {
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.error().code, ErrorCode::kTimeout) << s.error().message;
   ::close(master);
+}
+
+// Issue 17: a decision reached the wire only after four position reads. A move now starts from
+// the latest reads while they are fresh (ArmSettings::state_fresh), and reads when they are not.
+TEST(Arm, AMoveStartsFromFreshPositionsWithoutReadingAndReadsWhenStale) {
+  time::VirtualClock clock;
+  SimulatedServoBus bus(clock, rigIds());
+  Arm arm(bus, model(), simRig(), clock);
+  ASSERT_TRUE(arm.connect().ok());
+  ASSERT_TRUE(arm.setTorque(true).ok());
+  ASSERT_TRUE(arm.refreshPositions().ok());
+  EXPECT_LT(arm.stateAge(), std::chrono::milliseconds(1));
+  auto requests = [&] { return bus.counters().requests; };
+  const auto before = requests();
+  ASSERT_TRUE(arm.home().ok());
+  EXPECT_EQ(requests() - before, 1u) << "fresh positions: the SYNC_WRITE only";
+  ASSERT_TRUE(arm.waitUntilReached(5s).ok());  // its polls keep the state fresh
+  clock.runUntil(clock.now() + 150ms);          // older than state_fresh (100 ms)
+  EXPECT_GE(arm.stateAge(), 150ms);
+  const auto stale = requests();
+  ASSERT_TRUE(arm.moveTo(Arm::homeMm() + Eigen::Vector3d(0, 10, 0)).ok());
+  EXPECT_EQ(requests() - stale, 5u) << "stale: four position reads, then the SYNC_WRITE";
+}
+
+// Issue 17: a robot task is clock events (no nested runUntil): it returns at once, polls on the
+// clock while other events run, tells its end once, and a cancelled task sends nothing more.
+TEST(ArmTask, StepsRunAsClockEventsAndACancelledTaskSendsNothingMore) {
+  time::VirtualClock clock;
+  SimulatedServoBus bus(clock, rigIds());
+  Arm arm(bus, model(), simRig(), clock);
+  ASSERT_TRUE(arm.connect().ok());
+  ASSERT_TRUE(arm.setTorque(true).ok());
+  std::vector<ArmCommandKind> sent;
+  arm.addCommandListener([&](const ArmCommand& c) { sent.push_back(c.kind); });
+  const Eigen::Vector3d home = Arm::homeMm(), up = home + Eigen::Vector3d(0, 0, 20);
+  std::vector<TaskStep> steps{{"up", [&](Arm& a) { return a.moveTo(up); }},
+                              {"gripper", [](Arm& a) { return a.gripper(true); }},
+                              {"home", [&](Arm& a) { return a.moveTo(home); }}};
+  ArmTask task(arm, clock);
+  int done = 0;
+  Status outcome = makeError(ErrorCode::kIo, "not told");
+  task.start(steps, [&](Status s) {
+    ++done;
+    outcome = s;
+  });
+  EXPECT_TRUE(task.running());
+  EXPECT_EQ(sent.size(), 1u) << "the first command leaves at once, the rest after it is reached";
+  int ticks = 0;  // another event on the same clock keeps running during the task
+  std::function<void()> tick = [&] {
+    ++ticks;
+    if (task.running()) clock.scheduleIn(10ms, tick);
+  };
+  clock.scheduleIn(10ms, tick);
+  clock.runUntil(clock.now() + 20s);
+  EXPECT_EQ(done, 1);
+  EXPECT_TRUE(outcome.ok()) << outcome.error().message;
+  EXPECT_EQ(sent, (std::vector<ArmCommandKind>{ArmCommandKind::kMove, ArmCommandKind::kGripperClose,
+                                               ArmCommandKind::kMove}));
+  EXPECT_GT(ticks, 10);
+
+  sent.clear();
+  done = 0;
+  task.start(steps, [&](Status) { ++done; });
+  task.cancel();
+  clock.runUntil(clock.now() + 20s);
+  EXPECT_EQ(sent.size(), 1u) << "after cancel() nothing more of the task is sent";
+  EXPECT_EQ(done, 0) << "a cancelled task's end is never told";
+
+  // a refused step ends the task with its label and sends nothing
+  sent.clear();
+  task.start({{"below the table", [&](Arm& a) { return a.moveTo(Eigen::Vector3d(0, 200, -200)); }}},
+             [&](Status s) { outcome = s; });
+  EXPECT_FALSE(task.running());
+  ASSERT_FALSE(outcome.ok());
+  EXPECT_EQ(outcome.error().message.rfind("below the table: ", 0), 0u) << outcome.error().message;
+  EXPECT_TRUE(sent.empty());
 }

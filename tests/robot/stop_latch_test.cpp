@@ -3,6 +3,8 @@
 // appear on the wire. On the in-process simulated bus and on a real serial line (a pty).
 #include <gtest/gtest.h>
 
+#include "support/sim_rig.hpp"
+
 #include <cstdlib>
 #include <mutex>
 #include <random>
@@ -25,19 +27,9 @@ namespace p1 = protocol1;
 
 namespace {
 
-const kinematics::ArmModel& model() {
-  static const auto m = kinematics::ArmModel::fromUrdfFile(paths::resourcesDir() / "robot" / "ax18a_arm.urdf");
-  return m;
-}
-const rig::Rig& simRig() {
-  static const rig::Rig r = rig::loadRig(paths::defaultRig());
-  return r;
-}
-std::vector<std::uint8_t> rigIds() {
-  std::vector<std::uint8_t> ids;
-  for (const auto& s : simRig().servos) ids.push_back(static_cast<std::uint8_t>(s.id));
-  return ids;
-}
+const kinematics::ArmModel& model() { return test::armModel(); }
+using test::simRig;
+std::vector<std::uint8_t> rigIds() { return test::simServoIds(); }
 int iterations(const char* var, int fallback) {
   const char* v = std::getenv(var);
   return v ? std::max(1, std::atoi(v)) : fallback;

@@ -1,6 +1,8 @@
 // The recorder's files: BIDS names and columns, displayed onsets filled in when the stimulus
 // window reports them (and "n/a" after a second without), refusing to overwrite a run.
 #include <gtest/gtest.h>
+
+#include "support/vocabulary.hpp"
 #include <unistd.h>
 
 #include <filesystem>
@@ -51,10 +53,10 @@ TEST(Recorder, BidsNamesAndDisplayedOnsets) {
   ASSERT_TRUE(rec.ok()) << rec.error().message;
   Recorder& r = **rec;
   EXPECT_EQ(r.files().eeg, root / "sub-07/ses-2/eeg/sub-07_ses-2_task-goalcued_run-3_eeg.bdf");
-  r.onEvent({1, 0.0, 15.0, "baseline", "", 0});
+  r.onEvent(test::event(1, 0.0, 15.0, "baseline", "", 0));
   r.onDisplayed(1, 0.016);
-  r.onEvent({2, 15.0, 2.0, "cross", "", 1});
-  r.onEvent({3, 17.0, 4.0, "stimulus", "LHIM", 1});
+  r.onEvent(test::event(2, 15.0, 2.0, "cross", "", 1));
+  r.onEvent(test::event(3, 17.0, 4.0, "stimulus", "LHIM", 1));
   r.onDisplayed(3, 17.021);
   feed(r, 16.5);  // the cross was not reported within a second: written without
   r.onDisplayed(2, 15.5);  // too late: its row is on disk already
@@ -88,8 +90,8 @@ TEST(Recorder, ARowWithoutItsDisplayedOnsetWaitsAtMostOneSecond) {
   auto rec = Recorder::create(setup(root));
   ASSERT_TRUE(rec.ok());
   Recorder& r = **rec;
-  r.onEvent({1, 0.5, 4.0, "stimulus", "RHIM", 1});
-  r.onEvent({2, 0.6, 0.0, "decision", "RHIM", 1});  // not shown on screen, but kept in order
+  r.onEvent(test::event(1, 0.5, 4.0, "stimulus", "RHIM", 1));
+  r.onEvent(test::event(2, 0.6, 0.0, "decision", "RHIM", 1));  // not shown on screen, but kept in order
   feed(r, 1.0);
   EXPECT_EQ(slurp(r.files().events).find("RHIM"), std::string::npos);
   feed(r, 0.6);  // 1.6 s: more than a second after the onset
@@ -108,7 +110,7 @@ TEST(Recorder, RowsWaitingForTheDisplayDoNotPileUpWhileTheEegStalls) {
   ASSERT_TRUE(rec.ok()) << rec.error().message;
   Recorder& r = **rec;
   feed(r, 1.0);  // then the EEG stops
-  for (int t = 0; t < 20; ++t) r.onEvent({t + 1, 2.0 + 4.0 * t, 4.0, "stimulus", "LHIM", t + 1});
+  for (int t = 0; t < 20; ++t) r.onEvent(test::event(t + 1, 2.0 + 4.0 * t, 4.0, "stimulus", "LHIM", t + 1));
   const std::string ev = slurp(r.files().events);  // before the end: on disk already
   const auto rows = std::count(ev.begin(), ev.end(), '\n') - 1;
   EXPECT_GE(rows, 18);  // all but those within 6 s of the last event (onset 78 s)

@@ -3,6 +3,8 @@
 // it with the gap recorded, and the session goes on by itself when the data returns.
 #include <gtest/gtest.h>
 
+#include "support/sim_rig.hpp"
+
 #include <atomic>
 #include <chrono>
 #include <fstream>
@@ -22,12 +24,7 @@ using namespace std::chrono_literals;
 
 namespace {
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sabci_fail_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using test::scratch;
 
 std::vector<std::string> column(const std::vector<std::map<std::string, std::string>>& rows, const char* key) {
   std::vector<std::string> out;
@@ -57,8 +54,8 @@ TEST(FailurePolicy, ASilentServoHoldsTheArmAndPausesTheSessionWithWhatToDo) {
       if (d.trial == 2) bus->servos().setFault(3, robot::ServoFault::kSilent);  // the elbow's cable comes off
     }
     void onEvent(const protocol::SessionEvent& e) override {
-      if (e.type == "device_fault") faulted = true;
-      if (e.type == "pause" && faulted) run->abort();  // the experimenter ends the run
+      if (e.type == EventType::kDeviceFault) faulted = true;
+      if (e.type == EventType::kPause && faulted) run->abort();  // the experimenter ends the run
     }
   } inject;
   inject.run = &run;

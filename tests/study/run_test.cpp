@@ -3,6 +3,8 @@
 // the arm and pauses; an abort leaves a consistent event log.
 #include <gtest/gtest.h>
 
+#include "support/sim_rig.hpp"
+
 #include <atomic>
 #include <chrono>
 #include <fstream>
@@ -20,22 +22,8 @@ using namespace std::chrono_literals;
 
 namespace {
 
-fs::path scratch(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("sabci_run_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-fs::path rigWithEeg(const fs::path& file, const std::string& eeg) {
-  std::ifstream in(paths::defaultRig());
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string rig = text.str();
-  rig.replace(rig.find("eeg: sim"), 8, "eeg: " + eeg);
-  std::ofstream(file) << rig;
-  return file;
-}
+using test::scratch;
+fs::path rigWithEeg(const fs::path& file, const std::string& eeg) { return test::simRigWithEeg(file, eeg); }
 
 // A BDF recorded from the simulated participant (at simulated speed), to play back as a
 // participant sabci does not simulate: one who must be asked.
@@ -65,7 +53,7 @@ fs::path askProtocol(const fs::path& dir, int stimuli) {
 struct LateAnswer final : study::RunObserver {
   study::Run* run = nullptr;
   std::chrono::milliseconds delay{0};
-  std::string answer = "RHIM";
+  MiClass answer = MiClass::kRightHand;
   std::atomic<bool> open{false};
   std::atomic<std::int64_t> samples_while_open{0};
   std::vector<std::thread> answering;
@@ -120,16 +108,16 @@ TEST(Run, AnIntentAnsweredLateLeavesNoGap) {
   // the intent event follows the decision by the 20 s the answer took
   double decision_s = -1, intent_s = -1;
   for (const auto& e : late.events) {
-    if (e.type == "decision") decision_s = e.onset_s;
-    if (e.type == "intent") {
+    if (e.type == EventType::kDecision) decision_s = e.onset_s;
+    if (e.type == EventType::kIntent) {
       intent_s = e.onset_s;
       EXPECT_EQ(e.value, "RHIM");
     }
-    EXPECT_NE(e.type, "eeg_gap");
+    EXPECT_NE(e.type, EventType::kEegGap);
   }
   EXPECT_NEAR(intent_s - decision_s, 20.0, 0.5);
   ASSERT_EQ(out->decisions.size(), 1u);
-  EXPECT_EQ(out->decisions[0].intent, "RHIM");
+  EXPECT_EQ(out->decisions[0].intent, MiClass::kRightHand);
   fs::remove_all(dir);
 }
 
@@ -152,7 +140,7 @@ TEST(Run, AnAbortWhileTheQuestionIsOpenEndsTheLog) {
       aborter = std::thread([this] {
         std::this_thread::sleep_for(500ms);
         run->abort();
-        run->answerIntent(1, "LHIM");  // too late: ignored
+        run->answerIntent(1, MiClass::kLeftHand);  // too late: ignored
       });
     }
     ~AbortOnQuestion() override {
@@ -191,7 +179,7 @@ TEST(Run, TheOneEmergencyStopHoldsTheArmAndPausesUntilReleased) {
     std::atomic<bool> paused{false}, stop_seen{false};
     void onDecision(const protocol::TrialDecision&) override { ++decisions; }
     void onEvent(const protocol::SessionEvent& e) override {
-      if (e.type == "pause") paused = true;
+      if (e.type == EventType::kPause) paused = true;
     }
     void onStopChanged(bool engaged) override { stop_seen = stop_seen || engaged; }
     void onDevices(const study::DeviceSnapshot& s) override {
@@ -258,7 +246,7 @@ TEST(Run, AnAbortDuringARobotTaskIsTheLastEvent) {
     study::Run* run = nullptr;
     int trial = 0;
     void onDecision(const protocol::TrialDecision& d) override {
-      if (trial == 0 && (d.decision == "LHIM" || d.decision == "RHIM")) {
+      if (trial == 0 && (d.decision == MiClass::kLeftHand || d.decision == MiClass::kRightHand)) {
         trial = d.trial;
         run->abort();
       }

@@ -2,6 +2,7 @@
 file(GLOB SABCI_UI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(sabci_ui_tests ${SABCI_UI_TEST_SOURCES})
 target_link_libraries(sabci_ui_tests PRIVATE sabci::ui Qt6::Test GTest::gtest)
+target_include_directories(sabci_ui_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 gtest_discover_tests(sabci_ui_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 
 # The console itself: --quit-after and --screenshot write both windows.

@@ -3,6 +3,8 @@
 // halting the simulated arm in the middle of a move; bad files shown as readable errors.
 #include <gtest/gtest.h>
 
+#include "support/sim_rig.hpp"
+
 #include <QElapsedTimer>
 #include <QPushButton>
 #include <QSignalSpy>
@@ -49,16 +51,8 @@ bool waitFor(const std::function<bool()>& cond, int timeout_ms) {
   return true;
 }
 
-// The simulated rig with another EEG source (its relative paths fall back to resources/).
 QString simRigWithEeg(const QString& file, const std::string& eeg) {
-  std::ifstream in(paths::defaultRig());
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string rig = text.str();
-  const auto at = rig.find("eeg: sim");
-  EXPECT_NE(at, std::string::npos);
-  if (at != std::string::npos) rig.replace(at, 8, "eeg: " + eeg);
-  std::ofstream(file.toStdString()) << rig;
+  test::simRigWithEeg(file.toStdString(), eeg);
   return file;
 }
 
@@ -135,8 +129,8 @@ TEST(ConsoleRun, EmergencyStopHaltsTheSimulatedArmMidMove) {
   int moves = 0, moves_after_stop = 0;
   QObject::connect(w.runner(), &SessionRunner::decision, &w, [&] { decided = true; });
   QObject::connect(w.runner(), &SessionRunner::armCommand, &w, [&](const robot::ArmCommand& c) {
-    if (c.what == "emergency stop") stop_sent = true;
-    if (c.what != "move") return;
+    if (c.kind == ArmCommandKind::kEmergencyStop) stop_sent = true;
+    if (c.kind != ArmCommandKind::kMove) return;
     if (stop_sent) ++moves_after_stop;
     if (decided && ++moves == 6 && !pressed) {
       pressed = true;

@@ -3,6 +3,8 @@
 // calibration saves thresholds that load back, the intent prompt answers.
 #include <gtest/gtest.h>
 
+#include "support/vocabulary.hpp"
+
 #include <QElapsedTimer>
 #include <QPushButton>
 #include <QSignalSpy>
@@ -61,17 +63,17 @@ TEST(ParticipantWindow, StampsEachOnsetAfterItsFrameIsShownAndBeeps) {
   double session_now = 20.0;
   p.setSessionClock([&] { return session_now; });
   QSignalSpy shown(&p, &ParticipantWindow::displayed);
-  protocol::SessionEvent cross{7, 19.99, 2.0, "cross", "", 1};
+  const protocol::SessionEvent cross = test::event(7, 19.99, 2.0, "cross", "", 1);
   p.present(cross, 1.0);
   EXPECT_EQ(p.stimulus()->cue(), StimulusView::Cue::kCross);
   ASSERT_TRUE(shown.wait(2000));
   EXPECT_EQ(shown.first().at(0).toLongLong(), 7);
   EXPECT_NEAR(shown.first().at(1).toDouble(), 10.0, 1e-6);  // 20.0 - 19.99 s
-  protocol::SessionEvent beep{8, 21.0, 0.1, "beep", "", 1};
+  const protocol::SessionEvent beep = test::event(8, 21.0, 0.1, "beep", "", 1);
   p.present(beep, 1.0);
   EXPECT_EQ(p.beeps(), 1);
   session_now = 22.25;
-  protocol::SessionEvent stim{9, 22.0, 0.3, "stimulus", "RHIM", 1};
+  const protocol::SessionEvent stim = test::event(9, 22.0, 0.3, "stimulus", "RHIM", 1);
   p.present(stim, 1.0);
   EXPECT_EQ(p.stimulus()->cue(), StimulusView::Cue::kArrowRight);
   p.setAxis("y");
@@ -88,7 +90,7 @@ TEST(ParticipantWindow, StampsEachOnsetAfterItsFrameIsShownAndBeeps) {
   EXPECT_EQ(p.stimulus()->cue(), StimulusView::Cue::kBlack);
   p.setAxis("z");
   EXPECT_EQ(p.stimulus()->axis(), "z");
-  protocol::SessionEvent imagine{10, 30.0, 4.0, "stimulus", "IMAGINE", 2};
+  const protocol::SessionEvent imagine = test::event(10, 30.0, 4.0, "stimulus", "IMAGINE", 2);
   p.present(imagine, 0.0);  // simulated time: shown, neither timed nor stamped
   EXPECT_EQ(p.stimulus()->cue(), StimulusView::Cue::kImagine);
   QTest::qWait(100);
@@ -100,10 +102,11 @@ TEST(DecisionsView, PromptAnswersTheIntentAndListsVotes) {
   QSignalSpy given(&v, &DecisionsView::intentGiven);
   protocol::TrialDecision d;
   d.trial = 3;
-  d.cue = "IMAGINE";
-  d.intent = "RHIM";
-  d.decision = "RHIM";
-  d.pairs = {{"LHIM", "REST", 5, 33, "REST"}, {"LHIM", "RHIM", 30, 33, "RHIM"}, {"REST", "RHIM", 20, 33, "RHIM"}};
+  constexpr MiClass L = MiClass::kLeftHand, R = MiClass::kRightHand, Rest = MiClass::kRest;
+  d.cue = Cue{};  // IMAGINE
+  d.intent = R;
+  d.decision = Decision{R};
+  d.pairs = {{L, Rest, 5, 33, Rest}, {L, R, 30, 33, R}, {Rest, R, 20, 33, R}};
   v.askIntent(3);
   EXPECT_TRUE(v.asking());
   v.findChild<QPushButton*>("intent_RHIM")->click();

@@ -1,5 +1,7 @@
 #include "sabci/ui/decisions_view.hpp"
 
+#include "vocabulary_text.hpp"
+
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -28,8 +30,8 @@ void VoteBars::paintEvent(QPaintEvent*) {
   p.drawText(QRectF(0, height() - 20, width(), 20), Qt::AlignCenter,
              tr("trial %1: cue %2 -> decision %3")
                  .arg(d_.trial)
-                 .arg(QString::fromStdString(d_.intent.empty() ? d_.cue : d_.cue + " / intent " + d_.intent))
-                 .arg(QString::fromStdString(d_.decision)));
+                 .arg(d_.intent ? nameText(d_.cue) + " / intent " + nameText(*d_.intent) : nameText(d_.cue))
+                 .arg(nameText(d_.decision)));
   for (int i = 0; i < n; ++i) {
     const auto& pr = d_.pairs[static_cast<std::size_t>(i)];
     const double y = i * row + 3, h = row - 6;
@@ -47,11 +49,11 @@ void VoteBars::paintEvent(QPaintEvent*) {
     f.setBold(a_won);
     p.setFont(f);
     p.drawText(QRectF(0, y, left - 6, h), Qt::AlignRight | Qt::AlignVCenter,
-               QString("%1 %2").arg(QString::fromStdString(pr.a)).arg(pr.sub_epochs - pr.votes_b));
+               QString("%1 %2").arg(nameText(pr.a)).arg(pr.sub_epochs - pr.votes_b));
     f.setBold(!a_won);
     p.setFont(f);
     p.drawText(QRectF(left + w + 6, y, right - 6, h), Qt::AlignLeft | Qt::AlignVCenter,
-               QString("%1 %2").arg(pr.votes_b).arg(QString::fromStdString(pr.b)));
+               QString("%1 %2").arg(pr.votes_b).arg(nameText(pr.b)));
   }
 }
 
@@ -74,9 +76,10 @@ DecisionsView::DecisionsView(QWidget* parent)
   auto* h = new QHBoxLayout(prompt_);
   prompt_label_->setStyleSheet("font-weight: bold; color: #b35c00");
   h->addWidget(prompt_label_, 1);
-  for (const char* cls : {"LHIM", "RHIM", "REST"}) {
+  for (const MiClass c : kMiClasses) {
+    const QString cls = nameText(c);
     auto* b = new QPushButton(cls);
-    b->setObjectName(QString("intent_") + cls);
+    b->setObjectName("intent_" + cls);
     h->addWidget(b);
     connect(b, &QPushButton::clicked, this, [this, cls] {
       if (!asking_) return;
@@ -100,23 +103,25 @@ void DecisionsView::addDecision(const protocol::TrialDecision& d) {
   QStringList votes;
   for (const auto& p : d.pairs)
     votes << QString("%1|%2 %3:%4→%5")
-                 .arg(QString::fromStdString(p.a), QString::fromStdString(p.b))
+                 .arg(nameText(p.a), nameText(p.b))
                  .arg(p.sub_epochs - p.votes_b)
                  .arg(p.votes_b)
-                 .arg(QString::fromStdString(p.winner));
-  const std::string truth = d.intent.empty() ? d.cue : d.intent;
-  const bool scored = truth == "LHIM" || truth == "RHIM" || truth == "REST";
-  const QString result = !scored ? QString("—") : d.decision == truth ? tr("hit") : tr("miss");
+                 .arg(nameText(p.winner));
+  // scored against the stated intent (uncued) or the cue; an uncued trial without an answer is not
+  const std::optional<MiClass> truth = d.intent ? d.intent : d.cue.cls;
+  const bool scored = truth.has_value();
+  const bool hit = scored && d.decision == *truth;
+  const QString result = !scored ? QString("—") : hit ? tr("hit") : tr("miss");
   const QStringList cells{QString::number(d.trial),
-                          QString::fromStdString(d.cue),
-                          QString::fromStdString(d.intent),
-                          QString::fromStdString(d.decision),
+                          nameText(d.cue),
+                          d.intent ? nameText(*d.intent) : QString(),
+                          nameText(d.decision),
                           votes.join("  "),
                           result,
                           QString()};
   for (int c = 0; c < cells.size(); ++c) {
     auto* item = new QTableWidgetItem(cells[c]);
-    if (c == 5 && scored) item->setForeground(d.decision == truth ? QColor(0, 130, 0) : QColor(190, 0, 0));
+    if (c == 5 && scored) item->setForeground(hit ? QColor(0, 130, 0) : QColor(190, 0, 0));
     table_->setItem(r, c, item);
   }
   table_->scrollToBottom();

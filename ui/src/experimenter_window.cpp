@@ -1,5 +1,7 @@
 #include "sabci/ui/experimenter_window.hpp"
 
+#include "vocabulary_text.hpp"
+
 #include <QApplication>
 #include <QCheckBox>
 #include <QCloseEvent>
@@ -231,16 +233,16 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
   connect(runner_, &SessionRunner::sessionEvent, this, [this](const protocol::SessionEvent& e) {
     participant_->present(e, info_.rate);
     QString label;
-    if (e.type == "stimulus")
-      label = QString::fromStdString(e.value);
-    else if (e.type == "cross")
+    if (e.type == EventType::kStimulus)
+      label = nameText(e.cue);
+    else if (e.type == EventType::kCross)
       label = "+";
-    else if (e.type == "beep")
+    else if (e.type == EventType::kBeep)
       label = "beep";
-    else if (e.type == "decision")
+    else if (e.type == EventType::kDecision)
       label = "=" + QString::fromStdString(e.value);
-    else if (e.type == "pause" || e.type == "resume" || e.type == "abort")
-      label = QString::fromStdString(e.type);
+    else if (e.type == EventType::kPause || e.type == EventType::kResume || e.type == EventType::kAbort)
+      label = nameText(e.type);
     if (!label.isEmpty())
       scope_->addMarker(static_cast<std::int64_t>(std::llround(e.onset_s * info_.eeg.sampling_rate_hz)), label);
   });

@@ -48,21 +48,21 @@ void ParticipantWindow::reset() {
 
 void ParticipantWindow::present(const protocol::SessionEvent& e, double rate) {
   using Cue = StimulusView::Cue;
-  if (e.type == "baseline") {
+  if (e.type == EventType::kBaseline) {
     showCue(Cue::kBlack, e.id, e.onset_s, 0, rate);
-  } else if (e.type == "cross") {
+  } else if (e.type == EventType::kCross) {
     showCue(Cue::kCross, e.id, e.onset_s, 0, rate);  // until the stimulus
-  } else if (e.type == "beep") {
+  } else if (e.type == EventType::kBeep) {
     ++beeps_;
     if (rate > 0) beep_->play();
     emit statsChanged();
-  } else if (e.type == "stimulus") {
-    const Cue cue = e.value == "LHIM"      ? Cue::kArrowLeft
-                    : e.value == "RHIM"    ? Cue::kArrowRight
-                    : e.value == "IMAGINE" ? Cue::kImagine
-                                           : Cue::kBlack;  // REST: the black screen
+  } else if (e.type == EventType::kStimulus) {
+    const Cue cue = !e.cue.cued()                       ? Cue::kImagine
+                    : e.cue == MiClass::kLeftHand  ? Cue::kArrowLeft
+                    : e.cue == MiClass::kRightHand ? Cue::kArrowRight
+                                                   : Cue::kBlack;  // REST: the black screen
     showCue(cue, e.id, e.onset_s, e.duration_s, rate);
-  } else if (e.type == "pause" || e.type == "abort") {
+  } else if (e.type == EventType::kPause || e.type == EventType::kAbort) {
     showCue(Cue::kBlack, 0, e.onset_s, 0, rate);
   }
 }

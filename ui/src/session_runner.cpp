@@ -240,7 +240,7 @@ Progress SessionRunner::progress() const {
 void SessionRunner::answerIntent(const QString& cls) {
   auto run = current(mutex_, run_);
   if (!run || !bridge_) return;
-  run->answerIntent(bridge_->asked_.load(), cls.toStdString());
+  run->answerIntent(bridge_->asked_.load(), parseMiClass(cls.toStdString()));  // other text: not known
 }
 
 }  // namespace sabci::ui

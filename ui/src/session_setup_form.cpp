@@ -1,5 +1,7 @@
 #include "sabci/ui/session_setup_form.hpp"
 
+#include "vocabulary_text.hpp"
+
 #include <QComboBox>
 #include <QDir>
 #include <QFileDialog>
@@ -105,7 +107,7 @@ void SessionSetupForm::showProtocol() {
   try {
     const protocol::Protocol p = protocol::loadProtocol(protocolPath().toStdString());
     QStringList parts;
-    for (const auto& [c, n] : p.classes) parts << QString("%1 %2").arg(QString::fromStdString(c)).arg(n);
+    for (const auto& [c, n] : p.classes) parts << QString("%1 %2").arg(nameText(c)).arg(n);
     const char* bci = p.bci == protocol::Bci::kProcessControl  ? "process control"
                       : p.bci == protocol::Bci::kGoalSelection ? "goal selection"
                                                                : "both BCIs";

@@ -5,6 +5,9 @@
 #include <map>
 #include <sstream>
 
+#include "common/parse_number.hpp"
+#include "sabci/common/load_error.hpp"
+
 namespace sabci::analysis {
 
 RunPerformance runPerformance(const protocol::Protocol& p, const std::vector<protocol::TrialDecision>& decisions,
@@ -14,13 +17,13 @@ RunPerformance runPerformance(const protocol::Protocol& p, const std::vector<pro
     r.measure = "% of stimuli classified as cued";
     for (const auto& d : decisions) {
       ++r.stimuli;
-      r.hits += d.decision == d.cue;
+      r.hits += d.decision.cls && d.decision.cls == d.cue.cls;
     }
   } else if (p.bci == protocol::Bci::kGoalSelection) {
     r.measure = "% of stimuli whose decision agrees with the stated intent";
     for (const auto& d : decisions) {
       ++r.stimuli;
-      r.hits += !d.intent.empty() && d.decision == d.intent;
+      r.hits += d.intent && d.decision == *d.intent;
     }
   } else {
     r.measure = "% of stimuli that moved the effector closer to the target or changed the axis to y";
@@ -67,12 +70,29 @@ RunPerformance performanceFromFiles(const protocol::Protocol& p, const std::file
                                     const std::filesystem::path& decisions_tsv) {
   // Rebuild what the run knew from its files, then apply the same definition.
   std::vector<protocol::TrialDecision> decisions;
+  int line = 1;  // the header
   for (const auto& r : readTsv(decisions_tsv)) {
+    ++line;
+    auto field = [&](const char* key) -> const std::string& {
+      const auto it = r.find(key);
+      if (it == r.end()) throw LoadError(decisions_tsv.string(), line, key, "missing");
+      return it->second;
+    };
+    auto bad = [&](const char* key) { return LoadError(decisions_tsv.string(), line, key, "'" + field(key) + "' is not valid here"); };
     protocol::TrialDecision d;
-    d.trial = std::stoi(r.at("trial"));
-    d.cue = r.at("cue");
-    d.intent = r.at("intent") == "n/a" ? "" : r.at("intent");
-    d.decision = r.at("decision");
+    const auto trial = parse::integer(field("trial"), 0, 1000000);
+    if (!trial) throw bad("trial");
+    d.trial = static_cast<int>(*trial);
+    const auto cue = parseCue(field("cue"));
+    const auto decision = parseDecision(field("decision"));
+    if (!cue) throw bad("cue");
+    if (!decision) throw bad("decision");
+    d.cue = *cue;
+    d.decision = *decision;
+    if (field("intent") != "n/a") {
+      d.intent = parseMiClass(field("intent"));
+      if (!d.intent) throw bad("intent");
+    }
     decisions.push_back(d);
   }
   std::vector<protocol::ActionReport> actions;
@@ -91,7 +111,9 @@ RunPerformance performanceFromFiles(const protocol::Protocol& p, const std::file
         a.ok = v.find(" (") == std::string::npos;  // refused steps carry their reason in brackets
         if (a.ok) {
           const int axis = v[5] == 'x' ? 0 : v[5] == 'y' ? 1 : 2;
-          pos[axis] += std::stod(v.substr(6));
+          const auto step = parse::real(v.substr(6, v.find(' ', 6) - 6), -1000, 1000);
+          if (!step) throw LoadError(events_tsv.string(), 0, "value", "'" + v + "' is not a step of the arm");
+          pos[axis] += *step;
           a.moved = true;
         }
       } else if (v.rfind("axis ", 0) == 0 && v.size() >= 9) {

@@ -82,8 +82,12 @@ Result<ReportSummary> writeReport(const fs::path& root, const fs::path& out) {
       return makeError(ErrorCode::kBadInput, err.what());
     }
     r.kind = r.protocol.bci == protocol::Bci::kAny ? "training" : r.protocol.cued() ? "cued" : "uncued";
-    r.performance = performanceFromFiles(r.protocol, e.path().parent_path() / (r.stem + "_events.tsv"),
-                                         r.ses_dir / "beh" / (r.stem + "_decisions.tsv"));
+    try {
+      r.performance = performanceFromFiles(r.protocol, e.path().parent_path() / (r.stem + "_events.tsv"),
+                                           r.ses_dir / "beh" / (r.stem + "_decisions.tsv"));
+    } catch (const LoadError& err) {
+      return makeError(ErrorCode::kBadInput, err.what());
+    }
     runs.push_back(r);
   }
   if (runs.empty()) return makeError(ErrorCode::kNotFound, root.string() + ": no sabci run recordings in it");

@@ -6,43 +6,45 @@ namespace sabci::control {
 
 GoalController::GoalController(robot::Arm& arm, vision::Camera& camera, vision::TrackedLocator& locator,
                                time::Clock& clock, robot::PickPlaceSettings settings)
-    : arm_(arm), camera_(camera), locator_(locator), clock_(clock), ik_(arm.model()), settings_(settings) {}
+    : arm_(arm), camera_(camera), locator_(locator), clock_(clock), ik_(arm.model()), settings_(settings),
+      task_(arm, clock) {}
 
-protocol::ActionReport GoalController::prepare() {
+void GoalController::prepare(Done done) {
   protocol::ActionReport r;
   r.task = "home";
   r.start_s = clock_.nowSeconds();
-  Status s = arm_.gripper(false);
-  if (s) s = arm_.moveTo(settings_.home_mm);
-  if (s) s = arm_.waitUntilReached();
-  r.ok = s.ok();
-  r.moved = s.ok();
-  if (!s) r.error = s.error().message;
-  r.end_s = clock_.nowSeconds();
-  return r;
+  const Eigen::Vector3d home = settings_.home_mm;
+  task_.start({{"gripper open", [](robot::Arm& a) { return a.gripper(false); }},
+               {"home", [home](robot::Arm& a) { return a.moveTo(home); }}},
+              [this, r, done = std::move(done)](Status s) mutable {
+                r.ok = r.moved = s.ok();
+                if (!s) r.error = s.error().message;
+                r.end_s = clock_.nowSeconds();
+                done(std::move(r));
+              });
 }
 
-protocol::ActionReport GoalController::act(int trial, const std::string& decision) {
+void GoalController::act(int trial, Decision decision, Done done) {
   protocol::ActionReport r;
   r.trial = trial;
   r.decision = decision;
   r.start_s = clock_.nowSeconds();
-  auto done = [&](protocol::ActionReport& rep) -> protocol::ActionReport {
+  auto finish = [&](protocol::ActionReport& rep) {
     rep.end_s = clock_.nowSeconds();
-    return rep;
+    done(std::move(rep));
   };
-  if (decision != "LHIM" && decision != "RHIM") {
+  if (decision != MiClass::kLeftHand && decision != MiClass::kRightHand) {
     r.task = "stay home";
-    return done(r);
+    return finish(r);
   }
-  const bool right = decision == "RHIM";
+  const bool right = decision == MiClass::kRightHand;
   r.task = right ? "pick-place right" : "pick-place left";
 
   auto frame = camera_.grab();
   if (!frame) {
     r.ok = false;
     r.error = "camera: " + frame.error().message;
-    return done(r);
+    return finish(r);
   }
   vision::LocateResult loc = locator_.update(frame->bgr);
   if (on_vision) on_vision(trial, *frame, loc);
@@ -50,14 +52,14 @@ protocol::ActionReport GoalController::act(int trial, const std::string& decisio
   if (!loc.ok) {
     r.ok = false;
     r.error = "vision: " + loc.error;
-    return done(r);
+    return finish(r);
   }
   const std::string& target_name = right ? loc.right_target : loc.left_target;
   const vision::ItemDetection& target = target_name == "red" ? loc.red : loc.green;
   if (!loc.disk.found || target_name.empty() || !target.found) {
     r.ok = false;
     r.error = !loc.disk.found ? "vision: disk not found: " + loc.disk.problem : "vision: targets not found";
-    return done(r);
+    return finish(r);
   }
   r.task += " (" + target_name + ")";
   r.numbers["disk_x_mm"] = loc.disk.robot_mm.x();
@@ -71,7 +73,7 @@ protocol::ActionReport GoalController::act(int trial, const std::string& decisio
     r.ok = false;
     r.error = "refused: the arm's joints cannot be read (" + start.error().message + ")";
     log::warn("control", "trial ", trial, ": ", r.task, " ", r.error);
-    return done(r);
+    return finish(r);
   }
   const Eigen::Vector3d from = arm_.model().effector(*start);
   auto plan = robot::planPickPlace(ik_, arm_, from, loc.disk.robot_mm, target.robot_mm, settings_);
@@ -79,17 +81,19 @@ protocol::ActionReport GoalController::act(int trial, const std::string& decisio
     r.ok = false;
     r.error = "refused: " + plan.error().message;
     log::info("control", "trial ", trial, ": ", r.task, " ", r.error);
-    return done(r);
+    return finish(r);
   }
-  Status s = robot::executePlan(arm_, *plan);
   r.moved = true;
-  if (!s) {
-    r.ok = false;
-    r.error = s.error().message;
-    return done(r);
-  }
-  if (on_task_done) on_task_done(trial);
-  return done(r);
+  task_.start(robot::planSteps(*plan), [this, trial, r, done = std::move(done)](Status s) mutable {
+    if (!s) {
+      r.ok = false;
+      r.error = s.error().message;
+    } else if (on_task_done) {
+      on_task_done(trial);
+    }
+    r.end_s = clock_.nowSeconds();
+    done(std::move(r));
+  });
 }
 
 }  // namespace sabci::control

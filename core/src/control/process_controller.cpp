@@ -33,47 +33,52 @@ Axis nextAxis(Axis a) {
 
 ProcessController::ProcessController(robot::Arm& arm, time::Clock& clock, Eigen::Vector3d home_mm,
                                      std::optional<Eigen::Vector3d> target_mm, double step_mm)
-    : arm_(arm), clock_(clock), home_(home_mm), position_(home_mm), target_(target_mm), step_(step_mm) {}
+    : arm_(arm), clock_(clock), home_(home_mm), position_(home_mm), target_(target_mm), step_(step_mm),
+      task_(arm, clock) {}
 
-protocol::ActionReport ProcessController::prepare() {
+void ProcessController::prepare(Done done) {
   protocol::ActionReport r;
   r.task = "home";
   r.start_s = clock_.nowSeconds();
   axis_ = Axis::kY;
   rests_ = 0;
-  Status s = arm_.moveTo(home_);
-  if (s) s = arm_.waitUntilReached();
-  r.ok = s.ok();
-  if (!s) r.error = s.error().message;
-  r.moved = s.ok();
-  position_ = home_;
-  pose_known_ = s.ok();
-  r.axis_before = r.axis_after = axisName(axis_);
-  r.distance_before_mm = r.distance_after_mm = distance();
-  r.end_s = clock_.nowSeconds();
-  return r;
+  const Eigen::Vector3d home = home_;
+  task_.start({{"home", [home](robot::Arm& a) { return a.moveTo(home); }}},
+              [this, r, done = std::move(done)](Status s) mutable {
+                r.ok = r.moved = s.ok();
+                if (!s) r.error = s.error().message;
+                position_ = home_;
+                pose_known_ = s.ok();
+                r.axis_before = r.axis_after = axisName(axis_);
+                r.distance_before_mm = r.distance_after_mm = distance();
+                r.end_s = clock_.nowSeconds();
+                done(std::move(r));
+              });
 }
 
-protocol::ActionReport ProcessController::act(int trial, const std::string& decision) {
+void ProcessController::act(int trial, Decision decision, Done done) {
   protocol::ActionReport r;
   r.trial = trial;
   r.decision = decision;
   r.start_s = clock_.nowSeconds();
   r.axis_before = axisName(axis_);
   r.distance_before_mm = distance();
-  if (decision == "LHIM" || decision == "RHIM") {
+  auto finish = [&](protocol::ActionReport& rep) {
+    rep.axis_after = axisName(axis_);
+    rep.distance_after_mm = distance();
+    rep.end_s = clock_.nowSeconds();
+    done(std::move(rep));
+  };
+  if (decision == MiClass::kLeftHand || decision == MiClass::kRightHand) {
     rests_ = 0;
-    const double sign = decision == "RHIM" ? 1.0 : -1.0;
+    const double sign = decision == MiClass::kRightHand ? 1.0 : -1.0;
     if (!pose_known_) {  // after a fault: from the pose read back, or not at all
       auto q = arm_.readJoints();
       if (!q) {
         r.ok = false;
         r.task = "step refused";
         r.error = "refused: the arm's joints cannot be read (" + q.error().message + ")";
-        r.axis_after = axisName(axis_);
-        r.distance_after_mm = distance();
-        r.end_s = clock_.nowSeconds();
-        return r;
+        return finish(r);
       }
       position_ = arm_.model().effector(*q);
       pose_known_ = true;
@@ -83,19 +88,30 @@ protocol::ActionReport ProcessController::act(int trial, const std::string& deci
     std::ostringstream task;
     task << "step " << axisName(axis_) << (sign > 0 ? "+" : "-") << step_;
     r.task = task.str();
-    Status s = arm_.moveTo(goal);  // IK, limits and workspace checked before any byte leaves
-    if (s) s = arm_.waitUntilReached();
-    if (s) {
-      position_ = goal;
-      r.moved = true;
-    } else {
-      r.ok = false;
-      r.error = s.error().message;
-      log::info("control", "trial ", trial, ": ", r.task, " refused: ", r.error);
-      // after a fault (the arm held part-way) the next step starts from where it really is
-      if (s.error().code != ErrorCode::kRefused && s.error().code != ErrorCode::kUnreachable) pose_known_ = false;
-    }
-  } else if (decision == "REST") {
+    // IK, limits and workspace are checked before any byte leaves
+    task_.start({{r.task, [goal](robot::Arm& a) { return a.moveTo(goal); }}},
+                [this, trial, goal, r, done = std::move(done)](Status s) mutable {
+                  if (s) {
+                    position_ = goal;
+                    r.moved = true;
+                  } else {
+                    r.ok = false;
+                    // the step's label is the task's name: the report carries the reason only
+                    const std::string& m = s.error().message;
+                    r.error = m.rfind(r.task + ": ", 0) == 0 ? m.substr(r.task.size() + 2) : m;
+                    log::info("control", "trial ", trial, ": ", r.task, " refused: ", r.error);
+                    // after a fault (the arm held part-way) the next step starts from where it really is
+                    if (s.error().code != ErrorCode::kRefused && s.error().code != ErrorCode::kUnreachable)
+                      pose_known_ = false;
+                  }
+                  r.axis_after = axisName(axis_);
+                  r.distance_after_mm = distance();
+                  r.end_s = clock_.nowSeconds();
+                  done(std::move(r));
+                });
+    return;
+  }
+  if (decision == MiClass::kRest) {
     if (++rests_ == 2) {
       const Axis before = axis_;
       axis_ = nextAxis(axis_);
@@ -108,10 +124,7 @@ protocol::ActionReport ProcessController::act(int trial, const std::string& deci
     rests_ = 0;
     r.task = "hold (no decision)";
   }
-  r.axis_after = axisName(axis_);
-  r.distance_after_mm = distance();
-  r.end_s = clock_.nowSeconds();
-  return r;
+  finish(r);
 }
 
 }  // namespace sabci::control

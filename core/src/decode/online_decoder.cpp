@@ -31,6 +31,13 @@ std::string text(const nlohmann::json& j, const std::string& field) {
   if (!j.is_string()) fail(field, "expected a string");
   return j.get<std::string>();
 }
+// The online decoder drives a controller: its classes are the participant's (LHIM, RHIM, REST).
+MiClass miClass(const nlohmann::json& j, const std::string& field) {
+  const std::string s = text(j, field);
+  const auto c = parseMiClass(s);
+  if (!c) fail(field, "'" + s.substr(0, 40) + "' is not LHIM, RHIM or REST");
+  return *c;
+}
 const nlohmann::json& array(const nlohmann::json& j, const std::string& field, std::size_t lo, std::size_t hi) {
   if (!j.is_array() || j.size() < lo || j.size() > hi)
     fail(field, "expected a list of " + std::to_string(lo) + ".." + std::to_string(hi) + " entries");
@@ -47,8 +54,9 @@ Result<OnlineDecoder> OnlineDecoder::fromModel(const nlohmann::json& m, const st
       return makeError(ErrorCode::kBadInput, "the online decoder runs 'paper' models");
     OnlineDecoder d;
     for (const auto& c : array(at(m, "classes", ""), "classes", 2, kMaxClasses)) {
-      d.classes_.push_back(text(c, "classes"));
-      if (std::count(d.classes_.begin(), d.classes_.end(), d.classes_.back()) > 1) fail("classes", "'" + d.classes_.back() + "' twice");
+      d.classes_.push_back(miClass(c, "classes"));
+      if (std::count(d.classes_.begin(), d.classes_.end(), d.classes_.back()) > 1)
+        fail("classes", "'" + std::string(name(d.classes_.back())) + "' twice");
     }
     d.channels_ = chans.size();
     d.chain_ = dsp::SosFilter(dsp::acquisitionChain(fs, mains), chans.size());
@@ -69,11 +77,11 @@ Result<OnlineDecoder> OnlineDecoder::fromModel(const nlohmann::json& m, const st
       const auto& p = pairs[i];
       PairState ps;
       const auto& cls = array(at(p, "classes", pf), pf + ".classes", 2, 2);
-      ps.a = text(cls[0], pf + ".classes");
-      ps.b = text(cls[1], pf + ".classes");
-      for (const auto* c : {&ps.a, &ps.b})
-        if (std::find(d.classes_.begin(), d.classes_.end(), *c) == d.classes_.end())
-          fail(pf + ".classes", "'" + *c + "' is not one of the model's classes");
+      ps.a = miClass(cls[0], pf + ".classes");
+      ps.b = miClass(cls[1], pf + ".classes");
+      for (const MiClass c : {ps.a, ps.b})
+        if (std::find(d.classes_.begin(), d.classes_.end(), c) == d.classes_.end())
+          fail(pf + ".classes", "'" + std::string(name(c)) + "' is not one of the model's classes");
       if (ps.a == ps.b) fail(pf + ".classes", "a pair of one class");
       const auto& features = array(at(p, "features", pf), pf + ".features", 1, kMaxFeatures);
       for (std::size_t k = 0; k < features.size(); ++k) {
@@ -152,14 +160,14 @@ OnlineDecision OnlineDecoder::takeDecision() {
   OnlineDecision d;
   std::vector<int> count(classes_.size(), 0);
   for (const auto& p : pairs_) {
-    const std::string& winner = 2 * p.votes_b > p.n ? p.b : p.a;  // the mode of the sub-epoch labels
+    const MiClass winner = 2 * p.votes_b > p.n ? p.b : p.a;  // the mode of the sub-epoch labels
     d.pairs.push_back({p.a, p.b, p.votes_b, p.n, winner});
     // fromModel checked that every pair's classes are the model's
     ++count[static_cast<std::size_t>(std::find(classes_.begin(), classes_.end(), winner) - classes_.begin())];
   }
   const auto best = std::max_element(count.begin(), count.end());
   const bool unique = std::count(count.begin(), count.end(), *best) == 1;
-  d.decision = (pairs_.size() == 1 || (unique && *best >= 2)) ? classes_[static_cast<std::size_t>(best - count.begin())] : "NONE";
+  if (pairs_.size() == 1 || (unique && *best >= 2)) d.decision = Decision{classes_[static_cast<std::size_t>(best - count.begin())]};
   ready_ = false;
   epoch_start_ = epoch_end_ = -1;
   return d;

@@ -90,7 +90,12 @@ Config parseConfig(const std::string& text, const std::string& name) {
     } else if (key == "ports.MulticastPort")
       integer(c.multicast_port, 1, 65535);
     else if (key == "ports.BasePort" || key == "ports.PortRange") {
-      integer(key == "ports.BasePort" ? c.base_port : c.port_range, 1, 65535);
+      // A resolve sends one query per port of the range to this machine and to every known
+      // peer: a range beyond kMaxPortRange (liblsl's default is 32) would flood them.
+      if (key == "ports.BasePort")
+        integer(c.base_port, 1, 65535);
+      else
+        integer(c.port_range, 1, Config::kMaxPortRange);
       ports_line = line_no;
     } else if (key == "multicast.ResolveScope") {
       if (value != "machine" && value != "link" && value != "site" && value != "organization" && value != "global")

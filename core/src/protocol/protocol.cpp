@@ -14,7 +14,7 @@ int Protocol::stimulusCount() const {
 }
 
 bool Protocol::cued() const {
-  return std::none_of(classes.begin(), classes.end(), [](const auto& c) { return c.first == "IMAGINE"; });
+  return std::all_of(classes.begin(), classes.end(), [](const auto& c) { return c.first.cued(); });
 }
 
 Protocol parseProtocol(const std::string& text, const std::string& name) {
@@ -49,12 +49,12 @@ Protocol parseProtocol(const std::string& text, const std::string& name) {
   f.requireMap(cl, "stimuli.classes");
   for (const auto& kv : cl) {
     const std::string c = kv.first.Scalar(), field = "stimuli.classes." + c;
-    if (c != "LHIM" && c != "RHIM" && c != "REST" && c != "IMAGINE")
-      f.fail(kv.first, field, "unknown class (LHIM, RHIM, REST, IMAGINE)");
+    const std::optional<Cue> cue = parseCue(c);
+    if (!cue) f.fail(kv.first, field, "unknown class (LHIM, RHIM, REST, IMAGINE)");
     const int n = f.as<int>(kv.second, field);
     if (n < 0) f.fail(kv.second, field, "must not be negative");
     if (n > kMaxStimuli) f.fail(kv.second, field, "must be at most " + std::to_string(kMaxStimuli));
-    p.classes.emplace_back(c, n);
+    p.classes.emplace_back(*cue, n);
     if (p.stimulusCount() > kMaxStimuli)
       f.fail(kv.second, field, "the classes add up to more than " + std::to_string(kMaxStimuli) + " stimuli");
   }
@@ -109,8 +109,8 @@ Protocol parseProtocol(const std::string& text, const std::string& name) {
 
 Protocol loadProtocol(const std::filesystem::path& file) { return parseProtocol(YamlFile::readText(file), file.string()); }
 
-std::vector<std::string> stimulusOrder(const Protocol& p, std::uint64_t seed) {
-  std::vector<std::string> s;
+std::vector<Cue> stimulusOrder(const Protocol& p, std::uint64_t seed) {
+  std::vector<Cue> s;
   for (const auto& [c, n] : p.classes)
     for (int i = 0; i < n; ++i) s.push_back(c);
   if (p.order == Order::kSeededRandom) {

@@ -9,7 +9,7 @@
 namespace sabci::protocol {
 
 std::vector<TrialPlan> planRun(const Protocol& p, std::uint64_t seed) {
-  const std::vector<std::string> cues = stimulusOrder(p, seed);
+  const std::vector<Cue> cues = stimulusOrder(p, seed);
   // The rests come from their own stream so that changing the class counts keeps them apart.
   std::mt19937_64 rng(seed ^ 0x9E3779B97F4A7C15ull);
   std::uniform_real_distribution<double> rest(p.inter_stimulus_min_s, p.inter_stimulus_max_s);
@@ -75,9 +75,9 @@ std::int64_t SessionEngine::sampleAt(double t) const {
   return static_cast<std::int64_t>(std::llround(t * eeg_.info().sampling_rate_hz));
 }
 
-SessionEvent SessionEngine::record(const std::string& type, const std::string& value, double duration_s, int trial,
-                                   double onset_s) {
-  SessionEvent e{next_event_id_++, onset_s >= 0 ? onset_s : clock_.nowSeconds() - t0_, duration_s, type, value, trial};
+SessionEvent SessionEngine::record(EventType type, std::string value, double duration_s, int trial, double onset_s,
+                                   Cue cue) {
+  SessionEvent e{next_event_id_++, onset_s >= 0 ? onset_s : clock_.nowSeconds() - t0_, duration_s, type, std::move(value), trial, cue};
   for (auto* o : observers_) o->onEvent(e);
   return e;
 }
@@ -99,7 +99,7 @@ void SessionEngine::pump() {
   }
   eeg_failures_ = 0;
   for (const auto& incident : eeg_.takeIncidents())  // a gap in the stream, with its length
-    record(incident.label, "", incident.duration_s, 0, incident.onset_s - t0_);
+    record(EventType::kEegGap, "", incident.duration_s, 0, incident.onset_s - t0_);
   watchEeg(*n > 0);
   if (*n == 0) return;
   samples_ += static_cast<std::int64_t>(*n);
@@ -120,7 +120,7 @@ void SessionEngine::watchEeg(bool got_samples) {
   if (flowing_since_s_ < 0) flowing_since_s_ = now;
   if (now - flowing_since_s_ < settings_.eeg_recovered_s) return;
   eeg_fault_ = false;
-  record("device_recovered", "eeg: data again", 0, 0);
+  record(EventType::kDeviceRecovered, "eeg: data again", 0, 0);
   log::info("session", "EEG: data again; the session goes on");
   if (phase_ == Phase::kPaused || pause_requested_.load()) doResume(false);
 }
@@ -138,7 +138,7 @@ void SessionEngine::fault(const std::string& device, const std::string& what, bo
                              : device == "robot"
                                  ? "the arm is held: check the servo cables and power, then resume"
                                  : "check the device, then resume";
-  record("device_fault", device + ": " + what + "; " + advice, 0, trial_.load());
+  record(EventType::kDeviceFault, device + ": " + what + "; " + advice, 0, trial_.load());
   log::error("session", device, " failed: ", what, "; the session pauses (", advice, ")");
   if (device == "eeg" && resumes_itself) {
     eeg_fault_ = true;
@@ -168,18 +168,30 @@ Status SessionEngine::run() {
   if (auto s = eeg_.start(clock_.now()); !s) return s;
   schedulePump();
   phase_ = Phase::kBaseline;
-  record("baseline", "", protocol_.baseline_s, 0, 0.0);
+  record(EventType::kBaseline, "", protocol_.baseline_s, 0, 0.0);
   if (protocol_.classify && controller_) {
-    // The robot goes to its starting state during the baseline (the EEG keeps flowing).
-    ActionReport r = toSession(controller_->prepare());
-    if (!r.ok) log::error("session", "robot set-up: ", r.error);
-    actions_.push_back(r);
-    for (auto* o : observers_) o->onAction(r);
+    // The robot goes to its starting state during the baseline (the EEG keeps flowing); the
+    // first trial waits for both.
+    in_task_ = true;
+    controller_->prepare([this](ActionReport rep) {
+      in_task_ = false;
+      ActionReport r = toSession(std::move(rep));
+      if (!r.ok) log::error("session", "robot set-up: ", r.error);
+      actions_.push_back(r);
+      for (auto* o : observers_) o->onAction(r);
+      firstTrial();
+    });
+  } else {
+    firstTrial();
   }
-  const double first = std::max(protocol_.baseline_s, clock_.nowSeconds() - t0_);
-  pending_.push_back(clock_.schedule(time::fromSeconds(t0_ + first), [this] { startTrial(0); }));
   while (!finished_) clock_.runUntil(clock_.now() + std::chrono::seconds(1));
   return {};
+}
+
+void SessionEngine::firstTrial() {
+  if (finished_ || phase_ == Phase::kFinished) return;
+  const double first = std::max(protocol_.baseline_s, clock_.nowSeconds() - t0_);
+  pending_.push_back(clock_.schedule(time::fromSeconds(t0_ + first), [this] { startTrial(0); }));
 }
 
 void SessionEngine::startTrial(std::size_t k) {
@@ -192,24 +204,24 @@ void SessionEngine::startTrial(std::size_t k) {
   if (pause_requested_.load()) {
     next_trial_ = k;
     phase_ = Phase::kPaused;
-    record("pause", "", 0, 0);
+    record(EventType::kPause, "", 0, 0);
     return;
   }
   const TrialPlan& t = plan_[k];
   trial_ = t.trial;
   phase_ = Phase::kPreStimulus;
   const double start = clock_.nowSeconds() - t0_;
-  record("cross", "", protocol_.cross_s, t.trial, start);
+  record(EventType::kCross, "", protocol_.cross_s, t.trial, start);
   if (protocol_.beep_s > 0) {
     pending_.push_back(clock_.schedule(time::fromSeconds(t0_ + start + protocol_.cross_s),
-                                       [this, t] { record("beep", "", protocol_.beep_s, t.trial); }));
+                                       [this, t] { record(EventType::kBeep, "", protocol_.beep_s, t.trial); }));
   }
   const double onset = start + protocol_.cross_s + protocol_.beep_s;
   pending_.push_back(clock_.schedule(time::fromSeconds(t0_ + onset), [this, k, onset] {
     const TrialPlan& tp = plan_[k];
     phase_ = Phase::kStimulus;
     if (decoder_) decoder_->beginEpoch(sampleAt(onset), sampleAt(onset + protocol_.stimulus_s));
-    record("stimulus", tp.cue, protocol_.stimulus_s, tp.trial, onset);
+    record(EventType::kStimulus, std::string(name(tp.cue)), protocol_.stimulus_s, tp.trial, onset, tp.cue);
     pending_.push_back(clock_.schedule(time::fromSeconds(t0_ + onset + protocol_.stimulus_s),
                                        [this, k, onset] { stimulusEnd(k, onset); }));
   }));
@@ -241,10 +253,8 @@ void SessionEngine::stimulusEnd(std::size_t k, double onset_s) {
     decode::OnlineDecision od = decoder_->takeDecision();
     d.decision = od.decision;
     d.pairs = std::move(od.pairs);
-  } else {
-    d.decision = "NONE";
   }
-  record("decision", d.decision, 0, t.trial);
+  record(EventType::kDecision, std::string(name(d.decision)), 0, t.trial);
   if (protocol_.ask_intent && intents_) {
     // The question is posted; its answer is an event (intentAnswered). The pump keeps going.
     phase_ = Phase::kIntent;
@@ -257,35 +267,38 @@ void SessionEngine::stimulusEnd(std::size_t k, double onset_s) {
   act(k, std::move(d));
 }
 
-void SessionEngine::answerIntent(int trial, std::string cls) {
-  clock_.schedule(clock_.now(), [this, trial, cls = std::move(cls)]() mutable { intentAnswered(trial, std::move(cls)); });
+void SessionEngine::answerIntent(int trial, std::optional<MiClass> cls) {
+  clock_.schedule(clock_.now(), [this, trial, cls] { intentAnswered(trial, cls); });
 }
 
-void SessionEngine::intentAnswered(int trial, std::string cls) {
+void SessionEngine::intentAnswered(int trial, std::optional<MiClass> cls) {
   if (finished_ || phase_ == Phase::kFinished || trial == 0 || intent_trial_.load() != trial) return;
-  if (!cls.empty() && cls != "LHIM" && cls != "RHIM" && cls != "REST") {
-    log::warn("session", "trial ", trial, ": intent '", cls, "' is not LHIM, RHIM or REST; still asking");
-    return;
-  }
   intent_trial_ = 0;
   TrialDecision d = std::move(intent_decision_);
-  d.intent = std::move(cls);
+  d.intent = cls;
   act(intent_k_, std::move(d));
 }
 
 void SessionEngine::act(std::size_t k, TrialDecision d) {
   const TrialPlan& t = plan_[k];
-  if (protocol_.ask_intent) record("intent", d.intent.empty() ? "n/a" : d.intent, 0, t.trial);
+  if (protocol_.ask_intent) record(EventType::kIntent, d.intent ? std::string(name(*d.intent)) : "n/a", 0, t.trial);
   decisions_.push_back(d);
   for (auto* o : observers_) o->onDecision(d);
 
   phase_ = Phase::kAction;
-  ActionReport r = toSession(controller_->act(t.trial, d.decision));  // the clock runs on while the robot moves
-  // An abort that came during the task (the clock ran on inside it) ended the log: nothing follows it.
-  if (finished_ || phase_ == Phase::kFinished) return;
+  in_task_ = true;
+  // The task is started; its end is an event (the clock, the EEG and the display run on meanwhile).
+  controller_->act(t.trial, d.decision, [this, k](ActionReport r) { actionDone(k, std::move(r)); });
+}
+
+void SessionEngine::actionDone(std::size_t k, ActionReport rep) {
+  in_task_ = false;
+  if (finished_ || phase_ == Phase::kFinished) return;  // an abort ended the log: nothing follows it
+  const TrialPlan& t = plan_[k];
+  ActionReport r = toSession(std::move(rep));
   actions_.push_back(r);
   for (auto* o : observers_) o->onAction(r);
-  record("action", r.ok ? r.task : r.task + " (" + r.error + ")", r.end_s - r.start_s, t.trial, r.start_s);
+  record(EventType::kAction, r.ok ? r.task : r.task + " (" + r.error + ")", r.end_s - r.start_s, t.trial, r.start_s);
   afterTrial(k);
 }
 
@@ -311,6 +324,8 @@ void SessionEngine::finish(bool aborted) {
   intent_trial_ = 0;  // a question still open is closed unanswered
   for (auto id : pending_) clock_.cancel(id);
   pending_.clear();
+  if (in_task_ && controller_) controller_->cancel();  // nothing more of the task is sent
+  in_task_ = false;
   // The recording ends on the next whole second (whole BDF+ data records).
   const double now = clock_.nowSeconds() - t0_;
   const double end = std::ceil(now - 1e-9);
@@ -339,7 +354,7 @@ void SessionEngine::doResume(bool by_experimenter) {
   }
   pause_requested_ = false;
   if (phase_ != Phase::kPaused || finished_) return;
-  record("resume", "", 0, 0);
+  record(EventType::kResume, "", 0, 0);
   phase_ = Phase::kInterStimulus;
   const std::size_t k = next_trial_;
   pending_.push_back(clock_.scheduleIn(time::fromSeconds(settings_.resume_delay_s), [this, k] { startTrial(k); }));
@@ -348,7 +363,7 @@ void SessionEngine::doResume(bool by_experimenter) {
 void SessionEngine::abort() {
   clock_.schedule(clock_.now(), [this] {
     if (finished_ || phase_ == Phase::kFinished) return;
-    record("abort", "", 0, trial_.load());
+    record(EventType::kAbort, "", 0, trial_.load());
     finish(true);
   });
 }

@@ -86,6 +86,7 @@ Result<std::vector<ServoState>> Arm::readState() {
     st.temperature_c = at(ax18a::kPresentTemperature);
     st.moving = at(ax18a::kMoving) != 0;
     st.error = r->error;
+    remember(s.id, st.position, r->error);
     out.push_back(st);
   }
   return out;
@@ -96,11 +97,30 @@ Result<ArmAngles> Arm::readJoints() {
   for (int k = 0; k < 3; ++k) {
     const rig::Servo* s = servo(model_.jointName(static_cast<JointIndex>(k)));
     if (!s) return makeError(ErrorCode::kBadInput, "no servo for joint " + model_.jointName(static_cast<JointIndex>(k)));
-    auto r = bus_.read(u8(s->id), ax18a::kPresentPosition, 2);
+    auto r = readPosition(bus_, s->id);
     if (!r) return r.error();
     q[k] = kinematics::ticksToAngle(p1::word(r->params), *s);
   }
   return q;
+}
+
+Status Arm::refreshPositions() {
+  for (const auto& s : servos_) {
+    auto r = readPosition(bus_, s.id);
+    if (!r) return r.error();
+  }
+  return {};
+}
+
+time::Nanos Arm::stateAge() const {
+  std::lock_guard lock(latest_mutex_);
+  time::Nanos oldest = clock_.now();
+  for (const auto& s : servos_) {
+    const auto it = latest_.find(s.id);
+    if (it == latest_.end()) return time::Nanos::max();
+    oldest = std::min(oldest, it->second.at);
+  }
+  return clock_.now() - oldest;
 }
 
 Status Arm::setTorque(bool on) {
@@ -111,7 +131,7 @@ Status Arm::setTorque(bool on) {
     if (!r) return r.error();
     if (r->error) return deviceError(s, r->error);
   }
-  notify({clock_.nowSeconds(), on ? "torque on" : "torque off", {}, {}});
+  notify({clock_.nowSeconds(), on ? ArmCommandKind::kTorqueOn : ArmCommandKind::kTorqueOff, {}, {}});
   return {};
 }
 
@@ -156,7 +176,7 @@ Status Arm::failSafe(Status s) {
                                            : " (" + std::to_string(held) + " of " + std::to_string(all) +
                                                  " servos holding, the rest torque off)");
   log::error("robot", message);
-  notify({clock_.nowSeconds(), "hold (fault)", {}, {}});
+  notify({clock_.nowSeconds(), ArmCommandKind::kHold, {}, {}});
   return makeError(s.error().code, message);
 }
 
@@ -184,10 +204,16 @@ Status Arm::moveJointsOnce(const ArmAngles& q, double wrist, double speed_dps) {
     if (!s) continue;
     const auto t = kinematics::angleToTicks(k < 3 ? q[k] : wrist, *s);
     if (!t) return makeError(ErrorCode::kRefused, name + " goal is outside servo " + std::to_string(s->id) + "'s range");
-    auto now = bus_.read(u8(s->id), ax18a::kPresentPosition, 2);  // never command before a valid state was read
-    if (!now) return now.error();
-    if (now->error & p1::kShutdownErrors) return deviceError(*s, now->error);
-    goals.push_back({s, *t, p1::word(now->params)});
+    // Never command before a valid state was read: the latest read if it is fresh (the device
+    // monitor keeps it so between tasks, a wait's last poll at the end of one), else read now.
+    std::optional<Latest> from = latest(s->id);
+    if (!from) {
+      auto now = readPosition(bus_, s->id);
+      if (!now) return now.error();
+      from = Latest{p1::word(now->params), now->error, clock_.now()};
+    }
+    if (from->error & p1::kShutdownErrors) return deviceError(*s, from->error);
+    goals.push_back({s, *t, from->ticks});
   }
   // Coordinated motion: every joint arrives at once; the one moving furthest at speed_dps.
   int longest = 1;
@@ -213,7 +239,7 @@ Status Arm::moveJointsOnce(const ArmAngles& q, double wrist, double speed_dps) {
     std::lock_guard lock(goals_mutex_);
     goals_ = sent;
   }
-  notify({clock_.nowSeconds(), "move", q, sent});
+  notify({clock_.nowSeconds(), ArmCommandKind::kMove, q, sent});
   return {};
 }
 
@@ -243,42 +269,76 @@ Status Arm::gripperOnce(bool close) {
     std::lock_guard lock(goals_mutex_);
     goals_ = sent;
   }
-  notify({clock_.nowSeconds(), close ? "gripper close" : "gripper open", {}, sent});
+  notify({clock_.nowSeconds(), close ? ArmCommandKind::kGripperClose : ArmCommandKind::kGripperOpen, {}, sent});
   return {};
 }
 
-Status Arm::waitOnce(time::Nanos timeout, int tolerance) {
-  if (timeout <= time::Nanos::zero()) timeout = settings_.move_timeout;
-  if (tolerance <= 0) tolerance = settings_.tolerance_ticks;
-  const time::Nanos deadline = clock_.now() + timeout;
-  int failed_polls = 0;
-  for (;;) {
-    if (bus_.engaged()) return makeError(ErrorCode::kAborted, "emergency stop");
-    bool all = true, failed = false;
-    std::string lagging;
-    for (const auto& [id, goal] : goals()) {
-      auto r = bus_.read(u8(id), ax18a::kPresentPosition, 2);
-      if (!r) {
-        if (++failed_polls >= settings_.poll_failures)
-          return makeError(r.error().code, r.error().message + " (" + std::to_string(failed_polls) + " polls in a row)");
-        failed = true;
-        break;
-      }
-      for (const auto& s : servos_)
-        if (s.id == id && (r->error & p1::kShutdownErrors)) return deviceError(s, r->error);
-      const int at = p1::word(r->params);
-      if (std::abs(at - goal) > tolerance) {
-        all = false;
-        lagging = "servo " + std::to_string(id) + " at " + std::to_string(at) + " ticks, goal " + std::to_string(goal);
-      }
+Arm::Wait Arm::beginWait(time::Nanos timeout, int tolerance) const {
+  Wait w;
+  w.timeout = timeout > time::Nanos::zero() ? timeout : settings_.move_timeout;
+  w.tolerance = tolerance > 0 ? tolerance : settings_.tolerance_ticks;
+  w.deadline = clock_.now() + w.timeout;
+  return w;
+}
+
+Result<bool> Arm::pollWait(Wait& w) {
+  auto r = pollOnce(w);
+  if (!r) return failSafe(Status(r.error())).error();
+  return r;
+}
+
+Result<bool> Arm::pollOnce(Wait& w) {
+  if (bus_.engaged()) return makeError(ErrorCode::kAborted, "emergency stop");
+  bool all = true;
+  for (const auto& [id, goal] : goals()) {
+    auto r = readPosition(bus_, id);
+    if (!r) {
+      if (++w.failed_polls >= settings_.poll_failures)
+        return makeError(r.error().code, r.error().message + " (" + std::to_string(w.failed_polls) + " polls in a row)");
+      return false;  // one lost reply does not end a move
     }
-    if (!failed) failed_polls = 0;
-    if (all && !failed) return {};
-    if (clock_.now() >= deadline)
-      return makeError(ErrorCode::kTimeout, "goal not reached in " + std::to_string(time::toSeconds(timeout)) +
-                                                " s: " + lagging);
+    for (const auto& s : servos_)
+      if (s.id == id && (r->error & p1::kShutdownErrors)) return deviceError(s, r->error).error();
+    const int at = p1::word(r->params);
+    if (std::abs(at - goal) > w.tolerance) {
+      all = false;
+      w.lagging = "servo " + std::to_string(id) + " at " + std::to_string(at) + " ticks, goal " + std::to_string(goal);
+    }
+  }
+  w.failed_polls = 0;
+  if (all) return true;
+  if (clock_.now() >= w.deadline)
+    return makeError(ErrorCode::kTimeout,
+                     "goal not reached in " + std::to_string(time::toSeconds(w.timeout)) + " s: " + w.lagging);
+  return false;
+}
+
+Status Arm::waitOnce(time::Nanos timeout, int tolerance) {
+  Wait w = beginWait(timeout, tolerance);
+  for (;;) {
+    auto r = pollOnce(w);
+    if (!r) return r.error();
+    if (*r) return {};
     clock_.runUntil(clock_.now() + settings_.poll_period);  // sleeps (SystemClock) or advances (VirtualClock)
   }
+}
+
+Result<ServoReply> Arm::readPosition(ServoBus& bus, int id) {
+  auto r = bus.read(u8(id), ax18a::kPresentPosition, 2);
+  if (r && r->params.size() >= 2) remember(id, p1::word(r->params), r->error);
+  return r;
+}
+
+void Arm::remember(int id, int ticks, std::uint8_t error) {
+  std::lock_guard lock(latest_mutex_);
+  latest_[id] = Latest{ticks, error, clock_.now()};
+}
+
+std::optional<Arm::Latest> Arm::latest(int id) const {
+  std::lock_guard lock(latest_mutex_);
+  const auto it = latest_.find(id);
+  if (it == latest_.end() || clock_.now() - it->second.at > settings_.state_fresh) return std::nullopt;
+  return it->second;
 }
 
 Status Arm::recover() {
@@ -307,7 +367,7 @@ int Arm::holdWhereItIs() { return holdOn(bus_); }
 int Arm::holdOn(ServoBus& bus) {
   std::vector<p1::SyncEntry> hold;
   for (const auto& s : servos_) {
-    auto r = bus.read(u8(s.id), ax18a::kPresentPosition, 2);
+    auto r = readPosition(bus, s.id);
     if (r) {
       hold.push_back({u8(s.id), r->params});
     } else {
@@ -330,7 +390,7 @@ void Arm::emergencyStop() {
   int held = 0;
   bus_.engage([&](ServoBus& behind) { held = holdOn(behind); });
   log::warn("robot", "EMERGENCY STOP: ", held, " servos held in place");
-  notify({clock_.nowSeconds(), "emergency stop", {}, {}});
+  notify({clock_.nowSeconds(), ArmCommandKind::kEmergencyStop, {}, {}});
 }
 
 }  // namespace sabci::robot

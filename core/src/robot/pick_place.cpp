@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "sabci/robot/arm_task.hpp"
+
 namespace sabci::robot {
 
 using kinematics::Elbow;
@@ -65,16 +67,9 @@ Result<PickPlacePlan> planPickPlace(const kinematics::CgaIk& ik, const Arm& arm,
 }
 
 Status executePlan(Arm& arm, const PickPlacePlan& plan, double speed_dps) {
-  for (const PlanStep& step : plan.steps) {
-    Status s;
-    if (step.kind == PlanStep::Kind::kMove) {
-      s = arm.moveJoints(step.urdf_q, 0.0, speed_dps);
-      // Between samples of a segment, move on once near; at its end, settle.
-      if (s) s = arm.waitUntilReached(time::Nanos::zero(), step.segment_end ? 0 : 12);
-    } else {
-      s = arm.gripper(step.kind == PlanStep::Kind::kCloseGripper);
-      if (s) s = arm.waitUntilReached();
-    }
+  for (const TaskStep& step : planSteps(plan, speed_dps)) {  // the steps a run's ArmTask runs as events
+    Status s = step.send(arm);
+    if (s) s = arm.waitUntilReached(time::Nanos::zero(), step.tolerance_ticks);
     if (!s) return makeError(s.error().code, step.label + ": " + s.error().message);
   }
   return {};

@@ -42,12 +42,14 @@ Result<std::unique_ptr<LslStreams>> LslStreams::open(const eeg::StreamInfo& eeg,
 }
 
 void LslStreams::onEvent(const protocol::SessionEvent& e) {
-  markers_->pushString(e.value.empty() ? e.type : e.type + ":" + e.value, base_ + e.onset_s);
+  const std::string type(name(e.type));
+  markers_->pushString(e.value.empty() ? type : type + ":" + e.value, base_ + e.onset_s);
 }
 
 void LslStreams::onDecision(const protocol::TrialDecision& d) {
-  decisions_->pushString("trial=" + std::to_string(d.trial) + " cue=" + d.cue +
-                             " intent=" + (d.intent.empty() ? "n/a" : d.intent) + " decision=" + d.decision,
+  decisions_->pushString("trial=" + std::to_string(d.trial) + " cue=" + std::string(name(d.cue)) +
+                             " intent=" + std::string(d.intent ? name(*d.intent) : "n/a") +
+                             " decision=" + std::string(name(d.decision)),
                          base_ + d.onset_s);
 }
 

@@ -53,13 +53,15 @@ std::string num(double v, int decimals = 6) {
   return t == "-0" ? "0" : t;
 }
 
-std::string cell(const std::string& s) {
+std::string cell(std::string_view s) {
   if (s.empty()) return "n/a";
-  std::string t = s;
+  std::string t(s);
   for (char& c : t)
     if (c == '\t' || c == '\n' || c == '\r') c = ' ';
   return t;
 }
+
+std::string cell(std::optional<MiClass> c) { return c ? std::string(name(*c)) : "n/a"; }
 
 void line(std::FILE* f, const std::vector<std::string>& cells) {
   if (!f) return;
@@ -95,8 +97,6 @@ std::string ticksText(const std::vector<std::pair<int, int>>& ticks) {
   for (const auto& [id, t] : ticks) s += (s.empty() ? "" : ",") + std::to_string(id) + ":" + std::to_string(t);
   return s;
 }
-
-bool shownOnScreen(const std::string& type) { return type == "baseline" || type == "cross" || type == "stimulus"; }
 
 }  // namespace
 
@@ -208,7 +208,7 @@ void Recorder::writeSidecar(double duration_s) {
 
 void Recorder::writeEventRow(const protocol::SessionEvent& e, const std::string& displayed) {
   const auto sample = static_cast<long long>(std::llround(e.onset_s * setup_.rate_hz));
-  line(events_, {num(e.onset_s), num(e.duration_s), e.type, cell(e.value), std::to_string(sample), displayed});
+  line(events_, {num(e.onset_s), num(e.duration_s), std::string(name(e.type)), cell(e.value), std::to_string(sample), displayed});
 }
 
 void Recorder::flushHeld(bool all) {
@@ -230,7 +230,8 @@ void Recorder::onEvent(const protocol::SessionEvent& e) {
   std::lock_guard lock(mutex_);
   if (closed_) return;
   // In the BDF+ annotations: the stimulus by its class, other events by their type (and value).
-  const std::string text = e.type == "stimulus" ? e.value : e.value.empty() ? e.type : e.type + ":" + e.value;
+  const std::string type(name(e.type));
+  const std::string text = e.type == EventType::kStimulus ? e.value : e.value.empty() ? type : type + ":" + e.value;
   bdf_->annotate(e.onset_s, e.duration_s, text);
   latest_event_s_ = std::max(latest_event_s_, e.onset_s);
   if (setup_.expect_displayed) {
@@ -268,26 +269,26 @@ void Recorder::onDecision(const protocol::TrialDecision& d) {
   if (!decisions_header_) {
     std::vector<std::string> h = {"trial", "onset", "cue", "intent", "decision"};
     for (const auto& p : d.pairs) {
-      const std::string pair = p.a + "_vs_" + p.b;
-      h.insert(h.end(), {pair + "_winner", pair + "_votes_" + p.a, pair + "_votes_" + p.b});
+      const std::string a(name(p.a)), b(name(p.b)), pair = a + "_vs_" + b;
+      h.insert(h.end(), {pair + "_winner", pair + "_votes_" + a, pair + "_votes_" + b});
     }
     line(decisions_, h);
     decisions_header_ = true;
   }
-  std::vector<std::string> row = {std::to_string(d.trial), num(d.onset_s), cell(d.cue), cell(d.intent),
-                                  cell(d.decision)};
+  std::vector<std::string> row = {std::to_string(d.trial), num(d.onset_s), cell(name(d.cue)), cell(d.intent),
+                                  cell(name(d.decision))};
   for (const auto& p : d.pairs)
-    row.insert(row.end(), {cell(p.winner), std::to_string(p.sub_epochs - p.votes_b), std::to_string(p.votes_b)});
+    row.insert(row.end(), {cell(name(p.winner)), std::to_string(p.sub_epochs - p.votes_b), std::to_string(p.votes_b)});
   line(decisions_, row);
 }
 
-void Recorder::watchArm(robot::Arm& arm) {
+void Recorder::recordArmCommands(robot::Arm& arm) {
   const kinematics::ArmModel* model = &arm.model();
   arm.addCommandListener([this, model](const robot::ArmCommand& c) {
     std::lock_guard lock(mutex_);
     if (closed_) return;
-    std::vector<std::string> row = {num(c.time_s - clock_zero_s_.load()), c.what};
-    if (c.what == "move") {
+    std::vector<std::string> row = {num(c.time_s - clock_zero_s_.load()), std::string(name(c.kind))};
+    if (c.kind == ArmCommandKind::kMove) {
       const auto t2 = model->toTable2(c.urdf_q);
       for (double v : t2) row.push_back(num(v * 180.0 / M_PI, 3));
     } else {

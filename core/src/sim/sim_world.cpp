@@ -34,7 +34,7 @@ void SimWorld::watch(robot::Arm& arm) {
 
 void SimWorld::onCommand(const robot::ArmCommand& c) {
   std::lock_guard lock(mutex_);
-  if (c.what == "move") {
+  if (c.kind == ArmCommandKind::kMove) {
     last_q_ = c.urdf_q;
     have_q_ = true;
     return;
@@ -42,14 +42,14 @@ void SimWorld::onCommand(const robot::ArmCommand& c) {
   if (!have_q_) return;
   const Eigen::Vector3d e = model_.effector(last_q_);
   const Eigen::Vector2d at_table = vision::robotToTable(e.head<2>());
-  if (c.what == "gripper close" && items_.disk_present && !holding_) {
+  if (c.kind == ArmCommandKind::kGripperClose && items_.disk_present && !holding_) {
     const double reach = (at_table - items_.disk).norm();
     const double above = e.z() - (table_z_ + vision::kDiskHeightMm);
     if (reach <= 10.0 && above <= 15.0) {
       holding_ = true;
       items_.disk_present = false;  // in the gripper, off the table
     }
-  } else if (c.what == "gripper open" && holding_) {
+  } else if (c.kind == ArmCommandKind::kGripperOpen && holding_) {
     holding_ = false;
     items_.disk = at_table;
     items_.disk_present = true;

@@ -8,37 +8,31 @@ SimulatedBehaviour::SimulatedBehaviour(eeg::SimulatedParticipant& participant, p
                                        std::uint64_t seed, const control::ProcessController* process)
     : participant_(participant), engine_(engine), process_(process), rng_(seed ^ 0xB5297A4D3F84D5B5ull) {}
 
-static eeg::Intent toIntent(const std::string& c) {
-  if (c == "LHIM") return eeg::Intent::kLeftHand;
-  if (c == "RHIM") return eeg::Intent::kRightHand;
-  return eeg::Intent::kRest;
-}
-
-std::string SimulatedBehaviour::choose() {
+MiClass SimulatedBehaviour::choose() {
   if (!process_ || !process_->target()) {
-    static const char* kChoices[] = {"LHIM", "RHIM", "REST"};
+    static constexpr MiClass kChoices[] = {MiClass::kLeftHand, MiClass::kRightHand, MiClass::kRest};
     return kChoices[std::uniform_int_distribution<int>(0, 2)(rng_)];
   }
   if (rests_wanted_ > 0) {
     --rests_wanted_;
-    return "REST";
+    return MiClass::kRest;
   }
   const int axis = static_cast<int>(process_->axis());
   const double to_go = (*process_->target())[axis] - process_->effector()[axis];
-  if (std::abs(to_go) >= 5.0 && !last_refused_) return to_go > 0 ? "RHIM" : "LHIM";
+  if (std::abs(to_go) >= 5.0 && !last_refused_) return to_go > 0 ? MiClass::kRightHand : MiClass::kLeftHand;
   // This axis is done (or blocked): two RESTs in a row change it.
   last_refused_ = false;
   rests_wanted_ = 1;
-  return "REST";
+  return MiClass::kRest;
 }
 
 void SimulatedBehaviour::onEvent(const protocol::SessionEvent& e) {
-  if (e.type != "stimulus") return;
+  if (e.type != EventType::kStimulus) return;
   const double at = engine_.startClockS() + e.onset_s;
   participant_.stimulus(at);
-  const std::string c = e.value == "IMAGINE" ? choose() : e.value;
+  const MiClass c = e.cue.cued() ? *e.cue.cls : choose();
   imagined_[e.trial] = c;
-  participant_.imagine(toIntent(c), at, e.duration_s);
+  participant_.imagine(c, at, e.duration_s);
 }
 
 void SimulatedBehaviour::onAction(const protocol::ActionReport& r) {
@@ -47,9 +41,10 @@ void SimulatedBehaviour::onAction(const protocol::ActionReport& r) {
 
 void SimulatedBehaviour::askIntent(int trial) { engine_.answerIntent(trial, imagined(trial)); }
 
-std::string SimulatedBehaviour::imagined(int trial) const {
+std::optional<MiClass> SimulatedBehaviour::imagined(int trial) const {
   auto it = imagined_.find(trial);
-  return it == imagined_.end() ? std::string() : it->second;
+  if (it == imagined_.end()) return std::nullopt;
+  return it->second;
 }
 
 }  // namespace sabci::sim

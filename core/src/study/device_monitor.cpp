@@ -44,16 +44,28 @@ void DeviceMonitor::measureEeg(DeviceSnapshot& s) {
 }
 
 void DeviceMonitor::start(double clock_zero_s, std::function<void(const DeviceSnapshot&)> publish) {
-  if (settings_.period_s <= 0) return;
   zero_s_ = clock_zero_s;
   publish_ = std::move(publish);
   running_ = true;
-  next_ = clock_.scheduleIn(time::fromSeconds(settings_.period_s), [this] { poll(); });
+  if (station_.hasRobot() && settings_.arm_period_s > 0)
+    fresh_next_ = clock_.scheduleIn(time::fromSeconds(settings_.arm_period_s), [this] { keepArmFresh(); });
+  if (settings_.period_s > 0) next_ = clock_.scheduleIn(time::fromSeconds(settings_.period_s), [this] { poll(); });
 }
 
 void DeviceMonitor::stop() {
   running_ = false;
   clock_.cancel(next_);
+  clock_.cancel(fresh_next_);
+}
+
+void DeviceMonitor::keepArmFresh() {
+  if (!running_) return;
+  const time::Nanos period = time::fromSeconds(settings_.arm_period_s);
+  // A task's polls (every 20 ms) keep it fresh already; between tasks, the monitor reads. A read
+  // that fails leaves the state stale: the next move then reads (and fails safe) itself.
+  robot::Arm& arm = station_.arm();
+  if (arm.stateAge() >= period) (void)arm.refreshPositions();
+  fresh_next_ = clock_.scheduleIn(period, [this] { keepArmFresh(); });
 }
 
 Result<std::vector<robot::ServoState>> DeviceMonitor::readServos() {

@@ -68,15 +68,16 @@ class NoRobot final : public protocol::Controller {
  public:
   explicit NoRobot(time::Clock& c) : clock_(c) {}
   std::string bciName() const override { return "any"; }
-  protocol::ActionReport prepare() override { return act(0, ""); }
-  protocol::ActionReport act(int trial, const std::string& d) override {
+  void prepare(Done done) override { act(0, {}, std::move(done)); }
+  void act(int trial, Decision d, Done done) override {
     protocol::ActionReport r;
     r.trial = trial;
     r.decision = d;
     r.task = "none";
     r.start_s = r.end_s = clock_.nowSeconds();
-    return r;
+    done(std::move(r));
   }
+  void cancel() override {}
 
  private:
   time::Clock& clock_;
@@ -189,7 +190,7 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
   // The controller of the protocol's BCI.
   control::ProcessController* process = nullptr;
   if (st.hasRobot()) {
-    rec.watchArm(st.arm());
+    rec.recordArmCommands(st.arm());
     p->locator = std::make_unique<vision::TrackedLocator>(st.visionSettings());
     if (proto.bci == protocol::Bci::kProcessControl) {
       auto pc = std::make_unique<control::ProcessController>(
@@ -357,7 +358,7 @@ void Run::releaseStop() {
 
 bool Run::stopEngaged() const { return p_->station->hasRobot() && p_->station->arm().stopEngaged(); }
 
-void Run::answerIntent(int trial, std::string cls) { p_->engine->answerIntent(trial, std::move(cls)); }
+void Run::answerIntent(int trial, std::optional<MiClass> cls) { p_->engine->answerIntent(trial, cls); }
 
 void Run::reportDisplayed(std::int64_t event_id) {
   if (!running_.load()) return;

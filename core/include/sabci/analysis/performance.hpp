@@ -24,7 +24,8 @@ struct RunPerformance {
 };
 
 // The same measure recomputed from a recorded run's files (_events.tsv, _decisions.tsv): what
-// reports use, and a check on what a run reported when it ended.
+// reports use, and a check on what a run reported when it ended. A decisions row that is not
+// valid throws LoadError ("file:line: field: ...").
 RunPerformance performanceFromFiles(const protocol::Protocol& p, const std::filesystem::path& events_tsv,
                                     const std::filesystem::path& decisions_tsv);
 

@@ -9,6 +9,7 @@
 #include "sabci/kinematics/cga_ik.hpp"
 #include "sabci/protocol/session_ports.hpp"
 #include "sabci/robot/arm.hpp"
+#include "sabci/robot/arm_task.hpp"
 #include "sabci/robot/pick_place.hpp"
 #include "sabci/vision/camera.hpp"
 #include "sabci/vision/locator.hpp"
@@ -22,8 +23,9 @@ class GoalController final : public protocol::Controller {
                  robot::PickPlaceSettings settings = {});
 
   std::string bciName() const override { return "goal-selection"; }
-  protocol::ActionReport prepare() override;
-  protocol::ActionReport act(int trial, const std::string& decision) override;
+  void prepare(Done done) override;
+  void act(int trial, Decision decision, Done done) override;
+  void cancel() override { task_.cancel(); }
 
   // What the camera saw at each decision (vision log, snapshots, GUI).
   std::function<void(int trial, const vision::Frame&, const vision::LocateResult&)> on_vision;
@@ -37,6 +39,7 @@ class GoalController final : public protocol::Controller {
   time::Clock& clock_;
   kinematics::CgaIk ik_;
   robot::PickPlaceSettings settings_;
+  robot::ArmTask task_;
 };
 
 }  // namespace sabci::control

@@ -9,6 +9,7 @@
 
 #include "sabci/protocol/session_ports.hpp"
 #include "sabci/robot/arm.hpp"
+#include "sabci/robot/arm_task.hpp"
 
 namespace sabci::control {
 
@@ -22,8 +23,9 @@ class ProcessController final : public protocol::Controller {
                     std::optional<Eigen::Vector3d> target_mm, double step_mm = 10.0);
 
   std::string bciName() const override { return "process-control"; }
-  protocol::ActionReport prepare() override;
-  protocol::ActionReport act(int trial, const std::string& decision) override;
+  void prepare(Done done) override;
+  void act(int trial, Decision decision, Done done) override;
+  void cancel() override { task_.cancel(); }
 
   const Eigen::Vector3d& effector() const { return position_; }
   Axis axis() const { return axis_; }
@@ -39,6 +41,7 @@ class ProcessController final : public protocol::Controller {
   double step_;
   Axis axis_ = Axis::kY;
   int rests_ = 0;
+  robot::ArmTask task_;
 };
 
 }  // namespace sabci::control

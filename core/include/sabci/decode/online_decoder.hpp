@@ -18,16 +18,16 @@
 namespace sabci::decode {
 
 struct OnlineDecision {
-  std::string decision;  // a class name or "NONE"
+  Decision decision;  // NONE without a 2-of-3 winner
   using Pair = PairVotes;  // per pair: classes, votes for the second class, sub-epochs, winner
   std::vector<Pair> pairs;
 };
 
 class OnlineDecoder {
  public:
-  // Every field is checked (kBadInput naming the field): at most kMaxClasses classes, pairs of
+  // Every field is checked (kBadInput naming the field): classes LHIM, RHIM, REST, pairs of
   // them, kMaxFeatures features a pair, sub-epochs of at most kMaxWindow_s, designable bands.
-  static constexpr std::size_t kMaxClasses = 8, kMaxFeatures = 256;
+  static constexpr std::size_t kMaxClasses = kMiClasses.size(), kMaxFeatures = 256;
   static constexpr double kMaxWindow_s = 30.0;
   static Result<OnlineDecoder> fromModel(const nlohmann::json& model, const std::vector<std::string>& stream_channels,
                                          double fs, double mains_hz = 60.0);
@@ -48,13 +48,13 @@ class OnlineDecoder {
     std::size_t at = 0;
   };
   struct PairState {
-    std::string a, b;
+    MiClass a{}, b{};
     std::vector<FeatureState> features;
     Lda lda;
     int votes_b = 0, n = 0;
     Eigen::VectorXd x;
   };
-  std::vector<std::string> classes_;
+  std::vector<MiClass> classes_;
   std::size_t channels_ = 0;
   dsp::SosFilter chain_;
   std::vector<double> frame_;

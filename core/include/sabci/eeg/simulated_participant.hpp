@@ -15,12 +15,13 @@
 #include <random>
 #include <vector>
 
+#include "sabci/common/vocabulary.hpp"
 #include "sabci/eeg/eeg_source.hpp"
 #include "sabci/eeg/participant_profile.hpp"
 
 namespace sabci::eeg {
 
-enum class Intent { kRest, kLeftHand, kRightHand };
+using Intent = MiClass;  // what the simulated participant imagines
 
 class SimulatedParticipant final : public EegSource {
  public:

@@ -21,6 +21,7 @@
 namespace sabci::lsl {
 
 struct Config {
+  static constexpr int kMaxPortRange = 1024;  // PortRange: ports tried per resolve and per peer
   int multicast_port = 16571, base_port = 16572, port_range = 32;
   std::string scope = "site";
   std::string listen_address;  // empty: every interface (machine scope: 127.0.0.1)

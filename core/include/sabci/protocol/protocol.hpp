@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "sabci/common/vocabulary.hpp"
+
 namespace sabci::protocol {
 
 enum class Bci { kAny, kProcessControl, kGoalSelection };
@@ -19,7 +21,7 @@ struct Protocol {
   Bci bci = Bci::kAny;
   double baseline_s = 15;
   int runs_per_session = 1;
-  std::vector<std::pair<std::string, int>> classes;  // LHIM, RHIM, REST or IMAGINE, with counts
+  std::vector<std::pair<Cue, int>> classes;  // LHIM, RHIM, REST or IMAGINE, with counts
   Order order = Order::kSeededRandom;
   double cross_s = 2, beep_s = 0, stimulus_s = 4;
   double inter_stimulus_min_s = 2, inter_stimulus_max_s = 4;
@@ -40,6 +42,6 @@ constexpr int kMaxStimuli = 1000, kMaxRuns = 100;
 Protocol parseProtocol(const std::string& yaml_text, const std::string& name);
 
 // The stimuli of one run in presentation order: seeded random (same seed, same order) or as listed.
-std::vector<std::string> stimulusOrder(const Protocol& p, std::uint64_t seed);
+std::vector<Cue> stimulusOrder(const Protocol& p, std::uint64_t seed);
 
 }  // namespace sabci::protocol

@@ -32,7 +32,7 @@ namespace sabci::protocol {
 // One stimulus of a run as planned: the cue and the inter-stimulus rest after it.
 struct TrialPlan {
   int trial = 0;  // 1-based
-  std::string cue;
+  Cue cue;
   double inter_stimulus_s = 0;
 };
 // Seeded: the same protocol and seed give the same cues and rests.
@@ -74,9 +74,9 @@ class SessionEngine {
   void resume();
   void abort();
   void reportDisplayed(std::int64_t event_id, double displayed_s);
-  // The participant's stated intent for `trial` (LHIM, RHIM, REST; empty: not known), after
+  // The participant's stated intent for `trial` (empty: not known), after
   // IntentSource::askIntent. Ignored unless that trial's question is open.
-  void answerIntent(int trial, std::string cls);
+  void answerIntent(int trial, std::optional<MiClass> cls);
   // A device failed beyond its retries (the failure policy): recorded as a `device_fault` event
   // with what to do, and the session pauses at the trial boundary. Thread-safe.
   void reportFault(std::string device, std::string what);
@@ -103,18 +103,20 @@ class SessionEngine {
   const std::vector<ActionReport>& actions() const { return actions_; }
 
  private:
-  SessionEvent record(const std::string& type, const std::string& value, double duration_s, int trial,
-                      double onset_s = -1);
+  SessionEvent record(EventType type, std::string value, double duration_s, int trial, double onset_s = -1,
+                      Cue cue = {});
   void pump();
   ActionReport toSession(ActionReport r) const;  // controllers report clock times
   void schedulePump();
   void startTrial(std::size_t k);
   void stimulusEnd(std::size_t k, double onset_s);
-  void intentAnswered(int trial, std::string cls);
+  void intentAnswered(int trial, std::optional<MiClass> cls);
   void fault(const std::string& device, const std::string& what, bool resumes_itself);
   void watchEeg(bool got_samples);
   void doResume(bool by_experimenter);
+  void firstTrial();  // after the baseline and the robot's set-up
   void act(std::size_t k, TrialDecision d);
+  void actionDone(std::size_t k, ActionReport r);
   void afterTrial(std::size_t k);
   void finish(bool aborted);
   std::int64_t sampleAt(double t) const;
@@ -135,6 +137,7 @@ class SessionEngine {
   std::atomic<bool> pause_requested_{false};
   std::size_t next_trial_ = 0;  // while paused: the trial to start on resume
   bool finished_ = false, aborted_ = false;
+  bool in_task_ = false;  // the controller's task (set-up or action) is under way
   std::atomic<double> t0_{0};  // read by other threads (progress, displayed onsets)
   std::atomic<int> intent_trial_{0};
   std::atomic<std::int64_t> faults_{0};

@@ -4,7 +4,9 @@
 // decision into robot action (core/control), and whoever states the participant's intent in
 // uncued goal-selection runs (the experimenter's prompt, or the simulated participant).
 #include <cstdint>
+#include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,31 +16,32 @@
 namespace sabci::protocol {
 
 // One entry of `_events.tsv` (CLI.md: trial_type baseline, cross, beep, stimulus, decision,
-// intent, action, pause, resume, abort). Onsets are seconds on the session clock, which starts
+// intent, action, pause, resume, abort, device_fault, device_recovered). Onsets are seconds on the session clock, which starts
 // with the recording.
 struct SessionEvent {
   std::int64_t id = 0;  // unique in the run, for the displayed onset reported later
   double onset_s = 0;
   double duration_s = 0;
-  std::string type;
-  std::string value;  // LHIM, RHIM, REST, IMAGINE, NONE, task names ... or empty
+  EventType type{};
+  std::string value;  // the cue, decision, intent or task as written in the log ("LHIM", "step y+10"), or empty
   int trial = 0;      // 1-based stimulus number, 0 outside trials
+  Cue cue;            // a stimulus: what it shows (`value` is its name)
 };
 
 // The classification of one stimulus (a row of `_decisions.tsv`).
 struct TrialDecision {
   int trial = 0;
   double onset_s = 0;    // stimulus onset
-  std::string cue;       // LHIM/RHIM/REST, or IMAGINE when uncued
-  std::string intent;    // uncued goal-selection: the participant's stated class; else empty
-  std::string decision;  // LHIM/RHIM/REST or NONE
+  Cue cue;                        // a class, or IMAGINE when uncued
+  std::optional<MiClass> intent;  // uncued goal selection: the participant's stated class
+  Decision decision;
   std::vector<PairVotes> pairs;
 };
 
 // What the controller did with a decision.
 struct ActionReport {
   int trial = 0;
-  std::string decision;
+  Decision decision;
   std::string task;  // "step y+10", "hold", "axis y->z", "pick-place right", "stay home", ...
   bool moved = false;
   bool ok = true;
@@ -66,14 +69,21 @@ class SessionObserver {
   virtual void onFinished(double /*end_s*/, bool /*aborted*/) {}
 };
 
+// Turns a decision into robot action, as events on the run's clock: a task is *started* and its
+// end is told through `done` (from a clock event, or at once when nothing moves); the clock, and
+// with it the EEG, the recording and the display, runs on while the robot moves.
 class Controller {
  public:
+  using Done = std::function<void(ActionReport)>;
   virtual ~Controller() = default;
   virtual std::string bciName() const = 0;  // "process-control" | "goal-selection"
   // Before the baseline: bring the robot to its starting state.
-  virtual ActionReport prepare() = 0;
-  // Act on one decision. May take time on the clock (the robot moves).
-  virtual ActionReport act(int trial, const std::string& decision) = 0;
+  virtual void prepare(Done done) = 0;
+  // Act on one decision.
+  virtual void act(int trial, Decision decision, Done done) = 0;
+  // The run ends during a task (an abort): nothing more of it is sent (the arm ends the segment
+  // it is on and stays there) and its `done` is never called. The emergency stop is the arm's.
+  virtual void cancel() = 0;
 };
 
 class IntentSource {

@@ -6,11 +6,14 @@
 // the table).
 #include <atomic>
 #include <functional>
+#include <map>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "sabci/common/result.hpp"
+#include "sabci/common/vocabulary.hpp"
 #include "sabci/kinematics/arm_model.hpp"
 #include "sabci/kinematics/cga_ik.hpp"
 #include "sabci/rig/rig.hpp"
@@ -29,6 +32,10 @@ struct ArmSettings {
   // A wait gives up (and fails safe) after this many polls in a row without a valid reply
   // (each poll already retried by the bus); one lost reply does not end a move.
   int poll_failures = 3;
+  // A move starts from the servos' latest position read if it is at most this old (the device
+  // monitor reads them every 50 ms during a run; a wait's last poll ends each move), else from a
+  // read made for it: a decision then reaches the wire without four reads first.
+  time::Nanos state_fresh = std::chrono::milliseconds(100);
 };
 
 struct ServoState {
@@ -47,8 +54,8 @@ struct ServoState {
 
 // One command sent (for the robot log).
 struct ArmCommand {
-  double time_s;
-  std::string what;       // "move", "gripper", "torque", "stop"
+  double time_s;  // on the arm's clock (the recorder converts it to session time)
+  ArmCommandKind kind;
   kinematics::ArmAngles urdf_q{};
   std::vector<std::pair<int, int>> goal_ticks;  // (id, ticks)
 };
@@ -61,6 +68,10 @@ class Arm {
   Status connect();
   Result<std::vector<ServoState>> readState();
   Result<kinematics::ArmAngles> readJoints();  // present positions as URDF angles of J0, J2, J3
+  // Every servo's present position read now (kept for the next move: ArmSettings::state_fresh).
+  Status refreshPositions();
+  // How old the oldest servo's latest position read is (a large value before the first).
+  time::Nanos stateAge() const;
 
   Status setTorque(bool on);
   // Refused (kRefused) before any byte is sent if a joint is out of its limits, a tick value out
@@ -75,6 +86,17 @@ class Arm {
   Status home(double speed_dps = 0.0);  // the paper's home [0, 155.5, 284.3] mm
   Status gripper(bool close);
   Status waitUntilReached(time::Nanos timeout = time::Nanos::zero(), int tolerance_ticks = 0);
+  // The same wait as polls, for tasks run as clock events (robot/arm_task): begin, then one poll
+  // per poll period until it answers true (every servo within tolerance of its goal) or an error
+  // (the emergency stop, the move timeout, `poll_failures` polls in a row without a valid reply,
+  // a servo error), after which the arm has failed safe as waitUntilReached does.
+  struct Wait {
+    time::Nanos deadline{}, timeout{};
+    int tolerance = 0, failed_polls = 0;
+    std::string lagging;
+  };
+  Wait beginWait(time::Nanos timeout = time::Nanos::zero(), int tolerance_ticks = 0) const;
+  Result<bool> pollWait(Wait& w);
   // Rewrite the torque limit of servos in alarm shutdown (overload, overheating).
   Status recover();
   // Hold every servo where it is now (torque off for one that cannot be read); the count held.
@@ -114,6 +136,16 @@ class Arm {
   Status moveJointsOnce(const kinematics::ArmAngles& urdf_q, double wrist_rad, double speed_dps);
   Status gripperOnce(bool close);
   Status waitOnce(time::Nanos timeout, int tolerance);
+  Result<bool> pollOnce(Wait& w);
+  // Present positions as read, kept for the next move's start (ArmSettings::state_fresh).
+  struct Latest {
+    int ticks = 0;
+    std::uint8_t error = 0;
+    time::Nanos at{};
+  };
+  Result<ServoReply> readPosition(ServoBus& bus, int id);
+  void remember(int id, int ticks, std::uint8_t error);
+  std::optional<Latest> latest(int id) const;  // only if fresh
   Status failSafe(Status s);  // holds the arm on a bus/servo error and says so
   int holdOn(ServoBus& bus);  // holdWhereItIs on `bus` (the latch's inner bus during a stop)
   std::vector<std::pair<int, int>> goals() const;
@@ -129,6 +161,8 @@ class Arm {
   mutable std::mutex goals_mutex_;           // a stop's hold may come from another thread
   std::vector<std::pair<int, int>> goals_;  // last commanded (id, ticks)
   std::atomic<std::int64_t> faults_{0};
+  mutable std::mutex latest_mutex_;  // a stop's hold reads positions from another thread
+  std::map<int, Latest> latest_;
   std::vector<std::function<void(const ArmCommand&)>> listeners_;
 };
 

@@ -68,7 +68,7 @@ class Recorder final : public protocol::SessionObserver {
 
   // The robot log: every command the arm sends (listened to, never read from the bus), and its
   // state after every action as the run's device monitor read it.
-  void watchArm(robot::Arm& arm);
+  void recordArmCommands(robot::Arm& arm);
   void logArmState(const protocol::ActionReport& r, const Result<std::vector<robot::ServoState>>& state);
   void logVision(int trial, double time_s, const vision::Frame& frame, const vision::LocateResult& loc);
 

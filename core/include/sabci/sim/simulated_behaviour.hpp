@@ -23,15 +23,15 @@ class SimulatedBehaviour final : public protocol::SessionObserver, public protoc
   void askIntent(int trial) override;  // answered at once: what it imagined
 
   // The class it imagined for `trial` (empty if not yet).
-  std::string imagined(int trial) const;
+  std::optional<MiClass> imagined(int trial) const;
 
  private:
-  std::string choose();
+  MiClass choose();
   eeg::SimulatedParticipant& participant_;
   protocol::SessionEngine& engine_;
   const control::ProcessController* process_;
   std::mt19937_64 rng_;
-  std::map<int, std::string> imagined_;
+  std::map<int, MiClass> imagined_;
   bool last_refused_ = false;
   int rests_wanted_ = 0;  // RESTs still to imagine for an axis change
 };

@@ -40,7 +40,11 @@ struct DeviceSnapshot {
 };
 
 struct MonitorSettings {
-  double period_s = 0;  // 0: no monitor (a headless run has no one to show it to)
+  double period_s = 0;  // snapshots; 0: none (a headless run has no one to show them to)
+  // The arm's present positions, read this often between tasks whatever period_s is (a move
+  // starts from them while they are fresh, robot::ArmSettings::state_fresh: a decision reaches
+  // the wire without reading the servos first). 0: never.
+  double arm_period_s = 0.05;
   bool camera = false;  // grab and locate a frame at every poll
   HealthRules rules;
   double mains_hz = 60.0;  // for the EEG's line-noise measure
@@ -65,7 +69,8 @@ class DeviceMonitor {
   MonitorSettings settings_;
   double zero_s_ = 0;
   std::function<void(const DeviceSnapshot&)> publish_;
-  time::EventId next_ = 0;
+  time::EventId next_ = 0, fresh_next_ = 0;
+  void keepArmFresh();
   bool running_ = false;
   std::vector<double> grabs_s_;  // session seconds of recent grabs
   void measureEeg(DeviceSnapshot& s);

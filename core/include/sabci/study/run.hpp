@@ -117,7 +117,7 @@ class Run {
   void emergencyStop();
   void releaseStop();
   bool stopEngaged() const;
-  void answerIntent(int trial, std::string cls);
+  void answerIntent(int trial, std::optional<MiClass> cls);
   void reportDisplayed(std::int64_t event_id);  // the stimulus frame was shown now
   Progress progress() const;
   double sessionNow() const;  // session seconds (negative before start)

@@ -1,0 +1,24 @@
+#pragma once
+// A `paper` model of the shape the paper's online decoder runs (three pairwise LDAs, four
+// Laplacian band powers each, 2 s sub-epochs every 62.5 ms), for the benchmarks.
+#include <nlohmann/json.hpp>
+
+namespace sabci::bench {
+
+inline nlohmann::json paperModel() {
+  const char* classes[3] = {"LHIM", "REST", "RHIM"};
+  const char* chans[4] = {"C3", "C4", "P3", "Cz"};
+  nlohmann::json pairs = nlohmann::json::array();
+  for (int a = 0; a < 3; ++a)
+    for (int b = a + 1; b < 3; ++b) {
+      nlohmann::json f = nlohmann::json::array();
+      for (int k = 0; k < 4; ++k) f.push_back({{"channel", chans[k]}, {"band_hz", {9.0 + 2 * k, 13.0 + 2 * k}}});
+      pairs.push_back({{"classes", {classes[a], classes[b]}},
+                       {"features", f},
+                       {"sub_epochs", {{"length_s", 2.0}, {"step_s", 0.0625}, {"anchor", "ending"}}},
+                       {"lda", {{"w", {1.0, -1.0, 0.5, -0.5}}, {"b", 0.1}}}});
+    }
+  return {{"pipeline", "paper"}, {"classes", {"LHIM", "REST", "RHIM"}}, {"pairs", pairs}};
+}
+
+}  // namespace sabci::bench
