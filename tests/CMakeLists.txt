@@ -31,8 +31,9 @@ file(GLOB_RECURSE SABCI_CORE_TEST_SOURCES CONFIGURE_DEPENDS
 list(FILTER SABCI_CORE_TEST_SOURCES EXCLUDE REGEX "/fuzz/make_seeds\\.cpp$")
 add_executable(sabci_core_tests ${SABCI_CORE_TEST_SOURCES})
 find_library(EDFLIB_LIBRARY edf REQUIRED)  # EDFlib: an independent BDF+/EDF+ writer for round trips
+find_package(libxdf REQUIRED)  # libxdf: an independent XDF reader (libxdf-dev)
 target_link_libraries(sabci_core_tests PRIVATE sabci::core GTest::gtest_main GTest::gmock yaml-cpp
-                      nlohmann_json::nlohmann_json ${EDFLIB_LIBRARY})
+                      nlohmann_json::nlohmann_json ${EDFLIB_LIBRARY} XDF::xdf_shared)
 target_include_directories(sabci_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/src ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sabci_core_tests PRIVATE SABCI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                           SABCI_SHARED_EEG="${SABCI_SHARED_EEG_DIR}")
