@@ -43,7 +43,7 @@ gtest_discover_tests(sabci_core_tests DISCOVERY_TIMEOUT 60)
 file(GLOB SABCI_CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(sabci_cli_tests ${SABCI_CLI_TEST_SOURCES})
 target_link_libraries(sabci_cli_tests PRIVATE sabci::core GTest::gtest_main nlohmann_json::nlohmann_json ${OpenCV_LIBS}
-                      ${EDFLIB_LIBRARY})
+                      ${EDFLIB_LIBRARY} XDF::xdf_shared)
 target_include_directories(sabci_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sabci_cli_tests PRIVATE SABCI_CLI="$<TARGET_FILE:sabci-cli>"
                                                    SABCI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

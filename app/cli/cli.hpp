@@ -61,6 +61,7 @@ Command kinematicsFk();
 Command kinematicsWorkspace();
 Command robotCommands();
 Command eegCommands();
+Command xdfCommands();
 Command visionLocate();
 Command visionRenderScene();
 Command decodeR2();

@@ -212,7 +212,8 @@ int runRun(const Args& a) {
                         {"events", o.files.events.string()},
                         {"decisions", o.files.decisions.string()},
                         {"robot", o.files.robot.string()},
-                        {"vision", o.files.vision.string()}}},
+                        {"vision", o.files.vision.string()},
+                        {"xdf", o.files.xdf.string()}}},
                       {"virtual_s", o.virtual_s},
                       {"wall_s", o.wall_s}}
                      .dump(2)
@@ -243,10 +244,14 @@ int runRecover(const Args& a) {
                     {"duration_s", run.records},
                     {"repaired", run.repaired},
                     {"bytes_cut", run.bytes_cut},
-                    {"partial_rows_cut", run.partial_rows_cut}});
+                    {"partial_rows_cut", run.partial_rows_cut},
+                    {"xdf", run.xdf.string()},
+                    {"xdf_bytes_cut", run.xdf_bytes_cut},
+                    {"xdf_footers_added", run.xdf_footers_added}});
     if (!a.json())
-      std::printf("%s: %s, %lld s of EEG\n", run.eeg.filename().c_str(), run.repaired ? "repaired" : "intact",
-                  static_cast<long long>(run.records));
+      std::printf("%s: %s, %lld s of EEG%s\n", run.eeg.filename().c_str(), run.repaired ? "repaired" : "intact",
+                  static_cast<long long>(run.records),
+                  run.xdf_footers_added ? (", XDF finished (" + std::to_string(run.xdf_footers_added) + " stream footers)").c_str() : "");
   }
   if (a.json()) std::cout << json{{"runs", rows}}.dump(2) << "\n";
   return kOk;

@@ -17,6 +17,8 @@
 
 #include "cli_test_util.hpp"
 #include "sabci/eeg/recording.hpp"
+#include "sabci/eeg/xdf_file.hpp"
+#include <xdf.h>
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -316,6 +318,18 @@ TEST(Run, KillNineInARealTimeRunThenRecoverKeepsAllButTheLastSecond) {
   ASSERT_TRUE(rec.ok()) << rec.error().message;
   // at most the last second is lost
   EXPECT_GE(rec->durationS(), alive_s - 1.0) << "alive " << alive_s << " s";
+  // the XDF the kill left had no footers: recover wrote one per stream, and libxdf reads the file
+  const std::string xdf = j["runs"][0]["xdf"].get<std::string>();
+  EXPECT_EQ(xdf, dir + "/out/sourcedata/sub-01/ses-1/sub-01_ses-1_task-short_run-1.xdf");
+  EXPECT_EQ(j["runs"][0]["xdf_footers_added"].get<int>(), 5);
+  auto x = sabci::eeg::readXdf(xdf);
+  ASSERT_TRUE(x.ok()) << x.error().message;
+  EXPECT_FALSE(x->cut);
+  for (const auto& s : x->streams) EXPECT_FALSE(s.footer_xml.empty()) << s.info.name;
+  EXPECT_GE(static_cast<double>(x->streams[0].samples()) / x->streams[0].info.nominal_srate, alive_s - 1.0);
+  Xdf other;
+  ASSERT_EQ(other.load_xdf(xdf), 0);
+  EXPECT_EQ(other.streams[0].time_stamps.size(), static_cast<std::size_t>(x->streams[0].samples()));
   // every event the run wrote is a complete row, at or before the kill
   const auto rows = readTsv(events);
   ASSERT_FALSE(rows.empty());

@@ -12,6 +12,7 @@
 #include "sabci/lsl/stream_info.hpp"
 #include "sabci/robot/protocol1.hpp"
 #include "sabci/session/bdf_writer.hpp"
+#include "sabci/session/xdf_writer.hpp"
 
 namespace fs = std::filesystem;
 using namespace sabci;
@@ -113,6 +114,29 @@ int main(int argc, char** argv) {
     put("bdf_repair", "closed", slurp(bdf));
   }
   fs::remove(bdf);
+  // an XDF as sabci records a run (EEG, markers, an offset of another clock), killed and closed
+  const fs::path xdf = fs::temp_directory_path() / "sabci_seed.xdf";
+  {
+    auto w = session::XdfWriter::create(xdf, {2.0, 1.0});
+    auto eeg = (*w)->addStream({"sabci-eeg", "EEG", 2, 64, session::XdfFormat::kFloat32, {"C3", "C4"}, "microvolts", "sim"});
+    auto mk = (*w)->addStream({"sabci-markers", "Markers", 1, 0, session::XdfFormat::kString, {}, "", "m"});
+    auto ext = (*w)->addStream({"ext", "Mocap", 1, 0, session::XdfFormat::kDouble64, {}, "", "x"});
+    std::vector<double> v(2 * 16, 1.5);
+    for (int k = 0; k < 12; ++k) {
+      (void)(*w)->writeNumeric(*eeg, v, k * 0.25);
+      if (k % 4 == 0) {
+        const std::string s[] = {k ? "stimulus:LHIM" : "baseline"};
+        (void)(*w)->writeStrings(*mk, s, k * 0.25 + 0.01);
+        const double one[] = {k * 1.0}, stamp[] = {k * 0.25 + 7};
+        (void)(*w)->writeNumeric(*ext, one, 0, stamp);
+        (void)(*w)->clockOffset(*ext, k * 0.25 + 7, -7.0);
+      }
+    }
+    put("xdf", "killed", slurp(xdf));
+    (void)(*w)->close();
+    put("xdf", "closed", slurp(xdf));
+  }
+  fs::remove(xdf);
   // BCI2000: the header and the first records of the shared P300 recording
   for (const auto& e : fs::recursive_directory_iterator(SABCI_SHARED_EEG))
     if (e.path().extension() == ".dat") {

@@ -21,7 +21,7 @@ namespace fs = std::filesystem;
 TEST(FuzzRegressions, EveryHarnessIsRegistered) {
   for (const char* name : {"lsl_sample", "lsl_info", "lsl_query", "lsl_handshake", "lsl_archive", "lsl_config",
                            "dynamixel_status", "protocol_yaml", "rig_yaml", "model_json", "bci2000", "bdf_repair",
-                           "locate"})
+                           "locate", "xdf"})
     EXPECT_TRUE(sabci::fuzz::registry().count(name)) << name;
 }
 
@@ -42,5 +42,5 @@ TEST(FuzzRegressions, SeedsAndFoundCrashesRunClean) {
       }
     }
   }
-  EXPECT_GE(replayed, 13u);  // at least a seed per harness
+  EXPECT_GE(replayed, 14u);  // at least a seed per harness
 }

@@ -1,5 +1,7 @@
 #include "sabci/eeg/recording.hpp"
 
+#include "sabci/eeg/xdf_file.hpp"
+
 #include <algorithm>
 #include <biosig.h>
 
@@ -211,6 +213,12 @@ void addBci2000Events(Recording& r, std::string_view data, const Bci2000Header& 
 }  // namespace
 
 Result<Recording> loadRecording(const std::filesystem::path& file) {
+  // XDF (LabRecorder's, or sabci's own in sourcedata/): our reader, one stream as the EEG
+  if (const auto [xdf, stream] = splitXdfReference(file.string()); isXdf(xdf)) {
+    auto x = readXdf(xdf);
+    if (!x) return x.error();
+    return recordingFromXdf(*x, stream);
+  }
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) return makeError(ErrorCode::kIo, file.string() + ": no such file");
   // A BCI2000 file's header is checked by our own parser before libbiosig sees it: a bad one is

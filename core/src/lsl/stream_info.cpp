@@ -188,7 +188,11 @@ std::string toXml(const StreamInfo& i, bool with_desc) {
   return o.str();
 }
 
-Result<StreamInfo> parseXml(const std::string& xml) {
+bool xmlChild(const std::string& xml, const std::string& name, std::string& out, std::size_t from) {
+  return child(xml, name, out, from);
+}
+
+Result<StreamInfo> parseXml(const std::string& xml, HeaderSource from) {
   auto bad = [](const std::string& what) -> Error { return {ErrorCode::kProtocol, "LSL header: " + what}; };
   if (xml.size() > limits::kMaxHeaderBytes) return bad("longer than " + std::to_string(limits::kMaxHeaderBytes) + " bytes");
   StreamInfo i;
@@ -228,7 +232,7 @@ Result<StreamInfo> parseXml(const std::string& xml) {
   if (!real("version", version, 0, 100)) return bad("<version> is not a version number");
   i.version = static_cast<int>(version * 100 + 0.5);
   if (!real("created_at", i.created_at, -1e12, 1e12)) return bad("<created_at> is not a time");
-  if (!text("uid", i.uid) || i.uid.empty()) return bad("empty <uid>");
+  if ((!text("uid", i.uid) || i.uid.empty()) && from == HeaderSource::kPeer) return bad("empty <uid>");
   text("session_id", i.session_id);
   text("hostname", i.hostname);
   text("v4address", i.v4address);
@@ -246,10 +250,14 @@ Result<StreamInfo> parseXml(const std::string& xml) {
            i.channel_labels.size() < static_cast<std::size_t>(i.channel_count)) {
       const auto end = desc.find("</channel>", at);
       if (end == std::string::npos) break;
-      std::string label;
-      child(desc.substr(at, end - at), "label", label);
+      std::string label, unit;
+      const std::string channel = desc.substr(at, end - at);
+      child(channel, "label", label);
+      child(channel, "unit", unit);
       if (label.size() > limits::kMaxFieldBytes) label.resize(limits::kMaxFieldBytes);
+      if (unit.size() > limits::kMaxFieldBytes) unit.resize(limits::kMaxFieldBytes);
       i.channel_labels.push_back(label);
+      i.channel_units.push_back(unit);
       at = end;
     }
   }

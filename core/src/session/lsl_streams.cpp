@@ -1,5 +1,7 @@
 #include "sabci/session/lsl_streams.hpp"
 
+#include "sabci/session/marker_text.hpp"
+
 namespace sabci::session {
 
 using lsl::Outlet;
@@ -41,17 +43,9 @@ Result<std::unique_ptr<LslStreams>> LslStreams::open(const eeg::StreamInfo& eeg,
   return s;
 }
 
-void LslStreams::onEvent(const protocol::SessionEvent& e) {
-  const std::string type(name(e.type));
-  markers_->pushString(e.value.empty() ? type : type + ":" + e.value, base_ + e.onset_s);
-}
+void LslStreams::onEvent(const protocol::SessionEvent& e) { markers_->pushString(markerText(e), base_ + e.onset_s); }
 
-void LslStreams::onDecision(const protocol::TrialDecision& d) {
-  decisions_->pushString("trial=" + std::to_string(d.trial) + " cue=" + std::string(name(d.cue)) +
-                             " intent=" + std::string(d.intent ? name(*d.intent) : "n/a") +
-                             " decision=" + std::string(name(d.decision)),
-                         base_ + d.onset_s);
-}
+void LslStreams::onDecision(const protocol::TrialDecision& d) { decisions_->pushString(decisionText(d), base_ + d.onset_s); }
 
 void LslStreams::onEeg(const eeg::EegChunk& c) {
   if (!eeg_) return;

@@ -1,5 +1,7 @@
 #include "sabci/session/recorder.hpp"
 
+#include "sabci/session/marker_text.hpp"
+
 #include <unistd.h>
 
 #include <cmath>
@@ -124,6 +126,10 @@ Result<std::unique_ptr<Recorder>> Recorder::create(RecordingSetup setup) {
   f.robot = ses / "beh" / (stem + "_robot.tsv");
   f.vision = ses / "beh" / (stem + "_vision.tsv");
   r->camera_dir_ = ses / "camera";
+  const fs::path source = setup.root / "sourcedata" / ("sub-" + setup.participant) / ("ses-" + std::to_string(setup.session));
+  fs::create_directories(source, ec);
+  if (ec) return makeError(ErrorCode::kIo, "cannot create " + source.string() + ": " + ec.message());
+  f.xdf = source / (stem + ".xdf");
 
   // Dataset level: created once, the participant added once.
   const fs::path description = setup.root / "dataset_description.json";
@@ -164,6 +170,24 @@ Result<std::unique_ptr<Recorder>> Recorder::create(RecordingSetup setup) {
   auto bdf = BdfWriter::create(f.eeg, std::move(channels), setup.rate_hz, info);
   if (!bdf) return bdf.error();
   r->bdf_ = std::move(*bdf);
+
+  // Every stream of the run in one XDF, on the session clock (offsets 0).
+  auto xdf = XdfWriter::create(f.xdf);
+  if (!xdf) return xdf.error();
+  r->xdf_ = std::move(*xdf);
+  auto stream = [&](XdfStreamInfo i) -> std::uint32_t {
+    auto id = r->xdf_->addStream(i);
+    return id ? *id : 0;
+  };
+  XdfIds& ids = r->xdf_ids_;
+  ids.eeg = stream({"sabci-eeg", "EEG", static_cast<int>(setup.channels.size()), setup.rate_hz, XdfFormat::kFloat32,
+                    setup.channels, "microvolts", setup.device});
+  ids.markers = stream({"sabci-markers", "Markers", 1, 0, XdfFormat::kString, {}, "", "sabci-markers"});
+  ids.decisions = stream({"sabci-decisions", "Markers", 1, 0, XdfFormat::kString, {}, "", "sabci-decisions"});
+  ids.robot = stream({"sabci-robot", "Robot", 1, 0, XdfFormat::kString, {}, "", "sabci-robot"});
+  ids.vision = stream({"sabci-vision", "Vision", 1, 0, XdfFormat::kString, {}, "", "sabci-vision"});
+  if (!ids.eeg || !ids.markers || !ids.decisions || !ids.robot || !ids.vision)
+    return makeError(ErrorCode::kIo, "cannot write the stream headers of " + f.xdf.string());
 
   r->events_ = openTsv(f.events, {"onset", "duration", "trial_type", "value", "sample", "displayed_onset"});
   r->decisions_ = openTsv(f.decisions, {});
@@ -233,6 +257,7 @@ void Recorder::onEvent(const protocol::SessionEvent& e) {
   const std::string type(name(e.type));
   const std::string text = e.type == EventType::kStimulus ? e.value : e.value.empty() ? type : type + ":" + e.value;
   bdf_->annotate(e.onset_s, e.duration_s, text);
+  xdfString(xdf_ids_.markers, markerText(e), e.onset_s);
   latest_event_s_ = std::max(latest_event_s_, e.onset_s);
   if (setup_.expect_displayed) {
     held_.push_back({e, -1});
@@ -253,6 +278,13 @@ void Recorder::onEeg(const eeg::EegChunk& chunk) {
   std::lock_guard lock(mutex_);
   if (closed_) return;
   if (auto s = bdf_->write(chunk.data.data(), chunk.samples()); !s) log::error("session", s.error().message);
+  if (chunk.samples() > 0 && chunk.channels == setup_.channels.size()) {
+    // The XDF is one chunk behind, so that its EEG ends where the BDF's does (the run's end
+    // falls inside the last chunk read).
+    flushXdfEeg(-1);
+    xdf_pending_.assign(chunk.data.begin(), chunk.data.end());
+    xdf_pending_at_ = samples_;
+  }
   samples_ += static_cast<std::int64_t>(chunk.samples());
   last_time_s_ = static_cast<double>(samples_) / setup_.rate_hz;
   flushHeld(false);
@@ -280,6 +312,30 @@ void Recorder::onDecision(const protocol::TrialDecision& d) {
   for (const auto& p : d.pairs)
     row.insert(row.end(), {cell(name(p.winner)), std::to_string(p.sub_epochs - p.votes_b), std::to_string(p.votes_b)});
   line(decisions_, row);
+  xdfString(xdf_ids_.decisions, decisionText(d), d.onset_s);
+}
+
+void Recorder::flushXdfEeg(std::int64_t end_sample) {
+  const std::size_t nc = setup_.channels.size();
+  if (!xdf_ || xdf_pending_.empty() || nc == 0) return;
+  std::size_t n = xdf_pending_.size() / nc;
+  if (end_sample >= 0) n = static_cast<std::size_t>(std::clamp<std::int64_t>(end_sample - xdf_pending_at_, 0, static_cast<std::int64_t>(n)));
+  xdf_values_.assign(xdf_pending_.begin(), xdf_pending_.begin() + static_cast<std::ptrdiff_t>(n * nc));
+  xdf_pending_.clear();
+  if (n > 0) toXdf(xdf_->writeNumeric(xdf_ids_.eeg, xdf_values_, static_cast<double>(xdf_pending_at_) / setup_.rate_hz));
+}
+
+void Recorder::toXdf(const Status& s) {
+  if (s || !xdf_) return;
+  log::error("session", "XDF recording stopped (the BIDS files go on): ", s.error().message);
+  (void)xdf_->close();
+  xdf_.reset();
+}
+
+void Recorder::xdfString(std::uint32_t stream, const std::string& text, double stamp) {
+  if (!xdf_) return;
+  const std::string v[] = {text};
+  toXdf(xdf_->writeStrings(stream, v, stamp));
 }
 
 void Recorder::recordArmCommands(robot::Arm& arm) {
@@ -296,6 +352,7 @@ void Recorder::recordArmCommands(robot::Arm& arm) {
     }
     row.insert(row.end(), {cell(ticksText(c.goal_ticks)), "n/a", "n/a", "n/a", "n/a"});
     line(robot_, row);
+    xdfString(xdf_ids_.robot, row[1] + " " + row[5], c.time_s - clock_zero_s_.load());
   });
 }
 
@@ -317,6 +374,8 @@ void Recorder::logArmState(const protocol::ActionReport& r, const Result<std::ve
   if (!device_errors.empty()) error += (error.empty() ? "" : "; ") + ("servo errors " + device_errors);
   line(robot_, {num(r.end_s), "action " + r.task, "n/a", "n/a", "n/a", "n/a", cell(ticksText(present)),
                 cell(ticksText(load)), cell(ticksText(temperature)), cell(error)});
+  xdfString(xdf_ids_.robot, "action " + r.task + " present " + cell(ticksText(present)) + (error.empty() ? "" : "; " + error),
+            r.end_s);
 }
 
 void Recorder::logVision(int trial, double time_s, const vision::Frame& frame, const vision::LocateResult& loc) {
@@ -332,6 +391,10 @@ void Recorder::logVision(int trial, double time_s, const vision::Frame& frame, c
                  num(loc.reprojection_error_px, 4), loc.stale ? "true" : "false", xy(loc.disk, 0), xy(loc.disk, 1),
                  xy(loc.red, 0), xy(loc.red, 1), xy(loc.green, 0), xy(loc.green, 1), cell(loc.left_target),
                  cell(loc.right_target), cell(snapshot)});
+  xdfString(xdf_ids_.vision,
+            "trial=" + std::to_string(trial) + (loc.ok ? " ok" : " error=" + cell(loc.error)) + " disk=" + xy(loc.disk, 0) +
+                "," + xy(loc.disk, 1) + " left=" + cell(loc.left_target) + " right=" + cell(loc.right_target),
+            time_s);
 }
 
 void Recorder::syncTables() {
@@ -345,6 +408,7 @@ void Recorder::onFinished(double end_s, bool aborted) {
   flushHeld(true);
   // the run ends at end_s: a sample taken at or after it belongs to no second of the session
   if (bdf_) bdf_->keepAtMost(std::llround(end_s * setup_.rate_hz));
+  flushXdfEeg(std::llround(end_s * setup_.rate_hz));
   log::info("session", "run ", aborted ? "aborted" : "finished", " at ", end_s, " s; ", samples_, " samples");
   closeAll();
 }
@@ -355,6 +419,11 @@ void Recorder::closeAll() {
   if (bdf_) {
     if (auto s = bdf_->close(); !s) log::error("session", s.error().message);
     writeSidecar(bdf_->durationS());  // the samples recorded, not the padded last record
+  }
+  flushXdfEeg(-1);
+  if (xdf_) {
+    if (auto s = xdf_->close(); !s) log::error("session", s.error().message);
+    xdf_.reset();
   }
   if (!decisions_header_ && decisions_) line(decisions_, {"trial", "onset", "cue", "intent", "decision"});
   if (sink_ >= 0) log::removeSink(sink_);

@@ -6,7 +6,9 @@
 #include <sstream>
 
 #include "sabci/common/log.hpp"
+#include "sabci/eeg/xdf_file.hpp"
 #include "sabci/session/bdf_writer.hpp"
+#include "sabci/session/xdf_writer.hpp"
 
 namespace sabci::session {
 
@@ -33,6 +35,23 @@ int cutPartialRow(const fs::path& p) {
 std::string stemOf(const fs::path& eeg) {
   const std::string name = eeg.filename().string();
   return name.substr(0, name.size() - std::string("_eeg.bdf").size());
+}
+
+// The run's XDF: its whole chunks kept, a footer for each stream that has none.
+Status finishRunXdf(RecoveredRun& run) {
+  auto x = eeg::readXdf(run.xdf);
+  if (!x) return x.error();
+  std::vector<XdfFooter> footers;
+  for (const auto& s : x->streams)
+    if (s.footer_xml.empty())
+      footers.push_back({s.id, s.stamps.empty() ? 0 : s.stamps.front(), s.stamps.empty() ? 0 : s.stamps.back(), s.samples(),
+                         s.clock_offsets});
+  if (!x->cut && footers.empty()) return {};
+  if (Status st = finishXdf(run.xdf, x->whole_bytes, footers); !st) return st;
+  run.xdf_bytes_cut = static_cast<std::int64_t>(x->size - x->whole_bytes);
+  run.xdf_footers_added = static_cast<int>(footers.size());
+  run.repaired = true;
+  return {};
 }
 
 }  // namespace
@@ -76,10 +95,19 @@ Result<std::vector<RecoveredRun>> recoverSession(const fs::path& dir) {
       }
     }
     if (run.partial_rows_cut) run.repaired = true;
+    // root/sourcedata/sub-X/ses-Y/<stem>.xdf for root/sub-X/ses-Y/eeg/<stem>_eeg.bdf
+    const fs::path xdf = ses.parent_path().parent_path() / "sourcedata" / ses.parent_path().filename() / ses.filename() / (stem + ".xdf");
+    if (fs::exists(xdf)) {
+      run.xdf = xdf;
+      if (Status st = finishRunXdf(run); !st) return st.error();
+    }
     if (run.repaired) {
       std::ofstream logf(ses / "sabci" / (stem + "_log.txt"), std::ios::app);
       logf << "recovered by sabci-cli recover: " << run.records << " whole data records kept, " << run.bytes_cut
-           << " bytes of a partial record cut, " << run.partial_rows_cut << " partial TSV row(s) cut\n";
+           << " bytes of a partial record cut, " << run.partial_rows_cut << " partial TSV row(s) cut";
+      if (!run.xdf.empty())
+        logf << "; XDF: " << run.xdf_bytes_cut << " bytes of a cut chunk removed, " << run.xdf_footers_added << " stream footers written";
+      logf << "\n";
       log::info("session", "recovered ", bdf.filename().string(), ": ", run.records, " s of EEG");
     }
     out.push_back(run);

@@ -74,7 +74,45 @@ std::string number(double v) {
   return o.str();
 }
 
+// [NumLengthBytes][Length][Tag][content]: one chunk's bytes
+std::vector<std::uint8_t> chunkBytes(std::uint16_t tag, const std::vector<std::uint8_t>& content) {
+  std::vector<std::uint8_t> b;
+  b.reserve(content.size() + 11);
+  putVarLen(b, content.size() + 2);  // the length counts the tag
+  put(b, tag);
+  b.insert(b.end(), content.begin(), content.end());
+  return b;
+}
+
 }  // namespace
+
+std::string footerXml(const XdfFooter& f) {
+  const double span = f.last - f.first;
+  std::ostringstream x;
+  x << "<?xml version=\"1.0\"?><info><first_timestamp>" << number(f.first) << "</first_timestamp><last_timestamp>"
+    << number(f.last) << "</last_timestamp><sample_count>" << f.samples << "</sample_count><measured_srate>"
+    << number(f.samples > 1 && span > 0 ? static_cast<double>(f.samples - 1) / span : 0.0) << "</measured_srate><clock_offsets>";
+  for (const auto& [t, v] : f.offsets) x << "<offset><time>" << number(t) << "</time><value>" << number(v) << "</value></offset>";
+  x << "</clock_offsets></info>";
+  return x.str();
+}
+
+Status finishXdf(const std::filesystem::path& file, std::uint64_t keep_bytes, std::span<const XdfFooter> footers) {
+  std::error_code ec;
+  std::filesystem::resize_file(file, keep_bytes, ec);
+  if (ec) return makeError(ErrorCode::kIo, "cannot cut " + file.string() + ": " + ec.message());
+  std::FILE* f = std::fopen(file.c_str(), "ab");
+  if (!f) return makeError(ErrorCode::kIo, "cannot open " + file.string() + ": " + std::strerror(errno));
+  bool ok = true;
+  for (const auto& footer : footers) {
+    const auto b = chunkBytes(kStreamFooter, idAndText(footer.stream, footerXml(footer)));
+    ok = ok && std::fwrite(b.data(), 1, b.size(), f) == b.size();
+  }
+  ok = ok && std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
+  std::fclose(f);
+  if (!ok) return makeError(ErrorCode::kIo, "cannot write the footers of " + file.string() + ": " + std::strerror(errno));
+  return {};
+}
 
 Result<std::unique_ptr<XdfWriter>> XdfWriter::create(const std::filesystem::path& file, XdfSettings s) {
   std::unique_ptr<XdfWriter> w(new XdfWriter());
@@ -92,11 +130,7 @@ XdfWriter::~XdfWriter() { (void)close(); }
 
 Status XdfWriter::chunk(std::uint16_t tag, const std::vector<std::uint8_t>& content) {
   if (!f_ || failed_) return makeError(ErrorCode::kIo, path_.string() + ": closed or failed before");
-  std::vector<std::uint8_t> b;
-  b.reserve(content.size() + 11);
-  putVarLen(b, content.size() + 2);  // the length counts the tag
-  put(b, tag);
-  b.insert(b.end(), content.begin(), content.end());
+  const std::vector<std::uint8_t> b = chunkBytes(tag, content);
   if (std::fwrite(b.data(), 1, b.size(), f_) != b.size() || std::fflush(f_) != 0) {
     failed_ = true;
     return makeError(ErrorCode::kIo, "cannot write " + path_.string() + ": " + std::strerror(errno));
@@ -248,15 +282,8 @@ Status XdfWriter::close() {
   Status result;
   for (std::size_t i = 0; i < streams_.size() && result; ++i) {
     const Stream& s = streams_[i];
-    const double span = s.last - s.first;
-    std::ostringstream x;
-    x << "<?xml version=\"1.0\"?><info><first_timestamp>" << number(s.first) << "</first_timestamp><last_timestamp>"
-      << number(s.last) << "</last_timestamp><sample_count>" << s.samples << "</sample_count><measured_srate>"
-      << number(s.samples > 1 && span > 0 ? static_cast<double>(s.samples - 1) / span : 0.0)
-      << "</measured_srate><clock_offsets>";
-    for (const auto& [t, v] : s.offsets) x << "<offset><time>" << number(t) << "</time><value>" << number(v) << "</value></offset>";
-    x << "</clock_offsets></info>";
-    result = chunk(kStreamFooter, idAndText(static_cast<std::uint32_t>(i + 1), x.str()));
+    const XdfFooter footer{static_cast<std::uint32_t>(i + 1), s.first, s.last, s.samples, s.offsets};
+    result = chunk(kStreamFooter, idAndText(footer.stream, footerXml(footer)));
   }
   if (result && (std::fflush(f_) != 0 || ::fsync(::fileno(f_)) != 0))
     result = makeError(ErrorCode::kIo, "cannot sync " + path_.string() + ": " + std::strerror(errno));

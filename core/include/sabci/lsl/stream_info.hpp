@@ -25,13 +25,19 @@ struct StreamInfo {
   std::string v6address;
   int v6data_port = 0, v6service_port = 0;
   std::vector<std::string> channel_labels;  // <desc><channels><channel><label> (full info only)
+  std::vector<std::string> channel_units;   // <desc><channels><channel><unit>, one per label
   std::string from_address;                 // where a resolver heard it (not part of the XML)
 };
 
 // The XML as pugixml writes liblsl's header (tab-indented, <desc /> empty unless labels are given).
 std::string toXml(const StreamInfo& info, bool with_desc = false);
-// Parses a shortinfo/fullinfo message; kProtocol for anything that is not a valid header.
-Result<StreamInfo> parseXml(const std::string& xml);
+// Parses a shortinfo/fullinfo message; kProtocol for anything that is not a valid header. A
+// header read from a file (an XDF stream header) need not carry the <uid> a peer must send.
+enum class HeaderSource { kPeer, kFile };
+Result<StreamInfo> parseXml(const std::string& xml, HeaderSource from = HeaderSource::kPeer);
+// The text of the first <name> element in `xml` at or after `from` (entities resolved, bounded
+// like every header field); false if there is none. The XML subset LSL and XDF headers use.
+bool xmlChild(const std::string& xml, const std::string& name, std::string& out, std::size_t from = 0);
 // Whether the stream matches a resolver's query (empty matches everything). Unsupported
 // syntax matches nothing.
 bool matchesQuery(const StreamInfo& info, const std::string& query);

@@ -8,6 +8,8 @@
 // <root>/sub-<id>/ses-<n>/beh/<stem>_decisions.tsv, _robot.tsv, _vision.tsv
 // <root>/sub-<id>/ses-<n>/camera/<stem>_trial-<k>.png  (what the camera saw at each decision)
 // <root>/sub-<id>/ses-<n>/sabci/<stem>_protocol.yaml, _rig.yaml, _model.json, _log.txt
+// <root>/sourcedata/sub-<id>/ses-<n>/<stem>.xdf  (every stream of the run in one XDF file, as
+//   LabRecorder would have it: EEG, markers, decisions, robot, vision; BIDS' advice for XDF)
 // with <stem> = sub-<id>_ses-<n>_task-<task>_run-<k>.
 #include <atomic>
 #include <cstdio>
@@ -22,6 +24,7 @@
 #include "sabci/protocol/session_ports.hpp"
 #include "sabci/robot/arm.hpp"
 #include "sabci/session/bdf_writer.hpp"
+#include "sabci/session/xdf_writer.hpp"
 #include "sabci/vision/camera.hpp"
 #include "sabci/vision/locator.hpp"
 
@@ -50,7 +53,7 @@ int nextFreeRun(const std::filesystem::path& root, const std::string& participan
                 const std::string& task);
 
 struct RecordedFiles {
-  std::filesystem::path eeg, events, decisions, robot, vision, channels, sidecar;
+  std::filesystem::path eeg, events, decisions, robot, vision, channels, sidecar, xdf;
 };
 
 class Recorder final : public protocol::SessionObserver {
@@ -88,6 +91,17 @@ class Recorder final : public protocol::SessionObserver {
   RecordedFiles files_;
   std::filesystem::path camera_dir_;
   std::unique_ptr<BdfWriter> bdf_;
+  // The XDF copy: a failure there is logged once and ends only the XDF (the BIDS files go on).
+  std::unique_ptr<XdfWriter> xdf_;
+  struct XdfIds {
+    std::uint32_t eeg = 0, markers = 0, decisions = 0, robot = 0, vision = 0;
+  } xdf_ids_;
+  void toXdf(const Status& s);
+  void xdfString(std::uint32_t stream, const std::string& text, double stamp);
+  std::vector<double> xdf_values_;  // scratch: a chunk as doubles
+  std::vector<float> xdf_pending_;  // the last chunk of EEG, written with the next (or at the end)
+  std::int64_t xdf_pending_at_ = 0;
+  void flushXdfEeg(std::int64_t end_sample);  // -1: all of it
   std::FILE *events_ = nullptr, *decisions_ = nullptr, *robot_ = nullptr, *vision_ = nullptr, *log_ = nullptr;
   log::SinkId sink_ = -1;
   bool decisions_header_ = false;

@@ -17,6 +17,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sabci/common/result.hpp"
@@ -39,6 +40,18 @@ struct XdfSettings {
   double boundary_every_s = 10.0;     // a boundary chunk (and an fsync) this often
   double clock_offset_every_s = 5.0;  // a ClockOffset chunk per stream this often (LabRecorder's)
 };
+
+// A stream footer's facts (what close() writes, and what `recover` writes for a killed run).
+struct XdfFooter {
+  std::uint32_t stream = 0;
+  double first = 0, last = 0;
+  std::int64_t samples = 0;
+  std::vector<std::pair<double, double>> offsets;  // (collection time, offset)
+};
+std::string footerXml(const XdfFooter& f);
+// Finishes an XDF that a killed recording left: the bytes after `keep_bytes` (a chunk cut short)
+// are cut, a StreamFooter chunk per entry is appended, and the file is synced.
+Status finishXdf(const std::filesystem::path& file, std::uint64_t keep_bytes, std::span<const XdfFooter> footers);
 
 class XdfWriter {
  public:
