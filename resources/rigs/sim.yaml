@@ -1,9 +1,10 @@
 # The simulated rig: every device is sabci's own simulator, so a whole study can be rehearsed
 # on any machine. Copy this file to describe a real rig (see HACKING.md).
 name: Simulated rig
-eeg: sim                    # sim | file:PATH | lsl:STREAM_NAME
+eeg: sim                    # sim | file:PATH (EDF, BDF, GDF, .dat; X.xdf or X.xdf#STREAM) | lsl:STREAM_NAME
 robot: sim                  # sim | dynamixel:/dev/ttyUSB0@1000000
 camera: sim                 # sim | v4l2:0 | file:PATH (video, image or folder)
+# record: [lsl:type=Markers] # other LSL streams into the run's XDF, with their clock offsets (real time)
 sim_profile: default        # resources/participants/NAME.yaml, for eeg: sim
 seed: 1
 participant_screen: 0       # screen index of the stimulus window

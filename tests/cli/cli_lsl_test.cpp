@@ -17,6 +17,7 @@
 #include "cli_test_util.hpp"
 #include "support/sim_rig.hpp"
 #include "sabci/eeg/recording.hpp"
+#include "sabci/eeg/xdf_file.hpp"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -30,6 +31,7 @@ TEST(CliLsl, ARunPublishesItsStreamsAndAnotherRecordsFromThem) {
                                          "  classes: {REST: 1}\npre_stimulus: {cross_s: 0.5}\n"
                                          "stimulus_s: 1\ninter_stimulus_s: [0.5, 0.5]\nclassify: false\n";
   sabci::test::simRigWithEeg(dir + "/lsl_rig.yaml", "lsl:sabci-eeg");
+  std::ofstream(dir + "/lsl_rig.yaml", std::ios::app) << "record: [lsl:sabci-markers]  # issue 20: into the XDF\n";
   const std::string lsl_rig = dir + "/lsl_rig.yaml";
 
   const pid_t pid = fork();
@@ -83,6 +85,20 @@ TEST(CliLsl, ARunPublishesItsStreamsAndAnotherRecordsFromThem) {
   EXPECT_EQ(rec->info.labels[0], "Fp1");  // the labels travelled in the stream's header
   // the recording holds its duration's worth of samples (real time, less what arrives late)
   EXPECT_GE(rec->samples, static_cast<std::int64_t>(rj["virtual_s"].get<double>() * 1000) - 1500);
+  // the rig's `record:` stream (the first run's markers) is in the second run's XDF, on its own
+  // clock with offsets that put its stamps inside the second run
+  auto x = sabci::eeg::readXdf(rj["files"]["xdf"].get<std::string>());
+  ASSERT_TRUE(x.ok()) << x.error().message;
+  ASSERT_EQ(x->streams.size(), 6u);
+  const auto& ext = x->streams[5];
+  EXPECT_EQ(ext.info.name, "sabci-markers");
+  EXPECT_EQ(ext.info.source_id, "sabci-markers");
+  EXPECT_GE(ext.clock_offsets.size(), 1u);
+  ASSERT_GE(ext.samples(), 1);
+  for (std::size_t k = 0; k < ext.stamps.size(); ++k) {
+    EXPECT_GT(ext.synced(ext.stamps[k]), -1.0) << ext.strings[k];
+    EXPECT_LT(ext.synced(ext.stamps[k]), rj["virtual_s"].get<double>() + 1.0) << ext.strings[k];
+  }
   int status = 0;
   waitpid(pid, &status, 0);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);

@@ -42,7 +42,7 @@ std::string errorOf(const std::string& yaml) {
 
 TEST(Rig, BadEntriesNameFileLineAndField) {
   EXPECT_EQ(errorOf("name: x\nrobto: sim\n"), "bad.yaml:2: robto: unknown field (known: name, eeg, robot, camera, "
-                                              "montage, urdf, servos, participant_screen, sim_profile, seed, vision)");
+                                              "montage, urdf, servos, participant_screen, sim_profile, seed, vision, record)");
   EXPECT_EQ(errorOf("name: x\neeg: bluetooth:cap\n"),
             "bad.yaml:2: eeg: unknown device 'bluetooth:cap' (expected one of: sim, file, lsl)");
   EXPECT_EQ(errorOf("servos:\n  J0: {id: 1}\n  J2: {id: 1}\n"), "bad.yaml:3: servos.J2.id: ID 1 used twice");
@@ -51,4 +51,14 @@ TEST(Rig, BadEntriesNameFileLineAndField) {
   EXPECT_EQ(errorOf("montage: [C3, C3]\n"), "bad.yaml:1: montage[1]: channel 'C3' listed twice");
   EXPECT_EQ(errorOf("robot: [1, 2\n").rfind("bad.yaml:", 0), 0u);  // not YAML at all
   EXPECT_EQ(errorOf("urdf: nowhere.urdf\n"), "bad.yaml:1: urdf: file not found: nowhere.urdf");
+  EXPECT_EQ(errorOf("record:\n  - lsl:type=Markers\n  - file:x.xdf\n"),
+            "bad.yaml:3: record[1]: 'file:x.xdf' is not an LSL stream (lsl:NAME or lsl:type=TYPE)");
+  EXPECT_EQ(errorOf("record: lsl:x\n"), "bad.yaml:1: record: expected a list of LSL streams, e.g. [lsl:type=Markers]");
+}
+
+TEST(Rig, RecordListsOtherLslStreamsForTheXdf) {
+  const rig::Rig r = rig::parseRig("record: [lsl:type=Markers, lsl:Glove]\n", "x.yaml", paths::resourcesDir() / "rigs");
+  ASSERT_EQ(r.record.size(), 2u);
+  EXPECT_EQ(r.record[0].arg, "type=Markers");
+  EXPECT_EQ(r.record[1].arg, "Glove");
 }

@@ -59,7 +59,7 @@ Rig parseRig(const std::string& yaml_text, const std::string& name, const std::f
   const YAML::Node& root = f.root();
   f.allowOnly(root,
               {"name", "eeg", "robot", "camera", "montage", "urdf", "servos", "participant_screen", "sim_profile",
-               "seed", "vision"},
+               "seed", "vision", "record"},
               "");
   Rig r;
   r.file = name;
@@ -78,6 +78,16 @@ Rig parseRig(const std::string& yaml_text, const std::string& name, const std::f
       if (r.robot_baud <= 0) f.fail(root["robot"], "robot", "baud rate must be positive");
       r.robot.arg = r.robot.arg.substr(0, at);
     }
+  }
+  if (const YAML::Node rec = root["record"]) {
+    if (!rec.IsSequence()) f.fail(rec, "record", "expected a list of LSL streams, e.g. [lsl:type=Markers]");
+    for (std::size_t i = 0; i < rec.size(); ++i) {
+      const std::string field = "record[" + std::to_string(i) + "]";
+      const DeviceSpec d = parseDeviceSpec(f.as<std::string>(rec[i], field));
+      if (d.kind != "lsl" || d.arg.empty()) f.fail(rec[i], field, "'" + d.text + "' is not an LSL stream (lsl:NAME or lsl:type=TYPE)");
+      r.record.push_back(d);
+    }
+    if (r.record.size() > 16) f.fail(rec, "record", "at most 16 streams");
   }
   if (r.eeg.kind == "file") r.eeg.arg = paths::resolve(r.eeg.arg, base_dir).string();
   if (r.camera.kind == "file") r.camera.arg = paths::resolve(r.camera.arg, base_dir).string();

@@ -285,6 +285,7 @@ void Recorder::onEeg(const eeg::EegChunk& chunk) {
     xdf_pending_.assign(chunk.data.begin(), chunk.data.end());
     xdf_pending_at_ = samples_;
   }
+  if (lsl_ && lsl_started_ && xdf_) toXdf(lsl_->pump(*xdf_, lsl::lslClock()));
   samples_ += static_cast<std::int64_t>(chunk.samples());
   last_time_s_ = static_cast<double>(samples_) / setup_.rate_hz;
   flushHeld(false);
@@ -313,6 +314,20 @@ void Recorder::onDecision(const protocol::TrialDecision& d) {
     row.insert(row.end(), {cell(name(p.winner)), std::to_string(p.sub_epochs - p.votes_b), std::to_string(p.votes_b)});
   line(decisions_, row);
   xdfString(xdf_ids_.decisions, decisionText(d), d.onset_s);
+}
+
+void Recorder::onStarted(double clock_zero_s) {
+  clock_zero_s_ = clock_zero_s;
+  std::lock_guard lock(mutex_);
+  if (lsl_ && xdf_) {
+    lsl_started_ = true;
+    toXdf(lsl_->begin(*xdf_, lsl::lslClock()));
+  }
+}
+
+void Recorder::recordLsl(std::unique_ptr<LslRecording> streams) {
+  std::lock_guard lock(mutex_);
+  lsl_ = std::move(streams);
 }
 
 void Recorder::flushXdfEeg(std::int64_t end_sample) {
@@ -421,6 +436,10 @@ void Recorder::closeAll() {
     writeSidecar(bdf_->durationS());  // the samples recorded, not the padded last record
   }
   flushXdfEeg(-1);
+  if (lsl_) {
+    if (lsl_started_ && xdf_) toXdf(lsl_->pump(*xdf_, lsl::lslClock()));
+    lsl_->close();
+  }
   if (xdf_) {
     if (auto s = xdf_->close(); !s) log::error("session", s.error().message);
     xdf_.reset();

@@ -177,10 +177,22 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
   rs.rig_file = c.rig_file;
   rs.model_file = c.model_file;
   rs.expect_displayed = c.expect_displayed;
+  // The rig's other LSL streams (record:), found before anything is written: one missing refuses the run.
+  std::unique_ptr<session::LslRecording> extra;
+  if (!p->rig.record.empty()) {
+    if (c.speed != Speed::kRealTime || c.rate != 1.0)
+      return makeError(ErrorCode::kBadInput, "rig " + p->rig.name + " records other LSL streams: they run in real time (--speed 1)");
+    std::vector<std::string> specs;
+    for (const auto& d : p->rig.record) specs.push_back(d.arg);
+    auto opened = session::LslRecording::open(specs);
+    if (!opened) return opened.error();
+    extra = std::move(*opened);
+  }
   auto recorder = session::Recorder::create(rs);
   if (!recorder) return recorder.error();
   p->recorder = std::move(*recorder);
   session::Recorder& rec = *p->recorder;
+  if (extra) rec.recordLsl(std::move(extra));
 
   p->engine = std::make_unique<protocol::SessionEngine>(p->run_proto, protocol::planRun(proto, seed), clock, st.eeg());
   protocol::SessionEngine& engine = *p->engine;

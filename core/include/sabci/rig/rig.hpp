@@ -38,6 +38,9 @@ struct Rig {
   DeviceSpec robot{"sim", "", "sim"};
   DeviceSpec camera{"sim", "", "sim"};
   int robot_baud = 1000000;          // from "dynamixel:DEV@BAUD"
+  // Other LSL streams recorded into the run's XDF with their clock offsets (`record:` list of
+  // "lsl:NAME" / "lsl:type=Markers"): another device, an external marker source.
+  std::vector<DeviceSpec> record;
   std::vector<std::string> montage;  // channel labels in recording order
   std::filesystem::path urdf;        // resolved path of the arm's URDF
   std::vector<Servo> servos;

@@ -24,6 +24,7 @@
 #include "sabci/protocol/session_ports.hpp"
 #include "sabci/robot/arm.hpp"
 #include "sabci/session/bdf_writer.hpp"
+#include "sabci/session/lsl_recording.hpp"
 #include "sabci/session/xdf_writer.hpp"
 #include "sabci/vision/camera.hpp"
 #include "sabci/vision/locator.hpp"
@@ -62,7 +63,9 @@ class Recorder final : public protocol::SessionObserver {
   static Result<std::unique_ptr<Recorder>> create(RecordingSetup setup);
   ~Recorder() override;
 
-  void onStarted(double clock_zero_s) override { clock_zero_s_ = clock_zero_s; }
+  void onStarted(double clock_zero_s) override;
+  // The rig's other LSL streams, into the XDF from the session's start (before start() only).
+  void recordLsl(std::unique_ptr<LslRecording> streams);
   void onEvent(const protocol::SessionEvent& e) override;
   void onDisplayed(std::int64_t id, double displayed_s) override;
   void onEeg(const eeg::EegChunk& chunk) override;
@@ -102,6 +105,8 @@ class Recorder final : public protocol::SessionObserver {
   std::vector<float> xdf_pending_;  // the last chunk of EEG, written with the next (or at the end)
   std::int64_t xdf_pending_at_ = 0;
   void flushXdfEeg(std::int64_t end_sample);  // -1: all of it
+  std::unique_ptr<LslRecording> lsl_;
+  bool lsl_started_ = false;
   std::FILE *events_ = nullptr, *decisions_ = nullptr, *robot_ = nullptr, *vision_ = nullptr, *log_ = nullptr;
   log::SinkId sink_ = -1;
   bool decisions_header_ = false;
