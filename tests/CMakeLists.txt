@@ -45,9 +45,13 @@ add_executable(sabci_cli_tests ${SABCI_CLI_TEST_SOURCES})
 target_link_libraries(sabci_cli_tests PRIVATE sabci::core GTest::gtest_main nlohmann_json::nlohmann_json ${OpenCV_LIBS}
                       ${EDFLIB_LIBRARY} XDF::xdf_shared)
 target_include_directories(sabci_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# npm's bids-validator 1.15, installed by scripts/setup-deps into .tools/ (issue 20)
+find_program(SABCI_BIDS_VALIDATOR bids-validator PATHS ${PROJECT_SOURCE_DIR}/.tools/bids-validator/node_modules/.bin
+             NO_DEFAULT_PATH)
 target_compile_definitions(sabci_cli_tests PRIVATE SABCI_CLI="$<TARGET_FILE:sabci-cli>"
                                                    SABCI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                                   SABCI_SHARED_EEG="${SABCI_SHARED_EEG_DIR}")
+                                                   SABCI_SHARED_EEG="${SABCI_SHARED_EEG_DIR}"
+                                                   SABCI_BIDS_VALIDATOR="${SABCI_BIDS_VALIDATOR}")
 add_dependencies(sabci_cli_tests sabci-cli)
 gtest_discover_tests(sabci_cli_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-WholeStudy.*:FatigueStudy.*")
 # Each simulated study is recorded once (SetUpTestSuite) and checked by several tests: one process each.

@@ -1,5 +1,10 @@
 #include "cli.hpp"
 
+#include <CLI/CLI.hpp>
+#include <charconv>
+#include <cmath>
+#include <memory>
+
 #include <cctype>
 #include <cstdio>
 #include <iostream>
@@ -47,96 +52,154 @@ std::vector<double> parseList(const std::string& text, const std::string& what, 
 }
 
 namespace {
-bool isNegativeNumber(const std::string& s) {
-  return s.size() > 1 && s[0] == '-' && (std::isdigit(static_cast<unsigned char>(s[1])) || s[1] == '.');
+
+// CLI11's help, with sabci's usage line ("usage: sabci-cli ik X Y Z [--urdf F] [--json]").
+class Formatter final : public CLI::Formatter {
+ public:
+  explicit Formatter(std::shared_ptr<std::map<const CLI::App*, std::string>> usage) : usage_(std::move(usage)) {}
+  std::string make_usage(const CLI::App* app, std::string name) const override {
+    std::string path = name;
+    for (const CLI::App* p = app->get_parent(); p; p = p->get_parent()) path = p->get_name() + " " + path;
+    const auto it = usage_->find(app);
+    std::string u = "\nusage: " + path;
+    if (!app->get_subcommands([](const CLI::App*) { return true; }).empty()) u += " COMMAND ...";
+    if (it != usage_->end() && !it->second.empty()) u += " " + it->second;
+    return u + "\n";
+  }
+  std::string make_footer(const CLI::App* app) const override {
+    if (app->get_subcommands([](const CLI::App*) { return true; }).empty()) return "";
+    std::string path = app->get_name();
+    for (const CLI::App* p = app->get_parent(); p; p = p->get_parent()) path = p->get_name() + " " + path;
+    return "\n'" + path + " COMMAND --help' explains a command.\n";
+  }
+
+ private:
+  std::shared_ptr<std::map<const CLI::App*, std::string>> usage_;
+};
+
+// An integer >= 0 (a count, a seed, a run number).
+const CLI::Validator kCountCheck(
+    [](std::string& v) -> std::string {
+      unsigned long long n = 0;
+      const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+      return ec == std::errc() && end == v.data() + v.size() ? "" : "'" + v + "' is not an integer >= 0";
+    },
+    "");  // no description: the help shows the value's own name
+// A finite real number.
+const CLI::Validator kNumberCheck(
+    [](std::string& v) -> std::string {
+      double x = 0;
+      const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), x);
+      return ec == std::errc() && end == v.data() + v.size() && std::isfinite(x) ? "" : "'" + v + "' is not a number";
+    },
+    "");
+
+// What one command of the tree collects while CLI11 parses.
+struct Parsed {
+  const Command* command = nullptr;
+  CLI::App* app = nullptr;
+  std::string path;
+  std::map<std::string, std::string> values;   // valued options
+  std::map<std::string, CLI::Option*> options;  // every option, to ask whether it was given
+  std::vector<std::string> positional;
+};
+
+struct Tree {
+  CLI::App app;
+  std::vector<std::unique_ptr<Parsed>> all;  // the root last
+  std::shared_ptr<std::map<const CLI::App*, std::string>> usage = std::make_shared<std::map<const CLI::App*, std::string>>();
+  std::shared_ptr<Formatter> formatter = std::make_shared<Formatter>(usage);
+  Tree(const Command& c, const std::string& path);
+  void build(const Command& c, CLI::App& app, const std::string& path);
+};
+
+Tree::Tree(const Command& c, const std::string& path) : app(c.summary, path) { build(c, app, path); }
+
+void Tree::build(const Command& c, CLI::App& app, const std::string& path) {
+  auto p = std::make_unique<Parsed>();
+  p->command = &c;
+  p->app = &app;
+  p->path = path;
+  (*usage)[&app] = c.usage;
+  app.formatter(formatter);
+  app.set_help_flag("--help,-h", "show this help and exit");
+  for (const auto& o : c.options) {
+    CLI::Option* opt = nullptr;
+    if (o.value_name.empty()) {
+      opt = app.add_flag("--" + o.name, o.help);
+    } else {
+      opt = app.add_option("--" + o.name, p->values[o.name], o.help)->type_name(o.value_name);
+      opt->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
+      if (o.check == Check::kNumber) opt->check(kNumberCheck);
+      if (o.check == Check::kCount) opt->check(kCountCheck);
+    }
+    p->options[o.name] = opt;
+  }
+  if (c.subcommands.empty()) {
+    // positionals are named by the usage line; hidden from CLI11's option list
+    if (c.maxPositional != 0) app.add_option("args", p->positional, "")->expected(0, -1)->group("");
+  } else {
+    for (const auto& sub : c.subcommands)
+      build(sub, *app.add_subcommand(sub.name, sub.summary), path + " " + sub.name);
+  }
+  all.push_back(std::move(p));
 }
+
 }  // namespace
 
-std::string Command::help(const std::string& path) const {
-  std::ostringstream os;
-  os << path << " - " << summary << "\n\nusage: " << path;
-  if (!subcommands.empty()) os << " COMMAND ...";
-  if (!usage.empty()) os << " " << usage;
-  os << "\n";
-  if (!subcommands.empty()) {
-    os << "\ncommands:\n";
-    for (const auto& c : subcommands) {
-      char line[256];
-      std::snprintf(line, sizeof line, "  %-12s %s\n", c.name.c_str(), c.summary.c_str());
-      os << line;
-    }
-    os << "\n'" << path << " COMMAND --help' explains a command.\n";
-  }
-  os << "\noptions:\n";
-  auto all = options;
-  all.push_back({"help", "", "show this help and exit"});
-  for (const auto& o : all) {
-    std::string left = "--" + o.name + (o.value_name.empty() ? "" : " " + o.value_name);
-    char line[512];
-    std::snprintf(line, sizeof line, "  %-24s %s\n", left.c_str(), o.help.c_str());
-    os << line;
-  }
-  return os.str();
-}
+std::string Command::help(const std::string& path) const { return Tree(*this, path).app.help(); }
 
 int Command::dispatch(const std::vector<std::string>& argv, const std::string& path) const {
+  Tree tree(*this, path);
+  CLI::App& app = tree.app;
+  const auto& all = tree.all;
+  const auto& top = all.back()->options;  // the root's --version
+  CLI::Option* version = top.count("version") ? top.at("version") : nullptr;
+  // the command that was chosen: the deepest app CLI11 parsed
+  auto chosen = [&]() -> Parsed* {
+    Parsed* deepest = all.back().get();  // this command (built last)
+    for (bool deeper = true; deeper;) {
+      deeper = false;
+      for (const auto& p : all)
+        if (p->app->get_parent() == deepest->app && p->app->parsed()) deepest = p.get(), deeper = true;
+    }
+    return deepest;
+  };
   try {
-    if (!subcommands.empty()) {
-      if (argv.size() < 2 || argv[1] == "--help" || argv[1] == "-h" || argv[1] == "help") {
-        const bool asked = argv.size() >= 2;
-        (asked ? std::cout : std::cerr) << help(path);
-        return asked ? kOk : kUsage;
-      }
-      if (argv[1] == "--version" && path == "sabci-cli") {
-        std::cout << "sabci-cli " << paths::version() << "\ndata: " << paths::dataDir().string() << "\n";
-        return kOk;
-      }
-      for (const auto& c : subcommands)
-        if (c.name == argv[1])
-          return c.dispatch(std::vector<std::string>(argv.begin() + 1, argv.end()), path + " " + c.name);
-      throw UsageError("unknown command '" + argv[1] + "' (see '" + path + " --help')");
-    }
+    std::vector<std::string> rest(argv.rbegin(), argv.rend() - 1);  // CLI11 takes them reversed
+    app.parse(rest);
+  } catch (const CLI::CallForHelp&) {
+    std::cout << chosen()->app->help();
+    return kOk;
+  } catch (const CLI::ParseError& e) {
+    Parsed* at = chosen();
+    std::cerr << at->path << ": " << e.what() << " (see '" << at->path << " --help')\n";
+    return kUsage;
+  }
+  if (version && version->count() > 0) {
+    std::cout << "sabci-cli " << paths::version() << "\ndata: " << paths::dataDir().string() << "\n";
+    return kOk;
+  }
+  Parsed* at = chosen();
+  const Command& c = *at->command;
+  if (!c.subcommands.empty() || !c.run) {  // a group without its command
+    std::cerr << at->app->help();
+    return kUsage;
+  }
+  try {
     Args args;
-    for (std::size_t i = 1; i < argv.size(); ++i) {
-      const std::string& a = argv[i];
-      if (a == "--help" || a == "-h") {
-        std::cout << help(path);
-        return kOk;
-      }
-      if (a.rfind("--", 0) == 0) {
-        std::string opt_name = a.substr(2), value;
-        const auto eq = opt_name.find('=');
-        bool inline_value = eq != std::string::npos;
-        if (inline_value) {
-          value = opt_name.substr(eq + 1);
-          opt_name = opt_name.substr(0, eq);
-        }
-        const Option* opt = nullptr;
-        for (const auto& o : options)
-          if (o.name == opt_name) opt = &o;
-        if (!opt) throw UsageError("unknown option --" + opt_name + " (see '" + path + " --help')");
-        if (!opt->value_name.empty() && !inline_value) {
-          if (i + 1 >= argv.size()) throw UsageError("--" + opt_name + " needs a value " + opt->value_name);
-          value = argv[++i];
-        } else if (opt->value_name.empty() && inline_value) {
-          throw UsageError("--" + opt_name + " takes no value");
-        }
-        args.values_[opt_name] = value;
-      } else if (a.size() > 1 && a[0] == '-' && !isNegativeNumber(a)) {
-        throw UsageError("unknown option " + a + " (see '" + path + " --help')");
-      } else {
-        args.positional_.push_back(a);
-      }
-    }
+    for (const auto& [name, opt] : at->options)
+      if (opt->count() > 0) args.values_[name] = at->values.count(name) ? at->values.at(name) : "";
+    args.positional_ = at->positional;
     const int n = static_cast<int>(args.positional_.size());
-    if (n < minPositional || (maxPositional >= 0 && n > maxPositional))
-      throw UsageError("wrong number of arguments\nusage: " + path + " " + usage);
-    return run(args);
+    if (n < c.minPositional || (c.maxPositional >= 0 && n > c.maxPositional))
+      throw UsageError("wrong number of arguments\nusage: " + at->path + " " + c.usage);
+    return c.run(args);
   } catch (const UsageError& e) {
-    std::cerr << path << ": " << e.what() << "\n";
+    std::cerr << at->path << ": " << e.what() << "\n";
     return kUsage;
   } catch (const LoadError& e) {
-    std::cerr << path << ": " << e.what() << "\n";
+    std::cerr << at->path << ": " << e.what() << "\n";
     return kUsage;
   }
 }

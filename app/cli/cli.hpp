@@ -16,10 +16,14 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// What an option's value must be; CLI11 checks it while parsing (a usage error, exit 2).
+enum class Check { kText, kNumber, kCount };  // kCount: an integer >= 0
+
 struct Option {
   std::string name;        // without "--"
   std::string value_name;  // empty: a flag
   std::string help;
+  Check check = Check::kText;
 };
 
 class Args {

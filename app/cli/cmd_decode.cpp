@@ -179,9 +179,9 @@ Command decodeTrain() {
   c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann (default paper)"},
                {"events", "MAP", "event label -> class"},
                {"window", "T0,T1", "seconds after the cue (default 0.5,3.5)"},
-               {"cv", "K", "folds (default 5)"},
-               {"repeats", "N", "repeats of the k-fold split (default 10)"},
-               {"seed", "S", "seed of the splits (default 0)"},
+               {"cv", "K", "folds (default 5)", Check::kCount},
+               {"repeats", "N", "repeats of the k-fold split (default 10)", Check::kCount},
+               {"seed", "S", "seed of the splits (default 0)", Check::kCount},
                {"paper-sub-epochs", "", "the paper's 64 sub-epochs ending every 62.5 ms in the epoch"},
                {"out", "model.json", "write the model trained on all trials"},
                {"json", "", "JSON output"}};

@@ -178,8 +178,8 @@ Command kinematicsWorkspace() {
   c.name = "workspace";
   c.summary = "which part of the 400 x 400 mm table square the arm reaches (IK on a grid)";
   c.usage = "[--z MM] [--step MM] [--svg OUT.svg] [--json]";
-  c.options = {{"z", "MM", "height of the square (default -49, the table)"},
-               {"step", "MM", "grid step (default 5)"},
+  c.options = {{"z", "MM", "height of the square (default -49, the table)", Check::kNumber},
+               {"step", "MM", "grid step (default 5)", Check::kNumber},
                {"svg", "OUT.svg", "write a top-view figure"},
                {"urdf", "F", "arm model (default: the rig's URDF)"},
                {"rig", "R.yaml", "rig file (default: resources/rigs/sim.yaml)"},

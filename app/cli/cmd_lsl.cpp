@@ -88,14 +88,14 @@ Command lslCommands() {
   list.name = "list";
   list.summary = "LSL streams on the network (scope and ports from lsl_api.cfg)";
   list.usage = "[--timeout S] [--json]";
-  list.options = {{"timeout", "S", "how long to listen for answers (default 1)"}, {"json", "", "JSON output"}};
+  list.options = {{"timeout", "S", "how long to listen for answers (default 1)", Check::kNumber}, {"json", "", "JSON output"}};
   list.run = runList;
   Command pull;
   pull.name = "pull";
   pull.summary = "connect to a stream and pull its samples for a while";
   pull.usage = "NAME --seconds S [--json]   (NAME, or type=EEG,source_id=...)";
-  pull.options = {{"seconds", "S", "how long to pull (default 5)"},
-                  {"timeout", "S", "how long to look for the stream (default 3)"},
+  pull.options = {{"seconds", "S", "how long to pull (default 5)", Check::kNumber},
+                  {"timeout", "S", "how long to look for the stream (default 3)", Check::kNumber},
                   {"json", "", "JSON output"}};
   pull.minPositional = pull.maxPositional = 1;
   pull.run = runPull;

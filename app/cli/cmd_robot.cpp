@@ -50,8 +50,8 @@ std::unique_ptr<ServoBus> openBus(const Args& a, const rig::Rig& r, time::Clock&
 
 const std::vector<Option> kBusOptions = {
     {"port", "DEV", "serial device of the servo bus, or 'sim' (default: the rig's robot)"},
-    {"baud", "B", "baud rate (default 1000000)"},
-    {"timeout", "MS", "reply timeout per attempt (default 20 ms; 2 retries)"},
+    {"baud", "B", "baud rate (default 1000000)", Check::kCount},
+    {"timeout", "MS", "reply timeout per attempt (default 20 ms; 2 retries)", Check::kNumber},
     {"rig", "R.yaml", "rig file: servo IDs and directions (default: resources/rigs/sim.yaml)"},
     {"urdf", "F", "arm model (default: the rig's URDF)"},
     {"json", "", "JSON output"}};
@@ -231,18 +231,18 @@ Command robotCommands() {
   c.summary = "the AX-18A arm on a Dynamixel Protocol 1.0 bus (real, or simulated)";
   c.subcommands = {
       leaf("scan", "find the servos on the bus", "--port DEV [--baud 1000000] [--json]",
-           {{"max-id", "N", "highest ID to ping (default 20)"}}, runScan),
+           {{"max-id", "N", "highest ID to ping (default 20)", Check::kCount}}, runScan),
       leaf("move", "move the effector to X Y Z mm (CGA IK, then one SYNC_WRITE)",
            "X Y Z --port DEV [--speed S] [--json]",
-           {{"speed", "DEG_S", "speed of the joint that moves furthest (default 60 °/s)"},
+           {{"speed", "DEG_S", "speed of the joint that moves furthest (default 60 °/s)", Check::kNumber},
             {"no-wait", "", "return once the goal is sent"}},
            runMove, 3, 3),
       leaf("home", "move to the paper's home [0, 155.5, 284.3] mm", "--port DEV",
-           {{"speed", "DEG_S", "joint speed (default 60 °/s)"}}, runHome),
+           {{"speed", "DEG_S", "joint speed (default 60 °/s)", Check::kNumber}}, runHome),
       leaf("pick-place", "pick the disk at --from and place it at --to (checked whole first)",
            "--from X,Y --to X,Y --port DEV",
            {{"from", "X,Y", "disk position, mm"}, {"to", "X,Y", "target position, mm"},
-            {"speed", "DEG_S", "joint speed (default 60 °/s)"}},
+            {"speed", "DEG_S", "joint speed (default 60 °/s)", Check::kNumber}},
            runPickPlace),
       leaf("sim-bus", "serve simulated AX-18A servos on a pseudo-terminal (first stdout line: its path)", "--pty",
            {{"pty", "", "serve on a new pseudo-terminal"}, {"fault", "ID:KIND", "inject silent|checksum|overload|overheat"}},

@@ -120,8 +120,8 @@ Command visionRenderScene() {
                {"red", "U,V", "red target centre (default 100,120)"},
                {"green", "U,V", "green target centre (default 300,120)"},
                {"camera", "PRESET", "overhead | paper | tilt45 | side (default paper)"},
-               {"light", "GAIN", "lighting gain, 1 = nominal"},
-               {"seed", "N", "sensor noise seed"},
+               {"light", "GAIN", "lighting gain, 1 = nominal", Check::kNumber},
+               {"seed", "N", "sensor noise seed", Check::kCount},
                {"out", "F.png", "output image"}};
   c.run = runRender;
   return c;

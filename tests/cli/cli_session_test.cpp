@@ -12,6 +12,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -73,12 +74,14 @@ class WholeStudy : public ::testing::Test {
   static void SetUpTestSuite() {
     fs::remove_all(kRoot);
     for (int i = 0; i < 5; ++i) training_.push_back(runProtocol("training"));
+    // the model is a derivative of the training runs: BIDS' place for it is derivatives/
+    fs::create_directories(kRoot + "/derivatives");
     const CliRun t = runCli("train " + kRoot + "/sub-01/ses-1 --pipeline paper --cv 5 --repeats 1 --out " + kRoot +
-                            "/model.json --json");
+                            "/derivatives/model.json --json");
     ASSERT_EQ(t.status, 0) << t.err;
     train_ = json::parse(t.out);
     for (const char* p : {"goal-cued", "goal-uncued", "process-cued", "process-uncued"})
-      runs_[p] = runProtocol(p, "--model " + kRoot + "/model.json");
+      runs_[p] = runProtocol(p, "--model " + kRoot + "/derivatives/model.json");
   }
   static void TearDownTestSuite() { fs::remove_all(kRoot); }
   static std::vector<json> training_;
@@ -228,11 +231,13 @@ TEST_F(WholeStudy, GoalSelectionLogsVisionRobotAndSnapshots) {
   int acting = 0;
   for (const auto& r : decisions) acting += r.at("decision") == "LHIM" || r.at("decision") == "RHIM";
   EXPECT_EQ(static_cast<int>(vision.size()), acting);  // the camera is read at each pick-and-place decision
-  const fs::path ses = fs::path(j["files"]["eeg"].get<std::string>()).parent_path().parent_path();
+  // sabci's own logs, snapshots and copies live in sourcedata/, beside the run's XDF
+  const fs::path source = fs::path(j["files"]["vision"].get<std::string>()).parent_path();
+  EXPECT_EQ(source, fs::path(kRoot) / "sourcedata" / "sub-01" / "ses-1");
   for (const auto& v : vision) {
     EXPECT_EQ(v.at("ok"), "true");
     EXPECT_LT(d(v, "reprojection_error_px"), 2.0);
-    EXPECT_TRUE(fs::exists(ses / v.at("snapshot"))) << v.at("snapshot");
+    EXPECT_TRUE(fs::exists(source / v.at("snapshot"))) << v.at("snapshot");
   }
   const auto robot = readTsv(j["files"]["robot"].get<std::string>());
   int moves = 0, grips = 0;
@@ -243,9 +248,55 @@ TEST_F(WholeStudy, GoalSelectionLogsVisionRobotAndSnapshots) {
   EXPECT_EQ(grips, acting);
   EXPECT_GT(moves, 10 * acting);  // straight segments sampled every 10 mm
   for (const char* copy : {"_protocol.yaml", "_rig.yaml", "_model.json", "_log.txt"})
-    EXPECT_TRUE(fs::exists(ses / "sabci" / ("sub-01_ses-1_task-goalcued_run-1" + std::string(copy)))) << copy;
+    EXPECT_TRUE(fs::exists(source / ("sub-01_ses-1_task-goalcued_run-1" + std::string(copy)))) << copy;
   EXPECT_TRUE(fs::exists(kRoot + "/dataset_description.json"));
   EXPECT_EQ(readTsv(kRoot + "/participants.tsv").size(), 1u);
+}
+
+// Issue 20: the study's dataset, every protocol in it, passes the BIDS validator (npm
+// bids-validator 1.15, installed by scripts/setup-deps) with no error.
+TEST_F(WholeStudy, TheDatasetPassesTheBidsValidatorWithNoError) {
+  const std::string validator = SABCI_BIDS_VALIDATOR;
+  ASSERT_TRUE(fs::exists(validator)) << "no bids-validator at '" << validator << "': scripts/setup-deps installs it";
+  const CliRun r = runShell("cd /tmp && " + validator + " " + kRoot + " --json");
+  json j;
+  ASSERT_NO_THROW(j = json::parse(r.out)) << r.out.substr(0, 2000) << r.err;
+  std::string errors;
+  for (const auto& e : j["issues"]["errors"]) {
+    errors += e["key"].get<std::string>() + ":";
+    for (const auto& f : e["files"]) errors += " " + f["file"].value("relativePath", "?");
+    errors += "\n";
+  }
+  EXPECT_EQ(j["issues"]["errors"].size(), 0u) << errors;
+  std::set<std::string> warnings;
+  for (const auto& w : j["issues"]["warnings"]) warnings.insert(w["key"].get<std::string>());
+  // the one warning left is the lab's to fix: dataset_description.json's Authors
+  EXPECT_EQ(warnings, std::set<std::string>{"TOO_FEW_AUTHORS"});
+  EXPECT_EQ(j["summary"]["tasks"].size(), 5u);
+  EXPECT_EQ(r.status, 0);
+}
+
+// Issue 20: each run's XDF, read by libxdf, holds every stream with the BIDS files' counts.
+TEST_F(WholeStudy, EveryRunsXdfHoldsItsBidsFilesStreamByStream) {
+  std::vector<json> all = training_;
+  for (const auto& [name, j] : runs_) all.push_back(j);
+  for (const json& j : all) {
+    const std::string xdf = j["files"]["xdf"].get<std::string>();
+    SCOPED_TRACE(xdf);
+    Xdf x;
+    ASSERT_EQ(x.load_xdf(xdf), 0);
+    ASSERT_EQ(x.streams.size(), 5u);
+    auto rec = sabci::eeg::loadRecording(j["files"]["eeg"].get<std::string>());
+    ASSERT_TRUE(rec.ok()) << rec.error().message;
+    std::map<std::string, std::size_t> markers;
+    for (const auto& [event, s] : x.eventMap) ++markers[x.streams[static_cast<std::size_t>(s)].info.name];
+    EXPECT_EQ(x.streams[0].info.name, "sabci-eeg");
+    EXPECT_EQ(static_cast<std::int64_t>(x.streams[0].time_stamps.size()), rec->samples);
+    EXPECT_EQ(markers["sabci-markers"], readTsv(j["files"]["events"].get<std::string>()).size());
+    EXPECT_EQ(markers["sabci-decisions"], readTsv(j["files"]["decisions"].get<std::string>()).size());
+    EXPECT_EQ(markers["sabci-robot"], readTsv(j["files"]["robot"].get<std::string>()).size());
+    EXPECT_EQ(markers["sabci-vision"], readTsv(j["files"]["vision"].get<std::string>()).size());
+  }
 }
 
 TEST(Run, BadProtocolsAreRefusedWithFileLineFieldAndNothingStarts) {

@@ -15,10 +15,11 @@ struct CliRun {
   std::string err;  // stderr
 };
 
-inline CliRun runCli(const std::string& args, const std::string& stdin_text = "") {
+// Any shell command (another project's tool, e.g. the BIDS validator), output captured.
+inline CliRun runShell(const std::string& command, const std::string& stdin_text = "") {
   static std::atomic<int> counter{0};  // tests call it from several threads
   const std::string base = "/tmp/sabci_cli_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++);
-  std::string cmd = std::string(SABCI_CLI) + " " + args + " >" + base + ".out 2>" + base + ".err";
+  std::string cmd = "(" + command + ") >" + base + ".out 2>" + base + ".err";
   if (!stdin_text.empty()) {
     FILE* in = std::fopen((base + ".in").c_str(), "w");
     std::fputs(stdin_text.c_str(), in);
@@ -46,6 +47,10 @@ inline CliRun runCli(const std::string& args, const std::string& stdin_text = ""
   std::remove((base + ".err").c_str());
   std::remove((base + ".in").c_str());
   return r;
+}
+
+inline CliRun runCli(const std::string& args, const std::string& stdin_text = "") {
+  return runShell(std::string(SABCI_CLI) + " " + args, stdin_text);
 }
 
 // A fresh scratch folder holding an lsl_api.cfg for machine-local discovery on a port range of

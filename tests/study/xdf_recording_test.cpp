@@ -85,3 +85,37 @@ TEST(XdfRecording, AGoalSelectionRunsXdfHasEveryStreamMatchingItsBidsFiles) {
   EXPECT_GT(rows(f.robot).size(), 10u) << "a goal-selection run moves the arm";
   fs::remove_all(root);
 }
+
+TEST(XdfRecording, ARunsXdfRehearsesAnotherRunThroughTheRigsFilePlayback) {
+  const fs::path root = test::scratch("xdf_rehearse");
+  study::RunConfig first;
+  first.protocol_file = paths::protocolsDir() / "training.yaml";
+  first.rig_file = paths::defaultRig();
+  first.root = root / "recorded";
+  auto a = study::Run::open(first);
+  ASSERT_TRUE(a.ok()) << a.error().message;
+  auto recorded = (*a)->start();
+  ASSERT_TRUE(recorded.ok()) << recorded.error().message;
+
+  // a rig that plays the XDF's EEG stream back in real time, with a short protocol of its own
+  const fs::path proto = root / "short.yaml";
+  std::ofstream(proto) << "name: short\nbci: any\nbaseline_s: 2\nstimuli:\n  total: 2\n  classes: {LHIM: 1, RHIM: 1}\n"
+                          "pre_stimulus: {cross_s: 0.5}\nstimulus_s: 1\ninter_stimulus_s: [0.5, 0.5]\nclassify: false\n";
+  study::RunConfig c;
+  c.protocol_file = proto;
+  c.rig_file = test::simRigWithEeg(root / "xdf_rig.yaml", "file:" + recorded->files.xdf.string() + "#sabci-eeg");
+  c.root = root / "rehearsal";
+  c.speed = study::Speed::kRealTime;
+  auto b = study::Run::open(c);
+  ASSERT_TRUE(b.ok()) << b.error().message;
+  auto out = (*b)->start();
+  ASSERT_TRUE(out.ok()) << out.error().message;
+  auto played = eeg::loadRecording(out->files.eeg);
+  auto source = eeg::loadRecording(recorded->files.eeg);
+  ASSERT_TRUE(played.ok() && source.ok());
+  EXPECT_EQ(played->info.labels, source->info.labels);
+  ASSERT_GT(played->samples, 4000);
+  for (std::int64_t i = 0; i < 4000; i += 499)
+    for (std::size_t ch : {0u, 4u, 18u}) EXPECT_NEAR(played->at(i, ch), source->at(i, ch), 1.0 / 16) << i << " " << ch;
+  fs::remove_all(root);
+}

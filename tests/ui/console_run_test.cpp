@@ -91,7 +91,7 @@ TEST(ConsoleRun, WholeGoalCuedRunDrivenFromTheWindow) {
   const auto protocol = protocol::loadProtocol(paths::protocolsDir() / "goal-cued.yaml");
   const auto perf =
       analysis::performanceFromFiles(protocol, ses / "eeg" / "sub-01_ses-1_task-goalcued_run-1_events.tsv",
-                                     ses / "beh" / "sub-01_ses-1_task-goalcued_run-1_decisions.tsv");
+                                     ses / "beh" / "sub-01_ses-1_task-goalcued_run-1_beh.tsv");
   EXPECT_EQ(perf.stimuli, 15);
   EXPECT_EQ(hits, perf.hits);
   EXPECT_TRUE(w.results()->runText().contains(QString("%1 of 15 stimuli").arg(perf.hits)))
@@ -183,7 +183,8 @@ TEST(ConsoleRun, EmergencyStopHaltsTheSimulatedArmMidMove) {
   }
   EXPECT_TRUE(abort_row);
   EXPECT_TRUE(displayed) << "no stimulus onset was stamped by the participant window";
-  const auto robot_log = analysis::readTsv(ses / "beh" / "sub-01_ses-1_task-goalcued_run-1_robot.tsv");
+  const auto robot_log = analysis::readTsv(fs::path(root.path().toStdString()) / "sourcedata" / "sub-01" / "ses-1" /
+                                           "sub-01_ses-1_task-goalcued_run-1_robot.tsv");
   bool stop_logged = false;
   for (const auto& r : robot_log)
     for (const auto& [k, v] : r) stop_logged |= v == "emergency stop";
@@ -281,7 +282,7 @@ TEST(ConsoleRun, IntentPromptAnswersAnUncuedRunWithARecordedParticipant) {
   EXPECT_EQ(w.decisions()->cell(0, 2), "RHIM");
   EXPECT_EQ(w.decisions()->cell(1, 2), "LHIM");
   const auto rows = analysis::readTsv(fs::path(root.filePath("data").toStdString()) / "sub-01" / "ses-1" / "beh" /
-                                      "sub-01_ses-1_task-ask_run-1_decisions.tsv");
+                                      "sub-01_ses-1_task-ask_run-1_beh.tsv");
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0].at("intent"), "RHIM");
   EXPECT_EQ(rows[1].at("intent"), "LHIM");

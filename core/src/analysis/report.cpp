@@ -13,6 +13,7 @@
 #include "sabci/analysis/svg_plot.hpp"
 #include "sabci/common/load_error.hpp"
 #include "sabci/protocol/protocol.hpp"
+#include "sabci/session/bids_files.hpp"
 
 namespace sabci::analysis {
 
@@ -26,6 +27,7 @@ struct Run {
   int session = 1, run = 1;
   protocol::Protocol protocol;
   RunPerformance performance;
+  session::RunLayout layout;
 };
 
 std::string html(const std::string& s) {
@@ -74,7 +76,8 @@ Result<ReportSummary> writeReport(const fs::path& root, const fs::path& out) {
     r.session = std::stoi(m[2]);
     r.task = m[3];
     r.run = std::stoi(m[4]);
-    const fs::path proto = r.ses_dir / "sabci" / (r.stem + "_protocol.yaml");
+    r.layout = session::runLayoutOfEeg(e.path());
+    const fs::path proto = r.layout.protocol_copy;
     if (!fs::exists(proto)) continue;  // not a sabci run
     try {
       r.protocol = protocol::loadProtocol(proto);
@@ -83,8 +86,7 @@ Result<ReportSummary> writeReport(const fs::path& root, const fs::path& out) {
     }
     r.kind = r.protocol.bci == protocol::Bci::kAny ? "training" : r.protocol.cued() ? "cued" : "uncued";
     try {
-      r.performance = performanceFromFiles(r.protocol, e.path().parent_path() / (r.stem + "_events.tsv"),
-                                           r.ses_dir / "beh" / (r.stem + "_decisions.tsv"));
+      r.performance = performanceFromFiles(r.protocol, r.layout.events, r.layout.decisions);
     } catch (const LoadError& err) {
       return makeError(ErrorCode::kBadInput, err.what());
     }
@@ -140,7 +142,7 @@ Result<ReportSummary> writeReport(const fs::path& root, const fs::path& out) {
     for (int s : sessions) {
       for (const auto& r : runs) {
         if (r.subject != subject || r.session != s) continue;
-        const fs::path model = r.ses_dir / "sabci" / (r.stem + "_model.json");
+        const fs::path& model = r.layout.model_copy;
         if (!fs::exists(model)) continue;
         nlohmann::json m;
         try {

@@ -1,5 +1,6 @@
 #include "sabci/session/recorder.hpp"
 
+#include "sabci/session/bids_files.hpp"
 #include "sabci/session/marker_text.hpp"
 
 #include <unistd.h>
@@ -111,48 +112,32 @@ Result<std::unique_ptr<Recorder>> Recorder::create(RecordingSetup setup) {
   if (setup.session < 1 || setup.run < 1) return makeError(ErrorCode::kBadInput, "session and run start at 1");
   std::unique_ptr<Recorder> r(new Recorder());
   r->setup_ = setup;
-  const fs::path ses = sessionDir(setup.root, setup.participant, setup.session);
-  const std::string stem = runStem(setup);
-  std::error_code ec;
-  for (const char* d : {"eeg", "beh", "camera", "sabci"}) fs::create_directories(ses / d, ec);
-  if (ec) return makeError(ErrorCode::kIo, "cannot create " + ses.string() + ": " + ec.message());
+  const RunLayout l = runLayout(setup.root, setup.participant, setup.session, runStem(setup));
+  const std::string& stem = l.stem;
+  const fs::path& ses = l.ses;
   RecordedFiles& f = r->files_;
-  f.eeg = ses / "eeg" / (stem + "_eeg.bdf");
+  f.eeg = l.eeg;
   if (fs::exists(f.eeg)) return makeError(ErrorCode::kBadInput, f.eeg.string() + " exists: choose another --run");
-  f.sidecar = ses / "eeg" / (stem + "_eeg.json");
-  f.channels = ses / "eeg" / (stem + "_channels.tsv");
-  f.events = ses / "eeg" / (stem + "_events.tsv");
-  f.decisions = ses / "beh" / (stem + "_decisions.tsv");
-  f.robot = ses / "beh" / (stem + "_robot.tsv");
-  f.vision = ses / "beh" / (stem + "_vision.tsv");
-  r->camera_dir_ = ses / "camera";
-  const fs::path source = setup.root / "sourcedata" / ("sub-" + setup.participant) / ("ses-" + std::to_string(setup.session));
-  fs::create_directories(source, ec);
-  if (ec) return makeError(ErrorCode::kIo, "cannot create " + source.string() + ": " + ec.message());
-  f.xdf = source / (stem + ".xdf");
-
-  // Dataset level: created once, the participant added once.
-  const fs::path description = setup.root / "dataset_description.json";
-  if (!fs::exists(description))
-    writeJson(description, {{"Name", "sabci recordings"},
-                            {"BIDSVersion", "1.8.0"},
-                            {"DatasetType", "raw"},
-                            {"GeneratedBy", {{{"Name", "sabci"}, {"Version", paths::version()}}}}});
-  const fs::path participants = setup.root / "participants.tsv";
-  {
-    bool listed = false;
-    std::ifstream in(participants);
-    std::string row;
-    while (std::getline(in, row))
-      if (row.substr(0, row.find('\t')) == "sub-" + setup.participant) listed = true;
-    in.close();
-    const bool fresh = !fs::exists(participants);
-    std::ofstream out(participants, std::ios::app);
-    if (fresh) out << "participant_id\n";
-    if (!listed) out << "sub-" << setup.participant << "\n";
+  std::error_code ec;
+  for (const fs::path& d : {l.eeg_dir, l.beh_dir, l.source, l.camera}) {
+    fs::create_directories(d, ec);
+    if (ec) return makeError(ErrorCode::kIo, "cannot create " + d.string() + ": " + ec.message());
   }
+  f.sidecar = l.sidecar;
+  f.channels = l.channels;
+  f.events = l.events;
+  f.decisions = l.decisions;
+  f.robot = l.robot;
+  f.vision = l.vision;
+  f.xdf = l.xdf;
+  r->layout_ = l;
+  r->camera_dir_ = l.camera;
 
-  // Channels and the sidecar first, so a crashed run still describes itself.
+  // Dataset and session level (BIDS), then the run's channels and sidecars first, so a crashed
+  // run still describes itself.
+  writeDatasetFiles(setup.root, setup.participant);
+  writeElectrodes(l, setup.channels);
+  writeEventsSidecar(l);
   {
     std::ofstream ch(f.channels);
     ch << "name\ttype\tunits\tstatus\n";
@@ -165,6 +150,11 @@ Result<std::unique_ptr<Recorder>> Recorder::create(RecordingSetup setup) {
   BdfHeaderInfo info;
   const std::time_t now = std::time(nullptr);
   localtime_r(&now, &info.start);
+  {
+    char acq[32];
+    std::strftime(acq, sizeof acq, "%Y-%m-%dT%H:%M:%S", &info.start);
+    addScan(l, acq);
+  }
   info.patient = "sub-" + setup.participant + " X X X";
   info.recording_tail = "X X sabci_" + setup.task;
   auto bdf = BdfWriter::create(f.eeg, std::move(channels), setup.rate_hz, info);
@@ -198,10 +188,10 @@ Result<std::unique_ptr<Recorder>> Recorder::create(RecordingSetup setup) {
                         "red_x_mm", "red_y_mm", "green_x_mm", "green_y_mm", "left_target", "right_target", "snapshot"});
   if (!r->events_ || !r->decisions_ || !r->robot_ || !r->vision_)
     return makeError(ErrorCode::kIo, "cannot create the files of " + stem + " in " + ses.string());
-  copyIfGiven(setup.protocol_file, ses / "sabci" / (stem + "_protocol.yaml"));
-  copyIfGiven(setup.rig_file, ses / "sabci" / (stem + "_rig.yaml"));
-  copyIfGiven(setup.model_file, ses / "sabci" / (stem + "_model.json"));
-  r->log_ = std::fopen((ses / "sabci" / (stem + "_log.txt")).c_str(), "w");
+  copyIfGiven(setup.protocol_file, l.protocol_copy);
+  copyIfGiven(setup.rig_file, l.rig_copy);
+  copyIfGiven(setup.model_file, l.model_copy);
+  r->log_ = std::fopen(l.log.c_str(), "w");
   std::FILE* lf = r->log_;
   if (lf)
     r->sink_ = log::addSink([lf](const log::Record& rec) {
@@ -223,9 +213,19 @@ void Recorder::writeSidecar(double duration_s) {
                       {"EEGReference", "n/a"},
                       {"SoftwareFilters", "n/a"},
                       {"EEGChannelCount", setup_.channels.size()},
+                      {"EOGChannelCount", 0},
+                      {"ECGChannelCount", 0},
+                      {"EMGChannelCount", 0},
+                      {"MiscChannelCount", 0},
+                      {"TriggerChannelCount", 0},
                       {"RecordingType", "continuous"},
+                      {"EEGPlacementScheme", "10-20 (the rig's montage: " + std::to_string(setup_.channels.size()) +
+                                                 " sites, see _electrodes.tsv)"},
+                      {"Manufacturer", setup_.manufacturer},
                       {"ManufacturersModelName", setup_.device},
-                      {"SoftwareVersions", "sabci " + paths::version()}};
+                      {"HardwareFilters", "n/a"},
+                      {"SoftwareVersions", "sabci " + paths::version()},
+                      {"CapManufacturer", "n/a"}};
   if (duration_s >= 0) j["RecordingDuration"] = duration_s;
   writeJson(files_.sidecar, j);
 }
@@ -306,6 +306,7 @@ void Recorder::onDecision(const protocol::TrialDecision& d) {
       h.insert(h.end(), {pair + "_winner", pair + "_votes_" + a, pair + "_votes_" + b});
     }
     line(decisions_, h);
+    writeDecisionsSidecar(layout_, h);
     decisions_header_ = true;
   }
   std::vector<std::string> row = {std::to_string(d.trial), num(d.onset_s), cell(name(d.cue)), cell(d.intent),
@@ -444,7 +445,12 @@ void Recorder::closeAll() {
     if (auto s = xdf_->close(); !s) log::error("session", s.error().message);
     xdf_.reset();
   }
-  if (!decisions_header_ && decisions_) line(decisions_, {"trial", "onset", "cue", "intent", "decision"});
+  if (!decisions_header_ && decisions_) {
+    const std::vector<std::string> h = {"trial", "onset", "cue", "intent", "decision"};
+    line(decisions_, h);
+    writeDecisionsSidecar(layout_, h);
+    decisions_header_ = true;
+  }
   if (sink_ >= 0) log::removeSink(sink_);
   sink_ = -1;
   syncTables();

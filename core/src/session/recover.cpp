@@ -8,6 +8,7 @@
 #include "sabci/common/log.hpp"
 #include "sabci/eeg/xdf_file.hpp"
 #include "sabci/session/bdf_writer.hpp"
+#include "sabci/session/bids_files.hpp"
 #include "sabci/session/xdf_writer.hpp"
 
 namespace sabci::session {
@@ -30,11 +31,6 @@ int cutPartialRow(const fs::path& p) {
   const auto last = text.find_last_of('\n');
   fs::resize_file(p, last == std::string::npos ? 0 : last + 1);
   return 1;
-}
-
-std::string stemOf(const fs::path& eeg) {
-  const std::string name = eeg.filename().string();
-  return name.substr(0, name.size() - std::string("_eeg.bdf").size());
 }
 
 // The run's XDF: its whole chunks kept, a footer for each stream that has none.
@@ -72,13 +68,10 @@ Result<std::vector<RecoveredRun>> recoverSession(const fs::path& dir) {
     run.records = r->records;
     run.bytes_cut = r->bytes_cut;
     run.repaired = r->changed;
-    const std::string stem = stemOf(bdf);
-    const fs::path eeg_dir = bdf.parent_path(), ses = eeg_dir.parent_path();
-    for (const fs::path& tsv :
-         {eeg_dir / (stem + "_events.tsv"), eeg_dir / (stem + "_channels.tsv"), ses / "beh" / (stem + "_decisions.tsv"),
-          ses / "beh" / (stem + "_robot.tsv"), ses / "beh" / (stem + "_vision.tsv")})
+    const RunLayout l = runLayoutOfEeg(bdf);
+    for (const fs::path& tsv : {l.events, l.channels, l.decisions, l.robot, l.vision, l.scans})
       run.partial_rows_cut += cutPartialRow(tsv);
-    const fs::path sidecar = eeg_dir / (stem + "_eeg.json");
+    const fs::path& sidecar = l.sidecar;
     if (fs::exists(sidecar)) {
       nlohmann::json j;
       try {
@@ -95,14 +88,12 @@ Result<std::vector<RecoveredRun>> recoverSession(const fs::path& dir) {
       }
     }
     if (run.partial_rows_cut) run.repaired = true;
-    // root/sourcedata/sub-X/ses-Y/<stem>.xdf for root/sub-X/ses-Y/eeg/<stem>_eeg.bdf
-    const fs::path xdf = ses.parent_path().parent_path() / "sourcedata" / ses.parent_path().filename() / ses.filename() / (stem + ".xdf");
-    if (fs::exists(xdf)) {
-      run.xdf = xdf;
+    if (fs::exists(l.xdf)) {
+      run.xdf = l.xdf;
       if (Status st = finishRunXdf(run); !st) return st.error();
     }
     if (run.repaired) {
-      std::ofstream logf(ses / "sabci" / (stem + "_log.txt"), std::ios::app);
+      std::ofstream logf(l.log, std::ios::app);
       logf << "recovered by sabci-cli recover: " << run.records << " whole data records kept, " << run.bytes_cut
            << " bytes of a partial record cut, " << run.partial_rows_cut << " partial TSV row(s) cut";
       if (!run.xdf.empty())

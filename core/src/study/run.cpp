@@ -173,6 +173,7 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
   rs.channels = info.labels;
   rs.rate_hz = info.sampling_rate_hz;
   rs.device = st.eegDescription();
+  if (st.simulatedParticipant()) rs.manufacturer = "sabci (simulated participant)";
   rs.protocol_file = c.protocol_file;
   rs.rig_file = c.rig_file;
   rs.model_file = c.model_file;

@@ -3,14 +3,8 @@
 // written as things happen and flushed at least every second, so that a crash loses at most
 // the last second of EEG and no event.
 //
-// <root>/dataset_description.json, participants.tsv
-// <root>/sub-<id>/ses-<n>/eeg/<stem>_eeg.bdf, _eeg.json, _channels.tsv, _events.tsv
-// <root>/sub-<id>/ses-<n>/beh/<stem>_decisions.tsv, _robot.tsv, _vision.tsv
-// <root>/sub-<id>/ses-<n>/camera/<stem>_trial-<k>.png  (what the camera saw at each decision)
-// <root>/sub-<id>/ses-<n>/sabci/<stem>_protocol.yaml, _rig.yaml, _model.json, _log.txt
-// <root>/sourcedata/sub-<id>/ses-<n>/<stem>.xdf  (every stream of the run in one XDF file, as
-//   LabRecorder would have it: EEG, markers, decisions, robot, vision; BIDS' advice for XDF)
-// with <stem> = sub-<id>_ses-<n>_task-<task>_run-<k>.
+// Where each file goes, and the BIDS metadata written beside them: session/bids_files.hpp
+// (BIDS-EEG in sub-*/, the XDF of every stream and sabci's own logs in sourcedata/).
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
@@ -24,6 +18,7 @@
 #include "sabci/protocol/session_ports.hpp"
 #include "sabci/robot/arm.hpp"
 #include "sabci/session/bdf_writer.hpp"
+#include "sabci/session/bids_files.hpp"
 #include "sabci/session/lsl_recording.hpp"
 #include "sabci/session/xdf_writer.hpp"
 #include "sabci/vision/camera.hpp"
@@ -41,6 +36,7 @@ struct RecordingSetup {
   double rate_hz = 1000;
   double power_line_hz = 60;
   std::string device;  // "simulated participant (profile default)", "LSL stream ...", ...
+  std::string manufacturer = "n/a";  // of the amplifier ("sabci" for the simulated participant)
   std::filesystem::path protocol_file, rig_file, model_file;  // copied into sabci/
   bool expect_displayed = false;                              // a stimulus window reports displayed onsets
 };
@@ -92,6 +88,7 @@ class Recorder final : public protocol::SessionObserver {
 
   RecordingSetup setup_;
   RecordedFiles files_;
+  RunLayout layout_;
   std::filesystem::path camera_dir_;
   std::unique_ptr<BdfWriter> bdf_;
   // The XDF copy: a failure there is logged once and ends only the XDF (the BIDS files go on).
