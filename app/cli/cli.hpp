@@ -70,6 +70,7 @@ Command visionLocate();
 Command visionRenderScene();
 Command decodeR2();
 Command decodeTrain();
+Command decodeReplay();
 Command sessionRun();
 Command sessionRecover();
 Command analysisP300();

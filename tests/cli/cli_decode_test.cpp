@@ -1,6 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "cli/cli_test_util.hpp"
@@ -50,4 +53,53 @@ TEST(CliDecode, PaperFeaturesAndR2Csv) {
   std::remove(csv.c_str());
   EXPECT_EQ(runCli("train " + kGraz + " --pipeline nonsense").status, 2);
   EXPECT_EQ(runCli("train " + kGraz + " --events 1=A").status, 2);  // no trials of two classes
+}
+
+// Issue 18 (item 3): `decode` replays a recorded run through the online decoder, the code the
+// run itself ran: its decisions and every pair's votes come out again, from the XDF (the very
+// samples the decoder saw) and from the BDF+ (those samples to 1/32 µV).
+TEST(CliDecode, ARecordedRunsDecisionsComeOutAgainFromItsRecording) {
+  const std::string dir = "/tmp/sabci_cli_replay_" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  const std::string model = std::string(SABCI_SOURCE_DIR) + "/resources/models/sim-default.json";
+  const CliRun run = runCli("run --protocol goal-uncued --participant 01 --model " + model + " --out " + dir + " --json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const json files = json::parse(run.out)["files"];
+  std::ifstream in(files["decisions"].get<std::string>());
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::stringstream s(line);
+    for (std::string c; std::getline(s, c, '\t');) header.push_back(c);
+  }
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream s(line);
+    std::map<std::string, std::string> r;
+    std::size_t k = 0;
+    for (std::string c; std::getline(s, c, '\t'); ++k) r[header.at(k)] = c;
+    rows.push_back(r);
+  }
+  ASSERT_GE(rows.size(), 10u);
+  for (const char* source : {"xdf", "eeg"}) {
+    SCOPED_TRACE(source);
+    const CliRun d = runCli("decode " + files[source].get<std::string>() + " --model " + model + " --json");
+    ASSERT_EQ(d.status, 0) << d.err;
+    const json epochs = json::parse(d.out)["epochs"];
+    ASSERT_EQ(epochs.size(), rows.size());
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      EXPECT_EQ(epochs[i]["cue"], rows[i]["cue"]) << i;
+      EXPECT_EQ(epochs[i]["decision"], rows[i]["decision"]) << i;
+      EXPECT_NEAR(epochs[i]["onset"].get<double>(), std::stod(rows[i]["onset"]), 1e-3) << "the stimulus onset";
+      for (const auto& p : epochs[i]["pairs"]) {
+        const std::string a = p["classes"][0], b = p["classes"][1], pair = a + "_vs_" + b;
+        EXPECT_EQ(p["winner"], rows[i][pair + "_winner"]) << i << " " << pair;
+        EXPECT_EQ(std::to_string(p["votes"][a].get<int>()), rows[i][pair + "_votes_" + a]) << i << " " << pair;
+        EXPECT_EQ(std::to_string(p["votes"][b].get<int>()), rows[i][pair + "_votes_" + b]) << i << " " << pair;
+      }
+    }
+  }
+  EXPECT_EQ(runCli("decode " + files["eeg"].get<std::string>()).status, 2) << "no --model";
+  std::filesystem::remove_all(dir);
 }

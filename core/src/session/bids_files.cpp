@@ -183,7 +183,7 @@ void writeDecisionsSidecar(const RunLayout& l, const std::vector<std::string>& c
   json j = json::object();
   const std::map<std::string, std::string> fixed = {
       {"trial", "the stimulus's number in the run (1 = the first)"},
-      {"onset", "when the classified epoch ended (the decision), on the session clock, in s"},
+      {"onset", "the stimulus's onset (the start of the classified epoch), on the session clock"},
       {"cue", "what the stimulus asked for: LHIM, RHIM, REST or IMAGINE (free choice)"},
       {"intent", "what the participant said they intended (uncued runs); n/a otherwise"},
       {"decision", "the class chosen by the vote of the three pairwise classifiers (paper eq. 7)"}};

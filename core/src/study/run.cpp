@@ -11,6 +11,7 @@
 #include "sabci/control/process_controller.hpp"
 #include "sabci/decode/online_decoder.hpp"
 #include "sabci/kinematics/cga_ik.hpp"
+#include "sabci/decode/replay.hpp"
 #include "sabci/session/lsl_streams.hpp"
 #include "sabci/robot/pick_place.hpp"
 #include "sabci/sim/sim_experimenter.hpp"
@@ -32,21 +33,7 @@ const char* bciName(protocol::Bci b) {
 
 namespace {
 
-nlohmann::json loadModel(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw LoadError(file.string(), 0, "model", "cannot open the file");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    const auto upto = std::min<std::size_t>(e.byte, text.size());
-    const int line =
-        1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n'));
-    throw LoadError(file.string(), line, "model", "not valid JSON");
-  } catch (const nlohmann::json::exception& e) {  // e.g. a number beyond double (1e520)
-    throw LoadError(file.string(), 0, "model", std::string("not readable JSON: ") + e.what());
-  }
-}
+nlohmann::json loadModel(const std::filesystem::path& file) { return decode::loadModelJson(file); }
 
 // Per run its own stimulus order and EEG noise, reproducible from (seed, participant, session,
 // run): a repeated session of the same participant is a new recording, not a copy.
