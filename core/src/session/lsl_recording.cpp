@@ -42,6 +42,12 @@ Result<std::unique_ptr<LslRecording>> LslRecording::open(const std::vector<std::
     auto in = lsl::Inlet::open(s.info, config);
     if (!in) return makeError(in.error().code, "record: LSL stream " + spec + ": " + in.error().message);
     s.inlet = std::move(*in);
+    // the first clock offset, measured now (before the session starts, when waiting costs nothing)
+    if (auto c = s.inlet->timeCorrection(1.0); c) {
+      s.first_correction = *c;
+    } else {
+      log::warn("session", "record: no time correction for ", spec, " (", c.error().message, "): offset 0 until one");
+    }
     r->streams_.push_back(std::move(s));
   }
   return r;
@@ -62,9 +68,8 @@ Status LslRecording::begin(XdfWriter& xdf, double lsl_zero) {
     if (!id) return id.error();
     s.xdf_id = *id;
     // the first offset before any sample: the writer then never stamps this stream with offset 0
-    auto c = s.inlet->timeCorrection(1.0);
-    if (!c) log::warn("session", "record: no time correction yet for ", s.spec, " (", c.error().message, "): offset 0 until one");
-    if (Status st = xdf.clockOffset(s.xdf_id, lsl_zero - (c ? *c : 0.0), (c ? *c : 0.0) - lsl_zero); !st) return st;
+    const double c = s.first_correction;
+    if (Status st = xdf.clockOffset(s.xdf_id, lsl_zero - c, c - lsl_zero); !st) return st;
     s.last_offset_at = lsl_zero;
   }
   return {};

@@ -41,6 +41,7 @@ class LslRecording {
     std::unique_ptr<lsl::Inlet> inlet;
     std::uint32_t xdf_id = 0;
     double last_offset_at = -1e300, last_stamp = 0;
+    double first_correction = 0;  // measured at open()
   };
   LslRecording() = default;
   Status offset(XdfWriter& xdf, Stream& s, double lsl_now);
