@@ -69,6 +69,7 @@ json ikJson(const ArmSetup& s, const Eigen::Vector3d& target, const Result<IkSol
   j["urdf_joints_rad"] = urdfJoints(s.model, sol.urdf_q);
   j["ticks"] = ticksJson(s, sol.urdf_q);
   j["elbow"] = sol.elbow == Elbow::kUp ? "up" : "down";
+  j["base"] = sol.base == Base::kFacing ? "facing" : "turned-away";  // turned away: θ0 + π, over the top
   return j;
 }
 

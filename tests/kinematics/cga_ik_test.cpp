@@ -165,3 +165,49 @@ TEST(ServoTicks, CentreAndRangeOfTheAx18a) {
   EXPECT_EQ(angleToTicks(20 * kDeg, flipped), 512 - 102);  // -(20+10)/0.29297 = -102.4
   EXPECT_NEAR(ticksToAngle(*angleToTicks(33 * kDeg, flipped), flipped), 33 * kDeg, 0.3 * kDeg);
 }
+
+// Issue 19 (item 6): with the turned-away branch (θ0 + π, over the top), FK(IK(p)) = p for
+// (nearly) every target FK reaches within the limits; the facing solution is still preferred.
+TEST(CgaIk, TheTurnedAwayBranchSolvesWhatTheArmReachesOverTheTop) {
+  const CgaIk ik(arm());
+  std::mt19937_64 rng(7);
+  auto uniform = [&](const ChainJoint& j) { return std::uniform_real_distribution<double>(j.lower_rad, j.upper_rad)(rng); };
+  int samples = 0, solved = 0, away = 0, overhead = 0, overhead_q = 0;
+  double worst = 0;
+  std::vector<std::string> unsolved;
+  while (samples < 100000) {
+    const ArmAngles q{uniform(arm().solvedJoint(kJ0)), uniform(arm().solvedJoint(kJ2)), uniform(arm().solvedJoint(kJ3))};
+    const ArmPoints pts = arm().points(q);
+    const Vector3d p = pts.e;
+    if (p.head<2>().norm() < 1.0) continue;
+    ++samples;
+    const auto r = ik.solveAny(p);
+    if (!r.ok()) {
+      if (unsolved.size() < 5) unsolved.push_back(r.error().message);
+      continue;
+    }
+    const double err = (arm().effector(r->urdf_q) - p).norm();
+    worst = std::max(worst, err);
+    ASSERT_LT(err, 1e-6) << "target " << p.transpose() << (r->base == Base::kTurnedAway ? " (turned away)" : "");
+    ++solved;
+    away += r->base == Base::kTurnedAway;
+    if (p.head<2>().dot(pts.j2.head<2>()) <= 0) {  // the sample reached over the top
+      ++overhead;
+      bool same = false;
+      for (Elbow e : {Elbow::kUp, Elbow::kDown})
+        for (Base b : {Base::kFacing, Base::kTurnedAway})
+          if (auto s = ik.solve(p, e, b); s.ok()) {
+            double d = 0;
+            for (int k = 0; k < 3; ++k) d = std::max(d, std::abs(wrapAngle(s->urdf_q[k] - q[k])));
+            same = same || d < 1e-7;
+          }
+      overhead_q += same;
+    }
+  }
+  std::printf("%d/%d FK-sampled targets solved (%d turned away), worst %.3g mm; %d/%d over-the-top samples' q found\n",
+              solved, samples, away, worst, overhead_q, overhead);
+  for (const auto& u : unsolved) std::printf("  unsolved: %s\n", u.c_str());
+  EXPECT_GE(solved, 99 * samples / 100);
+  EXPECT_GT(away, 0);
+  EXPECT_EQ(overhead_q, overhead) << "every over-the-top sample's own joint values are one of the branches";
+}

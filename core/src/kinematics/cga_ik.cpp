@@ -24,11 +24,18 @@ std::string mm3(const Eigen::Vector3d& v) {
 
 }  // namespace
 
-Result<IkSolution> CgaIk::solve(const Eigen::Vector3d& x_e, Elbow elbow) const { return solveImpl(x_e, elbow, false); }
+Result<IkSolution> CgaIk::solve(const Eigen::Vector3d& x_e, Elbow elbow, Base base) const {
+  return solveImpl(x_e, elbow, base, false);
+}
 
-Result<IkSolution> CgaIk::solveAny(const Eigen::Vector3d& x_e) const { return solveImpl(x_e, Elbow::kUp, true); }
+Result<IkSolution> CgaIk::solveAny(const Eigen::Vector3d& x_e) const {
+  auto facing = solveImpl(x_e, Elbow::kUp, Base::kFacing, true);
+  if (facing.ok() || !x_e.allFinite()) return facing;
+  if (auto away = solveImpl(x_e, Elbow::kUp, Base::kTurnedAway, true); away.ok()) return away;
+  return facing;
+}
 
-Result<IkSolution> CgaIk::solveImpl(const Eigen::Vector3d& x_e, Elbow elbow, bool other_elbow_allowed) const {
+Result<IkSolution> CgaIk::solveImpl(const Eigen::Vector3d& x_e, Elbow elbow, Base base, bool other_elbow_allowed) const {
   const CgaParameters& g = model_->cga();
   if (!x_e.allFinite()) return makeError(ErrorCode::kRefused, "target is not a finite point");
   const double horizontal = x_e.head<2>().norm();
@@ -47,8 +54,13 @@ Result<IkSolution> CgaIk::solveImpl(const Eigen::Vector3d& x_e, Elbow elbow, boo
   const auto pp0 = grade<2>(dual(wedge(grade<2>(dual(c0)), pi_b_dual)));
   const PointPairSplit h = split(pp0);  // eq. (10)
   if (!h.real()) return makeError(ErrorCode::kUnreachable, "no x_h for target " + mm3(x_e));
+  const bool away = base == Base::kTurnedAway;
   const Eigen::Vector2d toward = x_e.head<2>() / horizontal;
-  const Eigen::Vector3d x_h = h.plus.head<2>().dot(toward) >= h.minus.head<2>().dot(toward) ? h.plus : h.minus;
+  // facing: the point on the target's side; turned away (θ0 + π): the other one
+  const bool plus_toward = h.plus.head<2>().dot(toward) >= h.minus.head<2>().dot(toward);
+  const Eigen::Vector3d x_h = plus_toward != away ? h.plus : h.minus;
+  // the arm's own forward direction in π_e: towards the target, or away from it
+  const Eigen::Vector2d forward = away ? Eigen::Vector2d(-toward) : toward;
 
   // J2: s1 = sphere(J1, L_2), s_h = sphere(x_h, L_b) -> c2 (eq. 7) -> Pp2 = c2 ∩ π_e (eq. 9).
   const Vector s1 = sphere(g.x1_mm, g.l2_mm);
@@ -73,16 +85,18 @@ Result<IkSolution> CgaIk::solveImpl(const Eigen::Vector3d& x_e, Elbow elbow, boo
     return makeError(ErrorCode::kUnreachable, b);
   }
   // In-plane "up" side of J2 -> x_e: d rotated +90° in the (horizontal, z) coordinates of π_e.
-  const Eigen::Vector3d u(toward.x(), toward.y(), 0.0);
+  const Eigen::Vector3d u(forward.x(), forward.y(), 0.0);
   const Eigen::Vector3d d = x_e - j2;
   const Eigen::Vector3d up_side = -d.z() * u + d.dot(u) * Eigen::Vector3d::UnitZ();
   const bool plus_is_up = (j3s.plus - j2).dot(up_side) >= (j3s.minus - j2).dot(up_side);
-  const Eigen::Vector3d normal = planeNormal(pi_e).normalized();  // eq. (18), orients Table II's angles
+  // eq. (18), orients Table II's angles; reversed with the base turned by π
+  const Eigen::Vector3d normal = (away ? -1.0 : 1.0) * planeNormal(pi_e).normalized();
 
   // Table II angles and limits for one choice of J3; returns the index of a joint out of limits,
   // or -1. θ0 does not depend on the elbow; θ3 (the one most often out of limits) comes first.
   IkSolution s;
   s.target_mm = x_e;
+  s.base = base;
   const auto& ref = model_->cga();
   auto urdfAngle = [&](int k) { return ref.sign[k] * wrapAngle(s.theta[k] - ref.theta_ref[k]); };
   auto outside = [&](int k) {
@@ -113,9 +127,9 @@ Result<IkSolution> CgaIk::solveImpl(const Eigen::Vector3d& x_e, Elbow elbow, boo
   if (other_elbow_allowed && finish(elbow == Elbow::kUp ? Elbow::kDown : Elbow::kUp) < 0) return s;
   const auto& j = model_->solvedJoint(static_cast<JointIndex>(bad));
   char b[240];
-  std::snprintf(b, sizeof b, "target %s needs %s = %.1f°, outside its limits [%.1f, %.1f]° (elbow %s)",
+  std::snprintf(b, sizeof b, "target %s needs %s = %.1f°, outside its limits [%.1f, %.1f]° (elbow %s%s)",
                 mm3(x_e).c_str(), j.name.c_str(), first.urdf_q[bad] * kDeg, j.lower_rad * kDeg, j.upper_rad * kDeg,
-                elbow == Elbow::kUp ? "up" : "down");
+                elbow == Elbow::kUp ? "up" : "down", away ? ", base turned away" : "");
   return makeError(ErrorCode::kRefused, b);
 }
 

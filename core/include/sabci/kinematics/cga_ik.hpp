@@ -16,6 +16,10 @@
 namespace sabci::kinematics {
 
 enum class Elbow { kUp, kDown };
+// The paper's construction faces the target: x_h on the target's side of the base axis. The
+// turned-away branch is the same construction with the base turned by π (θ0 + π): x_h on the
+// other side, the arm plane's orientation reversed, the shoulder reaching over the top.
+enum class Base { kFacing, kTurnedAway };
 
 struct IkSolution {
   Eigen::Vector3d target_mm;
@@ -23,6 +27,7 @@ struct IkSolution {
   ArmAngles urdf_q{};  // the same as URDF joint values of J0, J2, J3, radians
   ArmPoints points;    // J1, J2, J3, E (mm)
   Elbow elbow = Elbow::kUp;
+  Base base = Base::kFacing;
 };
 
 class CgaIk {
@@ -35,14 +40,15 @@ class CgaIk {
   // from J2 -> x_e), for kDown the other one.
   // Refused (ErrorCode::kUnreachable / kRefused): non-finite target, target on the z axis
   // (π_e undefined), out of reach (Pp3 imaginary), or a joint outside its limits.
-  Result<IkSolution> solve(const Eigen::Vector3d& target_mm, Elbow elbow = Elbow::kUp) const;
-  // Elbow up if it is within limits, else elbow down.
+  Result<IkSolution> solve(const Eigen::Vector3d& target_mm, Elbow elbow = Elbow::kUp, Base base = Base::kFacing) const;
+  // Facing elbow up if it is within limits, else facing elbow down; only if neither exists, the
+  // turned-away branch (elbow up, then down). The refusal is the facing one's.
   Result<IkSolution> solveAny(const Eigen::Vector3d& target_mm) const;
 
   const ArmModel& model() const { return *model_; }
 
  private:
-  Result<IkSolution> solveImpl(const Eigen::Vector3d& target_mm, Elbow elbow, bool other_elbow_allowed) const;
+  Result<IkSolution> solveImpl(const Eigen::Vector3d& target_mm, Elbow elbow, Base base, bool other_elbow_allowed) const;
   const ArmModel* model_;
 };
 
