@@ -18,15 +18,6 @@ using nlohmann::json;
 
 namespace {
 
-void writeJson(const fs::path& p, const json& j) {
-  const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream o(tmp);
-    o << j.dump(2) << "\n";
-  }
-  fs::rename(tmp, p);  // a crash leaves the old file or the new one, never half of one
-}
-
 void writeText(const fs::path& p, const std::string& text) {
   const fs::path tmp = p.string() + ".tmp";
   {
@@ -57,6 +48,15 @@ const char* meaning(EventType t) {
 }
 
 }  // namespace
+
+void writeJsonFile(const fs::path& p, const json& j) {
+  const fs::path tmp = p.string() + ".tmp";
+  {
+    std::ofstream o(tmp);
+    o << j.dump(2) << "\n";
+  }
+  fs::rename(tmp, p);
+}
 
 RunLayout runLayout(const fs::path& root, const std::string& participant, int session, const std::string& stem) {
   RunLayout l;
@@ -105,7 +105,7 @@ RunLayout runLayoutOfEeg(const fs::path& eeg) {
 void writeDatasetFiles(const fs::path& root, const std::string& participant) {
   const fs::path description = root / "dataset_description.json";
   if (!fs::exists(description))
-    writeJson(description, {{"Name", "sabci recordings"},
+    writeJsonFile(description, {{"Name", "sabci recordings"},
                             {"BIDSVersion", "1.8.0"},
                             {"DatasetType", "raw"},
                             {"License", "n/a"},
@@ -128,7 +128,7 @@ void writeDatasetFiles(const fs::path& root, const std::string& participant) {
               "        snapshots, the protocol, rig and model used, and the run's log\n");
   const fs::path pjson = root / "participants.json";
   if (!fs::exists(pjson))
-    writeJson(pjson, {{"participant_id", {{"Description", "the participant's label, as given to sabci (--participant)"}}}});
+    writeJsonFile(pjson, {{"participant_id", {{"Description", "the participant's label, as given to sabci (--participant)"}}}});
   const fs::path participants = root / "participants.tsv";
   bool listed = false;
   {
@@ -153,7 +153,7 @@ void writeElectrodes(const RunLayout& l, const std::vector<std::string>& channel
       tsv += c + "\tn/a\tn/a\tn/a\n";
   }
   writeText(l.electrodes, tsv);
-  writeJson(l.coordsystem,
+  writeJsonFile(l.coordsystem,
             {{"EEGCoordinateSystem", "Other"},
              {"EEGCoordinateUnits", "n/a"},
              {"EEGCoordinateSystemDescription",
@@ -165,7 +165,7 @@ void writeEventsSidecar(const RunLayout& l) {
   json levels = json::object();
   for (int t = 0; t <= static_cast<int>(EventType::kEegGap); ++t)
     levels[std::string(name(static_cast<EventType>(t)))] = meaning(static_cast<EventType>(t));
-  writeJson(l.events_json,
+  writeJsonFile(l.events_json,
             {{"onset", {{"Description", "when the event happened, on the session clock (0 = the first EEG sample)"},
                         {"Units", "s"}}},
              {"duration", {{"Description", "how long the event lasted (0: a moment)"}, {"Units", "s"}}},
@@ -199,7 +199,7 @@ void writeDecisionsSidecar(const RunLayout& l, const std::vector<std::string>& c
       j[c] = {{"Description", c}};
     }
   }
-  writeJson(l.decisions_json, j);
+  writeJsonFile(l.decisions_json, j);
 }
 
 void addScan(const RunLayout& l, const std::string& acq_time) {

@@ -81,15 +81,6 @@ std::FILE* openTsv(const fs::path& p, const std::vector<std::string>& header) {
   return f;
 }
 
-void writeJson(const fs::path& p, const nlohmann::json& j) {
-  const fs::path tmp = p.string() + ".tmp";
-  {
-    std::ofstream o(tmp);
-    o << j.dump(2) << "\n";
-  }
-  fs::rename(tmp, p);  // a crash leaves the old file or the new one, never half of one
-}
-
 void copyIfGiven(const fs::path& from, const fs::path& to) {
   std::error_code ec;
   if (!from.empty() && fs::exists(from)) fs::copy_file(from, to, fs::copy_options::overwrite_existing, ec);
@@ -227,7 +218,7 @@ void Recorder::writeSidecar(double duration_s) {
                       {"SoftwareVersions", "sabci " + paths::version()},
                       {"CapManufacturer", "n/a"}};
   if (duration_s >= 0) j["RecordingDuration"] = duration_s;
-  writeJson(files_.sidecar, j);
+  writeJsonFile(files_.sidecar, j);
 }
 
 void Recorder::writeEventRow(const protocol::SessionEvent& e, const std::string& displayed) {

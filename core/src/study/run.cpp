@@ -33,8 +33,6 @@ const char* bciName(protocol::Bci b) {
 
 namespace {
 
-nlohmann::json loadModel(const std::filesystem::path& file) { return decode::loadModelJson(file); }
-
 // Per run its own stimulus order and EEG noise, reproducible from (seed, participant, session,
 // run): a repeated session of the same participant is a new recording, not a copy.
 std::uint64_t mix(std::uint64_t x) {  // splitmix64's finaliser
@@ -108,7 +106,7 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
   p->rig = rig::loadRig(c.rig_file);
   const protocol::Protocol& proto = p->proto;
   std::optional<nlohmann::json> model;
-  if (!c.model_file.empty()) model = loadModel(c.model_file);
+  if (!c.model_file.empty()) model = decode::loadModelJson(c.model_file);
   if (proto.classify && !model)
     return makeError(ErrorCode::kBadInput, "protocol " + proto.name + " classifies every stimulus: give --model");
   const bool classify = proto.classify || model.has_value();

@@ -13,6 +13,7 @@
 //   _model.json, _log.txt, camera/<stem>_trial-<k>.png     sabci's own records, outside BIDS' rules
 // with <stem> = sub-X_ses-Y_task-T_run-K.
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,10 @@ struct RunLayout {
 RunLayout runLayout(const std::filesystem::path& root, const std::string& participant, int session, const std::string& stem);
 // The layout of a run from its EEG file's path (.../sub-X/ses-Y/eeg/<stem>_eeg.bdf).
 RunLayout runLayoutOfEeg(const std::filesystem::path& eeg);
+
+// A JSON file replaced atomically (written beside, then renamed: a crash leaves the old file or
+// the new one, never half of one). Every sidecar of a run is written this way.
+void writeJsonFile(const std::filesystem::path& file, const nlohmann::json& j);
 
 // Dataset level, written once (never overwritten: a lab edits them): dataset_description.json
 // with Authors and GeneratedBy, README, participants.json; participants.tsv gains the participant.
