@@ -90,21 +90,27 @@ void BM_DecisionToWire(benchmark::State& state) {
   (void)p.start(time::Nanos(0));
   eeg::EegChunk eeg;
   p.generate(4000, eeg);  // one stimulus
-  auto dec = decode::OnlineDecoder::fromModel(bench::paperModel(), rig::paperMontage(), 1000.0).value();
+  auto dec = decode::OnlineDecoder::fromModel(bench::paperModel(rig::paperMontage()), rig::paperMontage(), 1000.0).value();
   Clock::time_point sent{};
   b.arm->addCommandListener([&](const robot::ArmCommand& c) {
     if (c.kind == ArmCommandKind::kMove) sent = Clock::now();
   });
   int trial = 0;
   double worst_ms = 0, sum_ms = 0;
+  dec.process(eeg.data.data(), 4000);  // the stream before the first cue
   for (auto _ : state) {
-    // the stimulus but its last 62.5 ms, then the monitor's read between tasks (when fresh)
+    // the model's window (0.5-3.5 s after the cue) but its last 62.5 ms, then the monitor's read
+    // between tasks (when fresh); the rest of the stimulus after the step
     const std::int64_t start = dec.samplesSeen();
     dec.beginEpoch(start, start + 4000);
-    dec.process(eeg.data.data(), 4000 - 62);
+    dec.process(eeg.data.data(), 3500 - 62);
     if (fresh) (void)b.arm->refreshPositions();
     const auto t0 = Clock::now();
-    dec.process(&eeg.data[(4000 - 62) * 19], 62);
+    dec.process(&eeg.data[(3500 - 62) * 19], 62);
+    if (!dec.decisionReady()) {
+      state.SkipWithError("no decision at the window's end");
+      break;
+    }
     const auto d = dec.takeDecision();
     benchmark::DoNotOptimize(d.decision);
     // whatever was decided, a step (up and down the y axis in turn) so that it is sent
@@ -124,6 +130,7 @@ void BM_DecisionToWire(benchmark::State& state) {
     worst_ms = std::max(worst_ms, ms);
     sum_ms += ms;
     b.runUntil(done);  // the step completes (not timed)
+    dec.process(&eeg.data[3500 * 19], 500);
   }
   state.counters["mean_ms"] = sum_ms / static_cast<double>(std::max<std::int64_t>(1, state.iterations()));
   state.counters["worst_ms"] = worst_ms;

@@ -17,7 +17,8 @@ using nlohmann::json;
 int runDecode(const Args& a) {
   const auto model_file = a.get("model");
   if (!model_file) throw UsageError("--model M.json is required");
-  const json model = decode::loadModelJson(*model_file);
+  auto model = decode::loadModel(*model_file);
+  if (!model) throw UsageError(model.error().message);
   // sabci's own cues (uncued runs' IMAGINE among them) besides the usual codes
   auto map = decode::parseEventMap(a.get("events", std::string(decode::kDefaultEventMap) + ",IMAGINE=IMAGINE,stimulus:IMAGINE=IMAGINE"));
   if (!map) throw UsageError(map.error().message);
@@ -32,7 +33,7 @@ int runDecode(const Args& a) {
       std::cerr << "decode: " << rec.error().message << "\n";
       return rec.error().code == ErrorCode::kBadInput ? kUsage : kRuntime;
     }
-    auto decoder = decode::OnlineDecoder::fromModel(model, rec->info.labels, rec->info.sampling_rate_hz);
+    auto decoder = decode::OnlineDecoder::fromModel(*model, rec->info.labels, rec->info.sampling_rate_hz);
     if (!decoder) throw UsageError(*model_file + ": " + decoder.error().message);
     auto out = decode::replay(*rec, std::move(*decoder), *map, epoch_s);
     if (!out) throw UsageError(out.error().message);

@@ -88,6 +88,11 @@ TEST(CliDecode, ARecordedRunsDecisionsComeOutAgainFromItsRecording) {
     ASSERT_EQ(d.status, 0) << d.err;
     const json epochs = json::parse(d.out)["epochs"];
     ASSERT_EQ(epochs.size(), rows.size());
+    // The XDF holds the float samples the decoder saw: every vote comes out again. The BDF+ holds
+    // them to 1/32 µV: a sub-epoch whose decision value lies within that rounding of 0 may vote
+    // the other way (at most one vote of a pair, in at most two pair-epochs of the run).
+    const bool exact = std::string(source) == "xdf";
+    int off_by_one = 0;
     for (std::size_t i = 0; i < rows.size(); ++i) {
       EXPECT_EQ(epochs[i]["cue"], rows[i]["cue"]) << i;
       EXPECT_EQ(epochs[i]["decision"], rows[i]["decision"]) << i;
@@ -95,10 +100,18 @@ TEST(CliDecode, ARecordedRunsDecisionsComeOutAgainFromItsRecording) {
       for (const auto& p : epochs[i]["pairs"]) {
         const std::string a = p["classes"][0], b = p["classes"][1], pair = a + "_vs_" + b;
         EXPECT_EQ(p["winner"], rows[i][pair + "_winner"]) << i << " " << pair;
-        EXPECT_EQ(std::to_string(p["votes"][a].get<int>()), rows[i][pair + "_votes_" + a]) << i << " " << pair;
-        EXPECT_EQ(std::to_string(p["votes"][b].get<int>()), rows[i][pair + "_votes_" + b]) << i << " " << pair;
+        const int votes_a = p["votes"][a].get<int>(), votes_b = p["votes"][b].get<int>();
+        const int diff = std::abs(votes_b - std::stoi(rows[i][pair + "_votes_" + b]));
+        EXPECT_EQ(votes_a + votes_b, std::stoi(rows[i][pair + "_votes_" + a]) + std::stoi(rows[i][pair + "_votes_" + b]));
+        if (exact) {
+          EXPECT_EQ(diff, 0) << i << " " << pair;
+        } else {
+          EXPECT_LE(diff, 1) << i << " " << pair;
+          off_by_one += diff;
+        }
       }
     }
+    EXPECT_LE(off_by_one, 2);
   }
   EXPECT_EQ(runCli("decode " + files["eeg"].get<std::string>()).status, 2) << "no --model";
   std::filesystem::remove_all(dir);

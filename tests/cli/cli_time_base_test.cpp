@@ -26,7 +26,7 @@ TEST(CliTimeBase, ARunWhoseDevicesOpenLateKeepsEveryFileOnSessionTime) {
                                           "stimulus_s: 1\ninter_stimulus_s: [0.5, 0.5]\nclassify: false\n";
   std::ofstream(dir + "/steps.yaml") << "name: steps\nbci: process-control\nbaseline_s: 2\nstimuli:\n  total: 3\n"
                                         "  classes: {LHIM: 1, RHIM: 1, REST: 1}\npre_stimulus: {cross_s: 0.5}\n"
-                                        "stimulus_s: 2\ninter_stimulus_s: [1.5, 1.5]\nclassify: true\n";
+                                        "stimulus_s: 3.5\ninter_stimulus_s: [1.5, 1.5]\nclassify: true\n";
   sabci::test::simRigWithEeg(dir + "/lsl_rig.yaml", "lsl:sabci-eeg");
   // The run starts first and waits (up to 5 s) for its EEG stream, which appears 2.5 s later.
   CliRun recorded;
@@ -76,7 +76,7 @@ TEST(CliTimeBase, ARunWhoseDevicesOpenLateKeepsEveryFileOnSessionTime) {
   // the decisions at their stimuli
   const auto decisions = sabci::analysis::readTsv(out["files"]["decisions"].get<std::string>());
   ASSERT_EQ(decisions.size(), 3u);
-  for (std::size_t k = 0; k < 3; ++k) EXPECT_NEAR(std::stod(decisions[k].at("onset")) + 2.0, trials[k].first, 1e-3);
+  for (std::size_t k = 0; k < 3; ++k) EXPECT_NEAR(std::stod(decisions[k].at("onset")) + 3.5, trials[k].first, 1e-3);
   fs::remove_all(dir);
   ::unsetenv("LSLAPICFG");
 }

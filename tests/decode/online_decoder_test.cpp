@@ -1,4 +1,5 @@
-// The online decoder runs a saved paper model on a stream and agrees with the offline classifier.
+// Model files are outside input: the online decoder and the model reader check every field.
+// (That it computes what the offline pipeline computes: online_offline_test.cpp.)
 #include <gtest/gtest.h>
 
 #include "sabci/decode/classifier.hpp"
@@ -7,71 +8,69 @@
 using namespace sabci;
 using namespace sabci::decode;
 
-TEST(OnlineDecoder, RunsASavedPaperModelOnTheStream) {
-  auto rec = eeg::loadRecording(std::string(SABCI_SHARED_EEG) + "/graz/erds_sample.gdf");
-  ASSERT_TRUE(rec.ok());
-  const EventMap map{{"769", "LHIM"}, {"770", "RHIM"}};
-  auto e = makeEpochs({*rec}, map, 0.5, 3.5, 2.0);
-  ASSERT_TRUE(e.ok());
-  PairwiseClassifier clf("paper");
-  std::vector<std::size_t> all(e->size());
-  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
-  clf.fit(*e, all);
-  const nlohmann::json model = clf.toJson(*e);
-  auto dec = OnlineDecoder::fromModel(model, rec->info.labels, rec->info.sampling_rate_hz, 0.0);
-  ASSERT_TRUE(dec.ok()) << dec.error().message;
-  // stream the whole recording in 1/16 s chunks, opening an epoch at each cue
-  std::vector<std::pair<std::int64_t, std::string>> cues;
-  for (const auto& ev : rec->events)
-    if (map.count(ev.label)) cues.emplace_back(ev.sample, map.at(ev.label));
-  const std::size_t nc = rec->info.channelCount();
-  const auto fs = rec->info.sampling_rate_hz;
-  std::size_t next_cue = 0, agree = 0, correct = 0, decided = 0;
-  for (std::int64_t s = 0; s < rec->samples; s += 16) {
-    if (next_cue < cues.size() && s >= cues[next_cue].first + static_cast<std::int64_t>(0.5 * fs) - 16 &&
-        s <= cues[next_cue].first + static_cast<std::int64_t>(0.5 * fs)) {
-      const std::int64_t start = cues[next_cue].first + static_cast<std::int64_t>(0.5 * fs);
-      dec->beginEpoch(start, start + static_cast<std::int64_t>(3.0 * fs));
-    }
-    const std::size_t n = static_cast<std::size_t>(std::min<std::int64_t>(16, rec->samples - s));
-    dec->process(&rec->data[static_cast<std::size_t>(s) * nc], n);
-    if (dec->decisionReady()) {
-      const OnlineDecision d = dec->takeDecision();
-      ++decided;
-      correct += name(d.decision) == cues[next_cue].second;
-      agree += name(d.decision) == e->classes[static_cast<std::size_t>(clf.predict(*e, next_cue))];
-      ASSERT_EQ(d.pairs.size(), 1u);
-      EXPECT_EQ(d.pairs[0].sub_epochs, 17);  // 2 s windows every 62.5 ms inside a 3 s epoch
-      ++next_cue;
-    }
-  }
-  EXPECT_EQ(decided, cues.size());
-  EXPECT_GE(agree, cues.size() - 3);     // causal streaming vs per-trial filtering: the same decisions but for edge cases
-  EXPECT_GE(correct, cues.size() * 9 / 10);  // on its own training data
+namespace {
+// A two-class paper model on C3, C4, Cz at 250 Hz.
+nlohmann::json smallModel() {
+  return {{"model_version", 2}, {"pipeline", "paper"}, {"classes", {"LHIM", "RHIM"}},
+          {"channels", {"C3", "C4", "Cz"}}, {"sampling_rate_hz", 250.0}, {"window_s", {0.5, 3.5}}, {"margin_s", 2.0},
+          {"pairs", {{{"classes", {"LHIM", "RHIM"}},
+                      {"sub_epochs", {{"length_s", 2.0}, {"step_s", 0.0625}}},
+                      {"features", {{{"channel", "C3"}, {"band_hz", {8, 12}}}}},
+                      {"lda", {{"w", {1.0}}, {"b", 0.0}}}}}}};
 }
+}  // namespace
 
 TEST(OnlineDecoder, RefusesModelsItCannotRun) {
-  EXPECT_FALSE(OnlineDecoder::fromModel({{"pipeline", "csp"}}, {"C3"}, 250).ok());
-  const nlohmann::json bad = {{"pipeline", "paper"}, {"classes", {"LHIM", "RHIM"}},
-                              {"pairs", {{{"classes", {"LHIM", "RHIM"}},
-                                          {"sub_epochs", {{"length_s", 2.0}, {"step_s", 0.0625}}},
-                                          {"features", {{{"channel", "C3"}, {"band_hz", {8, 12}}}}},
-                                          {"lda", {{"w", {1.0}}, {"b", 0.0}}}}}}};
+  EXPECT_FALSE(OnlineDecoder::fromModel(nlohmann::json{{"pipeline", "csp"}}, {"C3"}, 250).ok());
+  const nlohmann::json bad = smallModel();
   EXPECT_TRUE(OnlineDecoder::fromModel(bad, {"C3", "C4", "Cz"}, 250).ok());
+  // the Laplacian of C3 reads its neighbours among the model's channels: C4 is not one, Cz is
+  EXPECT_TRUE(OnlineDecoder::fromModel(bad, {"C3", "Cz"}, 250).ok());
   const auto missing = OnlineDecoder::fromModel(bad, {"O1", "O2"}, 250);
   ASSERT_FALSE(missing.ok());
   EXPECT_NE(missing.error().message.find("no channel C3"), std::string::npos);
+  const auto rate = OnlineDecoder::fromModel(bad, {"C3", "C4", "Cz"}, 500);
+  ASSERT_FALSE(rate.ok());
+  EXPECT_NE(rate.error().message.find("trained at 250"), std::string::npos);
+  nlohmann::json foot = bad;
+  foot["classes"] = {"LHIM", "FOOT"};
+  foot["pairs"][0]["classes"] = {"LHIM", "FOOT"};
+  ASSERT_TRUE(modelFromJson(foot).ok());  // offline, any classes
+  const auto live = OnlineDecoder::fromModel(foot, {"C3", "C4", "Cz"}, 250);
+  ASSERT_FALSE(live.ok());
+  EXPECT_EQ(live.error().message, "model: classes: 'FOOT' is not LHIM, RHIM or REST");
+}
+
+TEST(OnlineDecoder, AnEpochBeforeTheStreamOrOutOfItsBufferIsNotDecided) {
+  auto d = OnlineDecoder::fromModel(smallModel(), {"C3", "C4", "Cz"}, 250);
+  ASSERT_TRUE(d.ok());
+  std::vector<float> x(3 * 250, 1.0f);
+  d->beginEpoch(100, 1100);  // the epoch starts 1.5 s before the cue: before the stream's first sample
+  ASSERT_TRUE(d->decisionReady());
+  EXPECT_FALSE(d->takeDecision().complete);
+  for (int k = 0; k < 30; ++k) d->process(x.data(), 250);  // 30 s
+  d->beginEpoch(1000, 2000);  // long gone: its first sample left the 15 s buffer
+  ASSERT_TRUE(d->decisionReady());
+  const auto gone = d->takeDecision();
+  EXPECT_FALSE(gone.complete);
+  EXPECT_TRUE(gone.decision.none());
+  d->beginEpoch(30 * 250 - 500, 30 * 250 + 500);  // 2 s back: in the buffer; decided 3.5 s after the cue
+  EXPECT_FALSE(d->decisionReady());
+  d->process(x.data(), 250);
+  EXPECT_FALSE(d->decisionReady());
+  d->process(x.data(), 125);
+  ASSERT_TRUE(d->decisionReady());
+  const auto ok = d->takeDecision();
+  EXPECT_TRUE(ok.complete);
+  ASSERT_EQ(ok.pairs.size(), 1u);
+  EXPECT_EQ(ok.pairs[0].sub_epochs, 17);
 }
 
 // Issue 16: model files are outside input. band_hz with one number read out of bounds, a pair's
 // class not in `classes` wrote out of bounds in takeDecision(), length_s 0 divided by zero, -1
 // was undefined behaviour, 1e7 allocated 80 GB, and the filter design's exceptions escaped.
 TEST(OnlineDecoder, EveryModelFieldIsCheckedAndNamed) {
-  const nlohmann::json good = {{"pipeline", "paper"}, {"classes", {"LHIM", "RHIM"}},
-                               {"pairs", {{{"classes", {"LHIM", "RHIM"}},
-                                           {"sub_epochs", {{"length_s", 2.0}, {"step_s", 0.0625}}},
-                                           {"features", {{{"channel", "C3"}, {"band_hz", {8, 12}}}}},
-                                           {"lda", {{"w", {1.0}}, {"b", 0.0}}}}}}};
+  const nlohmann::json good = smallModel();
   const std::vector<std::string> chans = {"C3", "C4", "Cz"};
   ASSERT_TRUE(OnlineDecoder::fromModel(good, chans, 250).ok());
   auto error = [&](const std::string& pointer, const nlohmann::json& value) {
@@ -84,8 +83,8 @@ TEST(OnlineDecoder, EveryModelFieldIsCheckedAndNamed) {
             "model: pairs[0].features[0].band_hz: expected a list of 2..2 entries");
   EXPECT_EQ(error("/pairs/0/classes", {"LHIM", "REST"}), "model: pairs[0].classes: 'REST' is not one of the model's classes");
   // the online decoder drives a controller: only the participant's classes
-  EXPECT_EQ(error("/pairs/0/classes", {"LHIM", "FOOT"}), "model: pairs[0].classes: 'FOOT' is not LHIM, RHIM or REST");
-  EXPECT_EQ(error("/classes", {"LHIM", "FOOT"}), "model: classes: 'FOOT' is not LHIM, RHIM or REST");
+  EXPECT_EQ(error("/pairs/0/classes", {"LHIM", "FOOT"}), "model: pairs[0].classes: 'FOOT' is not one of the model's classes");
+  EXPECT_EQ(error("/classes", {"LHIM", "FOOT"}), "model: pairs[0].classes: 'RHIM' is not one of the model's classes");
   EXPECT_NE(error("/pairs/0/sub_epochs/length_s", 0).find("pairs[0].sub_epochs.length_s: must be a finite number"),
             std::string::npos);
   EXPECT_NE(error("/pairs/0/sub_epochs/length_s", -1).find("length_s"), std::string::npos);
@@ -96,6 +95,20 @@ TEST(OnlineDecoder, EveryModelFieldIsCheckedAndNamed) {
   EXPECT_EQ(error("/pairs/0/lda/w", {1.0, 2.0}), "model: pairs[0].lda.w: expected a list of 1..1 entries");
   EXPECT_NE(error("/pairs/0/lda/b", "zero").find("pairs[0].lda.b: expected a number"), std::string::npos);
   EXPECT_EQ(error("/classes", {"LHIM", "LHIM"}), "model: classes: 'LHIM' twice");
-  EXPECT_EQ(error("/pairs", nlohmann::json::array()), "model: pairs: expected a list of 1..3 entries");
+  EXPECT_EQ(error("/pairs", nlohmann::json::array()), "model: pairs: expected a list of 1..1 entries");
   EXPECT_EQ(error("/pairs/0/features/0/channel", 7), "model: pairs[0].features[0].channel: expected a string");
+  EXPECT_EQ(error("/pairs/0/features/0/channel", "O1"), "model: pairs[0].features[0].channel: 'O1' is not one of the model's channels");
+  EXPECT_EQ(error("/window_s", {3.5, 0.5}), "model: window_s: expected [start, end] s with start < end, at most 60.000000 s apart");
+  EXPECT_EQ(error("/margin_s", -1), "model: margin_s: must be a finite number in [0.000000, 30.000000]");
+  EXPECT_EQ(error("/channels", {"C3", "C3", "Cz"}), "model: channels: 'C3' twice");
+  EXPECT_EQ(error("/pipeline", "deep"), "model: pipeline: 'deep' is not one of paper, csp, fbcsp, riemann");
+  EXPECT_EQ(error("/model_version", 3), "model: model_version: must be in [1, 2]");
+  EXPECT_EQ(error("/pairs/0/sub_epochs/anchor", "middle"), "model: pairs[0].sub_epochs.anchor: expected inside or ending");
+  // a model written is a model read, with the same fields
+  const auto m = modelFromJson(good);
+  ASSERT_TRUE(m.ok());
+  const auto again = modelJson(*m);
+  EXPECT_EQ(again["pairs"][0]["lda"]["w"], good["pairs"][0]["lda"]["w"]);
+  EXPECT_EQ(again["window_s"], good["window_s"]);
+  EXPECT_TRUE(modelFromJson(again).ok());
 }

@@ -1,4 +1,7 @@
-// A model file, parsed and then run: the decoder it describes is fed samples and decides.
+// A model file, parsed and then run: the decoder it describes is fed samples and decides, and
+// the model written back is read again.
+#include <algorithm>
+#include <cstdlib>
 #include <nlohmann/json.hpp>
 #include <vector>
 
@@ -6,15 +9,22 @@
 #include "sabci/decode/online_decoder.hpp"
 
 SABCI_FUZZ_TARGET(model_json) {
-  const auto m = nlohmann::json::parse(data, data + size, nullptr, false);
-  if (m.is_discarded()) return 0;
-  static const std::vector<std::string> channels = {"FC3", "FCz", "FC4", "C3", "C1", "Cz", "C2", "C4", "CP3", "CPz", "CP4"};
-  auto d = sabci::decode::OnlineDecoder::fromModel(m, channels, 250, 50);
+  const auto j = nlohmann::json::parse(data, data + size, nullptr, false);
+  if (j.is_discarded()) return 0;
+  auto m = sabci::decode::modelFromJson(j);
+  if (!m) return 0;
+  if (!sabci::decode::modelFromJson(sabci::decode::modelJson(*m))) std::abort();  // what we write, we read
+  const auto& chans = m->layout.channels;
+  auto d = sabci::decode::OnlineDecoder::fromModel(*m, chans, m->layout.fs);
   if (!d) return 0;
-  std::vector<float> x(channels.size() * 50);
+  std::vector<float> x(chans.size() * 50);
   for (std::size_t i = 0; i < x.size(); ++i) x[i] = static_cast<float>((i * 7919) % 101) - 50.0f;
-  d->beginEpoch(10, 300);
-  for (int k = 0; k < 8; ++k) d->process(x.data(), 50);
+  const auto cue = static_cast<std::int64_t>(std::max(0.0, (m->layout.margin_s - m->layout.window_start_s) * m->layout.fs));
+  // a bounded amount of work: at most 20000 samples
+  for (int k = 0; k < 400 && !d->decisionReady(); ++k) {
+    if (d->samplesSeen() == cue - cue % 50) d->beginEpoch(cue, cue + 1);
+    d->process(x.data(), 50);
+  }
   if (d->decisionReady()) (void)d->takeDecision();
   return 0;
 }

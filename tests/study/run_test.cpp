@@ -43,7 +43,7 @@ fs::path askProtocol(const fs::path& dir, int stimuli) {
   const fs::path p = dir / "ask.yaml";
   std::ofstream(p) << "name: ask\nbci: any\nbaseline_s: 2\nstimuli:\n  total: " << stimuli
                    << "\n  classes: {IMAGINE: " << stimuli
-                   << "}\npre_stimulus: {cross_s: 0.5}\nstimulus_s: 2\ninter_stimulus_s: [0.5, 0.5]\n"
+                   << "}\npre_stimulus: {cross_s: 0.5}\nstimulus_s: 3.5\ninter_stimulus_s: [0.5, 0.5]\n"
                       "classify: true\nask_intent: true\n";
   return p;
 }

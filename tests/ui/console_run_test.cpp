@@ -254,7 +254,7 @@ TEST(ConsoleRun, IntentPromptAnswersAnUncuedRunWithARecordedParticipant) {
   const QString protocol_file = root.filePath("ask.yaml");
   std::ofstream(protocol_file.toStdString())
       << "name: ask\nbci: any\nbaseline_s: 2\nstimuli:\n  total: 2\n  classes: {IMAGINE: 2}\n"
-         "pre_stimulus: {cross_s: 0.5}\nstimulus_s: 2\ninter_stimulus_s: [0.5, 0.5]\nclassify: true\nask_intent: "
+         "pre_stimulus: {cross_s: 0.5}\nstimulus_s: 3.5\ninter_stimulus_s: [0.5, 0.5]\nclassify: true\nask_intent: "
          "true\n";
   ExperimenterWindow w;
   w.setQuiet(true);

@@ -15,6 +15,8 @@
 #include <cmath>
 #include <fstream>
 
+#include "sabci/decode/model.hpp"
+
 namespace sabci::ui {
 
 namespace {
@@ -364,42 +366,33 @@ bool TrainingView::saveModel(const QString& file) {
 }
 
 bool TrainingView::loadModel(const QString& file) {
-  try {
-    std::ifstream in(file.toStdString());
-    nlohmann::json m = nlohmann::json::parse(in);
-    model_ = m;
-    cv_.reset();
-    if (m.contains("cv")) {
-      decode::CvResult r;
-      r.mean_accuracy = m["cv"].value("accuracy", 0.0);
-      r.sd_accuracy = m["cv"].value("sd", 0.0);
-      r.folds = m["cv"].value("folds", 0);
-      r.repeats = m["cv"].value("repeats", 0);
-      r.confusion = m["cv"].value("confusion", std::vector<std::vector<int>>{});
-      cv_ = r;
-    }
-    classes_ = m.value("classes", std::vector<std::string>{});
-    // mark the model's features on the maps loaded (by channel name)
-    const auto pairs = m.value("pairs", nlohmann::json::array());
-    for (std::size_t i = 0; i < pairs.size() && i < maps_.size(); ++i) {
-      std::vector<decode::Feature> f;
-      const auto& channels = maps_[i]->map().channels;
-      for (const auto& ft : pairs[i].value("features", nlohmann::json::array())) {
-        const auto it = std::find(channels.begin(), channels.end(), ft.value("channel", std::string()));
-        if (it == channels.end()) continue;
-        f.push_back({static_cast<std::size_t>(it - channels.begin()), ft["band_hz"][0].get<double>(),
-                     ft["band_hz"][1].get<double>(), ft.value("r2", 0.0)});
-      }
-      maps_[i]->setFeatures(f);
-    }
-    showCv();
-    setBusy(false,
-            tr("Model %1: %2 pairs, %3 trials").arg(file).arg(pairs.size()).arg(m["provenance"].value("n_trials", 0)));
-    return true;
-  } catch (const std::exception& e) {
-    status_->setText(tr("%1: not a model (%2)").arg(file, QString::fromStdString(e.what())));
+  const auto m = decode::loadModel(file.toStdString());
+  if (!m) {
+    status_->setText(tr("Not a model: %1").arg(QString::fromStdString(m.error().message)));
     return false;
   }
+  model_ = decode::modelJson(*m);
+  cv_ = m->cv;
+  classes_ = m->layout.classes;
+  // mark the model's features on the maps loaded (by channel name)
+  const auto& clf = *m->classifier;
+  for (std::size_t i = 0; i < clf.pairs().size() && i < maps_.size(); ++i) {
+    std::vector<decode::Feature> f;
+    const auto& channels = maps_[i]->map().channels;
+    for (auto ft : clf.pipeline(i).features()) {
+      const auto it = std::find(channels.begin(), channels.end(), m->layout.channels[ft.channel]);
+      if (it == channels.end()) continue;
+      ft.channel = static_cast<std::size_t>(it - channels.begin());
+      f.push_back(ft);
+    }
+    maps_[i]->setFeatures(f);
+  }
+  showCv();
+  setBusy(false, tr("Model %1: %2 pairs, %3 trials")
+                     .arg(file)
+                     .arg(clf.pairs().size())
+                     .arg(m->provenance.is_object() ? m->provenance.value("n_trials", 0) : 0));
+  return true;
 }
 
 }  // namespace sabci::ui

@@ -12,6 +12,7 @@
 #include "sabci/analysis/performance.hpp"
 #include "sabci/analysis/svg_plot.hpp"
 #include "sabci/common/load_error.hpp"
+#include "sabci/decode/model.hpp"
 #include "sabci/protocol/protocol.hpp"
 #include "sabci/session/bids_files.hpp"
 
@@ -144,25 +145,21 @@ Result<ReportSummary> writeReport(const fs::path& root, const fs::path& out) {
         if (r.subject != subject || r.session != s) continue;
         const fs::path& model = r.layout.model_copy;
         if (!fs::exists(model)) continue;
-        nlohmann::json m;
-        try {
-          std::ifstream in(model);
-          m = nlohmann::json::parse(in);
-        } catch (const std::exception&) {
-          continue;
-        }
-        const double acc = m.contains("cv") ? m["cv"].value("accuracy", NAN) : NAN;
+        const auto m = decode::loadModel(model);
+        if (!m) continue;
+        const double acc = m->cv ? m->cv->mean_accuracy : NAN;
         training_accuracy[s] = acc;
-        for (const auto& pair : m.value("pairs", nlohmann::json::array())) {
-          std::string feats, pname;
-          for (const auto& c : pair.value("classes", nlohmann::json::array()))
-            pname += (pname.empty() ? "" : " vs ") + c.get<std::string>();
-          for (const auto& f : pair.value("features", nlohmann::json::array())) {
-            const auto band = f.value("band_hz", std::vector<double>{0, 0});
-            feats += (feats.empty() ? "" : ", ") + f.value("channel", std::string("?")) + ": " + num(band[0]) + "-" +
-                     num(band[1]);
-            features_csv << subject << ',' << s << ',' << pname << ',' << f.value("channel", std::string("?")) << ','
-                         << band[0] << ',' << band[1] << ',' << num(acc, 6) << '\n';
+        const auto& clf = *m->classifier;
+        for (std::size_t i = 0; i < clf.pairs().size(); ++i) {
+          const auto& names = m->layout.classes;
+          const std::string pname = names[static_cast<std::size_t>(clf.pairs()[i].first)] + " vs " +
+                                    names[static_cast<std::size_t>(clf.pairs()[i].second)];
+          std::string feats;
+          for (const auto& f : clf.pipeline(i).features()) {
+            const std::string& ch = m->layout.channels[f.channel];
+            feats += (feats.empty() ? "" : ", ") + ch + ": " + num(f.lo_hz) + "-" + num(f.hi_hz);
+            features_csv << subject << ',' << s << ',' << pname << ',' << ch << ',' << f.lo_hz << ',' << f.hi_hz << ','
+                         << num(acc, 6) << '\n';
           }
           page << "<tr><td>" << s << "</td><td>" << html(pname) << "</td><td style=\"text-align:left\">" << html(feats)
                << "</td><td>" << num(100 * acc, 3) << " %</td></tr>\n";

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "sabci/common/paths.hpp"
+#include "sabci/decode/model.hpp"
 
 namespace sabci::decode {
 
@@ -25,24 +26,38 @@ void PairwiseClassifier::fit(const EpochSet& e, const std::vector<std::size_t>& 
     }
 }
 
-std::vector<std::tuple<int, int, int>> PairwiseClassifier::votes(const EpochSet& e, std::size_t t) const {
-  std::vector<std::tuple<int, int, int>> v;
-  for (std::size_t i = 0; i < pairs_.size(); ++i) {
-    const auto [a, b] = pairs_[i];
-    v.emplace_back(a, b, pipelines_[i]->predict(e, t) ? b : a);
-  }
+void PairwiseClassifier::adopt(std::vector<std::pair<int, int>> pairs, std::vector<std::unique_ptr<PairPipeline>> p) {
+  pairs_ = std::move(pairs);
+  pipelines_ = std::move(p);
+}
+
+std::vector<PairVerdict> PairwiseClassifier::verdicts(const EpochSet& e, std::size_t t) const {
+  std::vector<PairVerdict> v;
+  for (std::size_t i = 0; i < pairs_.size(); ++i) v.push_back({pairs_[i].first, pairs_[i].second, pipelines_[i]->score(e, t)});
   return v;
 }
 
+std::vector<std::tuple<int, int, int>> PairwiseClassifier::votes(const EpochSet& e, std::size_t t) const {
+  std::vector<std::tuple<int, int, int>> v;
+  for (const auto& p : verdicts(e, t)) v.emplace_back(p.a, p.b, p.winner());
+  return v;
+}
+
+int combineVotes(const std::vector<int>& winners, std::size_t classes) {
+  if (winners.size() == 1) return winners[0];
+  std::vector<int> count(classes, 0);
+  for (const int w : winners)
+    if (w >= 0 && static_cast<std::size_t>(w) < classes) ++count[static_cast<std::size_t>(w)];
+  if (count.empty()) return kNone;
+  const auto best = std::max_element(count.begin(), count.end());
+  if (std::count(count.begin(), count.end(), *best) > 1 || *best < 2) return kNone;
+  return static_cast<int>(best - count.begin());
+}
+
 int PairwiseClassifier::predict(const EpochSet& e, std::size_t t) const {
-  const auto v = votes(e, t);
-  if (v.size() == 1) return std::get<2>(v[0]);
-  std::vector<int> count(e.classes.size(), 0);
-  for (const auto& [a, b, w] : v) ++count[static_cast<std::size_t>(w)];
-  // two of three agree (with more classes: the class with most votes, if unique)
-  const int best = static_cast<int>(std::max_element(count.begin(), count.end()) - count.begin());
-  if (std::count(count.begin(), count.end(), count[static_cast<std::size_t>(best)]) > 1) return kNone;
-  return count[static_cast<std::size_t>(best)] >= 2 || v.size() == 1 ? best : kNone;
+  std::vector<int> winners;
+  for (const auto& p : verdicts(e, t)) winners.push_back(p.winner());
+  return combineVotes(winners, e.classes.size());
 }
 
 nlohmann::json PairwiseClassifier::toJson(const EpochSet& e) const {
@@ -53,11 +68,13 @@ nlohmann::json PairwiseClassifier::toJson(const EpochSet& e) const {
                     e.classes[static_cast<std::size_t>(pairs_[i].second)]};
     pairs.push_back(p);
   }
-  return {{"pipeline", name_},
+  return {{"model_version", kModelVersion},
+          {"pipeline", name_},
           {"classes", e.classes},
           {"channels", e.channels},
           {"sampling_rate_hz", e.fs},
           {"window_s", {e.window_start_s, e.window_end_s}},
+          {"margin_s", e.margin_s},
           {"pairs", pairs},
           {"vote",
            e.classes.size() == 3 ? "two of three pairwise classifiers agree, else NONE" : "the single pair decides"}};
@@ -89,6 +106,7 @@ CvResult crossValidate(const EpochSet& e, const std::string& pipeline, int folds
   CvResult r;
   r.folds = folds;
   r.repeats = repeats;
+  r.seed = seed;
   r.confusion.assign(e.classes.size(), std::vector<int>(e.classes.size() + 1, 0));
   std::mt19937_64 rng(seed);
   for (int rep = 0; rep < repeats; ++rep) {
@@ -138,12 +156,7 @@ TrainedModel trainModel(const EpochSet& e, const std::string& pipeline, int fold
   provenance["sabci_version"] = paths::version();
   provenance["n_trials"] = e.size();
   t.model["provenance"] = std::move(provenance);
-  t.model["cv"] = {{"accuracy", t.cv.mean_accuracy},
-                   {"sd", t.cv.sd_accuracy},
-                   {"folds", folds},
-                   {"repeats", repeats},
-                   {"seed", seed},
-                   {"confusion", t.cv.confusion}};
+  t.model["cv"] = cvJson(t.cv);
   return t;
 }
 

@@ -6,8 +6,33 @@
 #include "sabci/decode/pipeline.hpp"
 #include "sabci/dsp/iir.hpp"
 #include "sabci/dsp/spatial.hpp"
+#include "model_fields.hpp"
 
 namespace sabci::decode {
+
+PairScore pairScore(const std::vector<double>& decisions) {
+  PairScore s;
+  for (const double d : decisions) {
+    s.votes_b += d > 0;
+    s.sum += d;
+    ++s.sub_epochs;
+  }
+  // the mode of the sub-epochs' labels; a tie: the summed decision decides
+  s.winner = 2 * s.votes_b == s.sub_epochs ? (s.sum > 0 ? 1 : 0) : (2 * s.votes_b > s.sub_epochs ? 1 : 0);
+  return s;
+}
+
+PairScore PairPipeline::score(const EpochSet& e, std::size_t trial) const {
+  std::vector<double> d;
+  for (const auto& f : featureVectors(e, trial)) d.push_back(decision(f));
+  return pairScore(d);
+}
+
+std::vector<std::size_t> PairPipeline::channelsUsed(const EpochSet& layout) const {
+  std::vector<std::size_t> all(layout.channels.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  return all;
+}
 
 std::vector<std::pair<std::size_t, std::size_t>> SubEpochs::windows(const EpochSet& e) const {
   const auto len = static_cast<std::size_t>(length_s * e.fs + 0.5);
@@ -80,6 +105,28 @@ nlohmann::json ldaJson(const Lda& l) {
   return {{"w", std::vector<double>(l.w.data(), l.w.data() + l.w.size())}, {"b", l.b}, {"shrinkage", l.shrinkage}};
 }
 
+// An "lda" entry of n weights (issue 16: every field checked).
+Lda ldaFromJson(const nlohmann::json& pair, const std::string& field, std::size_t n) {
+  const auto& l = fields::at(pair, "lda", field);
+  const std::string lf = fields::join(field, "lda");
+  Lda lda;
+  lda.w = fields::vector(fields::at(l, "w", lf), lf + ".w", n);
+  lda.b = fields::finite(fields::at(l, "b", lf), lf + ".b", -1e12, 1e12);
+  if (l.contains("shrinkage")) lda.shrinkage = fields::finite(l.at("shrinkage"), lf + ".shrinkage", 0, 1);
+  return lda;
+}
+// A band [low, high] Hz a 4th-order Butterworth band-pass can be designed for at fs.
+std::pair<double, double> bandFromJson(const nlohmann::json& j, const std::string& field, double fs) {
+  const auto& band = fields::array(j, field, 2, 2);
+  const double lo = fields::finite(band[0], field, 0, fs / 2), hi = fields::finite(band[1], field, 0, fs / 2);
+  if (!(lo > 0 && lo < std::min(hi, 0.45 * fs)))
+    fields::fail(field, "expected [low, high] Hz with 0 < low < high and low below " + std::to_string(0.45 * fs));
+  return {lo, hi};
+}
+dsp::Sos bandPass(double fs, double lo, double hi) {
+  return dsp::butterworth(4, dsp::FilterType::kBandPass, fs, lo, std::min(hi, 0.45 * fs));
+}
+
 // ---- the paper's pipeline ----------------------------------------------------------------
 class PaperPipeline final : public PairPipeline {
  public:
@@ -105,18 +152,8 @@ class PaperPipeline final : public PairPipeline {
     lda_ = fitLda(X, y, o_.paper_shrinkage);
   }
 
-  int predict(const EpochSet& e, std::size_t t) const override {
-    int votes = 0, n = 0;
-    double sum = 0;
-    for (const auto& f : subEpochFeatures(e, t)) {
-      const double d = lda_.decision(f);
-      votes += d > 0;
-      sum += d;
-      ++n;
-    }
-    if (2 * votes == n) return sum > 0 ? 1 : 0;  // a tie of the mode: the summed decision decides
-    return 2 * votes > n ? 1 : 0;                // the mode of the sub-epochs' labels
-  }
+  std::vector<VectorXd> featureVectors(const EpochSet& e, std::size_t t) const override { return subEpochFeatures(e, t); }
+  double decision(const VectorXd& f) const override { return lda_.decision(f); }
 
   nlohmann::json toJson(const EpochSet& e) const override {
     nlohmann::json f = nlohmann::json::array();
@@ -132,14 +169,51 @@ class PaperPipeline final : public PairPipeline {
               {"anchor", o_.sub_epochs.anchor == SubEpochs::Anchor::kInside ? "inside" : "ending"}}},
             {"lda", ldaJson(lda_)}};
   }
+  void load(const nlohmann::json& p, const EpochSet& layout, const std::string& pf) override {
+    using namespace fields;
+    const auto& se = at(p, "sub_epochs", pf);
+    const std::string sf = join(pf, "sub_epochs");
+    o_.sub_epochs.length_s = finite(at(se, "length_s", sf), sf + ".length_s", 1e-3, kMaxSubEpoch_s);
+    o_.sub_epochs.step_s = finite(at(se, "step_s", sf), sf + ".step_s", 1e-3, kMaxSubEpoch_s);
+    if (se.contains("count")) o_.sub_epochs.count = integer(se.at("count"), sf + ".count", 1, 4096);
+    const std::string anchor = se.contains("anchor") ? text(se.at("anchor"), sf + ".anchor") : "inside";
+    if (anchor != "inside" && anchor != "ending") fail(sf + ".anchor", "expected inside or ending");
+    o_.sub_epochs.anchor = anchor == "inside" ? SubEpochs::Anchor::kInside : SubEpochs::Anchor::kEnding;
+    const auto& fj = array(at(p, "features", pf), pf + ".features", 1, kMaxFeatures);
+    features_.clear();
+    for (std::size_t k = 0; k < fj.size(); ++k) {
+      const std::string ff = item(pf + ".features", k);
+      Feature f;
+      const std::string ch = text(at(fj[k], "channel", ff), ff + ".channel");
+      const auto it = std::find(layout.channels.begin(), layout.channels.end(), ch);
+      if (it == layout.channels.end()) fail(ff + ".channel", "'" + ch.substr(0, 40) + "' is not one of the model's channels");
+      f.channel = static_cast<std::size_t>(it - layout.channels.begin());
+      std::tie(f.lo_hz, f.hi_hz) = bandFromJson(at(fj[k], "band_hz", ff), ff + ".band_hz", layout.fs);
+      if (fj[k].contains("r2")) f.r2 = finite(fj[k].at("r2"), ff + ".r2", -1, 1);
+      features_.push_back(f);
+    }
+    lda_ = ldaFromJson(p, pf, features_.size());
+    prepare(layout);
+  }
   std::vector<Feature> features() const override { return features_; }
+  std::vector<std::size_t> channelsUsed(const EpochSet&) const override {
+    std::vector<std::size_t> used;
+    for (const auto& r : rows_)
+      for (Eigen::Index c = 0; c < r.size(); ++c)
+        if (r(c) != 0 && std::find(used.begin(), used.end(), static_cast<std::size_t>(c)) == used.end())
+          used.push_back(static_cast<std::size_t>(c));
+    std::sort(used.begin(), used.end());
+    return used;
+  }
+  static constexpr std::size_t kMaxFeatures = 256;
+  static constexpr double kMaxSubEpoch_s = 30.0;
 
  private:
   void prepare(const EpochSet& e) {
     sos_.clear();
     rows_.clear();
     for (const auto& f : features_) {
-      sos_.push_back(dsp::butterworth(4, dsp::FilterType::kBandPass, e.fs, f.lo_hz, std::min(f.hi_hz, 0.45 * e.fs)));
+      sos_.push_back(bandPass(e.fs, f.lo_hz, f.hi_hz));
       rows_.push_back(dsp::laplacianMatrix(e.channels, dsp::laplacianFor(e.channels, f.channel))
                           .row(static_cast<Eigen::Index>(f.channel)));
     }
@@ -182,8 +256,7 @@ class CspPipeline final : public PairPipeline {
     const std::vector<int> y = pairLabels(e, use, b);
     std::vector<std::vector<MatrixXd>> windows(bands_.size());
     for (std::size_t k = 0; k < bands_.size(); ++k) {
-      sos_.push_back(dsp::butterworth(4, dsp::FilterType::kBandPass, e.fs, bands_[k].first,
-                                      std::min(bands_[k].second, 0.45 * e.fs)));
+      sos_.push_back(bandPass(e.fs, bands_[k].first, bands_[k].second));
       const auto nc = static_cast<Eigen::Index>(e.channels.size());
       MatrixXd c[2] = {MatrixXd::Zero(nc, nc), MatrixXd::Zero(nc, nc)};
       int n[2] = {0, 0};
@@ -214,11 +287,12 @@ class CspPipeline final : public PairPipeline {
     lda_ = fitLda(X, y, true);
   }
 
-  int predict(const EpochSet& e, std::size_t t) const override {
+  std::vector<VectorXd> featureVectors(const EpochSet& e, std::size_t t) const override {
     std::vector<std::vector<MatrixXd>> windows(bands_.size());
     for (std::size_t k = 0; k < bands_.size(); ++k) windows[k].push_back(bandWindow(e, t, sos_[k]));
-    return lda_.predict(featuresOf(windows, 0));
+    return {featuresOf(windows, 0)};
   }
+  double decision(const VectorXd& f) const override { return lda_.decision(f); }
 
   nlohmann::json toJson(const EpochSet&) const override {
     nlohmann::json bands = nlohmann::json::array(), filters = nlohmann::json::array();
@@ -227,6 +301,26 @@ class CspPipeline final : public PairPipeline {
       filters.push_back(matrixJson(filters_[k]));
     }
     return {{"bands_hz", bands}, {"csp_filters", filters}, {"feature", "log variance"}, {"lda", ldaJson(lda_)}};
+  }
+  void load(const nlohmann::json& p, const EpochSet& layout, const std::string& pf) override {
+    using namespace fields;
+    const auto& bj = array(at(p, "bands_hz", pf), pf + ".bands_hz", 1, 64);
+    const auto& fj = array(at(p, "csp_filters", pf), pf + ".csp_filters", bj.size(), bj.size());
+    const auto nc = static_cast<long>(layout.channels.size());
+    bands_.clear();
+    sos_.clear();
+    filters_.clear();
+    for (std::size_t k = 0; k < bj.size(); ++k) {
+      bands_.push_back(bandFromJson(bj[k], item(pf + ".bands_hz", k), layout.fs));
+      sos_.push_back(bandPass(layout.fs, bands_[k].first, bands_[k].second));
+      filters_.push_back(matrix(fj[k], item(pf + ".csp_filters", k), k == 0 ? -1 : 2 * pairs_, nc));
+      if (k == 0) {
+        if (filters_[0].rows() % 2 != 0 || filters_[0].rows() > nc)
+          fail(item(pf + ".csp_filters", 0), "expected an even number of filters, at most one per channel");
+        pairs_ = static_cast<int>(filters_[0].rows() / 2);
+      }
+    }
+    lda_ = ldaFromJson(p, pf, bands_.size() * 2 * static_cast<std::size_t>(pairs_));
   }
 
  private:
@@ -259,7 +353,7 @@ MatrixXd spdFunction(const MatrixXd& m, double (*f)(double)) {
 class RiemannPipeline final : public PairPipeline {
  public:
   void fit(const EpochSet& e, const std::vector<std::size_t>& train, int a, int b) override {
-    sos_ = dsp::butterworth(4, dsp::FilterType::kBandPass, e.fs, 8.0, std::min(30.0, 0.45 * e.fs));
+    sos_ = bandPass(e.fs, band_.first, band_.second);
     std::vector<std::size_t> use;
     for (auto t : train)
       if (e.label[t] == a || e.label[t] == b) use.push_back(t);
@@ -274,9 +368,18 @@ class RiemannPipeline final : public PairPipeline {
     for (std::size_t i = 0; i < covs.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = tangent(covs[i]).transpose();
     lda_ = fitLda(X, pairLabels(e, use, b), true);
   }
-  int predict(const EpochSet& e, std::size_t t) const override { return lda_.predict(tangent(cov(e, t))); }
+  std::vector<VectorXd> featureVectors(const EpochSet& e, std::size_t t) const override { return {tangent(cov(e, t))}; }
+  double decision(const VectorXd& f) const override { return lda_.decision(f); }
   nlohmann::json toJson(const EpochSet&) const override {
-    return {{"band_hz", {8.0, 30.0}}, {"reference_whitening", matrixJson(whiten_)}, {"lda", ldaJson(lda_)}};
+    return {{"band_hz", {band_.first, band_.second}}, {"reference_whitening", matrixJson(whiten_)}, {"lda", ldaJson(lda_)}};
+  }
+  void load(const nlohmann::json& p, const EpochSet& layout, const std::string& pf) override {
+    using namespace fields;
+    band_ = bandFromJson(at(p, "band_hz", pf), pf + ".band_hz", layout.fs);
+    sos_ = bandPass(layout.fs, band_.first, band_.second);
+    const auto nc = static_cast<long>(layout.channels.size());
+    whiten_ = matrix(at(p, "reference_whitening", pf), pf + ".reference_whitening", nc, nc);
+    lda_ = ldaFromJson(p, pf, static_cast<std::size_t>(tangentSize(nc)));
   }
 
  private:
@@ -294,6 +397,7 @@ class RiemannPipeline final : public PairPipeline {
       for (Eigen::Index j = i; j < s.cols(); ++j) v(k++) = (i == j ? 1.0 : std::sqrt(2.0)) * s(i, j);
     return v;
   }
+  std::pair<double, double> band_{8.0, 30.0};
   dsp::Sos sos_;
   MatrixXd whiten_;
   Lda lda_;

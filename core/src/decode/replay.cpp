@@ -2,27 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-
-#include "sabci/common/load_error.hpp"
 
 namespace sabci::decode {
-
-nlohmann::json loadModelJson(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw LoadError(file.string(), 0, "model", "cannot open the file");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    const auto upto = std::min<std::size_t>(e.byte, text.size());
-    const int line =
-        1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n'));
-    throw LoadError(file.string(), line, "model", "not valid JSON");
-  } catch (const nlohmann::json::exception& e) {  // e.g. a number beyond double (1e520)
-    throw LoadError(file.string(), 0, "model", std::string("not readable JSON: ") + e.what());
-  }
-}
 
 Result<std::vector<ReplayedEpoch>> replay(const eeg::Recording& rec, OnlineDecoder decoder, const EventMap& map,
                                           double epoch_s, std::size_t chunk) {

@@ -105,8 +105,18 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
   p->proto = protocol::loadProtocol(c.protocol_file);
   p->rig = rig::loadRig(c.rig_file);
   const protocol::Protocol& proto = p->proto;
-  std::optional<nlohmann::json> model;
-  if (!c.model_file.empty()) model = decode::loadModelJson(c.model_file);
+  std::optional<decode::Model> model;
+  if (!c.model_file.empty()) {
+    auto m = decode::loadModel(c.model_file);
+    if (!m) return m.error();
+    model = std::move(*m);
+    // the decision is taken on the model's window after the onset: it must lie within the stimulus
+    if (model->layout.window_end_s > proto.stimulus_s + 1e-9 || model->layout.window_start_s < -proto.cross_s - proto.beep_s)
+      return makeError(ErrorCode::kBadInput, c.model_file.string() + ": the model's window " +
+                                                 std::to_string(model->layout.window_start_s) + "-" +
+                                                 std::to_string(model->layout.window_end_s) + " s does not lie within protocol " +
+                                                 proto.name + "'s trial (stimulus " + std::to_string(proto.stimulus_s) + " s)");
+  }
   if (proto.classify && !model)
     return makeError(ErrorCode::kBadInput, "protocol " + proto.name + " classifies every stimulus: give --model");
   const bool classify = proto.classify || model.has_value();
@@ -143,7 +153,7 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
   const eeg::StreamInfo& info = st.eeg().info();
 
   if (model) {
-    auto d = decode::OnlineDecoder::fromModel(*model, info.labels, info.sampling_rate_hz);
+    auto d = decode::OnlineDecoder::fromModel(std::move(*model), info.labels, info.sampling_rate_hz);
     if (!d) return makeError(ErrorCode::kBadInput, c.model_file.string() + ": " + d.error().message);
     p->decoder = std::move(*d);
   }

@@ -14,14 +14,32 @@ namespace sabci::decode {
 
 constexpr int kNone = -1;
 
+// The one vote rule, offline and online: the pairs' winners (class indices) -> the class two of
+// three agree on (with more classes: the class with most votes, if unique and at least two), the
+// single pair's winner with two classes, else kNone.
+int combineVotes(const std::vector<int>& winners, std::size_t classes);
+
+// One pair's verdict on an epoch, with class indices.
+struct PairVerdict {
+  int a = 0, b = 0;
+  PairScore score;
+  int winner() const { return score.winner ? b : a; }
+};
+
 class PairwiseClassifier {
  public:
   PairwiseClassifier(std::string pipeline, PipelineOptions o = {}) : name_(std::move(pipeline)), options_(o) {}
   void fit(const EpochSet& e, const std::vector<std::size_t>& train);
+  // A fitted classifier read from a model file (decode/model.cpp): its pairs and pipelines.
+  void adopt(std::vector<std::pair<int, int>> pairs, std::vector<std::unique_ptr<PairPipeline>> pipelines);
   int predict(const EpochSet& e, std::size_t trial) const;  // class index or kNone
+  std::vector<PairVerdict> verdicts(const EpochSet& e, std::size_t trial) const;
   // Each pair's vote for an epoch: (class a, class b, winner).
   std::vector<std::tuple<int, int, int>> votes(const EpochSet& e, std::size_t trial) const;
   nlohmann::json toJson(const EpochSet& e) const;
+  const std::string& pipelineName() const { return name_; }
+  const std::vector<std::pair<int, int>>& pairs() const { return pairs_; }
+  const PairPipeline& pipeline(std::size_t i) const { return *pipelines_.at(i); }
   // The pairs (class indices a, b) in order, each with its pipeline's features.
   using PairFeatures = std::vector<std::pair<std::pair<int, int>, std::vector<Feature>>>;
   PairFeatures pairFeatures() const;
@@ -36,6 +54,7 @@ class PairwiseClassifier {
 struct CvResult {
   double mean_accuracy = 0, sd_accuracy = 0;  // over folds and repeats
   int folds = 0, repeats = 0;
+  std::uint64_t seed = 0;
   std::vector<double> fold_accuracy;
   std::vector<std::vector<int>> confusion;  // [true class][predicted class, last column NONE]
 };
@@ -45,6 +64,10 @@ std::vector<std::vector<std::size_t>> stratifiedFolds(const std::vector<int>& la
 // `progress(done, total)` is called after each fold (the console's progress bar).
 CvResult crossValidate(const EpochSet& e, const std::string& pipeline, int folds, int repeats, std::uint64_t seed,
                        const PipelineOptions& o = {}, const std::function<void(int, int)>& progress = {});
+
+// The model file's format (decode/model.hpp): 1 = without model_version and margin_s (read as
+// margin 2 s), 2 = with them.
+inline constexpr int kModelVersion = 2;
 
 // What `sabci-cli train --out` and the console's Train write: the classifier fitted on every
 // trial, its cross-validation, and where it came from. `provenance` (inputs, events) is

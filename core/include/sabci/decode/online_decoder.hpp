@@ -1,68 +1,66 @@
 #pragma once
-// The paper's decoder on the live stream (section 3.3 online): the acquisition chain (1-100 Hz
-// band-pass, 60 Hz notch) on every channel, then per feature of each pairwise classifier its
-// Laplacian and 4th-order Butterworth band-pass, sample by sample; the band power of the last
-// 2 s is evaluated every 62.5 ms inside a classification epoch, each pairwise LDA votes, and
-// at the epoch's end the mode of each classifier's votes and the 2-of-3 rule give the decision.
-// Loaded from a `paper` model file (what `sabci-cli train --pipeline paper --out` writes).
-#include <deque>
+// A trained model on the live stream (section 3.3 online), exactly as it was validated offline:
+// when a classification epoch opens at a cue, the decoder cuts from the stream the very epoch
+// makeEpochs cuts from a recording for that cue (the model's window around the cue and its margin
+// before, the model's channels in the model's order) and runs the model's own pipelines on it:
+// the same filters from the same first sample, the same sub-epochs, the same votes (pairScore,
+// combineVotes). Its features are therefore the offline features of that trial, for every
+// pipeline (tests/decode/online_offline_test.cpp streams recordings in odd chunks and compares).
+// There is no other conditioning: the signal the pipelines see is the recorded signal
+// (docs/decoding.md, "one signal chain").
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "sabci/common/result.hpp"
 #include "sabci/common/vocabulary.hpp"
-#include "sabci/decode/lda.hpp"
-#include "sabci/dsp/iir.hpp"
+#include "sabci/decode/model.hpp"
 
 namespace sabci::decode {
 
 struct OnlineDecision {
-  Decision decision;  // NONE without a 2-of-3 winner
+  Decision decision;  // NONE without a 2-of-3 winner, or when the epoch's samples were missing
   using Pair = PairVotes;  // per pair: classes, votes for the second class, sub-epochs, winner
   std::vector<Pair> pairs;
+  bool complete = true;  // false: the epoch reached back before the stream's start or out of its buffer
 };
 
 class OnlineDecoder {
  public:
-  // Every field is checked (kBadInput naming the field): classes LHIM, RHIM, REST, pairs of
-  // them, kMaxFeatures features a pair, sub-epochs of at most kMaxWindow_s, designable bands.
-  static constexpr std::size_t kMaxClasses = kMiClasses.size(), kMaxFeatures = 256;
-  static constexpr double kMaxWindow_s = 30.0;
+  // The model's classes must be the participant's (LHIM, RHIM, REST); the stream must carry the
+  // channels the model reads and run at the model's rate. kBadInput naming the problem.
+  static Result<OnlineDecoder> fromModel(Model model, const std::vector<std::string>& stream_channels, double fs);
   static Result<OnlineDecoder> fromModel(const nlohmann::json& model, const std::vector<std::string>& stream_channels,
-                                         double fs, double mains_hz = 60.0);
-  // Feed samples (sample-major, all stream channels). Allocation-free after construction.
+                                         double fs);
+  // Feed samples (sample-major, all stream channels).
   void process(const float* data, std::size_t samples);
-  // The epoch during which sub-epochs are classified, in stream samples (e.g. the 4 s stimulus).
-  void beginEpoch(std::int64_t first_sample, std::int64_t end_sample);
+  // An epoch opens at the stimulus onset, stream sample `cue_sample` (the stimulus ends at
+  // `end_sample`; the model's window must end by then, study::Run checks it). The decision is
+  // ready once the stream holds the model's window after the cue.
+  void beginEpoch(std::int64_t cue_sample, std::int64_t end_sample);
   bool decisionReady() const { return ready_; }
   OnlineDecision takeDecision();
   std::int64_t samplesSeen() const { return n_; }
+  const Model& model() const { return model_; }
+  // The last epoch classified, one trial cut as makeEpochs cuts it: what its features came from.
+  const EpochSet& lastEpoch() const { return trial_; }
+  // The stream samples of the last epoch: [first, first + length).
+  std::int64_t lastEpochFirstSample() const { return last_first_; }
 
  private:
-  struct FeatureState {
-    Eigen::VectorXd laplacian;  // weights over stream channels
-    dsp::SosFilter band;
-    std::vector<double> squares;  // ring of the last window's squared samples
-    double sum = 0;
-    std::size_t at = 0;
-  };
-  struct PairState {
-    MiClass a{}, b{};
-    std::vector<FeatureState> features;
-    Lda lda;
-    int votes_b = 0, n = 0;
-    Eigen::VectorXd x;
-  };
-  std::vector<MiClass> classes_;
-  std::size_t channels_ = 0;
-  dsp::SosFilter chain_;
-  std::vector<double> frame_;
-  std::vector<PairState> pairs_;
-  std::size_t window_ = 0, step_ = 0;
-  bool ending_ = false;  // sub-epochs end every step in the epoch (else: they start at its start and lie inside it)
-  std::int64_t n_ = 0, epoch_start_ = -1, epoch_end_ = -1;
+  void classify();
+  Model model_;
+  std::vector<MiClass> classes_;  // the model's classes
+  std::vector<long> source_;      // per model channel: its stream channel, or -1 (unread: zeros)
+  std::size_t stream_channels_ = 0, channels_ = 0;
+  std::vector<double> ring_;  // capacity_ samples x channels_
+  std::int64_t capacity_ = 0, n_ = 0;
+  std::int64_t before_ = 0, length_ = 0;  // an epoch: cue - before_, length_ samples
+  std::int64_t first_ = -1, last_first_ = -1;  // the open epoch's first sample
   bool ready_ = false;
+  OnlineDecision decided_;
+  EpochSet trial_;
 };
 
 }  // namespace sabci::decode

@@ -1,7 +1,10 @@
 #pragma once
 // Decoding pipelines for one pair of classes. All share the epochs (with their pre-margin for
 // filter settling) and the cross-validation; the pairwise combination and vote are in
-// classifier.hpp.
+// classifier.hpp. Every pipeline is the same two steps, offline and online alike: the feature
+// vectors of an epoch (one per sub-epoch; one for pipelines that use the whole window) computed
+// from the epoch's samples, margin included, and a linear decision on each (> 0: class b). The
+// pair's verdict is pairScore() of those decisions, the one vote rule of sabci.
 //   paper:    the paper's section 3.3: features from the pair's r² map, Laplacian, 4th-order
 //             Butterworth band-pass per feature, band power of 2 s sub-epochs 62.5 ms apart,
 //             LDA; the epoch's label is the mode of its sub-epochs' labels.
@@ -21,9 +24,10 @@
 namespace sabci::decode {
 
 // Where the sub-epochs of an epoch sit. kInside: windows of length_s starting at the window's
-// start, every step_s, as many as fit (at most count): for the 4 s stimulus, 33 windows from 0
-// to 2 s. kEnding: the paper's 64 windows ending every step_s within the epoch (the first ones
-// reach back into the pre-stimulus by up to length_s; the epochs' margin holds that signal).
+// start, every step_s (start k = round(k x step_s x fs)), as many as fit (at most count): for the
+// 0.5-3.5 s window, 17 windows. kEnding: the paper's windows ending every step_s within the epoch
+// (the first ones reach back into the pre-stimulus by up to length_s; the epochs' margin holds
+// that signal).
 struct SubEpochs {
   enum class Anchor { kInside, kEnding } anchor = Anchor::kInside;
   double length_s = 2.0, step_s = 0.0625;
@@ -41,14 +45,34 @@ struct PipelineOptions {
   std::map<std::pair<int, int>, std::vector<Feature>> chosen_features;
 };
 
+// One pair's verdict on one epoch: how many sub-epochs voted for class b, the sum of the
+// decision values, and the winner (0: class a, 1: class b).
+struct PairScore {
+  int votes_b = 0, sub_epochs = 0;
+  double sum = 0;
+  int winner = 0;
+};
+// The mode of the sub-epochs' labels; on a tie, the sign of the summed decision.
+PairScore pairScore(const std::vector<double>& decisions);
+
 class PairPipeline {
  public:
   virtual ~PairPipeline() = default;
   // Trials `train` of e with classes a (0) and b (1).
   virtual void fit(const EpochSet& e, const std::vector<std::size_t>& train, int a, int b) = 0;
-  virtual int predict(const EpochSet& e, std::size_t trial) const = 0;  // 0: class a, 1: class b
+  // The feature vectors of a trial (one per sub-epoch) and the decision on one of them.
+  virtual std::vector<Eigen::VectorXd> featureVectors(const EpochSet& e, std::size_t trial) const = 0;
+  virtual double decision(const Eigen::VectorXd& features) const = 0;  // > 0: class b
+  PairScore score(const EpochSet& e, std::size_t trial) const;
+  int predict(const EpochSet& e, std::size_t trial) const { return score(e, trial).winner; }
+  // The fitted pipeline as a model file's pair entry, and back. load() checks every field against
+  // `layout` (the model's channels, rate and window; no trials) and throws fields::ModelError
+  // naming the field under `field` ("pairs[1]").
   virtual nlohmann::json toJson(const EpochSet& e) const = 0;
+  virtual void load(const nlohmann::json& pair, const EpochSet& layout, const std::string& field) = 0;
   virtual std::vector<Feature> features() const { return {}; }
+  // The layout's channels the pipeline reads (a live stream must carry them); default: all.
+  virtual std::vector<std::size_t> channelsUsed(const EpochSet& layout) const;
 };
 
 std::unique_ptr<PairPipeline> makePipeline(const std::string& name, const PipelineOptions& o = {});

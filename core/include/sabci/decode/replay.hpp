@@ -3,9 +3,7 @@
 // decode`): the samples go in as chunks of `chunk` samples (any size: the decoder works sample by
 // sample), and each cue event opens a classification epoch [onset, onset + duration) exactly as
 // the session engine opens it (sample = round(t x fs), protocol/session_engine.cpp), so a recorded
-// run's decisions come out again. Model files are read here too, once for every front.
-#include <filesystem>
-#include <nlohmann/json.hpp>
+// run's decisions come out again.
 #include <vector>
 
 #include "sabci/common/result.hpp"
@@ -15,9 +13,6 @@
 #include "sabci/eeg/recording.hpp"
 
 namespace sabci::decode {
-
-// A model file as JSON; LoadError "file:line: model: ..." for a file that is not JSON.
-nlohmann::json loadModelJson(const std::filesystem::path& file);
 
 struct ReplayedEpoch {
   int trial = 0;  // 1 = the first cue of the recording

@@ -1,0 +1,136 @@
+#include "sabci/decode/model.hpp"
+
+#include <algorithm>
+#include <fstream>
+
+#include "model_fields.hpp"
+#include "sabci/common/load_error.hpp"
+
+namespace sabci::decode {
+
+Result<Model> modelFromJson(const nlohmann::json& j) {
+  using namespace fields;
+  try {
+    Model m;
+    if (!j.is_object()) fail("model", "expected a JSON object");
+    m.version = j.contains("model_version") ? integer(j.at("model_version"), "model_version", 1, kModelVersion) : 1;
+    const std::string name = text(at(j, "pipeline", ""), "pipeline");
+    const auto& names = pipelineNames();
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      std::string list;
+      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+      fail("pipeline", "'" + name.substr(0, 40) + "' is not one of " + list);
+    }
+    EpochSet& l = m.layout;
+    l.fs = finite(at(j, "sampling_rate_hz", ""), "sampling_rate_hz", 1, 1e5);
+    const auto& ch = array(at(j, "channels", ""), "channels", 1, kMaxModelChannels);
+    for (std::size_t i = 0; i < ch.size(); ++i) {
+      l.channels.push_back(text(ch[i], item("channels", i)));
+      if (std::count(l.channels.begin(), l.channels.end(), l.channels.back()) > 1)
+        fail("channels", "'" + l.channels.back().substr(0, 40) + "' twice");
+    }
+    const auto& cl = array(at(j, "classes", ""), "classes", 2, 16);
+    for (std::size_t i = 0; i < cl.size(); ++i) {
+      l.classes.push_back(text(cl[i], item("classes", i)));
+      if (std::count(l.classes.begin(), l.classes.end(), l.classes.back()) > 1)
+        fail("classes", "'" + l.classes.back().substr(0, 40) + "' twice");
+    }
+    const auto& w = array(at(j, "window_s", ""), "window_s", 2, 2);
+    l.window_start_s = finite(w[0], "window_s", -kMaxEpoch_s, kMaxEpoch_s);
+    l.window_end_s = finite(w[1], "window_s", -kMaxEpoch_s, kMaxEpoch_s);
+    if (!(l.window_end_s > l.window_start_s) || l.window_end_s - l.window_start_s > kMaxEpoch_s)
+      fail("window_s", "expected [start, end] s with start < end, at most " + std::to_string(kMaxEpoch_s) + " s apart");
+    if (l.windowSamples() < 1) fail("window_s", "shorter than one sample");
+    l.margin_s = m.version >= 2 ? finite(at(j, "margin_s", ""), "margin_s", 0, 30) : 2.0;
+
+    const std::size_t n = l.classes.size(), want = n * (n - 1) / 2;
+    const auto& pairs = array(at(j, "pairs", ""), "pairs", want, want);
+    std::vector<std::pair<int, int>> index;
+    std::vector<std::unique_ptr<PairPipeline>> pipes;
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+      const std::string pf = item("pairs", i);
+      const auto& c = array(at(pairs[i], "classes", pf), pf + ".classes", 2, 2);
+      int ab[2];
+      for (int k = 0; k < 2; ++k) {
+        const std::string s = text(c[static_cast<std::size_t>(k)], pf + ".classes");
+        const auto it = std::find(l.classes.begin(), l.classes.end(), s);
+        if (it == l.classes.end()) fail(pf + ".classes", "'" + s.substr(0, 40) + "' is not one of the model's classes");
+        ab[k] = static_cast<int>(it - l.classes.begin());
+      }
+      if (ab[0] == ab[1]) fail(pf + ".classes", "a pair of one class");
+      for (const auto& [a, b] : index)
+        if (std::minmax(a, b) == std::minmax(ab[0], ab[1])) fail(pf + ".classes", "the same pair twice");
+      auto p = makePipeline(name);
+      p->load(pairs[i], l, pf);
+      index.emplace_back(ab[0], ab[1]);
+      pipes.push_back(std::move(p));
+    }
+    auto clf = std::make_shared<PairwiseClassifier>(name);
+    clf->adopt(std::move(index), std::move(pipes));
+    m.classifier = std::move(clf);
+    if (j.contains("cv")) {
+      const auto& c = j.at("cv");
+      CvResult r;
+      r.mean_accuracy = finite(at(c, "accuracy", "cv"), "cv.accuracy", 0, 1);
+      r.sd_accuracy = finite(at(c, "sd", "cv"), "cv.sd", 0, 1);
+      r.folds = integer(at(c, "folds", "cv"), "cv.folds", 1, 1000);
+      r.repeats = integer(at(c, "repeats", "cv"), "cv.repeats", 1, 100000);
+      if (c.contains("seed")) {
+        if (!c.at("seed").is_number_unsigned()) fail("cv.seed", "expected a whole number >= 0");
+        r.seed = c.at("seed").get<std::uint64_t>();
+      }
+      if (c.contains("confusion")) {
+        const auto& rows = array(c.at("confusion"), "cv.confusion", n, n);
+        for (std::size_t i = 0; i < n; ++i) {
+          const auto& row = array(rows[i], item("cv.confusion", i), n + 1, n + 1);
+          r.confusion.emplace_back();
+          for (const auto& x : row) r.confusion.back().push_back(integer(x, item("cv.confusion", i), 0, 1 << 30));
+        }
+      }
+      m.cv = std::move(r);
+    }
+    if (j.contains("provenance")) m.provenance = j.at("provenance");
+    return m;
+  } catch (const ModelError& e) {
+    return makeError(ErrorCode::kBadInput, "model: " + e.message);
+  } catch (const std::exception& e) {  // a filter that cannot be designed, a JSON type mismatch
+    return makeError(ErrorCode::kBadInput, std::string("model: ") + e.what());
+  }
+}
+
+Result<Model> loadModel(const std::filesystem::path& file) {
+  constexpr std::uintmax_t kMaxBytes = 256u << 20;
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(file, ec);
+  std::ifstream in(file, std::ios::binary);
+  if (ec || !in) return makeError(ErrorCode::kNotFound, LoadError(file.string(), 0, "model", "cannot open the file").what());
+  if (size > kMaxBytes) return makeError(ErrorCode::kBadInput, LoadError(file.string(), 0, "model", "larger than 256 MB").what());
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    const auto upto = std::min<std::size_t>(e.byte, text.size());
+    const int line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n'));
+    return makeError(ErrorCode::kBadInput, LoadError(file.string(), line, "model", "not valid JSON").what());
+  } catch (const nlohmann::json::exception& e) {  // e.g. a number beyond double (1e520)
+    return makeError(ErrorCode::kBadInput, LoadError(file.string(), 0, "model", std::string("not readable JSON: ") + e.what()).what());
+  }
+  auto m = modelFromJson(j);
+  if (!m) return makeError(m.error().code, file.string() + ": " + m.error().message);
+  return m;
+}
+
+nlohmann::json cvJson(const CvResult& cv) {
+  return {{"accuracy", cv.mean_accuracy}, {"sd", cv.sd_accuracy}, {"folds", cv.folds},
+          {"repeats", cv.repeats},        {"seed", cv.seed},      {"confusion", cv.confusion}};
+}
+
+nlohmann::json modelJson(const Model& m) {
+  nlohmann::json j = m.classifier->toJson(m.layout);
+  if (m.cv) j["cv"] = cvJson(*m.cv);
+  if (!m.provenance.is_null()) j["provenance"] = m.provenance;
+  return j;
+}
+
+}  // namespace sabci::decode

@@ -1,0 +1,113 @@
+// Issue 18, item 1: the decoder a participant meets online is the one validated offline. Real
+// recordings are streamed through the online decoder in odd chunk sizes, an epoch opened at each
+// cue as the session engine opens it; for every trial the features of every pair and sub-epoch
+// equal those the offline pipeline computes for that trial's epoch (makeEpochs) to 1e-9
+// relative, and every vote and decision is the same. Every pipeline, through its model file.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+
+#include "sabci/decode/classifier.hpp"
+#include "sabci/decode/model.hpp"
+#include "sabci/decode/online_decoder.hpp"
+
+using namespace sabci;
+using namespace sabci::decode;
+
+namespace {
+
+struct Case {
+  const char* file;
+  EventMap map;
+};
+
+// The cue samples of the trials makeEpochs keeps, in its order.
+std::vector<std::int64_t> cueSamples(const eeg::Recording& r, const EpochSet& e, const EventMap& map) {
+  std::vector<std::int64_t> out;
+  const auto before = std::llround((e.margin_s - e.window_start_s) * e.fs);
+  const auto length = std::llround((e.margin_s + e.window_end_s - e.window_start_s) * e.fs);
+  for (const auto& ev : r.events) {
+    const auto it = map.find(ev.label);
+    if (it == map.end() || std::find(e.classes.begin(), e.classes.end(), it->second) == e.classes.end()) continue;
+    if (ev.sample - before < 0 || ev.sample - before + length > r.samples) continue;
+    out.push_back(ev.sample);
+  }
+  return out;
+}
+
+double relativeDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / std::max(1e-300, b.cwiseAbs().maxCoeff());
+}
+
+void streamAndCompare(const Case& c, const std::string& pipeline, std::size_t chunk) {
+  SCOPED_TRACE(std::string(c.file) + " " + pipeline + " chunk " + std::to_string(chunk));
+  auto rec = eeg::loadRecording(std::string(SABCI_SHARED_EEG) + "/" + c.file);
+  ASSERT_TRUE(rec.ok()) << rec.error().message;
+  auto e = makeEpochs({*rec}, c.map, 0.5, 3.5, 2.0);
+  ASSERT_TRUE(e.ok()) << e.error().message;
+  PairwiseClassifier offline(pipeline);
+  std::vector<std::size_t> all(e->size());
+  std::iota(all.begin(), all.end(), std::size_t{0});
+  offline.fit(*e, all);
+  // through the model file's text, as a session reads it
+  auto model = modelFromJson(nlohmann::json::parse(offline.toJson(*e).dump()));
+  ASSERT_TRUE(model.ok()) << model.error().message;
+  auto dec = OnlineDecoder::fromModel(*model, rec->info.labels, rec->info.sampling_rate_hz);
+  ASSERT_TRUE(dec.ok()) << dec.error().message;
+  const auto cues = cueSamples(*rec, *e, c.map);
+  ASSERT_EQ(cues.size(), e->size());
+  const std::size_t nc = rec->info.channelCount();
+  std::size_t next = 0, decided = 0;
+  double worst = 0;
+  for (std::int64_t at = 0; at < rec->samples;) {
+    auto n = std::min<std::int64_t>(static_cast<std::int64_t>(chunk), rec->samples - at);
+    if (next < cues.size() && cues[next] >= at && cues[next] < at + n) {  // the engine opens the epoch at the onset
+      if (cues[next] > at) n = cues[next] - at;
+      else dec->beginEpoch(cues[next++], 0);
+    }
+    dec->process(&rec->data[static_cast<std::size_t>(at) * nc], static_cast<std::size_t>(n));
+    at += n;
+    if (!dec->decisionReady()) continue;
+    const std::size_t t = next - 1;
+    const OnlineDecision d = dec->takeDecision();
+    ASSERT_TRUE(d.complete);
+    const auto verdicts = offline.verdicts(*e, t);
+    ASSERT_EQ(d.pairs.size(), verdicts.size());
+    for (std::size_t p = 0; p < verdicts.size(); ++p) {
+      const auto off = offline.pipeline(p).featureVectors(*e, t);
+      const auto on = model->classifier->pipeline(p).featureVectors(dec->lastEpoch(), 0);
+      ASSERT_EQ(on.size(), off.size());
+      for (std::size_t w = 0; w < off.size(); ++w) worst = std::max(worst, relativeDifference(on[w], off[w]));
+      EXPECT_EQ(d.pairs[p].votes_b, verdicts[p].score.votes_b) << "trial " << t << " pair " << p;
+      EXPECT_EQ(d.pairs[p].sub_epochs, verdicts[p].score.sub_epochs);
+      EXPECT_EQ(name(d.pairs[p].winner), e->classes[static_cast<std::size_t>(verdicts[p].winner())]);
+    }
+    const int o = offline.predict(*e, t);
+    EXPECT_EQ(std::string(name(d.decision)), o == kNone ? "NONE" : e->classes[static_cast<std::size_t>(o)])
+        << "trial " << t;
+    ++decided;
+  }
+  EXPECT_EQ(decided, e->size());
+  EXPECT_LE(worst, 1e-9);
+  std::printf("%s %s chunk %zu: %zu trials, largest relative feature difference %g\n", c.file, pipeline.c_str(), chunk,
+              decided, worst);
+}
+
+const Case kGraz{"graz/erds_sample.gdf", {{"769", "LHIM"}, {"770", "RHIM"}}};
+const Case kMmidb{"eegmmidb/S001R04.edf", {{"T1", "LHIM"}, {"T2", "RHIM"}, {"T0", "REST"}}};
+
+}  // namespace
+
+TEST(OnlineIsOffline, PaperPipelineInOddChunks) {
+  for (const std::size_t chunk : {1u, 7u, 97u, 1013u}) streamAndCompare(kGraz, "paper", chunk);
+  streamAndCompare(kMmidb, "paper", 33);  // three classes: three pairs and the 2-of-3 vote
+}
+
+TEST(OnlineIsOffline, EveryPipelineRunsLive) {
+  for (const auto& p : pipelineNames()) {
+    streamAndCompare(kGraz, p, 61);
+    streamAndCompare(kMmidb, p, 160);
+  }
+}
