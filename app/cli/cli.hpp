@@ -71,6 +71,7 @@ Command visionRenderScene();
 Command decodeR2();
 Command decodeTrain();
 Command decodeReplay();
+Command decodeEvaluate();
 Command sessionRun();
 Command sessionRecover();
 Command analysisP300();

@@ -139,13 +139,16 @@ int runTrain(const Args& a) {
   const json summary{{"pipeline", pipeline},      {"n_trials", e.size()},
                      {"classes", e.classes},      {"cv_accuracy", cv.mean_accuracy},
                      {"cv_sd", cv.sd_accuracy},   {"cv_folds", folds},
+                     {"cv_auc", std::isfinite(cv.mean_auc) ? json(cv.mean_auc) : json(nullptr)},
                      {"cv_repeats", repeats},     {"features", features},
                      {"confusion", cv.confusion}, {"model", a.get("out") ? json(*a.get("out")) : model}};
   if (a.json()) {
     std::cout << summary.dump(2) << "\n";
   } else {
-    std::printf("%s: %zu trials (%s), %d x %d-fold CV accuracy %.3f ± %.3f\n", pipeline.c_str(), e.size(),
+    std::printf("%s: %zu trials (%s), %d x %d-fold CV accuracy %.3f ± %.3f", pipeline.c_str(), e.size(),
                 json(e.classes).dump().c_str(), repeats, folds, cv.mean_accuracy, cv.sd_accuracy);
+    if (std::isfinite(cv.mean_auc)) std::printf(", ROC-AUC %.3f ± %.3f", cv.mean_auc, cv.sd_auc);
+    std::printf("\n");
   }
   return kOk;
 }
@@ -172,11 +175,11 @@ Command decodeR2() {
 Command decodeTrain() {
   Command c;
   c.name = "train";
-  c.summary = "train and cross-validate a decoder (paper, csp, fbcsp, riemann)";
+  c.summary = "train and cross-validate a decoder (paper, csp, fbcsp, riemann, ts-lr, ts-en, mdm)";
   c.usage =
       "INPUT... --pipeline NAME [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--out model.json] "
       "[--json]";
-  c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann (default paper)"},
+  c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann | ts-lr | ts-en | mdm (default paper)"},
                {"events", "MAP", "event label -> class"},
                {"window", "T0,T1", "seconds after the cue (default 0.5,3.5)"},
                {"cv", "K", "folds (default 5)", Check::kCount},

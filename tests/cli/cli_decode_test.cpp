@@ -5,13 +5,15 @@
 #include <map>
 #include <sstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "cli/cli_test_util.hpp"
 
 using nlohmann::json;
 
 namespace {
-const std::string kGraz = std::string(SABCI_SHARED_EEG) + "/graz/erds_sample.gdf";
+const std::string kShared = SABCI_SHARED_EEG;
+const std::string kGraz = kShared + "/graz/erds_sample.gdf";
 }
 
 TEST(CliDecode, TrainJsonHasTheContractKeysAndWritesAModel) {
@@ -25,6 +27,9 @@ TEST(CliDecode, TrainJsonHasTheContractKeysAndWritesAModel) {
   EXPECT_GT(j["cv_accuracy"].get<double>(), 0.85);  // the Graz sample is an easy one (reference CSP+LDA ~0.95)
   EXPECT_EQ(j["cv_folds"], 5);
   EXPECT_EQ(j["cv_repeats"], 2);
+  ASSERT_TRUE(j["cv_auc"].is_number()) << "two classes: ROC-AUC";
+  EXPECT_GE(j["cv_auc"].get<double>(), j["cv_accuracy"].get<double>() - 0.05);
+  EXPECT_LE(j["cv_auc"].get<double>(), 1.0);
   EXPECT_TRUE(j.contains("features"));
   EXPECT_EQ(j["model"], model);
   std::ifstream in(model);
@@ -33,6 +38,43 @@ TEST(CliDecode, TrainJsonHasTheContractKeysAndWritesAModel) {
   EXPECT_EQ(m["pairs"].size(), 1u);
   EXPECT_TRUE(m["provenance"]["inputs"].is_array());
   std::remove(model.c_str());
+}
+
+TEST(CliDecode, ThreeClassesHaveNoAuc) {
+  const CliRun r = runCli("train " + kShared + "/eegmmidb/S001R04.edf --pipeline csp --events T0=REST,T1=LHIM,T2=RHIM --cv 3 --repeats 1 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(json::parse(r.out)["cv_auc"].is_null());
+}
+
+// issue 18, item 4: MOABB's within-session evaluation, JSON as in CLI.md, a table, a plot
+TEST(CliDecode, EvaluateComparesPipelinesWithinSession) {
+  const std::string png = "/tmp/sabci_cli_eval_" + std::to_string(::getpid()) + ".png";
+  const CliRun r = runCli("evaluate " + kGraz + " --events 769=LHIM,770=RHIM --pipelines paper,ts-lr,mdm --json --png " + png);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(r.out);
+  for (const char* p : {"paper", "ts-lr", "mdm"}) {
+    SCOPED_TRACE(p);
+    const json& e = j["pipelines"][p];
+    for (const char* k : {"accuracy", "roc_auc"}) {
+      ASSERT_TRUE(e[k].is_object()) << k;
+      EXPECT_EQ(e[k]["folds"], 5);
+      EXPECT_GT(e[k]["mean"].get<double>(), 0.75);  // an easy sample
+      EXPECT_LE(e[k]["mean"].get<double>(), 1.0);
+      EXPECT_GE(e[k]["sd"].get<double>(), 0.0);
+    }
+    ASSERT_EQ(e["sessions"].size(), 1u);
+    EXPECT_EQ(e["sessions"][0]["n_trials"], 40);
+  }
+  EXPECT_EQ(j["evaluation"]["kind"], "within-session");
+  const cv::Mat img = cv::imread(png);
+  EXPECT_GT(img.cols, 300);
+  std::remove(png.c_str());
+  const CliRun table = runCli("evaluate " + kGraz + "+" + kGraz + " --events 769=LHIM,770=RHIM --pipelines csp --cv 4");
+  ASSERT_EQ(table.status, 0) << table.err;
+  EXPECT_NE(table.out.find("csp"), std::string::npos);
+  EXPECT_NE(table.out.find("4-fold"), std::string::npos);
+  EXPECT_EQ(runCli("evaluate " + kGraz + " --events 769=LHIM,770=RHIM --pipelines deep").status, 2);
+  EXPECT_EQ(runCli("evaluate " + kGraz + " --pipelines csp").status, 2) << "no --events";
 }
 
 TEST(CliDecode, PaperFeaturesAndR2Csv) {

@@ -87,6 +87,27 @@ PairwiseClassifier::PairFeatures PairwiseClassifier::pairFeatures() const {
   return out;
 }
 
+double rocAuc(const std::vector<double>& scores, const std::vector<int>& labels) {
+  double u = 0, n1 = 0, n0 = 0;
+  for (std::size_t i = 0; i < scores.size(); ++i) {
+    if (!labels[i]) continue;
+    ++n1;
+    for (std::size_t j = 0; j < scores.size(); ++j)
+      if (!labels[j]) u += scores[i] > scores[j] ? 1.0 : scores[i] == scores[j] ? 0.5 : 0.0;
+  }
+  for (const int l : labels) n0 += !l;
+  return n1 > 0 && n0 > 0 ? u / (n1 * n0) : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::pair<double, double> meanSd(const std::vector<double>& x) {
+  if (x.empty()) return {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+  const double n = static_cast<double>(x.size());
+  const double mean = std::accumulate(x.begin(), x.end(), 0.0) / n;
+  double ss = 0;
+  for (const double a : x) ss += (a - mean) * (a - mean);
+  return {mean, n > 1 ? std::sqrt(ss / (n - 1)) : 0.0};
+}
+
 std::vector<std::vector<std::size_t>> stratifiedFolds(const std::vector<int>& labels, int k, std::mt19937_64& rng) {
   std::vector<std::vector<std::size_t>> folds(static_cast<std::size_t>(k));
   const int classes = labels.empty() ? 0 : *std::max_element(labels.begin(), labels.end()) + 1;
@@ -119,22 +140,29 @@ CvResult crossValidate(const EpochSet& e, const std::string& pipeline, int folds
       PairwiseClassifier clf(pipeline, o);
       clf.fit(e, train);
       int correct = 0;
+      std::vector<double> scores;
+      std::vector<int> truth;
       for (auto t : f[static_cast<std::size_t>(k)]) {
-        const int p = clf.predict(e, t);
+        const auto v = clf.verdicts(e, t);
+        std::vector<int> winners;
+        for (const auto& x : v) winners.push_back(x.winner());
+        const int p = combineVotes(winners, e.classes.size());
+        if (e.classes.size() == 2) {
+          scores.push_back(v[0].score.sum);
+          truth.push_back(e.label[t] == v[0].b ? 1 : 0);
+        }
         correct += p == e.label[t];
         ++r.confusion[static_cast<std::size_t>(e.label[t])]
                      [p == kNone ? e.classes.size() : static_cast<std::size_t>(p)];
       }
       r.fold_accuracy.push_back(
           f[static_cast<std::size_t>(k)].empty() ? 0.0 : double(correct) / f[static_cast<std::size_t>(k)].size());
+      if (e.classes.size() == 2) r.fold_auc.push_back(rocAuc(scores, truth));
       if (progress) progress(rep * folds + k + 1, repeats * folds);
     }
   }
-  const double n = static_cast<double>(r.fold_accuracy.size());
-  r.mean_accuracy = std::accumulate(r.fold_accuracy.begin(), r.fold_accuracy.end(), 0.0) / n;
-  double ss = 0;
-  for (double a : r.fold_accuracy) ss += (a - r.mean_accuracy) * (a - r.mean_accuracy);
-  r.sd_accuracy = n > 1 ? std::sqrt(ss / (n - 1)) : 0.0;
+  std::tie(r.mean_accuracy, r.sd_accuracy) = meanSd(r.fold_accuracy);
+  if (!r.fold_auc.empty()) std::tie(r.mean_auc, r.sd_auc) = meanSd(r.fold_auc);
   return r;
 }
 

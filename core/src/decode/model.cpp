@@ -1,6 +1,7 @@
 #include "sabci/decode/model.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 
 #include "model_fields.hpp"
@@ -87,6 +88,10 @@ Result<Model> modelFromJson(const nlohmann::json& j) {
           for (const auto& x : row) r.confusion.back().push_back(integer(x, item("cv.confusion", i), 0, 1 << 30));
         }
       }
+      if (c.contains("auc")) {
+        r.mean_auc = finite(at(c.at("auc"), "mean", "cv.auc"), "cv.auc.mean", 0, 1);
+        r.sd_auc = finite(at(c.at("auc"), "sd", "cv.auc"), "cv.auc.sd", 0, 1);
+      }
       m.cv = std::move(r);
     }
     if (j.contains("provenance")) m.provenance = j.at("provenance");
@@ -122,8 +127,10 @@ Result<Model> loadModel(const std::filesystem::path& file) {
 }
 
 nlohmann::json cvJson(const CvResult& cv) {
-  return {{"accuracy", cv.mean_accuracy}, {"sd", cv.sd_accuracy}, {"folds", cv.folds},
-          {"repeats", cv.repeats},        {"seed", cv.seed},      {"confusion", cv.confusion}};
+  nlohmann::json j = {{"accuracy", cv.mean_accuracy}, {"sd", cv.sd_accuracy}, {"folds", cv.folds},
+                      {"repeats", cv.repeats},        {"seed", cv.seed},      {"confusion", cv.confusion}};
+  if (std::isfinite(cv.mean_auc)) j["auc"] = {{"mean", cv.mean_auc}, {"sd", cv.sd_auc}};
+  return j;
 }
 
 nlohmann::json modelJson(const Model& m) {

@@ -7,6 +7,7 @@
 #include "sabci/dsp/iir.hpp"
 #include "sabci/dsp/spatial.hpp"
 #include "model_fields.hpp"
+#include "pipeline_parts.hpp"
 
 namespace sabci::decode {
 
@@ -61,71 +62,7 @@ namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
-
-std::vector<int> pairLabels(const EpochSet& e, const std::vector<std::size_t>& t, int b) {
-  std::vector<int> y;
-  for (auto i : t) y.push_back(e.label[i] == b ? 1 : 0);
-  return y;
-}
-
-// Causal band-pass of a whole trial (margin included), then the window only.
-MatrixXd bandWindow(const EpochSet& e, std::size_t trial, const dsp::Sos& sos) {
-  const MatrixXd& x = e.data[trial];
-  std::vector<double> buf(static_cast<std::size_t>(x.size()));
-  const auto nc = static_cast<std::size_t>(x.rows()), ns = static_cast<std::size_t>(x.cols());
-  for (std::size_t s = 0; s < ns; ++s)
-    for (std::size_t c = 0; c < nc; ++c)
-      buf[s * nc + c] = x(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(s));
-  dsp::SosFilter f(sos, nc);
-  f.process(buf.data(), ns);
-  const std::size_t off = e.windowOffset(), len = e.windowSamples();
-  MatrixXd w(static_cast<Eigen::Index>(nc), static_cast<Eigen::Index>(len));
-  for (std::size_t s = 0; s < len; ++s)
-    for (std::size_t c = 0; c < nc; ++c)
-      w(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(s)) = buf[(off + s) * nc + c];
-  return w;
-}
-
-MatrixXd covariance(const MatrixXd& x) {
-  const MatrixXd c = x.colwise() - x.rowwise().mean();
-  MatrixXd cov = c * c.transpose() / static_cast<double>(x.cols());
-  return cov;
-}
-
-nlohmann::json matrixJson(const MatrixXd& m) {
-  nlohmann::json j = nlohmann::json::array();
-  for (Eigen::Index r = 0; r < m.rows(); ++r) {
-    std::vector<double> row(static_cast<std::size_t>(m.cols()));
-    for (Eigen::Index c = 0; c < m.cols(); ++c) row[static_cast<std::size_t>(c)] = m(r, c);
-    j.push_back(row);
-  }
-  return j;
-}
-nlohmann::json ldaJson(const Lda& l) {
-  return {{"w", std::vector<double>(l.w.data(), l.w.data() + l.w.size())}, {"b", l.b}, {"shrinkage", l.shrinkage}};
-}
-
-// An "lda" entry of n weights (issue 16: every field checked).
-Lda ldaFromJson(const nlohmann::json& pair, const std::string& field, std::size_t n) {
-  const auto& l = fields::at(pair, "lda", field);
-  const std::string lf = fields::join(field, "lda");
-  Lda lda;
-  lda.w = fields::vector(fields::at(l, "w", lf), lf + ".w", n);
-  lda.b = fields::finite(fields::at(l, "b", lf), lf + ".b", -1e12, 1e12);
-  if (l.contains("shrinkage")) lda.shrinkage = fields::finite(l.at("shrinkage"), lf + ".shrinkage", 0, 1);
-  return lda;
-}
-// A band [low, high] Hz a 4th-order Butterworth band-pass can be designed for at fs.
-std::pair<double, double> bandFromJson(const nlohmann::json& j, const std::string& field, double fs) {
-  const auto& band = fields::array(j, field, 2, 2);
-  const double lo = fields::finite(band[0], field, 0, fs / 2), hi = fields::finite(band[1], field, 0, fs / 2);
-  if (!(lo > 0 && lo < std::min(hi, 0.45 * fs)))
-    fields::fail(field, "expected [low, high] Hz with 0 < low < high and low below " + std::to_string(0.45 * fs));
-  return {lo, hi};
-}
-dsp::Sos bandPass(double fs, double lo, double hi) {
-  return dsp::butterworth(4, dsp::FilterType::kBandPass, fs, lo, std::min(hi, 0.45 * fs));
-}
+using namespace parts;
 
 // ---- the paper's pipeline ----------------------------------------------------------------
 class PaperPipeline final : public PairPipeline {
@@ -342,71 +279,10 @@ class CspPipeline final : public PairPipeline {
   Lda lda_;
 };
 
-// ---- Riemannian tangent space -------------------------------------------------------------
-MatrixXd spdFunction(const MatrixXd& m, double (*f)(double)) {
-  Eigen::SelfAdjointEigenSolver<MatrixXd> es(m);
-  VectorXd d = es.eigenvalues();
-  for (Eigen::Index i = 0; i < d.size(); ++i) d(i) = f(std::max(d(i), 1e-12));
-  return es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
-}
-
-class RiemannPipeline final : public PairPipeline {
- public:
-  void fit(const EpochSet& e, const std::vector<std::size_t>& train, int a, int b) override {
-    sos_ = bandPass(e.fs, band_.first, band_.second);
-    std::vector<std::size_t> use;
-    for (auto t : train)
-      if (e.label[t] == a || e.label[t] == b) use.push_back(t);
-    std::vector<MatrixXd> covs;
-    for (auto t : use) covs.push_back(cov(e, t));
-    // the log-Euclidean mean as the reference point
-    MatrixXd logsum = MatrixXd::Zero(covs[0].rows(), covs[0].cols());
-    for (const auto& c : covs) logsum += spdFunction(c, [](double x) { return std::log(x); });
-    const MatrixXd ref = spdFunction(logsum / static_cast<double>(covs.size()), [](double x) { return std::exp(x); });
-    whiten_ = spdFunction(ref, [](double x) { return 1.0 / std::sqrt(x); });
-    MatrixXd X(static_cast<Eigen::Index>(covs.size()), tangentSize(ref.rows()));
-    for (std::size_t i = 0; i < covs.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = tangent(covs[i]).transpose();
-    lda_ = fitLda(X, pairLabels(e, use, b), true);
-  }
-  std::vector<VectorXd> featureVectors(const EpochSet& e, std::size_t t) const override { return {tangent(cov(e, t))}; }
-  double decision(const VectorXd& f) const override { return lda_.decision(f); }
-  nlohmann::json toJson(const EpochSet&) const override {
-    return {{"band_hz", {band_.first, band_.second}}, {"reference_whitening", matrixJson(whiten_)}, {"lda", ldaJson(lda_)}};
-  }
-  void load(const nlohmann::json& p, const EpochSet& layout, const std::string& pf) override {
-    using namespace fields;
-    band_ = bandFromJson(at(p, "band_hz", pf), pf + ".band_hz", layout.fs);
-    sos_ = bandPass(layout.fs, band_.first, band_.second);
-    const auto nc = static_cast<long>(layout.channels.size());
-    whiten_ = matrix(at(p, "reference_whitening", pf), pf + ".reference_whitening", nc, nc);
-    lda_ = ldaFromJson(p, pf, static_cast<std::size_t>(tangentSize(nc)));
-  }
-
- private:
-  static Eigen::Index tangentSize(Eigen::Index n) { return n * (n + 1) / 2; }
-  MatrixXd cov(const EpochSet& e, std::size_t t) const {
-    MatrixXd c = covariance(bandWindow(e, t, sos_));
-    c += 1e-6 * c.trace() / static_cast<double>(c.rows()) * MatrixXd::Identity(c.rows(), c.cols());
-    return c;
-  }
-  VectorXd tangent(const MatrixXd& c) const {
-    const MatrixXd s = spdFunction(whiten_ * c * whiten_, [](double x) { return std::log(x); });
-    VectorXd v(tangentSize(s.rows()));
-    Eigen::Index k = 0;
-    for (Eigen::Index i = 0; i < s.rows(); ++i)
-      for (Eigen::Index j = i; j < s.cols(); ++j) v(k++) = (i == j ? 1.0 : std::sqrt(2.0)) * s(i, j);
-    return v;
-  }
-  std::pair<double, double> band_{8.0, 30.0};
-  dsp::Sos sos_;
-  MatrixXd whiten_;
-  Lda lda_;
-};
-
 }  // namespace
 
 const std::vector<std::string>& pipelineNames() {
-  static const std::vector<std::string> n{"paper", "csp", "fbcsp", "riemann"};
+  static const std::vector<std::string> n{"paper", "csp", "fbcsp", "riemann", "ts-lr", "ts-en", "mdm"};
   return n;
 }
 
@@ -418,7 +294,10 @@ std::unique_ptr<PairPipeline> makePipeline(const std::string& name, const Pipeli
     for (double f = 4; f < 40; f += 4) bands.emplace_back(f, f + 4);
     return std::make_unique<CspPipeline>(bands, 2);
   }
-  if (name == "riemann") return std::make_unique<RiemannPipeline>();
+  if (name == "riemann") return parts::makeRiemannPipeline();
+  if (name == "ts-lr") return parts::makeTangentSpacePipeline(false);
+  if (name == "ts-en") return parts::makeTangentSpacePipeline(true);
+  if (name == "mdm") return parts::makeMdmPipeline();
   return nullptr;
 }
 

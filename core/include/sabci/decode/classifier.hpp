@@ -5,6 +5,7 @@
 // nothing). With two classes, the single pair decides. Plus stratified k-fold
 // cross-validation with repeats, and model files.
 #include <functional>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <random>
 
@@ -53,11 +54,21 @@ class PairwiseClassifier {
 
 struct CvResult {
   double mean_accuracy = 0, sd_accuracy = 0;  // over folds and repeats
+  // two classes: ROC-AUC of the pair's summed decision values (the second class positive), over
+  // folds and repeats; NaN with more classes
+  double mean_auc = std::numeric_limits<double>::quiet_NaN(), sd_auc = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> fold_auc;
   int folds = 0, repeats = 0;
   std::uint64_t seed = 0;
   std::vector<double> fold_accuracy;
   std::vector<std::vector<int>> confusion;  // [true class][predicted class, last column NONE]
 };
+
+// The area under the ROC curve of scores for labels (1 positive), ties counted one half
+// (the Mann-Whitney U statistic over n1 n0); NaN without both labels.
+double rocAuc(const std::vector<double>& scores, const std::vector<int>& labels);
+// Mean and sample SD (NaN for none, SD 0 for one).
+std::pair<double, double> meanSd(const std::vector<double>& x);
 
 // Stratified: every fold keeps the class proportions. Deterministic for a seed.
 std::vector<std::vector<std::size_t>> stratifiedFolds(const std::vector<int>& labels, int k, std::mt19937_64& rng);

@@ -11,6 +11,9 @@
 //   csp:      8-30 Hz, common spatial patterns (3 pairs), log-variance, shrinkage LDA.
 //   fbcsp:    filter bank 4-40 Hz in 4 Hz bands, CSP (2 pairs) per band, shrinkage LDA.
 //   riemann:  8-30 Hz covariances, tangent space at their log-Euclidean mean, shrinkage LDA.
+//   ts-lr:    8-30 Hz OAS covariances, tangent space at their Riemannian mean, logistic
+//             regression (MOABB's TS+LR); ts-en: the same with the elastic net.
+//   mdm:      8-30 Hz OAS covariances, minimum distance to the Riemannian class means.
 #include <Eigen/Core>
 #include <map>
 #include <memory>

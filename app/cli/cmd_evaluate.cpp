@@ -1,0 +1,148 @@
+// sabci-cli evaluate (CLI.md, "EEG, training, sessions"): pipelines compared as MOABB compares
+// them, within session (decode/evaluation): a table, a plot, JSON.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "cli.hpp"
+#include "sabci/decode/evaluation.hpp"
+
+namespace sabci::cli {
+namespace {
+
+using nlohmann::json;
+
+json figure(double mean, double sd, std::size_t folds) {
+  if (!std::isfinite(mean)) return nullptr;
+  return {{"mean", mean}, {"sd", sd}, {"folds", folds}};
+}
+
+// Grouped bars (accuracy, ROC-AUC) per pipeline with ±SD whiskers, the chance level dashed.
+bool plot(const std::vector<decode::PipelineEvaluation>& ev, double chance, const std::string& file) {
+  const int bar = 26, gap = 30, left = 56, top = 40, h = 260, bottom = 50;
+  const int w = left + static_cast<int>(ev.size()) * (2 * bar + gap) + 20;
+  cv::Mat img(top + h + bottom, std::max(w, 360), CV_8UC3, cv::Scalar(255, 255, 255));
+  const auto font = cv::FONT_HERSHEY_SIMPLEX;
+  const cv::Scalar ink(30, 30, 30), acc(180, 110, 40), auc(60, 140, 230), grid(225, 225, 225);
+  auto y = [&](double v) { return top + h - static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * h)); };
+  for (int k = 0; k <= 10; k += 2) {
+    cv::line(img, {left, y(k / 10.0)}, {img.cols - 10, y(k / 10.0)}, grid);
+    cv::putText(img, std::to_string(k * 10) + "%", {8, y(k / 10.0) + 4}, font, 0.35, ink, 1, cv::LINE_AA);
+  }
+  for (int x = left; x < img.cols - 10; x += 10) cv::line(img, {x, y(chance)}, {x + 5, y(chance)}, ink);
+  for (std::size_t i = 0; i < ev.size(); ++i) {
+    const int x0 = left + 10 + static_cast<int>(i) * (2 * bar + gap);
+    const double m[2] = {ev[i].mean_accuracy, ev[i].mean_auc}, s[2] = {ev[i].sd_accuracy, ev[i].sd_auc};
+    for (int k = 0; k < 2; ++k) {
+      if (!std::isfinite(m[k])) continue;
+      const int x = x0 + k * bar;
+      cv::rectangle(img, {x, y(m[k])}, {x + bar - 4, y(0)}, k ? auc : acc, cv::FILLED);
+      const int c = x + (bar - 4) / 2;
+      cv::line(img, {c, y(m[k] - s[k])}, {c, y(m[k] + s[k])}, ink);
+      cv::line(img, {c - 4, y(m[k] + s[k])}, {c + 4, y(m[k] + s[k])}, ink);
+      cv::line(img, {c - 4, y(m[k] - s[k])}, {c + 4, y(m[k] - s[k])}, ink);
+    }
+    cv::putText(img, ev[i].pipeline, {x0, top + h + 18}, font, 0.4, ink, 1, cv::LINE_AA);
+  }
+  cv::putText(img, "within-session CV: accuracy", {left, 18}, font, 0.45, acc, 1, cv::LINE_AA);
+  cv::putText(img, "ROC-AUC (mean +- SD over folds)", {left + 230, 18}, font, 0.45, auc, 1, cv::LINE_AA);
+  cv::putText(img, "dashed: chance", {left, top + h + 40}, font, 0.35, ink, 1, cv::LINE_AA);
+  return cv::imwrite(file, img);
+}
+
+int runEvaluate(const Args& a) {
+  const auto events = a.get("events");
+  if (!events) throw UsageError("--events MAP is required");
+  const auto list = a.get("pipelines");
+  if (!list) throw UsageError("--pipelines a,b,... is required");
+  std::vector<std::string> pipelines;
+  {
+    std::stringstream ss(*list);
+    for (std::string p; std::getline(ss, p, ',');) {
+      if (!decode::makePipeline(p)) {
+        std::string names;
+        for (const auto& n : decode::pipelineNames()) names += (names.empty() ? "" : ", ") + n;
+        throw UsageError("--pipelines: unknown '" + p + "' (" + names + ")");
+      }
+      pipelines.push_back(p);
+    }
+  }
+  const auto w = parseList(a.get("window", "0.5,3.5"), "--window", 2);
+  const int folds = static_cast<int>(a.number("cv", 5)), repeats = static_cast<int>(a.number("repeats", 1));
+  if (folds < 2) throw UsageError("--cv must be at least 2");
+  // each INPUT is a session; FILE+FILE joins the runs of one session
+  std::vector<decode::EvaluationSession> sessions;
+  for (const auto& input : a.positional()) {
+    std::vector<std::string> files;
+    std::stringstream ss(input);
+    for (std::string f; std::getline(ss, f, '+');) files.push_back(f);
+    auto l = decode::loadEpochs(files, *events, w[0], w[1]);
+    if (!l) throw UsageError(l.error().message);
+    sessions.push_back({input, std::move(l->epochs)});
+  }
+  const auto ev = decode::evaluateWithinSession(sessions, pipelines, folds, repeats,
+                                                static_cast<std::uint64_t>(a.number("seed", 0)), [&](int done, int total) {
+                                                  if (!a.json()) std::fprintf(stderr, "\r%d/%d folds", done, total);
+                                                });
+  if (!a.json()) std::fprintf(stderr, "\n");
+  std::size_t classes = 0;
+  for (const auto& s : sessions) classes = std::max(classes, s.epochs.classes.size());
+  if (const auto png = a.get("png"); png && !plot(ev, 1.0 / static_cast<double>(std::max<std::size_t>(classes, 1)), *png)) {
+    std::cerr << "evaluate: cannot write " << *png << "\n";
+    return kRuntime;
+  }
+  if (a.json()) {
+    json out = json::object(), per = json::object();
+    for (const auto& e : ev) {
+      json s = json::array();
+      for (std::size_t i = 0; i < sessions.size(); ++i)
+        s.push_back({{"session", sessions[i].name},
+                     {"n_trials", sessions[i].epochs.size()},
+                     {"accuracy", e.sessions[i].mean_accuracy},
+                     {"roc_auc", std::isfinite(e.sessions[i].mean_auc) ? json(e.sessions[i].mean_auc) : json(nullptr)}});
+      per[e.pipeline] = {{"accuracy", figure(e.mean_accuracy, e.sd_accuracy, e.accuracy.size())},
+                         {"roc_auc", figure(e.mean_auc, e.sd_auc, e.auc.size())},
+                         {"sessions", s}};
+    }
+    out["pipelines"] = per;
+    out["evaluation"] = {{"kind", "within-session"}, {"folds", folds}, {"repeats", repeats}, {"window_s", w}};
+    std::cout << out.dump(2) << "\n";
+    return kOk;
+  }
+  std::printf("within-session, %d-fold stratified CV x %d, %zu session(s)\n", folds, repeats, sessions.size());
+  std::printf("%-10s %-17s %-17s %s\n", "pipeline", "accuracy", "ROC-AUC", "folds");
+  for (const auto& e : ev) {
+    char auc[32] = "-";
+    if (std::isfinite(e.mean_auc)) std::snprintf(auc, sizeof auc, "%.3f ± %.3f", e.mean_auc, e.sd_auc);
+    std::printf("%-10s %.3f ± %.3f     %-17s %zu\n", e.pipeline.c_str(), e.mean_accuracy, e.sd_accuracy, auc,
+                e.accuracy.size());
+  }
+  return kOk;
+}
+
+}  // namespace
+
+Command decodeEvaluate() {
+  Command c;
+  c.name = "evaluate";
+  c.summary = "compare pipelines as MOABB does: within-session k-fold CV, accuracy and ROC-AUC";
+  c.usage = "INPUT... --events MAP --pipelines a,b,... [--window T0,T1] [--cv 5 --repeats 1 --seed 0] [--json] [--png OUT.png]";
+  c.options = {{"events", "MAP", "event label -> class"},
+               {"pipelines", "a,b,...", "the pipelines to compare"},
+               {"window", "T0,T1", "seconds after the cue (default 0.5,3.5)"},
+               {"cv", "K", "folds per session (default 5, MOABB's)", Check::kCount},
+               {"repeats", "N", "repeats of the k-fold split (default 1)", Check::kCount},
+               {"seed", "S", "seed of the splits (default 0)", Check::kCount},
+               {"json", "", "JSON output"},
+               {"png", "OUT.png", "a bar plot of the scores"}};
+  c.minPositional = 1;
+  c.maxPositional = -1;
+  c.run = runEvaluate;
+  return c;
+}
+
+}  // namespace sabci::cli

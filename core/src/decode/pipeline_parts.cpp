@@ -1,0 +1,152 @@
+#include "pipeline_parts.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "model_fields.hpp"
+
+namespace sabci::decode::parts {
+
+std::vector<int> pairLabels(const EpochSet& e, const std::vector<std::size_t>& t, int b) {
+  std::vector<int> y;
+  for (auto i : t) y.push_back(e.label[i] == b ? 1 : 0);
+  return y;
+}
+
+// Causal band-pass of a whole trial (margin included), then the window only.
+MatrixXd bandWindow(const EpochSet& e, std::size_t trial, const dsp::Sos& sos) {
+  const MatrixXd& x = e.data[trial];
+  std::vector<double> buf(static_cast<std::size_t>(x.size()));
+  const auto nc = static_cast<std::size_t>(x.rows()), ns = static_cast<std::size_t>(x.cols());
+  for (std::size_t s = 0; s < ns; ++s)
+    for (std::size_t c = 0; c < nc; ++c)
+      buf[s * nc + c] = x(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(s));
+  dsp::SosFilter f(sos, nc);
+  f.process(buf.data(), ns);
+  const std::size_t off = e.windowOffset(), len = e.windowSamples();
+  MatrixXd w(static_cast<Eigen::Index>(nc), static_cast<Eigen::Index>(len));
+  for (std::size_t s = 0; s < len; ++s)
+    for (std::size_t c = 0; c < nc; ++c)
+      w(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(s)) = buf[(off + s) * nc + c];
+  return w;
+}
+
+MatrixXd covariance(const MatrixXd& x) {
+  const MatrixXd c = x.colwise() - x.rowwise().mean();
+  MatrixXd cov = c * c.transpose() / static_cast<double>(x.cols());
+  return cov;
+}
+
+nlohmann::json matrixJson(const MatrixXd& m) {
+  nlohmann::json j = nlohmann::json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    std::vector<double> row(static_cast<std::size_t>(m.cols()));
+    for (Eigen::Index c = 0; c < m.cols(); ++c) row[static_cast<std::size_t>(c)] = m(r, c);
+    j.push_back(row);
+  }
+  return j;
+}
+nlohmann::json ldaJson(const Lda& l) {
+  return {{"w", std::vector<double>(l.w.data(), l.w.data() + l.w.size())}, {"b", l.b}, {"shrinkage", l.shrinkage}};
+}
+
+// An "lda" entry of n weights (issue 16: every field checked).
+Lda ldaFromJson(const nlohmann::json& pair, const std::string& field, std::size_t n) {
+  const auto& l = fields::at(pair, "lda", field);
+  const std::string lf = fields::join(field, "lda");
+  Lda lda;
+  lda.w = fields::vector(fields::at(l, "w", lf), lf + ".w", n);
+  lda.b = fields::finite(fields::at(l, "b", lf), lf + ".b", -1e12, 1e12);
+  if (l.contains("shrinkage")) lda.shrinkage = fields::finite(l.at("shrinkage"), lf + ".shrinkage", 0, 1);
+  return lda;
+}
+// A band [low, high] Hz a 4th-order Butterworth band-pass can be designed for at fs.
+std::pair<double, double> bandFromJson(const nlohmann::json& j, const std::string& field, double fs) {
+  const auto& band = fields::array(j, field, 2, 2);
+  const double lo = fields::finite(band[0], field, 0, fs / 2), hi = fields::finite(band[1], field, 0, fs / 2);
+  if (!(lo > 0 && lo < std::min(hi, 0.45 * fs)))
+    fields::fail(field, "expected [low, high] Hz with 0 < low < high and low below " + std::to_string(0.45 * fs));
+  return {lo, hi};
+}
+dsp::Sos bandPass(double fs, double lo, double hi) {
+  return dsp::butterworth(4, dsp::FilterType::kBandPass, fs, lo, std::min(hi, 0.45 * fs));
+}
+
+std::vector<std::size_t> pairTrials(const EpochSet& e, const std::vector<std::size_t>& train, int a, int b) {
+  std::vector<std::size_t> use;
+  for (auto t : train)
+    if (e.label[t] == a || e.label[t] == b) use.push_back(t);
+  return use;
+}
+
+MatrixXd oasCovariance(const MatrixXd& x) {
+  const MatrixXd s = covariance(x);
+  const double p = static_cast<double>(s.rows()), n = static_cast<double>(x.cols());
+  const double mu = s.trace() / p;
+  const double alpha = s.array().square().mean();
+  const double num = alpha + mu * mu, den = (n + 1.0) * (alpha - mu * mu / p);
+  const double shrink = den == 0 ? 1.0 : std::min(num / den, 1.0);
+  MatrixXd c = (1.0 - shrink) * s;
+  c.diagonal().array() += shrink * mu;
+  return c;
+}
+
+MatrixXd spdFunction(const MatrixXd& m, double (*f)(double)) {
+  Eigen::SelfAdjointEigenSolver<MatrixXd> es(m);
+  VectorXd d = es.eigenvalues();
+  for (Eigen::Index i = 0; i < d.size(); ++i) d(i) = f(std::max(d(i), 1e-12));
+  return es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
+}
+
+MatrixXd symmetricExp(const MatrixXd& m) {
+  Eigen::SelfAdjointEigenSolver<MatrixXd> es(m);
+  VectorXd d = es.eigenvalues();
+  for (Eigen::Index i = 0; i < d.size(); ++i) d(i) = std::exp(d(i));
+  return es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
+}
+
+namespace {
+double invSqrtOf(double x) { return 1.0 / std::sqrt(x); }
+double logOf(double x) { return std::log(x); }
+double sqrtOf(double x) { return std::sqrt(x); }
+}  // namespace
+
+MatrixXd riemannianMean(const std::vector<MatrixXd>& c, int max_iterations) {
+  MatrixXd m = MatrixXd::Zero(c[0].rows(), c[0].cols());
+  for (const auto& x : c) m += x;
+  m /= static_cast<double>(c.size());
+  for (int it = 0; it < max_iterations; ++it) {
+    const MatrixXd half = spdFunction(m, sqrtOf), whiten = spdFunction(m, invSqrtOf);
+    MatrixXd j = MatrixXd::Zero(m.rows(), m.cols());
+    for (const auto& x : c) j += spdFunction(whiten * x * whiten, logOf);
+    j /= static_cast<double>(c.size());
+    m = half * symmetricExp(j) * half;
+    m = (m + m.transpose()) / 2;
+    if (j.norm() < 1e-9) break;
+  }
+  return m;
+}
+
+Eigen::Index tangentSize(Eigen::Index n) { return n * (n + 1) / 2; }
+
+VectorXd tangentVector(const MatrixXd& whiten, const MatrixXd& c) {
+  const MatrixXd s = spdFunction(whiten * c * whiten, logOf);
+  VectorXd v(tangentSize(s.rows()));
+  Eigen::Index k = 0;
+  for (Eigen::Index i = 0; i < s.rows(); ++i)
+    for (Eigen::Index j = i; j < s.cols(); ++j) v(k++) = (i == j ? 1.0 : std::sqrt(2.0)) * s(i, j);
+  return v;
+}
+
+double riemannDistance2(const MatrixXd& whiten, const MatrixXd& c) {
+  Eigen::SelfAdjointEigenSolver<MatrixXd> es(whiten * c * whiten, Eigen::EigenvaluesOnly);
+  double d = 0;
+  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
+    const double l = std::log(std::max(es.eigenvalues()(i), 1e-12));
+    d += l * l;
+  }
+  return d;
+}
+
+}  // namespace sabci::decode::parts

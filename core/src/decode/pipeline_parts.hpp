@@ -1,0 +1,57 @@
+#pragma once
+// What the pipelines (pipelines.cpp, riemann_pipelines.cpp) share: epochs band-passed from the
+// margin's start, covariances, the Riemannian geometry of SPD matrices, model-file fields, and
+// the pipelines' factories.
+#include <Eigen/Core>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sabci/decode/lda.hpp"
+#include "sabci/decode/pipeline.hpp"
+#include "sabci/dsp/iir.hpp"
+
+namespace sabci::decode::parts {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+std::vector<int> pairLabels(const EpochSet& e, const std::vector<std::size_t>& t, int b);
+// The trials of `train` whose class is a or b.
+std::vector<std::size_t> pairTrials(const EpochSet& e, const std::vector<std::size_t>& train, int a, int b);
+// Causal band-pass of a whole trial (margin included), then the window only.
+MatrixXd bandWindow(const EpochSet& e, std::size_t trial, const dsp::Sos& sos);
+MatrixXd covariance(const MatrixXd& x);  // sample covariance of channels x samples, 1/n
+// Oracle approximating shrinkage (Chen et al. 2010) as scikit-learn's oas(): the sample
+// covariance shrunk towards mu I by min(1, (alpha + mu²) / ((n + 1)(alpha - mu²/p))), alpha the
+// mean squared entry, mu = trace/p.
+MatrixXd oasCovariance(const MatrixXd& x);
+// f applied to the eigenvalues of an SPD matrix (floored at 1e-12: for log, sqrt, 1/sqrt).
+MatrixXd spdFunction(const MatrixXd& m, double (*f)(double));
+// The exponential of a symmetric matrix (any eigenvalues: a tangent vector's).
+MatrixXd symmetricExp(const MatrixXd& m);
+// The affine-invariant (Riemannian) mean of SPD matrices, as pyriemann's mean_riemann: from the
+// arithmetic mean, M <- M^½ exp(mean log(M^-½ C M^-½)) M^½ until the mean log's norm < 1e-9.
+MatrixXd riemannianMean(const std::vector<MatrixXd>& c, int max_iterations = 50);
+// The log map at the reference whose M^-½ is `whiten`, as a vector: upper triangle of
+// log(W C W), off-diagonal entries times √2 (pyriemann's TangentSpace).
+VectorXd tangentVector(const MatrixXd& whiten, const MatrixXd& c);
+Eigen::Index tangentSize(Eigen::Index channels);
+// The squared affine-invariant distance between SPD matrices whose first's M^-½ is `whiten`.
+double riemannDistance2(const MatrixXd& whiten, const MatrixXd& c);
+
+nlohmann::json matrixJson(const MatrixXd& m);
+nlohmann::json ldaJson(const Lda& l);
+// An "lda" entry of n weights (every field checked; fields::ModelError).
+Lda ldaFromJson(const nlohmann::json& pair, const std::string& field, std::size_t n);
+// A band [low, high] Hz a 4th-order Butterworth band-pass can be designed for at fs.
+std::pair<double, double> bandFromJson(const nlohmann::json& j, const std::string& field, double fs);
+dsp::Sos bandPass(double fs, double lo, double hi);
+
+// The Riemannian pipelines (riemann_pipelines.cpp).
+std::unique_ptr<PairPipeline> makeRiemannPipeline();  // log-Euclidean reference + shrinkage LDA
+std::unique_ptr<PairPipeline> makeTangentSpacePipeline(bool elastic_net);  // ts-lr, ts-en
+std::unique_ptr<PairPipeline> makeMdmPipeline();
+
+}  // namespace sabci::decode::parts
