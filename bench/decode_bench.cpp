@@ -1,11 +1,13 @@
-// The online paper decoder on 19 channels at 1000 Hz: the epoch cut from the stream, Laplacian,
-// band power of every sub-epoch, three pairwise LDAs with 4 features each (goal: at least 500x
-// faster than real time; the decision within 5 ms of the epoch's end).
+// The online decoder on 19 channels at 1000 Hz (issue 18, item 7): for the paper's shape (three
+// pairwise LDAs of four Laplacian band powers, every sub-epoch) and for every pipeline trained on
+// a simulated participant's three classes: the epoch cut from the stream and classified. Goal:
+// at least 500x faster than real time, the decision within 5 ms of the epoch's last sample.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 
 #include "paper_model.hpp"
+#include "sabci/decode/classifier.hpp"
 #include "sabci/decode/online_decoder.hpp"
 #include "sabci/eeg/simulated_participant.hpp"
 #include "sabci/rig/rig.hpp"
@@ -16,12 +18,47 @@ using bench::paperModel;
 
 // One 4 s stimulus per iteration, in 62.5 ms chunks; the epoch (window 0.5-3.5 s after the cue
 // with its 2 s margin) is cut and classified in the chunk that completes it.
-static void BM_OnlinePaperDecoderOneTrial(benchmark::State& state) {
+namespace {
+
+// 30 trials (10 per class) of the simulated participant, one every 8 s, as a recording.
+eeg::Recording simulatedTraining() {
+  eeg::SimulatedParticipant p(eeg::loadProfileByName("skilled"), rig::paperMontage(), 1000.0, 7);
+  (void)p.start(time::Nanos(0));
+  eeg::Recording r;
+  r.info.labels = rig::paperMontage();
+  r.info.sampling_rate_hz = 1000.0;
+  const MiClass cls[3] = {MiClass::kLeftHand, MiClass::kRest, MiClass::kRightHand};
+  eeg::EegChunk c;
+  for (int t = 0; t < 30; ++t) {
+    const double onset = 8.0 * t + 3.0;
+    p.imagine(cls[t % 3], onset);
+    p.stimulus(onset);
+    r.events.push_back({onset, 4.0, std::string(name(cls[t % 3])), static_cast<std::int64_t>(onset * 1000)});
+  }
+  p.generate(8000 * 30 + 2000, c);
+  r.data = c.data;
+  r.samples = static_cast<std::int64_t>(c.data.size() / 19);
+  return r;
+}
+
+nlohmann::json trainedModel(const std::string& pipeline) {
+  static const eeg::Recording rec = simulatedTraining();
+  auto e = decode::makeEpochs({rec}, {{"LHIM", "LHIM"}, {"REST", "REST"}, {"RHIM", "RHIM"}}, 0.5, 3.5, 2.0).value();
+  decode::PairwiseClassifier clf(pipeline);
+  std::vector<std::size_t> all(e.size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  clf.fit(e, all);
+  return clf.toJson(e);
+}
+
+}  // namespace
+
+static void runTrials(benchmark::State& state, const nlohmann::json& model) {
   eeg::SimulatedParticipant p(eeg::loadProfileByName("default"), rig::paperMontage(), 1000.0, 1);
   (void)p.start(time::Nanos(0));
   eeg::EegChunk c;
   p.generate(10000, c);  // 10 s of EEG, replayed
-  auto dec = decode::OnlineDecoder::fromModel(paperModel(rig::paperMontage()), rig::paperMontage(), 1000.0).value();
+  auto dec = decode::OnlineDecoder::fromModel(model, rig::paperMontage(), 1000.0).value();
   dec.process(c.data.data(), 4000);  // the stream before the first cue
   std::size_t at = 4000;
   double worst_ms = 0;
@@ -49,4 +86,13 @@ static void BM_OnlinePaperDecoderOneTrial(benchmark::State& state) {
   state.counters["x_real_time"] = benchmark::Counter(4.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["last_chunk_to_decision_ms"] = worst_ms;
 }
-BENCHMARK(BM_OnlinePaperDecoderOneTrial)->Unit(benchmark::kMillisecond);
+
+static void BM_OnlinePaperShapedModel(benchmark::State& state) { runTrials(state, paperModel(rig::paperMontage())); }
+BENCHMARK(BM_OnlinePaperShapedModel)->Unit(benchmark::kMillisecond);
+
+static void BM_OnlineTrainedModel(benchmark::State& state) {
+  const std::string name = decode::pipelineNames().at(static_cast<std::size_t>(state.range(0)));
+  state.SetLabel(name);
+  runTrials(state, trainedModel(name));
+}
+BENCHMARK(BM_OnlineTrainedModel)->DenseRange(0, 6)->Unit(benchmark::kMillisecond);

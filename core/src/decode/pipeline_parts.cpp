@@ -16,7 +16,10 @@ std::vector<int> pairLabels(const EpochSet& e, const std::vector<std::size_t>& t
 
 // Causal band-pass of a whole trial (margin included), then the window only.
 MatrixXd bandWindow(const EpochSet& e, std::size_t trial, const dsp::Sos& sos) {
-  const MatrixXd& x = e.data[trial];
+  return bandWindow(e.data[trial], e.windowOffset(), e.windowSamples(), sos);
+}
+
+MatrixXd bandWindow(const MatrixXd& x, std::size_t off, std::size_t len, const dsp::Sos& sos) {
   std::vector<double> buf(static_cast<std::size_t>(x.size()));
   const auto nc = static_cast<std::size_t>(x.rows()), ns = static_cast<std::size_t>(x.cols());
   for (std::size_t s = 0; s < ns; ++s)
@@ -24,7 +27,6 @@ MatrixXd bandWindow(const EpochSet& e, std::size_t trial, const dsp::Sos& sos) {
       buf[s * nc + c] = x(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(s));
   dsp::SosFilter f(sos, nc);
   f.process(buf.data(), ns);
-  const std::size_t off = e.windowOffset(), len = e.windowSamples();
   MatrixXd w(static_cast<Eigen::Index>(nc), static_cast<Eigen::Index>(len));
   for (std::size_t s = 0; s < len; ++s)
     for (std::size_t c = 0; c < nc; ++c)

@@ -22,6 +22,8 @@ std::vector<int> pairLabels(const EpochSet& e, const std::vector<std::size_t>& t
 std::vector<std::size_t> pairTrials(const EpochSet& e, const std::vector<std::size_t>& train, int a, int b);
 // Causal band-pass of a whole trial (margin included), then the window only.
 MatrixXd bandWindow(const EpochSet& e, std::size_t trial, const dsp::Sos& sos);
+// The same for any signals (rows) of a trial's samples: samples [off, off + len) after filtering from 0.
+MatrixXd bandWindow(const MatrixXd& x, std::size_t off, std::size_t len, const dsp::Sos& sos);
 MatrixXd covariance(const MatrixXd& x);  // sample covariance of channels x samples, 1/n
 // Oracle approximating shrinkage (Chen et al. 2010) as scikit-learn's oas(): the sample
 // covariance shrunk towards mu I by min(1, (alpha + mu²) / ((n + 1)(alpha - mu²/p))), alpha the

@@ -219,15 +219,22 @@ class CspPipeline final : public PairPipeline {
       filters_.push_back(w);
     }
     MatrixXd X(static_cast<Eigen::Index>(use.size()), static_cast<Eigen::Index>(bands_.size() * 2 * pairs_));
-    for (std::size_t i = 0; i < use.size(); ++i)
-      X.row(static_cast<Eigen::Index>(i)) = featuresOf(windows, i).transpose();
+    for (std::size_t i = 0; i < use.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = featureVectors(e, use[i])[0].transpose();
     lda_ = fitLda(X, y, true);
   }
 
+  // The spatial filters first, then the band-pass (both linear: the same signal as filtering
+  // every channel, for 2 x pairs signals instead of every channel).
   std::vector<VectorXd> featureVectors(const EpochSet& e, std::size_t t) const override {
-    std::vector<std::vector<MatrixXd>> windows(bands_.size());
-    for (std::size_t k = 0; k < bands_.size(); ++k) windows[k].push_back(bandWindow(e, t, sos_[k]));
-    return {featuresOf(windows, 0)};
+    VectorXd f(static_cast<Eigen::Index>(bands_.size() * 2 * pairs_));
+    Eigen::Index at = 0;
+    for (std::size_t k = 0; k < bands_.size(); ++k) {
+      const MatrixXd z = bandWindow(filters_[k] * e.data[t], e.windowOffset(), e.windowSamples(), sos_[k]);
+      const VectorXd var = (z.array().square().rowwise().mean()).matrix();
+      const double total = var.sum();
+      for (Eigen::Index r = 0; r < var.size(); ++r) f(at++) = std::log(var(r) / total);
+    }
+    return {f};
   }
   double decision(const VectorXd& f) const override { return lda_.decision(f); }
 
@@ -261,17 +268,6 @@ class CspPipeline final : public PairPipeline {
   }
 
  private:
-  VectorXd featuresOf(const std::vector<std::vector<MatrixXd>>& windows, std::size_t i) const {
-    VectorXd f(static_cast<Eigen::Index>(bands_.size() * 2 * pairs_));
-    Eigen::Index at = 0;
-    for (std::size_t k = 0; k < bands_.size(); ++k) {
-      const MatrixXd z = filters_[k] * windows[k][i];
-      const VectorXd var = (z.array().square().rowwise().mean()).matrix();
-      const double total = var.sum();
-      for (Eigen::Index r = 0; r < var.size(); ++r) f(at++) = std::log(var(r) / total);
-    }
-    return f;
-  }
   std::vector<std::pair<double, double>> bands_;
   int pairs_;
   std::vector<dsp::Sos> sos_;
