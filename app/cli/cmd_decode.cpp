@@ -120,6 +120,10 @@ int runTrain(const Args& a) {
   if (folds < 2) throw UsageError("--cv must be at least 2");
   PipelineOptions o;
   if (a.has("paper-sub-epochs")) o.sub_epochs.anchor = SubEpochs::Anchor::kEnding;
+  if (a.has("paper-procedure")) {
+    if (pipeline != "paper") throw UsageError("--paper-procedure is an option of --pipeline paper");
+    o.paper_procedure = true;
+  }
   const TrainedModel trained =
       trainModel(e, pipeline, folds, repeats, seed, o, {{"inputs", l.files}, {"events", a.get("events", "")}});
   const CvResult& cv = trained.cv;
@@ -140,6 +144,7 @@ int runTrain(const Args& a) {
                      {"classes", e.classes},      {"cv_accuracy", cv.mean_accuracy},
                      {"cv_sd", cv.sd_accuracy},   {"cv_folds", folds},
                      {"cv_auc", std::isfinite(cv.mean_auc) ? json(cv.mean_auc) : json(nullptr)},
+                     {"run_accuracy", model["training_accuracy"]},
                      {"cv_repeats", repeats},     {"features", features},
                      {"confusion", cv.confusion}, {"model", a.get("out") ? json(*a.get("out")) : model}};
   if (a.json()) {
@@ -148,7 +153,8 @@ int runTrain(const Args& a) {
     std::printf("%s: %zu trials (%s), %d x %d-fold CV accuracy %.3f ± %.3f", pipeline.c_str(), e.size(),
                 json(e.classes).dump().c_str(), repeats, folds, cv.mean_accuracy, cv.sd_accuracy);
     if (std::isfinite(cv.mean_auc)) std::printf(", ROC-AUC %.3f ± %.3f", cv.mean_auc, cv.sd_auc);
-    std::printf("\n");
+    std::printf("; the paper's training accuracy (per recorded run, %zu runs) %.3f ± %.3f\n", trained.runs.size(),
+                trained.run_mean, trained.run_sd);
   }
   return kOk;
 }
@@ -177,7 +183,7 @@ Command decodeTrain() {
   c.name = "train";
   c.summary = "train and cross-validate a decoder (paper, csp, fbcsp, riemann, ts-lr, ts-en, mdm)";
   c.usage =
-      "INPUT... --pipeline NAME [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--out model.json] "
+      "INPUT... --pipeline NAME [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--paper-procedure] [--out model.json] "
       "[--json]";
   c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann | ts-lr | ts-en | mdm (default paper)"},
                {"events", "MAP", "event label -> class"},
@@ -186,6 +192,7 @@ Command decodeTrain() {
                {"repeats", "N", "repeats of the k-fold split (default 10)", Check::kCount},
                {"seed", "S", "seed of the splits (default 0)", Check::kCount},
                {"paper-sub-epochs", "", "the paper's 64 sub-epochs ending every 62.5 ms in the epoch"},
+               {"paper-procedure", "", "paper: Table III's selection (3-5 features, 2/4/6 Hz bands in 7-29 Hz, Laplacian after)"},
                {"out", "model.json", "write the model trained on all trials"},
                {"json", "", "JSON output"}};
   c.minPositional = 1;

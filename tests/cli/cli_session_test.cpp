@@ -106,6 +106,36 @@ TEST_F(WholeStudy, TrainingRunsRecordAndTrainAModel) {
   EXPECT_GT(train_["cv_accuracy"].get<double>(), 0.45);  // chance is 1/3
 }
 
+// issue 18, item 5: the paper's Table III procedure on a simulated training session: 3-5
+// features per pair, bands of 2, 4 or 6 Hz within 7-29 Hz, and the paper's training accuracy
+// (the classifier re-run on each recorded run) beside the CV figure.
+TEST_F(WholeStudy, ThePapersTableIIIProcedureAndTrainingAccuracy) {
+  const CliRun t = runCli("train " + kRoot + "/sub-01/ses-1 --pipeline paper --paper-procedure --cv 5 --repeats 1 --json");
+  ASSERT_EQ(t.status, 0) << t.err;
+  const json j = json::parse(t.out);
+  ASSERT_EQ(j["run_accuracy"]["runs"].size(), 5u) << "one figure per recorded training run";
+  for (const auto& r : j["run_accuracy"]["runs"]) {
+    EXPECT_EQ(r["trials"], 30);
+    EXPECT_GE(r["accuracy"].get<double>(), 0.0);
+  }
+  EXPECT_GE(j["run_accuracy"]["sd"].get<double>(), 0.0);
+  const json m = j["model"];
+  ASSERT_EQ(m["pairs"].size(), 3u);
+  for (const auto& p : m["pairs"]) {
+    const auto n = p["features"].size();
+    EXPECT_GE(n, 3u);
+    EXPECT_LE(n, 5u);
+    for (const auto& f : p["features"]) {
+      const double lo = f["band_hz"][0], hi = f["band_hz"][1];
+      EXPECT_GE(lo, 7.0);
+      EXPECT_LE(hi, 29.0);
+      const double w = hi - lo;
+      EXPECT_TRUE(w == 2.0 || w == 4.0 || w == 6.0) << w;
+    }
+  }
+  EXPECT_EQ(runCli("train " + kRoot + "/sub-01/ses-1 --pipeline csp --paper-procedure").status, 2);
+}
+
 TEST_F(WholeStudy, ReportedPerformanceIsRecomputedFromTheRecordedFiles) {
   for (const char* p : {"goal-cued", "process-cued"}) {
     const json& j = runs_.at(p);

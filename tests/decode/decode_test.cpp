@@ -136,3 +136,40 @@ TEST(Decode, SubEpochsSitWhereDocumented) {
   EXPECT_EQ(v.front().first + v.front().second, 2000u + 63u);  // ends 62.5 ms after the cue (rounded)
   EXPECT_EQ(v.back().first + v.back().second, 6000u);
 }
+
+// The paper's Table III rules on a map made by hand: a strong wide peak, a narrow one, a weak one.
+TEST(Decode, PaperSelectionFollowsTableIIIRules) {
+  R2Map m;
+  m.channels = {"C3", "C4", "Cz"};
+  for (int f = 1; f <= 70; ++f) m.freqs_hz.push_back(f);
+  m.r2 = Eigen::MatrixXd::Zero(3, 70);
+  for (int f = 9; f <= 14; ++f) m.r2(0, f - 1) = 0.5;  // C3: a 6 Hz run peaking at 11 Hz
+  m.r2(0, 11 - 1) = 0.6;
+  m.r2(1, 20 - 1) = 0.4;  // C4: one cell at 20 Hz, neighbours at half or more make a 3 Hz run
+  m.r2(1, 19 - 1) = 0.25;
+  m.r2(1, 21 - 1) = 0.2;
+  m.r2(2, 28 - 1) = 0.35;  // Cz near the top of the search band
+  m.r2(2, 27 - 1) = 0.3;
+  m.r2(2, 26 - 1) = 0.3;
+  m.r2(2, 29 - 1) = 0.3;
+  m.r2(2, 40 - 1) = 0.9;  // outside 7-29 Hz: never picked
+  m.r2(1, 8 - 1) = 0.1;   // weak: picked only to reach three
+  const auto f = selectPaperFeatures(m);
+  ASSERT_GE(f.size(), 3u);
+  EXPECT_EQ(f[0].channel, 0u);
+  EXPECT_DOUBLE_EQ(f[0].lo_hz, 8.0);  // 6 Hz around 11
+  EXPECT_DOUBLE_EQ(f[0].hi_hz, 14.0);
+  EXPECT_EQ(f[1].channel, 1u);
+  EXPECT_DOUBLE_EQ(f[1].lo_hz, 19.0);  // 19-21 at >= 0.2: a 3 Hz run, a 2 Hz band
+  EXPECT_DOUBLE_EQ(f[1].hi_hz, 21.0);
+  EXPECT_EQ(f[2].channel, 2u);
+  EXPECT_DOUBLE_EQ(f[2].lo_hz, 25.0);  // a 4 Hz run 26-29 -> 4 Hz around 28, moved inside 29
+  EXPECT_DOUBLE_EQ(f[2].hi_hz, 29.0);
+  for (const auto& x : f) {
+    EXPECT_GE(x.lo_hz, 7.0);
+    EXPECT_LE(x.hi_hz, 29.0);
+  }
+  EXPECT_LE(f.size(), 5u);
+  // after the third, cells below half the first (0.6) are left: the 0.1 at C4 8 Hz is not taken
+  for (std::size_t i = 3; i < f.size(); ++i) EXPECT_GE(f[i].r2, 0.3);
+}

@@ -166,6 +166,24 @@ CvResult crossValidate(const EpochSet& e, const std::string& pipeline, int folds
   return r;
 }
 
+std::vector<RunAccuracy> runAccuracy(const PairwiseClassifier& clf, const EpochSet& e) {
+  std::vector<RunAccuracy> out;
+  std::vector<int> correct;
+  for (std::size_t t = 0; t < e.size(); ++t) {
+    const std::string& f = t < e.source.size() ? e.source[t] : std::string();
+    auto it = std::find_if(out.begin(), out.end(), [&](const RunAccuracy& r) { return r.file == f; });
+    if (it == out.end()) {
+      out.push_back({f, 0, 0});
+      correct.push_back(0);
+      it = out.end() - 1;
+    }
+    ++it->trials;
+    correct[static_cast<std::size_t>(it - out.begin())] += clf.predict(e, t) == e.label[t];
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) out[i].accuracy = static_cast<double>(correct[i]) / out[i].trials;
+  return out;
+}
+
 TrainedModel trainModel(const EpochSet& e, const std::string& pipeline, int folds, int repeats, std::uint64_t seed,
                         const PipelineOptions& o, nlohmann::json provenance,
                         const std::function<void(int, int)>& progress) {
@@ -177,6 +195,15 @@ TrainedModel trainModel(const EpochSet& e, const std::string& pipeline, int fold
   clf.fit(e, all);
   t.features = clf.pairFeatures();
   t.model = clf.toJson(e);
+  t.runs = runAccuracy(clf, e);
+  std::vector<double> acc;
+  nlohmann::json runs = nlohmann::json::array();
+  for (const auto& r : t.runs) {
+    acc.push_back(r.accuracy);
+    runs.push_back({{"file", r.file}, {"trials", r.trials}, {"accuracy", r.accuracy}});
+  }
+  std::tie(t.run_mean, t.run_sd) = meanSd(acc);
+  t.model["training_accuracy"] = {{"mean", t.run_mean}, {"sd", t.run_sd}, {"runs", runs}};
   const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));

@@ -95,6 +95,15 @@ Result<Model> modelFromJson(const nlohmann::json& j) {
       m.cv = std::move(r);
     }
     if (j.contains("provenance")) m.provenance = j.at("provenance");
+    if (j.contains("training_accuracy")) {
+      const auto& runs = array(at(j.at("training_accuracy"), "runs", "training_accuracy"), "training_accuracy.runs", 0, 100000);
+      for (std::size_t i = 0; i < runs.size(); ++i) {
+        const std::string rf = item("training_accuracy.runs", i);
+        m.training_runs.push_back({text(at(runs[i], "file", rf), rf + ".file"),
+                                   integer(at(runs[i], "trials", rf), rf + ".trials", 1, 1 << 30),
+                                   finite(at(runs[i], "accuracy", rf), rf + ".accuracy", 0, 1)});
+      }
+    }
     return m;
   } catch (const ModelError& e) {
     return makeError(ErrorCode::kBadInput, "model: " + e.message);
@@ -137,6 +146,16 @@ nlohmann::json modelJson(const Model& m) {
   nlohmann::json j = m.classifier->toJson(m.layout);
   if (m.cv) j["cv"] = cvJson(*m.cv);
   if (!m.provenance.is_null()) j["provenance"] = m.provenance;
+  if (!m.training_runs.empty()) {
+    nlohmann::json runs = nlohmann::json::array();
+    std::vector<double> acc;
+    for (const auto& r : m.training_runs) {
+      runs.push_back({{"file", r.file}, {"trials", r.trials}, {"accuracy", r.accuracy}});
+      acc.push_back(r.accuracy);
+    }
+    const auto [mean, sd] = meanSd(acc);
+    j["training_accuracy"] = {{"mean", mean}, {"sd", sd}, {"runs", runs}};
+  }
   return j;
 }
 

@@ -65,6 +65,13 @@ using Eigen::VectorXd;
 using namespace parts;
 
 // ---- the paper's pipeline ----------------------------------------------------------------
+// The paper's maps: 1-70 Hz on the raw channels (the Laplacian comes after selection).
+R2Options paperMapOptions() {
+  R2Options o;
+  o.laplacian = false;
+  return o;
+}
+
 class PaperPipeline final : public PairPipeline {
  public:
   explicit PaperPipeline(PipelineOptions o) : o_(o) {}
@@ -73,7 +80,8 @@ class PaperPipeline final : public PairPipeline {
     const auto chosen = o_.chosen_features.find({a, b});
     features_ = chosen != o_.chosen_features.end() && !chosen->second.empty()
                     ? chosen->second
-                    : selectFeatures(r2Map(e, a, b, R2Options{}, train), o_.paper_features);
+                    : o_.paper_procedure ? selectPaperFeatures(r2Map(e, a, b, paperMapOptions(), train))
+                                         : selectFeatures(r2Map(e, a, b, R2Options{}, train), o_.paper_features);
     prepare(e);
     std::vector<VectorXd> rows;
     std::vector<int> y;

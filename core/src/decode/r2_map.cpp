@@ -90,4 +90,43 @@ std::vector<Feature> selectFeatures(const R2Map& m, int k, double hw) {
   return out;
 }
 
+std::vector<Feature> selectPaperFeatures(const R2Map& m, const PaperSelection& sel) {
+  std::vector<Feature> out;
+  Eigen::MatrixXd r = m.r2;
+  const auto nf = static_cast<Eigen::Index>(m.freqs_hz.size());
+  for (Eigen::Index f = 0; f < nf; ++f)  // only the search band
+    if (m.freqs_hz[static_cast<std::size_t>(f)] < sel.search_lo_hz || m.freqs_hz[static_cast<std::size_t>(f)] > sel.search_hi_hz)
+      r.col(f).setZero();
+  double first = 0;
+  for (int i = 0; i < sel.max_features; ++i) {
+    Eigen::Index bc = 0, bf = 0;
+    const double best = r.maxCoeff(&bc, &bf);
+    if (!(best > 0)) break;
+    if (i == 0) first = best;
+    if (i >= sel.min_features && best < first / 2) break;
+    // the run around the cell where r² >= best / 2 (on the map, inside the search band)
+    Eigen::Index lo = bf, hi = bf;
+    auto inside = [&](Eigen::Index f) {
+      const double hz = m.freqs_hz[static_cast<std::size_t>(f)];
+      return hz >= sel.search_lo_hz && hz <= sel.search_hi_hz && m.r2(bc, f) >= best / 2;
+    };
+    while (lo > 0 && inside(lo - 1)) --lo;
+    while (hi + 1 < nf && inside(hi + 1)) ++hi;
+    const double run = m.freqs_hz[static_cast<std::size_t>(hi)] - m.freqs_hz[static_cast<std::size_t>(lo)] + 1.0;
+    const double width = run <= 3 ? 2.0 : run <= 5 ? 4.0 : 6.0;
+    const double f = m.freqs_hz[static_cast<std::size_t>(bf)];
+    double b0 = f - width / 2, b1 = f + width / 2;
+    if (b0 < sel.search_lo_hz) b1 += sel.search_lo_hz - b0, b0 = sel.search_lo_hz;
+    if (b1 > sel.search_hi_hz) b0 -= b1 - sel.search_hi_hz, b1 = sel.search_hi_hz;
+    out.push_back({static_cast<std::size_t>(bc), b0, b1, best});
+    // no later cell on this channel whose narrowest band overlaps this one (wider ones may, as
+    // the paper's own do: S2's C4 17-21 and 19-23)
+    for (Eigen::Index j = 0; j < nf; ++j) {
+      const double hz = m.freqs_hz[static_cast<std::size_t>(j)];
+      if (hz > b0 - 1.0 && hz < b1 + 1.0) r(bc, j) = 0;  // a 2 Hz band around hz would reach into [b0, b1]
+    }
+  }
+  return out;
+}
+
 }  // namespace sabci::decode

@@ -83,9 +83,20 @@ inline constexpr int kModelVersion = 2;
 // What `sabci-cli train --out` and the console's Train write: the classifier fitted on every
 // trial, its cross-validation, and where it came from. `provenance` (inputs, events) is
 // completed with the time, sabci's version and the trial count.
+// The paper's training accuracy (section 3.3): the classifier fitted on every trial re-run on
+// each recorded run's trials; mean and SD over the runs.
+struct RunAccuracy {
+  std::string file;
+  int trials = 0;
+  double accuracy = 0;
+};
+std::vector<RunAccuracy> runAccuracy(const PairwiseClassifier& clf, const EpochSet& e);
+
 struct TrainedModel {
   nlohmann::json model;
   CvResult cv;
+  std::vector<RunAccuracy> runs;
+  double run_mean = 0, run_sd = 0;
   PairwiseClassifier::PairFeatures features;  // of the classifier fitted on every trial
 };
 TrainedModel trainModel(const EpochSet& e, const std::string& pipeline, int folds, int repeats, std::uint64_t seed,

@@ -28,6 +28,7 @@ struct Model {
   // Fitted; shared by copies of the model (it is not changed after loading).
   std::shared_ptr<const PairwiseClassifier> classifier;
   std::optional<CvResult> cv;  // the cross-validation train ran (fold accuracies are not kept)
+  std::vector<RunAccuracy> training_runs;  // the paper's training accuracy, per recorded run
   nlohmann::json provenance;    // inputs, events, created, sabci_version, n_trials (null when absent)
   const std::string& pipeline() const { return classifier->pipelineName(); }
 };

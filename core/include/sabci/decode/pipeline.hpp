@@ -43,6 +43,9 @@ struct PipelineOptions {
   int paper_features = 4;
   SubEpochs sub_epochs;
   bool paper_shrinkage = false;  // the paper's LDA is plain
+  // paper: the paper's Table III procedure (selectPaperFeatures on r² maps without the Laplacian,
+  // which is applied to the selected channels only) instead of the top 4 cells of Laplacian maps
+  bool paper_procedure = false;
   // paper: features chosen by hand for a pair of class indices (a, b) (the console's clicked
   // r² cells) instead of the top cells of the training folds' r² map.
   std::map<std::pair<int, int>, std::vector<Feature>> chosen_features;

@@ -39,4 +39,17 @@ struct Feature {
 // must not overlap an earlier band.
 std::vector<Feature> selectFeatures(const R2Map& m, int k, double half_width_hz = 2.0);
 
+// The paper's Table III rules (section 3.3, Table III): between 3 and 5 features, each a band of
+// 2, 4 or 6 Hz within the search band (7-29 Hz by default). The best cell first; a cell's band is
+// the run of frequencies around it on its channel where r² stays at least half the cell's, rounded
+// to 2 (a run up to 3 Hz), 4 (up to 5 Hz) or 6 Hz, centred on the cell and moved inside the
+// search band; further cells may not overlap an earlier band on the same channel; after the third,
+// picks stop when a cell's r² is below half the first's. (The paper picked by eye from the maps:
+// this is one reading of its choices, which the table's bands all satisfy.)
+struct PaperSelection {
+  int min_features = 3, max_features = 5;
+  double search_lo_hz = 7, search_hi_hz = 29;
+};
+std::vector<Feature> selectPaperFeatures(const R2Map& m, const PaperSelection& s = {});
+
 }  // namespace sabci::decode
