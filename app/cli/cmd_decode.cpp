@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -107,25 +108,40 @@ int runR2(const Args& a) {
 }
 
 int runTrain(const Args& a) {
-  const std::string pipeline = a.get("pipeline", "paper");
-  if (!makePipeline(pipeline)) {
-    std::string names;
-    for (const auto& n : pipelineNames()) names += (names.empty() ? "" : ", ") + n;
-    throw UsageError("--pipeline: unknown '" + pipeline + "' (" + names + ")");
+  // one pipeline, or candidates of which the best is kept (the paper: "the classifier with the
+  // highest performance obtained at the last training session")
+  std::vector<std::string> candidates;
+  {
+    std::stringstream ss(a.get("pipeline", "paper"));
+    for (std::string p; std::getline(ss, p, ',');) {
+      if (!makePipeline(p)) {
+        std::string names;
+        for (const auto& n : pipelineNames()) names += (names.empty() ? "" : ", ") + n;
+        throw UsageError("--pipeline: unknown '" + p + "' (" + names + ")");
+      }
+      candidates.push_back(p);
+    }
+    if (candidates.empty()) throw UsageError("--pipeline: no pipeline named");
   }
   const LoadedEpochs l = loadEpochs(a, {});
   const auto& e = l.epochs;
   const int folds = static_cast<int>(a.number("cv", 5)), repeats = static_cast<int>(a.number("repeats", 10));
   const auto seed = static_cast<std::uint64_t>(a.number("seed", 0));
   if (folds < 2) throw UsageError("--cv must be at least 2");
-  PipelineOptions o;
-  if (a.has("paper-sub-epochs")) o.sub_epochs.anchor = SubEpochs::Anchor::kEnding;
-  if (a.has("paper-procedure")) {
-    if (pipeline != "paper") throw UsageError("--paper-procedure is an option of --pipeline paper");
-    o.paper_procedure = true;
+  std::vector<TrainedModel> all;
+  for (const auto& p : candidates) {
+    PipelineOptions o;
+    if (a.has("paper-sub-epochs")) o.sub_epochs.anchor = SubEpochs::Anchor::kEnding;
+    if (a.has("paper-procedure")) {
+      if (std::find(candidates.begin(), candidates.end(), "paper") == candidates.end())
+        throw UsageError("--paper-procedure is an option of --pipeline paper");
+      o.paper_procedure = p == "paper";
+    }
+    all.push_back(trainModel(e, p, folds, repeats, seed, o, {{"inputs", l.files}, {"events", a.get("events", "")}}));
   }
-  const TrainedModel trained =
-      trainModel(e, pipeline, folds, repeats, seed, o, {{"inputs", l.files}, {"events", a.get("events", "")}});
+  const std::size_t best = chooseBest(all);
+  const std::string pipeline = candidates[best];
+  const TrainedModel& trained = all[best];
   const CvResult& cv = trained.cv;
   const json& model = trained.model;
   json features = json::array();
@@ -140,16 +156,28 @@ int runTrain(const Args& a) {
       return kRuntime;
     }
   }
-  const json summary{{"pipeline", pipeline},      {"n_trials", e.size()},
+  json summary{{"pipeline", pipeline},      {"n_trials", e.size()},
                      {"classes", e.classes},      {"cv_accuracy", cv.mean_accuracy},
                      {"cv_sd", cv.sd_accuracy},   {"cv_folds", folds},
                      {"cv_auc", std::isfinite(cv.mean_auc) ? json(cv.mean_auc) : json(nullptr)},
                      {"run_accuracy", model["training_accuracy"]},
                      {"cv_repeats", repeats},     {"features", features},
                      {"confusion", cv.confusion}, {"model", a.get("out") ? json(*a.get("out")) : model}};
+  json cands = json::array();
+  for (std::size_t i = 0; i < all.size(); ++i)
+    cands.push_back({{"pipeline", candidates[i]},
+                     {"cv_accuracy", all[i].cv.mean_accuracy},
+                     {"cv_sd", all[i].cv.sd_accuracy},
+                     {"cv_auc", std::isfinite(all[i].cv.mean_auc) ? json(all[i].cv.mean_auc) : json(nullptr)},
+                     {"run_accuracy", all[i].run_mean},
+                     {"chosen", i == best}});
+  if (all.size() > 1) summary["candidates"] = cands;
   if (a.json()) {
     std::cout << summary.dump(2) << "\n";
   } else {
+    for (std::size_t i = 0; all.size() > 1 && i < all.size(); ++i)
+      std::printf("%s %-8s CV accuracy %.3f ± %.3f\n", i == best ? "*" : " ", candidates[i].c_str(), all[i].cv.mean_accuracy,
+                  all[i].cv.sd_accuracy);
     std::printf("%s: %zu trials (%s), %d x %d-fold CV accuracy %.3f ± %.3f", pipeline.c_str(), e.size(),
                 json(e.classes).dump().c_str(), repeats, folds, cv.mean_accuracy, cv.sd_accuracy);
     if (std::isfinite(cv.mean_auc)) std::printf(", ROC-AUC %.3f ± %.3f", cv.mean_auc, cv.sd_auc);
@@ -185,7 +213,7 @@ Command decodeTrain() {
   c.usage =
       "INPUT... --pipeline NAME [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--paper-procedure] [--out model.json] "
       "[--json]";
-  c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann | ts-lr | ts-en | mdm (default paper)"},
+  c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann | ts-lr | ts-en | mdm (default paper); a,b,...: the best by CV accuracy"},
                {"events", "MAP", "event label -> class"},
                {"window", "T0,T1", "seconds after the cue (default 0.5,3.5)"},
                {"cv", "K", "folds (default 5)", Check::kCount},

@@ -76,7 +76,8 @@ class WholeStudy : public ::testing::Test {
     for (int i = 0; i < 5; ++i) training_.push_back(runProtocol("training"));
     // the model is a derivative of the training runs: BIDS' place for it is derivatives/
     fs::create_directories(kRoot + "/derivatives");
-    const CliRun t = runCli("train " + kRoot + "/sub-01/ses-1 --pipeline paper --cv 5 --repeats 1 --out " + kRoot +
+    // the cued and uncued runs use a tangent space + logistic regression model (issue 18)
+    const CliRun t = runCli("train " + kRoot + "/sub-01/ses-1 --pipeline ts-lr --cv 5 --repeats 2 --out " + kRoot +
                             "/derivatives/model.json --json");
     ASSERT_EQ(t.status, 0) << t.err;
     train_ = json::parse(t.out);
@@ -94,6 +95,12 @@ std::map<std::string, json> WholeStudy::runs_;
 
 }  // namespace
 
+std::string trainingRuns(const std::vector<json>& training) {
+  std::string files;
+  for (const auto& t : training) files += " " + t["files"]["eeg"].get<std::string>();
+  return files;
+}
+
 TEST_F(WholeStudy, TrainingRunsRecordAndTrainAModel) {
   ASSERT_EQ(training_.size(), 5u);
   for (std::size_t i = 0; i < 5; ++i) {
@@ -103,14 +110,42 @@ TEST_F(WholeStudy, TrainingRunsRecordAndTrainAModel) {
     EXPECT_LT(training_[i]["wall_s"].get<double>(), training_[i]["virtual_s"].get<double>());
   }
   EXPECT_EQ(train_["n_trials"], 150);
+  EXPECT_EQ(train_["pipeline"], "ts-lr");
   EXPECT_GT(train_["cv_accuracy"].get<double>(), 0.45);  // chance is 1/3
+}
+
+// Online is what was validated offline (issue 18): the cued runs' accuracy with the ts-lr model
+// lies within the CV estimate's spread (2 SD: the folds' SD, or the binomial SD of the 30 cued
+// trials where that is larger).
+TEST_F(WholeStudy, OnlineAccuracyOnCuedRunsLiesWithinTheCvSpread) {
+  const double cv = train_["cv_accuracy"].get<double>(), sd = train_["cv_sd"].get<double>();
+  const double online = (runs_.at("goal-cued")["performance"].get<double>() + runs_.at("process-cued")["performance"].get<double>()) / 200.0;
+  const double spread = 2 * std::max(sd, std::sqrt(cv * (1 - cv) / 30.0));
+  EXPECT_NEAR(online, cv, spread) << "online " << online << ", CV " << cv << " ± " << sd;
+}
+
+// The paper chose "the classifier with the highest performance obtained at the last training
+// session": train with candidates keeps the one with the best CV accuracy.
+TEST_F(WholeStudy, TrainKeepsTheBestOfSeveralPipelines) {
+  const CliRun t = runCli("train" + trainingRuns(training_) + " --pipeline paper,ts-lr,mdm --cv 5 --repeats 1 --json");
+  ASSERT_EQ(t.status, 0) << t.err;
+  const json j = json::parse(t.out);
+  ASSERT_EQ(j["candidates"].size(), 3u);
+  double best = -1;
+  std::string chosen;
+  for (const auto& c : j["candidates"]) {
+    if (c["cv_accuracy"].get<double>() > best) best = c["cv_accuracy"].get<double>(), chosen = c["pipeline"];
+    if (c["chosen"].get<bool>()) EXPECT_EQ(c["pipeline"], j["pipeline"]);
+  }
+  EXPECT_EQ(j["pipeline"], chosen);
+  EXPECT_DOUBLE_EQ(j["cv_accuracy"].get<double>(), best);
 }
 
 // issue 18, item 5: the paper's Table III procedure on a simulated training session: 3-5
 // features per pair, bands of 2, 4 or 6 Hz within 7-29 Hz, and the paper's training accuracy
 // (the classifier re-run on each recorded run) beside the CV figure.
 TEST_F(WholeStudy, ThePapersTableIIIProcedureAndTrainingAccuracy) {
-  const CliRun t = runCli("train " + kRoot + "/sub-01/ses-1 --pipeline paper --paper-procedure --cv 5 --repeats 1 --json");
+  const CliRun t = runCli("train" + trainingRuns(training_) + " --pipeline paper --paper-procedure --cv 5 --repeats 1 --json");
   ASSERT_EQ(t.status, 0) << t.err;
   const json j = json::parse(t.out);
   ASSERT_EQ(j["run_accuracy"]["runs"].size(), 5u) << "one figure per recorded training run";

@@ -206,4 +206,15 @@ TEST(TrainingView, TrainsTheClickedFeaturesAndSavesAModelTheDecoderLoads) {
   TrainingView other;
   ASSERT_TRUE(other.loadModel(file));
   EXPECT_NEAR(other.cv()->mean_accuracy, v.cv()->mean_accuracy, 1e-12);
+  EXPECT_EQ(other.trainedPipeline(), "paper");
+  // the paper kept the best classifier of the last training session: every pipeline, the best kept
+  v.setPipeline("best");
+  ASSERT_EQ(v.pipeline(), "best");
+  QSignalSpy again(&v, &TrainingView::trained);
+  v.train();
+  ASSERT_TRUE(again.wait(240000) || again.count() == 1);
+  const auto& best = *v.model();
+  EXPECT_EQ(QString::fromStdString(best["pipeline"].get<std::string>()), v.trainedPipeline());
+  EXPECT_EQ(best["training_accuracy"]["runs"].size(), 2u) << "the paper's accuracy per recorded run";
+  EXPECT_TRUE(decode::OnlineDecoder::fromModel(best, m.channels, 1000).ok()) << "every pipeline runs live";
 }

@@ -1,5 +1,6 @@
 #include "sabci/ui/training_view.hpp"
 
+#include <QComboBox>
 #include <QFileDialog>
 #include <QGridLayout>
 #include <QHBoxLayout>
@@ -136,6 +137,7 @@ TrainingView::TrainingView(QWidget* parent)
       train_(new QPushButton(tr("Train"))),
       save_(new QPushButton(tr("Save model…"))),
       open_(new QPushButton(tr("Open model…"))),
+      pipeline_(new QComboBox),
       progress_(new QProgressBar),
       status_(new QLabel),
       cv_label_(new QLabel),
@@ -157,7 +159,15 @@ TrainingView::TrainingView(QWidget* parent)
   }
   v->addLayout(maps, 1);
   auto* actions = new QHBoxLayout;
-  for (auto* b : {auto_, train_, save_, open_}) actions->addWidget(b);
+  pipeline_->addItem(tr("paper: chosen features"), "paper");
+  pipeline_->addItem(tr("paper: Table III procedure"), "paper-table3");
+  for (const auto& n : decode::pipelineNames())
+    if (n != "paper") pipeline_->addItem(QString::fromStdString(n), QString::fromStdString(n));
+  pipeline_->addItem(tr("best of all pipelines"), "best");
+  pipeline_->setToolTip(tr("What Train fits; with 'best of all' the pipeline with the best CV accuracy is kept"));
+  actions->addWidget(auto_);
+  actions->addWidget(pipeline_);
+  for (auto* b : {train_, save_, open_}) actions->addWidget(b);
   actions->addWidget(progress_, 1);
   v->addLayout(actions);
   auto* results = new QHBoxLayout;
@@ -280,37 +290,75 @@ QString TrainingView::status() const {
       .arg(chosen.join(" / "));
 }
 
+void TrainingView::setPipeline(const QString& choice) {
+  const int i = pipeline_->findData(choice);
+  if (i >= 0) pipeline_->setCurrentIndex(i);
+}
+QString TrainingView::pipeline() const { return pipeline_->currentData().toString(); }
+
 void TrainingView::train() {
   if (busy_ || !epochs_) return;
   if (worker_.joinable()) worker_.join();
   decode::PipelineOptions o;
   for (std::size_t i = 0; i < pairs_.size() && i < maps_.size(); ++i)
     if (!maps_[i]->features().empty()) o.chosen_features[pairs_[i]] = maps_[i]->features();
-  setBusy(true, tr("Training and cross-validating (10 x 5-fold)…"));
-  progress_->setRange(0, 50);
+  const QString choice = pipeline();
+  std::vector<std::pair<std::string, decode::PipelineOptions>> candidates;
+  decode::PipelineOptions table3;
+  table3.paper_procedure = true;
+  if (choice == "paper") candidates.push_back({"paper", o});
+  else if (choice == "paper-table3") candidates.push_back({"paper", table3});
+  else if (choice == "best") {
+    candidates.push_back({"paper", table3});
+    for (const auto& n : decode::pipelineNames())
+      if (n != "paper") candidates.push_back({n, {}});
+  } else candidates.push_back({choice.toStdString(), {}});
+  setBusy(true, tr("Training and cross-validating (10 x 5-fold, %n pipeline(s))…", nullptr, static_cast<int>(candidates.size())));
+  const int per = 50;
+  progress_->setRange(0, per * static_cast<int>(candidates.size()));
   progress_->setValue(0);
   auto e = epochs_;
-  worker_ = std::thread([this, e, o] {
+  worker_ = std::thread([this, e, candidates, per] {
     nlohmann::json provenance{{"inputs", e->files}, {"events", decode::kDefaultEventMap}, {"tool", "sabci console"}};
-    auto t = std::make_shared<decode::TrainedModel>(
-        decode::trainModel(e->epochs, "paper", 5, 10, 0, o, provenance, [this](int done, int total) {
-          QMetaObject::invokeMethod(
-              this,
-              [this, done, total] {
-                progress_->setRange(0, total);
-                progress_->setValue(done);
-              },
-              Qt::QueuedConnection);
-        }));
+    auto all = std::make_shared<std::vector<decode::TrainedModel>>();
+    for (std::size_t c = 0; c < candidates.size(); ++c)
+      all->push_back(decode::trainModel(e->epochs, candidates[c].first, 5, 10, 0, candidates[c].second, provenance,
+                                        [this, c, per](int done, int total) {
+                                          QMetaObject::invokeMethod(
+                                              this,
+                                              [this, c, per, done, total] {
+                                                progress_->setValue(static_cast<int>(c) * per + done * per / std::max(1, total));
+                                              },
+                                              Qt::QueuedConnection);
+                                        }));
     QMetaObject::invokeMethod(
         this,
-        [this, t] {
-          cv_ = t->cv;
-          model_ = t->model;
+        [this, all, candidates] {
+          const std::size_t best = decode::chooseBest(*all);
+          const decode::TrainedModel& t = (*all)[best];
+          cv_ = t.cv;
+          model_ = t.model;
+          trained_pipeline_ = QString::fromStdString(candidates[best].first);
+          candidates_html_.clear();
+          if (all->size() > 1) {
+            QStringList rows;
+            for (std::size_t i = 0; i < all->size(); ++i)
+              rows << QString("%1%2 %3 %</b>")
+                          .arg(i == best ? "<b>&#9656; " : "<b style='font-weight:normal'>")
+                          .arg(QString::fromStdString(candidates[i].first))
+                          .arg(100 * (*all)[i].cv.mean_accuracy, 0, 'f', 1);
+            candidates_html_ = tr("Pipelines (CV accuracy): %1").arg(rows.join(", "));
+          }
+          runs_html_ = tr("The paper's training accuracy (the classifier re-run on each of %1 recorded runs): %2 % ± %3")
+                           .arg(t.runs.size())
+                           .arg(100 * t.run_mean, 0, 'f', 1)
+                           .arg(100 * t.run_sd, 0, 'f', 1);
           // what was trained on every trial: the features of each pair
-          for (std::size_t i = 0; i < pairs_.size() && i < maps_.size(); ++i)
-            for (const auto& [pair, features] : t->features)
+          for (std::size_t i = 0; i < pairs_.size() && i < maps_.size(); ++i) {
+            maps_[i]->setFeatures({});
+            for (const auto& [pair, features] : t.features)
               if (pair == pairs_[i]) maps_[i]->setFeatures(features);
+          }
           setBusy(false, status());
           showCv();
           emit trained(true);
@@ -325,11 +373,20 @@ void TrainingView::showCv() {
     confusion_->clear();
     return;
   }
-  cv_label_->setText(tr("<b>Cross-validated accuracy %1 % ± %2</b> (%3 x %4-fold)")
-                         .arg(100 * cv_->mean_accuracy, 0, 'f', 1)
-                         .arg(100 * cv_->sd_accuracy, 0, 'f', 1)
-                         .arg(cv_->repeats)
-                         .arg(cv_->folds));
+  QString auc;
+  if (std::isfinite(cv_->mean_auc)) auc = tr(", ROC-AUC %1 ± %2").arg(cv_->mean_auc, 0, 'f', 3).arg(cv_->sd_auc, 0, 'f', 3);
+  QStringList lines;
+  lines << tr("<b>%1: cross-validated accuracy %2 % ± %3</b> (%4 x %5-fold%6)")
+               .arg(trained_pipeline_.isEmpty() ? tr("model") : trained_pipeline_)
+               .arg(100 * cv_->mean_accuracy, 0, 'f', 1)
+               .arg(100 * cv_->sd_accuracy, 0, 'f', 1)
+               .arg(cv_->repeats)
+               .arg(cv_->folds)
+               .arg(auc);
+  if (!runs_html_.isEmpty()) lines << runs_html_;
+  if (!candidates_html_.isEmpty()) lines << candidates_html_;
+  cv_label_->setWordWrap(true);
+  cv_label_->setText(lines.join("<br>"));
   const int n = static_cast<int>(cv_->confusion.size());
   confusion_->setRowCount(n);
   confusion_->setColumnCount(n + 1);
@@ -373,6 +430,18 @@ bool TrainingView::loadModel(const QString& file) {
   }
   model_ = decode::modelJson(*m);
   cv_ = m->cv;
+  trained_pipeline_ = QString::fromStdString(m->pipeline());
+  candidates_html_.clear();
+  runs_html_.clear();
+  if (!m->training_runs.empty()) {
+    std::vector<double> acc;
+    for (const auto& r : m->training_runs) acc.push_back(r.accuracy);
+    const auto [mean, sd] = decode::meanSd(acc);
+    runs_html_ = tr("The paper's training accuracy (the classifier re-run on each of %1 recorded runs): %2 % ± %3")
+                     .arg(acc.size())
+                     .arg(100 * mean, 0, 'f', 1)
+                     .arg(100 * sd, 0, 'f', 1);
+  }
   classes_ = m->layout.classes;
   // mark the model's features on the maps loaded (by channel name)
   const auto& clf = *m->classifier;

@@ -184,6 +184,16 @@ std::vector<RunAccuracy> runAccuracy(const PairwiseClassifier& clf, const EpochS
   return out;
 }
 
+std::size_t chooseBest(const std::vector<TrainedModel>& c) {
+  std::size_t best = 0;
+  for (std::size_t i = 1; i < c.size(); ++i) {
+    const double a = c[i].cv.mean_accuracy, b = c[best].cv.mean_accuracy;
+    const double ua = std::isfinite(c[i].cv.mean_auc) ? c[i].cv.mean_auc : 0, ub = std::isfinite(c[best].cv.mean_auc) ? c[best].cv.mean_auc : 0;
+    if (a > b || (a == b && ua > ub)) best = i;
+  }
+  return best;
+}
+
 TrainedModel trainModel(const EpochSet& e, const std::string& pipeline, int folds, int repeats, std::uint64_t seed,
                         const PipelineOptions& o, nlohmann::json provenance,
                         const std::function<void(int, int)>& progress) {

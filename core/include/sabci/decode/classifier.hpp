@@ -99,6 +99,9 @@ struct TrainedModel {
   double run_mean = 0, run_sd = 0;
   PairwiseClassifier::PairFeatures features;  // of the classifier fitted on every trial
 };
+// The candidate with the highest CV accuracy (ties: the higher ROC-AUC, then the first).
+std::size_t chooseBest(const std::vector<TrainedModel>& candidates);
+
 TrainedModel trainModel(const EpochSet& e, const std::string& pipeline, int folds, int repeats, std::uint64_t seed,
                         const PipelineOptions& o, nlohmann::json provenance,
                         const std::function<void(int, int)>& progress = {});

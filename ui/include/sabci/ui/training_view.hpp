@@ -2,8 +2,9 @@
 // Training (paper section 3.3, Table III): load recorded training runs, see the r² maps of the
 // three condition pairs (channels x 1-70 Hz, BCI2000's offline analysis), click cells to choose
 // features (each a 4 Hz band around the cell) or auto-select the top ones, train the paper's
-// pairwise classifiers with cross-validation (accuracy and confusion matrix shown), save the
-// model for the sessions, or load one to inspect it. All computing is core's (decode::).
+// pairwise classifiers (or another pipeline, or the best of all) with cross-validation (accuracy,
+// confusion matrix and the paper's per-run training accuracy shown), save the model for the
+// sessions, or load one to inspect it. All computing is core's (decode::).
 #include <QWidget>
 #include <atomic>
 #include <memory>
@@ -14,6 +15,7 @@
 #include "sabci/decode/classifier.hpp"
 #include "sabci/decode/r2_map.hpp"
 
+class QComboBox;
 class QLabel;
 class QLineEdit;
 class QProgressBar;
@@ -61,6 +63,12 @@ class TrainingView : public QWidget {
   void load();  // in the background; loaded() when done
   void autoSelect();
   void train();  // in the background; trained() when done
+  // What Train fits: "paper" (the clicked features, or the top 4 of each fold), "paper-table3"
+  // (the paper's Table III procedure), any other pipeline, or "best" (every pipeline; the one with
+  // the best CV accuracy is kept, as the paper kept the best classifier of the last session).
+  void setPipeline(const QString& choice);
+  QString pipeline() const;
+  QString trainedPipeline() const { return trained_pipeline_; }
   bool saveModel(const QString& file);
   bool loadModel(const QString& file);
   R2Heatmap* heatmap(int pair) const { return maps_[static_cast<std::size_t>(pair)]; }
@@ -80,6 +88,8 @@ class TrainingView : public QWidget {
   void setBusy(bool b, const QString& what);
   QLineEdit* inputs_;
   QPushButton *load_, *auto_, *train_, *save_, *open_;
+  QComboBox* pipeline_;
+  QString trained_pipeline_, candidates_html_, runs_html_;
   QProgressBar* progress_;
   QLabel *status_, *cv_label_;
   QTableWidget* confusion_;
