@@ -95,4 +95,4 @@ static void BM_OnlineTrainedModel(benchmark::State& state) {
   state.SetLabel(name);
   runTrials(state, trainedModel(name));
 }
-BENCHMARK(BM_OnlineTrainedModel)->DenseRange(0, 6)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OnlineTrainedModel)->DenseRange(0, 7)->Unit(benchmark::kMillisecond);

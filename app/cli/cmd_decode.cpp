@@ -209,11 +209,11 @@ Command decodeR2() {
 Command decodeTrain() {
   Command c;
   c.name = "train";
-  c.summary = "train and cross-validate a decoder (paper, csp, fbcsp, riemann, ts-lr, ts-en, mdm)";
+  c.summary = "train and cross-validate a decoder (paper, csp, fbcsp, riemann, ts-lr, ts-en, acm, mdm)";
   c.usage =
       "INPUT... --pipeline NAME [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--paper-procedure] [--out model.json] "
       "[--json]";
-  c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann | ts-lr | ts-en | mdm (default paper); a,b,...: the best by CV accuracy"},
+  c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann | ts-lr | ts-en | acm | mdm (default paper); a,b,...: the best by CV accuracy"},
                {"events", "MAP", "event label -> class"},
                {"window", "T0,T1", "seconds after the cue (default 0.5,3.5)"},
                {"cv", "K", "folds (default 5)", Check::kCount},

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <edflib.h>
 #include <filesystem>
 #include <fstream>
@@ -121,6 +122,7 @@ TEST_F(WholeStudy, OnlineAccuracyOnCuedRunsLiesWithinTheCvSpread) {
   const double cv = train_["cv_accuracy"].get<double>(), sd = train_["cv_sd"].get<double>();
   const double online = (runs_.at("goal-cued")["performance"].get<double>() + runs_.at("process-cued")["performance"].get<double>()) / 200.0;
   const double spread = 2 * std::max(sd, std::sqrt(cv * (1 - cv) / 30.0));
+  std::printf("cued runs online %.3f, CV %.3f ± %.3f (allowed ± %.3f)\n", online, cv, sd, spread);
   EXPECT_NEAR(online, cv, spread) << "online " << online << ", CV " << cv << " ± " << sd;
 }
 

@@ -41,13 +41,13 @@ double relativeDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / std::max(1e-300, b.cwiseAbs().maxCoeff());
 }
 
-void streamAndCompare(const Case& c, const std::string& pipeline, std::size_t chunk) {
+void streamAndCompare(const Case& c, const std::string& pipeline, std::size_t chunk, const PipelineOptions& o = {}) {
   SCOPED_TRACE(std::string(c.file) + " " + pipeline + " chunk " + std::to_string(chunk));
   auto rec = eeg::loadRecording(std::string(SABCI_SHARED_EEG) + "/" + c.file);
   ASSERT_TRUE(rec.ok()) << rec.error().message;
   auto e = makeEpochs({*rec}, c.map, 0.5, 3.5, 2.0);
   ASSERT_TRUE(e.ok()) << e.error().message;
-  PairwiseClassifier offline(pipeline);
+  PairwiseClassifier offline(pipeline, o);
   std::vector<std::size_t> all(e->size());
   std::iota(all.begin(), all.end(), std::size_t{0});
   offline.fit(*e, all);
@@ -110,4 +110,9 @@ TEST(OnlineIsOffline, EveryPipelineRunsLive) {
     streamAndCompare(kGraz, p, 61);
     streamAndCompare(kMmidb, p, 160);
   }
+  // the augmented covariance with delays: they reach into the margin, online as offline
+  PipelineOptions o;
+  o.acm_order = 4;
+  o.acm_lag = 3;
+  streamAndCompare(kGraz, "acm", 29, o);
 }

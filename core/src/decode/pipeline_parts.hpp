@@ -53,7 +53,8 @@ dsp::Sos bandPass(double fs, double lo, double hi);
 
 // The Riemannian pipelines (riemann_pipelines.cpp).
 std::unique_ptr<PairPipeline> makeRiemannPipeline();  // log-Euclidean reference + shrinkage LDA
-std::unique_ptr<PairPipeline> makeTangentSpacePipeline(bool elastic_net);  // ts-lr, ts-en
+// ts-lr, ts-en, acm (order, lag 0: chosen by nested CV)
+std::unique_ptr<PairPipeline> makeTangentSpacePipeline(bool elastic_net, bool augmented = false, int order = 0, int lag = 0);
 std::unique_ptr<PairPipeline> makeMdmPipeline();
 
 }  // namespace sabci::decode::parts

@@ -286,7 +286,7 @@ class CspPipeline final : public PairPipeline {
 }  // namespace
 
 const std::vector<std::string>& pipelineNames() {
-  static const std::vector<std::string> n{"paper", "csp", "fbcsp", "riemann", "ts-lr", "ts-en", "mdm"};
+  static const std::vector<std::string> n{"paper", "csp", "fbcsp", "riemann", "ts-lr", "ts-en", "acm", "mdm"};
   return n;
 }
 
@@ -301,6 +301,7 @@ std::unique_ptr<PairPipeline> makePipeline(const std::string& name, const Pipeli
   if (name == "riemann") return parts::makeRiemannPipeline();
   if (name == "ts-lr") return parts::makeTangentSpacePipeline(false);
   if (name == "ts-en") return parts::makeTangentSpacePipeline(true);
+  if (name == "acm") return parts::makeTangentSpacePipeline(false, true, o.acm_order, o.acm_lag);
   if (name == "mdm") return parts::makeMdmPipeline();
   return nullptr;
 }

@@ -5,13 +5,18 @@
 //   ts-lr:   OAS covariance, tangent space at the affine-invariant (Riemannian) mean, logistic
 //            regression with C = 1 (L2; MOABB's TS+LR);
 //   ts-en:   the same with the elastic net, l1_ratio 0.15, C = 1;
+//   acm:     ts-lr on the augmented covariance (a time-delay embedding of the channels; order and
+//            lag chosen by nested 3-fold CV in each training set; MOABB's ACM+TS+SVM, with
+//            logistic regression in place of the SVM);
 //   mdm:     OAS covariance, minimum distance to each class's Riemannian mean (the decision:
 //            δ²(C, M_a) - δ²(C, M_b), > 0 nearer b).
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <random>
 
 #include "model_fields.hpp"
 #include "pipeline_parts.hpp"
+#include "sabci/decode/classifier.hpp"
 #include "sabci/decode/logistic.hpp"
 
 namespace sabci::decode::parts {
@@ -67,47 +72,130 @@ class RiemannPipeline final : public PairPipeline {
   Lda lda_;
 };
 
+// ts-lr, ts-en and acm: tangent space + logistic regression, on the channels (order 1) or on
+// their time-delay embedding (Carrara and Papadopoulo 2023's augmented covariance): `order`
+// copies of the band-passed channels, the k-th delayed by k x lag samples (the delays reach into
+// the epoch's margin, so the window's own samples stay the window's).
 class TangentSpacePipeline final : public PairPipeline {
  public:
-  explicit TangentSpacePipeline(bool elastic_net) { options_.l1_ratio = elastic_net ? 0.15 : 0.0; }
+  TangentSpacePipeline(bool elastic_net, bool augmented, int order, int lag)
+      : augmented_(augmented), fixed_order_(order), fixed_lag_(lag) {
+    options_.l1_ratio = elastic_net ? 0.15 : 0.0;
+  }
   void fit(const EpochSet& e, const std::vector<std::size_t>& train, int a, int b) override {
     sos_ = bandPass(e.fs, band_.first, band_.second);
     const auto use = pairTrials(e, train, a, b);
-    std::vector<MatrixXd> covs;
-    for (auto t : use) covs.push_back(oasCovariance(bandWindow(e, t, sos_)));
-    whiten_ = spdFunction(riemannianMean(covs), invSqrtOf);
-    MatrixXd X(static_cast<Eigen::Index>(covs.size()), tangentSize(whiten_.rows()));
-    for (std::size_t i = 0; i < covs.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = tangentVector(whiten_, covs[i]).transpose();
-    lr_ = fitLogistic(X, pairLabels(e, use, b), options_);
+    if (augmented_ && fixed_order_ > 0) {
+      order_ = fixed_order_;
+      lag_ = std::max(1, fixed_lag_);
+    } else if (augmented_) {
+      chooseEmbedding(e, use, b);
+    }
+    fitWith(e, use, b);
   }
   std::vector<VectorXd> featureVectors(const EpochSet& e, std::size_t t) const override {
-    return {tangentVector(whiten_, oasCovariance(bandWindow(e, t, sos_)))};
+    return {tangentVector(whiten_, oasCovariance(embedded(e, t)))};
   }
   double decision(const VectorXd& f) const override { return lr_.decision(f); }
   nlohmann::json toJson(const EpochSet&) const override {
-    return {{"band_hz", {band_.first, band_.second}},
-            {"covariance", "oas"},
-            {"reference", "riemannian mean"},
-            {"reference_whitening", matrixJson(whiten_)},
-            {"logistic", {{"w", std::vector<double>(lr_.w.data(), lr_.w.data() + lr_.w.size())},
-                          {"b", lr_.b},
-                          {"c", options_.c},
-                          {"l1_ratio", options_.l1_ratio}}}};
+    nlohmann::json j = {{"band_hz", {band_.first, band_.second}},
+                        {"covariance", "oas"},
+                        {"reference", "riemannian mean"},
+                        {"reference_whitening", matrixJson(whiten_)},
+                        {"logistic", {{"w", std::vector<double>(lr_.w.data(), lr_.w.data() + lr_.w.size())},
+                                      {"b", lr_.b},
+                                      {"c", options_.c},
+                                      {"l1_ratio", options_.l1_ratio}}}};
+    if (augmented_)
+      j["embedding"] = {{"order", order_}, {"lag_samples", lag_}, {"chosen_by", fixed_order_ > 0 ? "given" : "nested 3-fold CV"}};
+    return j;
   }
   void load(const nlohmann::json& p, const EpochSet& layout, const std::string& pf) override {
     using namespace fields;
     band_ = bandFromJson(at(p, "band_hz", pf), pf + ".band_hz", layout.fs);
     sos_ = bandPass(layout.fs, band_.first, band_.second);
     const auto nc = static_cast<long>(layout.channels.size());
-    whiten_ = matrix(at(p, "reference_whitening", pf), pf + ".reference_whitening", nc, nc);
+    order_ = 1;
+    lag_ = 1;
+    if (augmented_) {
+      const auto& em = at(p, "embedding", pf);
+      const std::string ef = join(pf, "embedding");
+      order_ = integer(at(em, "order", ef), ef + ".order", 1, static_cast<int>(std::max<long>(1, kMaxDimension / nc)));
+      lag_ = integer(at(em, "lag_samples", ef), ef + ".lag_samples", 1, 1000);
+      if (static_cast<double>((order_ - 1) * lag_) > layout.margin_s * layout.fs)
+        fail(ef + ".lag_samples", "the delays reach back further than the epoch's margin");
+    }
+    const long d = nc * order_;
+    whiten_ = matrix(at(p, "reference_whitening", pf), pf + ".reference_whitening", d, d);
     const auto& l = at(p, "logistic", pf);
     const std::string lf = join(pf, "logistic");
-    lr_.w = vector(at(l, "w", lf), lf + ".w", static_cast<std::size_t>(tangentSize(nc)));
+    lr_.w = vector(at(l, "w", lf), lf + ".w", static_cast<std::size_t>(tangentSize(d)));
     lr_.b = finite(at(l, "b", lf), lf + ".b", -1e12, 1e12);
   }
 
  private:
+  static constexpr long kMaxDimension = 64;  // order x channels: the embedding's covariances stay small
+  // The band-passed window, with its delayed copies.
+  MatrixXd embedded(const EpochSet& e, std::size_t t) const {
+    const auto off = e.windowOffset(), len = e.windowSamples();
+    const auto reach = static_cast<std::size_t>((order_ - 1) * lag_);
+    const MatrixXd w = bandWindow(e.data[t], off - reach, len + reach, sos_);
+    if (order_ == 1) return w;
+    const Eigen::Index nc = w.rows(), n = static_cast<Eigen::Index>(len);
+    MatrixXd x(nc * order_, n);
+    for (int k = 0; k < order_; ++k)
+      x.middleRows(k * nc, nc) = w.middleCols(static_cast<Eigen::Index>(reach) - k * lag_, n);
+    return x;
+  }
+  void fitWith(const EpochSet& e, const std::vector<std::size_t>& use, int b) {
+    std::vector<MatrixXd> covs;
+    for (auto t : use) covs.push_back(oasCovariance(embedded(e, t)));
+    whiten_ = spdFunction(riemannianMean(covs), invSqrtOf);
+    MatrixXd X(static_cast<Eigen::Index>(covs.size()), tangentSize(whiten_.rows()));
+    for (std::size_t i = 0; i < covs.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = tangentVector(whiten_, covs[i]).transpose();
+    lr_ = fitLogistic(X, pairLabels(e, use, b), options_);
+  }
+  // Order and lag by 3-fold CV inside the training trials (the outer folds never see them).
+  void chooseEmbedding(const EpochSet& e, const std::vector<std::size_t>& use, int b) {
+    const long nc = static_cast<long>(e.channels.size());
+    const int max_order = static_cast<int>(std::max<long>(1, kMaxDimension / nc));
+    const double margin = e.margin_s * e.fs;
+    std::vector<int> y;
+    for (auto t : use) y.push_back(e.label[t] == b ? 1 : 0);
+    std::mt19937_64 rng(12345);
+    const auto folds = stratifiedFolds(y, 3, rng);
+    double best = -1;
+    int best_order = 1, best_lag = 1;
+    for (const int order : {1, 2, 3, 4, 6, 8}) {
+      if (order > max_order) break;
+      for (const int lag : {1, 2, 4, 8}) {
+        if (order == 1 && lag > 1) break;
+        if ((order - 1) * lag > margin) continue;
+        order_ = order;
+        lag_ = lag;
+        int correct = 0, n = 0;
+        for (std::size_t k = 0; k < folds.size(); ++k) {
+          std::vector<std::size_t> inner;
+          for (std::size_t j = 0; j < folds.size(); ++j)
+            if (j != k)
+              for (auto i : folds[j]) inner.push_back(use[i]);
+          fitWith(e, inner, b);
+          for (auto i : folds[k]) {
+            correct += (decision(featureVectors(e, use[i])[0]) > 0) == (y[i] == 1);
+            ++n;
+          }
+        }
+        const double acc = n ? static_cast<double>(correct) / n : 0;
+        if (acc > best + 1e-12) best = acc, best_order = order, best_lag = lag;
+      }
+    }
+    order_ = best_order;
+    lag_ = best_lag;
+  }
   LogisticOptions options_;
+  bool augmented_ = false;
+  int fixed_order_ = 0, fixed_lag_ = 0;
+  int order_ = 1, lag_ = 1;
   std::pair<double, double> band_ = kBand;
   dsp::Sos sos_;
   MatrixXd whiten_;
@@ -156,8 +244,8 @@ class MdmPipeline final : public PairPipeline {
 }  // namespace
 
 std::unique_ptr<PairPipeline> makeRiemannPipeline() { return std::make_unique<RiemannPipeline>(); }
-std::unique_ptr<PairPipeline> makeTangentSpacePipeline(bool elastic_net) {
-  return std::make_unique<TangentSpacePipeline>(elastic_net);
+std::unique_ptr<PairPipeline> makeTangentSpacePipeline(bool elastic_net, bool augmented, int order, int lag) {
+  return std::make_unique<TangentSpacePipeline>(elastic_net, augmented, order, lag);
 }
 std::unique_ptr<PairPipeline> makeMdmPipeline() { return std::make_unique<MdmPipeline>(); }
 

@@ -13,6 +13,7 @@
 //   riemann:  8-30 Hz covariances, tangent space at their log-Euclidean mean, shrinkage LDA.
 //   ts-lr:    8-30 Hz OAS covariances, tangent space at their Riemannian mean, logistic
 //             regression (MOABB's TS+LR); ts-en: the same with the elastic net.
+//   acm:      ts-lr on the augmented covariance (time-delay embedding; order and lag by nested CV).
 //   mdm:      8-30 Hz OAS covariances, minimum distance to the Riemannian class means.
 #include <Eigen/Core>
 #include <map>
@@ -46,6 +47,8 @@ struct PipelineOptions {
   // paper: the paper's Table III procedure (selectPaperFeatures on r² maps without the Laplacian,
   // which is applied to the selected channels only) instead of the top 4 cells of Laplacian maps
   bool paper_procedure = false;
+  // acm: the embedding's order and lag (samples); 0: chosen by nested CV in each training set
+  int acm_order = 0, acm_lag = 0;
   // paper: features chosen by hand for a pair of class indices (a, b) (the console's clicked
   // r² cells) instead of the top cells of the training folds' r² map.
   std::map<std::pair<int, int>, std::vector<Feature>> chosen_features;
