@@ -1,4 +1,4 @@
-// sabci-cli robot scan | move | home | pick-place | sim-bus (CLI.md, "Robot and kinematics").
+// sabci-cli robot scan | move | home | pick-place | check-geometry | sim-bus (CLI.md, "Robot and kinematics").
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -11,6 +11,7 @@
 #include "sabci/robot/arm.hpp"
 #include "sabci/robot/ax18a.hpp"
 #include "sabci/robot/dynamixel_bus.hpp"
+#include "sabci/robot/geometry_check.hpp"
 #include "sabci/robot/pick_place.hpp"
 #include "sabci/robot/pty_server.hpp"
 #include "sabci/robot/serial_port.hpp"
@@ -171,6 +172,42 @@ int runPickPlace(const Args& a) {
   return report(a, st, j);
 }
 
+int runCheckGeometry(const Args& a) {
+  Session s(a);
+  const kinematics::CgaIk ik(s.setup.model);
+  const auto poses = geometryPoses(ik, a.number("clearance", 20.0));
+  json j{{"urdf", s.setup.rig.urdf.string()}};
+  Result<std::vector<GeometryReading>> r = std::vector<GeometryReading>{};
+  const Status st = stoppable(*s.arm, [&]() -> Status {
+    r = checkGeometry(*s.arm, ik, poses, a.number("speed", 0.0));
+    return r ? Status{} : Status(r.error());
+  });
+  if (!st) return report(a, st, j);
+  auto deg = [](const kinematics::ArmAngles& q) { return json{{"J0", q[0] * kDeg}, {"J2", q[1] * kDeg}, {"J3", q[2] * kDeg}}; };
+  auto mm = [](const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); };
+  json out = json::array();
+  for (const auto& g : *r)
+    out.push_back({{"name", g.pose.name},
+                   {"target_mm", mm(g.pose.target_mm)},
+                   {"commanded_deg", deg(g.commanded)},
+                   {"read_deg", deg(g.read)},
+                   {"predicted_mm", mm(g.predicted_mm)},
+                   {"tracking_mm", g.tracking_mm}});
+  j["poses"] = out;
+  if (!a.json()) {
+    std::printf("%-18s %-24s %-24s %s\n", "pose", "target mm", "predicted mm (measure)", "tracking");
+    for (const auto& g : *r) {
+      char t[64], p[64];
+      std::snprintf(t, sizeof t, "%.1f, %.1f, %.1f", g.pose.target_mm.x(), g.pose.target_mm.y(), g.pose.target_mm.z());
+      std::snprintf(p, sizeof p, "%.1f, %.1f, %.1f", g.predicted_mm.x(), g.predicted_mm.y(), g.predicted_mm.z());
+      std::printf("%-18s %-24s %-24s %.1f mm\n", g.pose.name.c_str(), t, p, g.tracking_mm);
+    }
+    std::printf("Measure the tool point at each pose (mm, robot frame: origin at J0, z up, y ahead); a difference from\n"
+                "'predicted' beyond a few mm means the URDF's lengths are not this arm's (HACKING.md, Measuring the arm).\n");
+  }
+  return report(a, st, j);
+}
+
 PtyServoServer* g_server = nullptr;
 extern "C" void stopServer(int) {
   if (g_server) g_server->stop();
@@ -244,6 +281,13 @@ Command robotCommands() {
            {{"from", "X,Y", "disk position, mm"}, {"to", "X,Y", "target position, mm"},
             {"speed", "DEG_S", "joint speed (default 60 °/s)", Check::kNumber}},
            runPickPlace),
+      leaf("check-geometry",
+           "move to known poses (home, the paper's target, the table corners reached) and report where FK of the "
+           "read-back angles puts the effector, to measure against",
+           "--port PORT [--json]",
+           {{"speed", "DEG_S", "joint speed (default 60 °/s)", Check::kNumber},
+            {"clearance", "MM", "height of the table poses above the table (default 20)", Check::kNumber}},
+           runCheckGeometry),
       leaf("sim-bus", "serve simulated AX-18A servos on a pseudo-terminal (first stdout line: its path)", "--pty",
            {{"pty", "", "serve on a new pseudo-terminal"}, {"fault", "ID:KIND", "inject silent|checksum|overload|overheat"}},
            runSimBus),

@@ -5,10 +5,29 @@
      Chain: J0 base rotation -> J1 fixed (36 mm above J0) -> J2 shoulder pitch -> J3 elbow pitch
             -> J4 wrist rotation (about the forearm) -> tool_point (between the fingertips);
             J5 is the gripper.
-     Zero pose: arm straight up. Lengths: J2 12 mm ahead of and 40 mm above J1 (La = 12 mm,
-     Lb = 76 mm from J0), J2-J3 220 mm, J3-tool point 240 mm. Limits: the AX-18A's 300 degree
-     range, less where the links would hit the base. This file is the only place the arm's
-     geometry is written down; sabci derives the CGA model's L_a, L_b, L_2..L_4 from it. -->
+     This file is the only place the arm's geometry is written down; sabci derives the CGA model's
+     L_a, L_b, L_2..L_4 from it.
+
+     Where each number comes from (issue 19, item 4):
+       J1 = [0, 0, 36] mm         the paper, section 2.2: "x1 = [0, 0, 0.036]".
+       table 49 mm below J0       the paper, section 2.5: "the robot base is 49 mm above the table".
+       home [0, 155.5, 284.3] mm  the paper (section 2.5); not a length: sabci reaches it by IK.
+       target [0, 300, -49] mm    the paper (section 2.5); must be reachable: it is.
+       J2 12 mm ahead of, 40 mm above J1 (L_a = 12 mm, L_b = 76 mm from J0)
+                                  NOT in the paper (Figure 3 names L_a and L_b, gives no values):
+                                  an estimate of an AX-18A shoulder bracket's offsets.
+       J2-J3 220 mm, J3-tool point 240 mm (100 mm to the wrist rotation, 140 mm on)
+                                  NOT in the paper: estimates chosen so that home, the target and
+                                  the whole 400 x 400 mm table field lie in the workspace within the
+                                  servos' limits. A lab's arm will differ.
+       limits +-2.6 rad           the AX-18A's 300 degree range (0-1023 ticks = +-150 deg).
+       J2 +-2.00713 rad (115 deg) less than the servo's range: where the upper arm would hit the base
+                                  (an estimate, as the lengths).
+       J5 0-1 rad                 the gripper's opening (an estimate).
+     To use a real arm: measure the offsets and link lengths between the servo axes (mm, with
+     callipers), write them here (the joints' origin xyz), and run `sabci-cli robot check-geometry
+     --port DEV`: it moves to home, the target and the table corners it reaches and prints where
+     the effector should be; measure where it is (HACKING.md, "Measuring the arm"). -->
 <robot name="ax18a_arm">
   <material name="dark"><color rgba="0.15 0.15 0.17 1"/></material>
   <material name="bracket"><color rgba="0.75 0.75 0.78 1"/></material>

@@ -80,3 +80,38 @@ TEST(CliRobot, ScanListsAServoAnsweringWithBadChecksums) {
   EXPECT_NE(servos[2]["error"].get<std::string>().find("bad checksum"), std::string::npos) << servos[2];
   EXPECT_FALSE(servos[1].contains("error"));
 }
+
+// Issue 19, item 4: the arm visits known poses over a real pty; each read-back is where FK of the
+// read angles says (predicted), near the pose asked for; the table corners it reaches are there.
+TEST(CliRobot, CheckGeometryVisitsKnownPosesAndPredictsFromReadBackAngles) {
+  SimBusProcess sim;
+  const CliRun r = runCli("robot check-geometry --speed 400 --timeout 100 --json --port " + sim.path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const json j = json::parse(r.out);
+  EXPECT_TRUE(j["ok"].get<bool>());
+  const json& poses = j["poses"];
+  ASSERT_GE(poses.size(), 3u);
+  EXPECT_EQ(poses[0]["name"], "home");
+  EXPECT_EQ(poses[0]["target_mm"], json::array({0.0, 155.5, 284.3}));
+  EXPECT_EQ(poses[1]["name"], "target");
+  EXPECT_EQ(poses[1]["target_mm"][1], 300.0);
+  int corners = 0;
+  for (const auto& p : poses) {
+    SCOPED_TRACE(p["name"].get<std::string>());
+    corners += p["name"].get<std::string>().rfind("table", 0) == 0;
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(p["predicted_mm"][k].get<double>(), p["target_mm"][k].get<double>(), 10.0);
+    EXPECT_LT(p["tracking_mm"].get<double>(), 10.0);  // the servos' dead band, at the arm's reach
+    for (const char* jn : {"J0", "J2", "J3"})
+      EXPECT_NEAR(p["read_deg"][jn].get<double>(), p["commanded_deg"][jn].get<double>(), 3.0);
+  }
+  EXPECT_GE(corners, 2);
+}
+
+TEST(CliRobot, CheckGeometryOnAFaultyServoHoldsAndNamesIt) {
+  SimBusProcess sim("--fault 3:silent");
+  const CliRun r = runCli("robot check-geometry --timeout 100 --json --port " + sim.path);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_FALSE(json::parse(r.out)["ok"].get<bool>());
+  EXPECT_NE(r.err.find("servo 3"), std::string::npos) << r.err;
+}

@@ -164,7 +164,8 @@ TrainingView::TrainingView(QWidget* parent)
   for (const auto& n : decode::pipelineNames())
     if (n != "paper") pipeline_->addItem(QString::fromStdString(n), QString::fromStdString(n));
   pipeline_->addItem(tr("best of all pipelines"), "best");
-  pipeline_->setToolTip(tr("What Train fits; with 'best of all' the pipeline with the best CV accuracy is kept"));
+  pipeline_->setToolTip(tr("What Train fits; with 'best of all' (every pipeline but acm, whose nested CV is slow) the "
+                           "pipeline with the best CV accuracy is kept"));
   actions->addWidget(auto_);
   actions->addWidget(pipeline_);
   for (auto* b : {train_, save_, open_}) actions->addWidget(b);
@@ -310,8 +311,9 @@ void TrainingView::train() {
   else if (choice == "paper-table3") candidates.push_back({"paper", table3});
   else if (choice == "best") {
     candidates.push_back({"paper", table3});
+    // acm's nested CV costs about 50 times a plain fit: choose it by name
     for (const auto& n : decode::pipelineNames())
-      if (n != "paper") candidates.push_back({n, {}});
+      if (n != "paper" && n != "acm") candidates.push_back({n, {}});
   } else candidates.push_back({choice.toStdString(), {}});
   setBusy(true, tr("Training and cross-validating (10 x 5-fold, %n pipeline(s))…", nullptr, static_cast<int>(candidates.size())));
   const int per = 50;

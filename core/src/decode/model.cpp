@@ -137,7 +137,8 @@ Result<Model> loadModel(const std::filesystem::path& file) {
 
 nlohmann::json cvJson(const CvResult& cv) {
   nlohmann::json j = {{"accuracy", cv.mean_accuracy}, {"sd", cv.sd_accuracy}, {"folds", cv.folds},
-                      {"repeats", cv.repeats},        {"seed", cv.seed},      {"confusion", cv.confusion}};
+                      {"repeats", cv.repeats},        {"seed", cv.seed}};
+  if (!cv.confusion.empty()) j["confusion"] = cv.confusion;
   if (std::isfinite(cv.mean_auc)) j["auc"] = {{"mean", cv.mean_auc}, {"sd", cv.sd_auc}};
   return j;
 }
