@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
@@ -62,7 +64,9 @@ TEST(Locator, ItemCentresWithin1point5mmAtThe95thPercentile) {
     ++scenes;
     if (!r.ok || !r.disk.found || !r.red.found || !r.green.found) {
       ++failures;
-      ADD_FAILURE() << "scene " << i << ": " << r.error << r.disk.problem << r.red.problem << r.green.problem;
+      ADD_FAILURE() << "scene " << i << " (light " << ph.light_gain << ", wb R " << ph.white_balance[0] << " B "
+                    << ph.white_balance[2] << "; gains B " << r.white_balance[0] << " G " << r.white_balance[1] << " R "
+                    << r.white_balance[2] << "): " << r.error << r.disk.problem << r.red.problem << r.green.problem;
       continue;
     }
     disk_err.push_back((r.disk.table_mm - items.disk).norm());
@@ -79,6 +83,47 @@ TEST(Locator, ItemCentresWithin1point5mmAtThe95thPercentile) {
   std::printf("%d scenes, %d failed; 95th percentile error: disk %.2f mm, targets %.2f mm (max %.2f / %.2f)\n", scenes,
               failures, disk95, target95, *std::max_element(disk_err.begin(), disk_err.end()),
               *std::max_element(target_err.begin(), target_err.end()));
+}
+
+// Issue 19, item 5: real webcams drift in white balance and exposure. Casts up to ±20 % per
+// channel (each of B, G, R drawn in [0.8, 1.2]) and an auto-exposure change between frames
+// (gain 0.6-1.4), with tilt, lighting gradient, noise, blur and JPEG: every scene is located.
+TEST(Locator, ColourCastsUpTo20PercentAndExposureChangesAreAllLocated) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> tilt(0, 45), az(0, 360), dist(700, 900), gain(0.6, 1.4), grad(-0.3, 0.3),
+      cast(0.8, 1.2), noise(1, 4), blur(0.3, 1.0);
+  std::uniform_int_distribution<int> jpeg(60, 95);
+  int failures = 0;
+  std::vector<double> err;
+  for (int i = 0; i < 40; ++i) {
+    const double tilt_deg = tilt(rng), az_deg = az(rng), dist_mm = dist(rng);
+    const CameraModel cam = CameraModel::orbit(Intrinsics{}, tilt_deg, az_deg, dist_mm, 0.0);
+    const TableItems items = randomItems(rng);
+    Photometry ph;
+    ph.light_gain = gain(rng);
+    ph.gradient = {grad(rng), grad(rng)};
+    const double b = cast(rng), g = cast(rng), r = cast(rng);
+    ph.white_balance = {r, g, b};  // R, G, B gains
+    ph.noise_sigma = noise(rng);
+    ph.blur_sigma_px = blur(rng);
+    ph.jpeg_quality = jpeg(rng);
+    ph.seed = static_cast<std::uint64_t>(100 + i);
+    VisionSettings s;
+    s.calibration = cam.intrinsics;
+    const cv::Mat scene = renderScene(cam, items, ph);
+    const LocateResult res = Locator(s).locate(scene);
+    if (!res.ok || !res.disk.found || !res.red.found || !res.green.found) {
+      ++failures;
+      if (std::getenv("SABCI_KEEP_SCENES")) cv::imwrite("/tmp/cast_scene_" + std::to_string(i) + ".png", scene);
+      ADD_FAILURE() << "scene " << i << " (cast B " << b << " G " << g << " R " << r << ", gain " << ph.light_gain
+                    << "; gains B " << res.white_balance[0] << " G " << res.white_balance[1] << " R " << res.white_balance[2]
+                    << "): " << res.error << res.disk.problem << res.red.problem << res.green.problem;
+      continue;
+    }
+    err.push_back((res.disk.table_mm - items.disk).norm());
+  }
+  EXPECT_EQ(failures, 0);
+  if (!err.empty()) std::printf("40 scenes with casts up to 20 %%: %d failed; disk 95th percentile %.2f mm\n", failures, percentile95(err));
 }
 
 TEST(Locator, DiskHeightCorrectionMatters) {

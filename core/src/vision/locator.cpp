@@ -2,6 +2,9 @@
 
 #include "sabci/vision/scene_renderer.hpp"
 
+#include <algorithm>
+#include <optional>
+#include <numbers>
 #include <Eigen/SVD>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -102,6 +105,107 @@ std::optional<std::array<Eigen::Vector2d, 4>> quadCorners(const std::vector<cv::
   return corners;
 }
 
+
+// Markers told apart by their hues relative to each other (issue 19): among the square blobs of
+// saturated colour, sets of four whose hues, shifted by one common offset (a colour cast moves
+// every hue alike, up to ±15 OpenCV units), each lie within 12 units of a marker's canonical hue
+// (cyan 98, orange 15, magenta 162, yellow 26), in the markers' order around the table; of these
+// the one spanning the largest quadrilateral (the markers are the table's corners; the disk and
+// targets lie inside), unless another set spans nearly as much (ambiguous). Used when the fixed
+// thresholds find at most four marker squares but not one of each colour.
+struct HueQuad {
+  Blob blob;
+  std::array<Eigen::Vector2d, 4> corners;
+  double hue;  // circular mean, OpenCV units
+};
+double hueDiff(double a, double b) {  // circular, in (-90, 90]
+  double d = std::fmod(a - b + 270.0, 180.0) - 90.0;
+  return d;
+}
+std::optional<std::array<HueQuad, 4>> markersByRelativeHue(const cv::Mat& bgr, double min_area) {
+  cv::Mat hsv, mask;
+  cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV);
+  cv::inRange(hsv, cv::Scalar(0, 90, 60), cv::Scalar(180, 255, 255), mask);
+  std::vector<HueQuad> cand;
+  for (const Blob& b : blobs(mask, min_area)) {
+    const auto q = quadCorners(b.contour);
+    if (!q) continue;
+    cv::Mat one = cv::Mat::zeros(mask.size(), CV_8U);
+    cv::drawContours(one, std::vector<std::vector<cv::Point>>{b.contour}, 0, cv::Scalar(255), cv::FILLED);
+    one &= mask;
+    double cs = 0, sn = 0;
+    for (int y = 0; y < one.rows; ++y)
+      for (int x = 0; x < one.cols; ++x)
+        if (one.at<std::uint8_t>(y, x)) {
+          const double a = hsv.at<cv::Vec3b>(y, x)[0] * std::numbers::pi / 90.0;
+          cs += std::cos(a);
+          sn += std::sin(a);
+        }
+    double h = std::atan2(sn, cs) * 90.0 / std::numbers::pi;
+    if (h < 0) h += 180.0;
+    cand.push_back({b, *q, h});
+    if (cand.size() >= 10) break;  // the largest ten
+  }
+  if (cand.size() < 4) return std::nullopt;
+  const double canon[4] = {98, 15, 162, 26};  // kMarkers order: cyan, orange, magenta, yellow
+  // table corners of kMarkers in order: cyan (15, 15), orange (385, 15), magenta (15, 385), yellow (385, 385);
+  // around the square: cyan -> orange -> yellow -> magenta
+  auto turning = [](const std::array<Eigen::Vector2d, 4>& p) {  // signed area of cyan, orange, yellow, magenta
+    const Eigen::Vector2d q[4] = {p[0], p[1], p[3], p[2]};
+    double a = 0;
+    for (int i = 0; i < 4; ++i) a += q[i].x() * q[(i + 1) % 4].y() - q[(i + 1) % 4].x() * q[i].y();
+    return a;
+  };
+  std::array<Eigen::Vector2d, 4> table;
+  for (int k = 0; k < 4; ++k) table[static_cast<std::size_t>(k)] = markerCentre(kMarkers[static_cast<std::size_t>(k)]);
+  const double table_sense = turning(table);
+  double best = 0, second = 0;  // the largest span of a fitting set, and of a set with another blob in it
+  std::array<int, 4> pick{};
+  const int n = static_cast<int>(cand.size());
+  std::array<int, 4> idx{};
+  for (idx[0] = 0; idx[0] < n; ++idx[0])
+    for (idx[1] = 0; idx[1] < n; ++idx[1])
+      for (idx[2] = 0; idx[2] < n; ++idx[2])
+        for (idx[3] = 0; idx[3] < n; ++idx[3]) {
+          if (idx[0] == idx[1] || idx[0] == idx[2] || idx[0] == idx[3] || idx[1] == idx[2] || idx[1] == idx[3] ||
+              idx[2] == idx[3])
+            continue;
+          double off = 0;
+          for (int k = 0; k < 4; ++k) off += hueDiff(cand[static_cast<std::size_t>(idx[k])].hue, canon[k]) / 4;
+          if (std::abs(off) > 15) continue;
+          bool hues = true;
+          for (int k = 0; k < 4; ++k) hues = hues && std::abs(hueDiff(cand[static_cast<std::size_t>(idx[k])].hue - off, canon[k])) <= 12;
+          if (!hues) continue;
+          // similar sizes (one square each), the table's order around the square (image y runs down: the
+          // opposite sense), and of the sets that fit, the outermost: the markers are the table's corners
+          std::array<Eigen::Vector2d, 4> c;
+          double amin = 1e18, amax = 0;
+          for (int k = 0; k < 4; ++k) {
+            const auto& b = cand[static_cast<std::size_t>(idx[k])].blob;
+            c[static_cast<std::size_t>(k)] = b.centroid;
+            amin = std::min(amin, b.area);
+            amax = std::max(amax, b.area);
+          }
+          if (amax > 6 * amin) continue;
+          const double area = turning(c);
+          if (area * table_sense > 0) continue;
+          const double score = std::abs(area);
+          bool same_blobs = true;
+          for (int k = 0; k < 4; ++k) same_blobs = same_blobs && std::find(pick.begin(), pick.end(), idx[k]) != pick.end();
+          if (score > best) {
+            if (!same_blobs) second = best;
+            best = score;
+            pick = idx;
+          } else if (!same_blobs) {
+            second = std::max(second, score);
+          }
+        }
+  if (best <= 0) return std::nullopt;
+  if (second >= 0.9 * best) return std::nullopt;  // another set of squares spans about as much: ambiguous
+  std::array<HueQuad, 4> out;
+  for (int k = 0; k < 4; ++k) out[static_cast<std::size_t>(k)] = cand[static_cast<std::size_t>(pick[static_cast<std::size_t>(k)])];
+  return out;
+}
 }  // namespace
 
 CameraPose poseFromHomography(const Eigen::Matrix3d& H, const Eigen::Matrix3d& K) {
@@ -140,6 +244,61 @@ Locator::Locator(VisionSettings s) : settings_(std::move(s)) {
       if (range.contains(hsv.at<cv::Vec3b>(0, i))) lut_[i] = static_cast<std::uint8_t>(static_cast<int>(colour) + 1);
 }
 
+std::array<double, 3> tableWhiteBalance(const cv::Mat& bgr) {
+  std::array<double, 3> gains{1.0, 1.0, 1.0};
+  if (bgr.empty() || bgr.type() != CV_8UC3) return gains;
+  // bright (top 40 % of the brightest channel) and nearly neutral ((max - min) / max <= 0.3)
+  std::vector<int> peak;
+  peak.reserve(static_cast<std::size_t>(bgr.total() / 16 + 1));
+  for (int y = 0; y < bgr.rows; y += 4)
+    for (int x = 0; x < bgr.cols; x += 4) {
+      const auto p = bgr.at<cv::Vec3b>(y, x);
+      peak.push_back(std::max({p[0], p[1], p[2]}));
+    }
+  if (peak.empty()) return gains;
+  std::vector<int> sorted = peak;
+  std::nth_element(sorted.begin(), sorted.begin() + static_cast<std::ptrdiff_t>(sorted.size() * 6 / 10), sorted.end());
+  const int bright = std::max(40, sorted[sorted.size() * 6 / 10]);
+  // unclipped pixels first (a clipped channel understates the cast); clipped ones when there is nothing else
+  std::array<std::vector<int>, 3> channel;
+  for (const int clip : {250, 256}) {
+    for (auto& v : channel) v.clear();
+    for (int y = 0; y < bgr.rows; y += 4)
+      for (int x = 0; x < bgr.cols; x += 4) {
+        const auto p = bgr.at<cv::Vec3b>(y, x);
+        const int hi = std::max({p[0], p[1], p[2]}), lo = std::min({p[0], p[1], p[2]});
+        if (hi < bright || hi >= clip || (hi - lo) > 0.3 * hi) continue;
+        for (int c = 0; c < 3; ++c) channel[static_cast<std::size_t>(c)].push_back(p[c]);
+      }
+    if (channel[0].size() >= peak.size() / 20) break;
+  }
+  if (channel[0].size() < peak.size() / 100 + 10) return gains;
+  double median[3], mean = 0;
+  for (std::size_t c = 0; c < 3; ++c) {
+    auto& v = channel[c];
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    median[c] = std::max(1, v[v.size() / 2]);
+    mean += median[c] / 3;
+  }
+  // the balance only: the table's level stays (exposure is the thresholds' V floors' business)
+  for (std::size_t c = 0; c < 3; ++c) gains[c] = std::clamp(mean / median[c], 0.4, 3.0);
+  return gains;
+}
+
+cv::Mat applyGains(const cv::Mat& bgr, const std::array<double, 3>& g) {
+  cv::Mat out;
+  bgr.convertTo(out, CV_32FC3);
+  out = out.mul(cv::Scalar(g[0], g[1], g[2]));
+  out.convertTo(out, CV_8UC3);  // saturating
+  return out;
+}
+
+cv::Mat Locator::balanced(const cv::Mat& bgr) const {
+  return settings_.white_balance ? applyGains(bgr, tableWhiteBalance(bgr)) : bgr;
+}
+
+cv::Mat Locator::labelImage(const cv::Mat& bgr) const { return labels(balanced(bgr)); }
+
 cv::Mat Locator::labels(const cv::Mat& bgr) const {
   cv::Mat out(bgr.size(), CV_8U);
   for (int y = 0; y < bgr.rows; ++y) {
@@ -157,20 +316,24 @@ std::vector<cv::Point2d> Locator::undistortPoints(const std::vector<cv::Point2d>
   return out;
 }
 
-LocateResult Locator::locate(const cv::Mat& bgr, bool want_top_view) const {
+LocateResult Locator::locate(const cv::Mat& raw, bool want_top_view) const {
   LocateResult r;
-  if (bgr.empty() || bgr.type() != CV_8UC3) {
+  if (raw.empty() || raw.type() != CV_8UC3) {
     r.error = "not a colour image";
     return r;
   }
+  if (settings_.white_balance) r.white_balance = tableWhiteBalance(raw);
+  const cv::Mat bgr = settings_.white_balance ? applyGains(raw, r.white_balance) : raw;
   const cv::Mat lab = labels(bgr);
   // Markers (found in the camera image, their corners then undistorted).
   std::vector<std::string> missing;
+  std::size_t marker_squares = 0;  // squares of marker colours the thresholds see (of similar size per colour)
   for (Colour m : kMarkers) {
     const auto found = blobs(lab == static_cast<int>(m) + 1, settings_.min_marker_area_px);
     std::vector<std::pair<Blob, std::array<Eigen::Vector2d, 4>>> quads;
     for (const auto& b : found)
       if (auto q = quadCorners(b.contour)) quads.emplace_back(b, *q);
+    for (std::size_t k = 0; k < quads.size(); ++k) marker_squares += k == 0 || quads[k].first.area > 0.5 * quads[0].first.area;
     if (quads.empty()) {
       missing.push_back(std::string("marker ") + colourName(m) + " not found");
       continue;
@@ -188,6 +351,23 @@ LocateResult Locator::locate(const cv::Mat& bgr, bool want_top_view) const {
     for (int k = 0; k < 4; ++k) d.corners_px[k] = {pts[k + 1].x, pts[k + 1].y};
     d.area_px = quads[0].first.area;
     r.markers[m] = d;
+  }
+  if (!missing.empty() && marker_squares <= 4) {
+    // the fixed thresholds failed: the markers by their hues relative to each other
+    if (const auto rel = markersByRelativeHue(bgr, settings_.min_marker_area_px)) {
+      for (std::size_t k = 0; k < 4; ++k) {
+        MarkerDetection d;
+        std::vector<cv::Point2d> pts{{(*rel)[k].blob.centroid.x(), (*rel)[k].blob.centroid.y()}};
+        for (const auto& c : (*rel)[k].corners) pts.emplace_back(c.x(), c.y());
+        pts = undistortPoints(pts);
+        d.centroid_px = {pts[0].x, pts[0].y};
+        for (int j = 0; j < 4; ++j) d.corners_px[static_cast<std::size_t>(j)] = {pts[static_cast<std::size_t>(j) + 1].x, pts[static_cast<std::size_t>(j) + 1].y};
+        d.area_px = (*rel)[k].blob.area;
+        r.markers[kMarkers[k]] = d;
+      }
+      r.markers_by_relative_hue = true;
+      missing.clear();
+    }
   }
   if (!missing.empty()) {
     for (const auto& s : missing) r.error += (r.error.empty() ? "" : "; ") + s;

@@ -5,6 +5,7 @@
 // paper: lens undistortion from a calibration, the disk's 6 mm height corrected for (its blob
 // in the top view is displaced away from the camera), targets found even with the disk on them,
 // and failures as states that name what is missing.
+#include <array>
 #include <map>
 #include <optional>
 #include <string>
@@ -21,7 +22,15 @@ struct VisionSettings {
   std::optional<Intrinsics> calibration;  // undistortion and the disk's parallax; none: a 60° guess
   double min_marker_area_px = 20.0;
   bool correct_disk_height = true;
+  // White balance and exposure from the table before classification (issue 19): webcams drift.
+  bool white_balance = true;
 };
+
+// The table is white and most of the picture: the bright, nearly neutral pixels are its. Gains
+// per channel (B, G, R) that make their medians equal (at their mean: the balance changes, not
+// the exposure), each within [0.4, 3]; {1, 1, 1} when too few such pixels are seen.
+std::array<double, 3> tableWhiteBalance(const cv::Mat& bgr);
+cv::Mat applyGains(const cv::Mat& bgr, const std::array<double, 3>& gains);
 
 struct MarkerDetection {
   Eigen::Vector2d centroid_px;
@@ -46,7 +55,9 @@ struct LocateResult {
   bool stale = false;                // live use: the homography of an earlier frame
   ItemDetection disk, red, green;
   std::string left_target, right_target;  // "red"/"green" by smaller / greater robot x
-  cv::Mat top_view;                        // 400 x 400, when asked for
+  cv::Mat top_view;                        // 400 x 400, when asked for (white-balanced)
+  std::array<double, 3> white_balance{1.0, 1.0, 1.0};  // the gains applied (B, G, R)
+  bool markers_by_relative_hue = false;  // the fixed thresholds failed; the markers' relative hues told them apart
 };
 
 class Locator {
@@ -55,7 +66,9 @@ class Locator {
   LocateResult locate(const cv::Mat& bgr, bool want_top_view = false) const;
   // Items with a homography already known (live use when markers are covered).
   void locateItems(const cv::Mat& bgr, const cv::Mat& labels, LocateResult& r, bool want_top_view) const;
-  cv::Mat labelImage(const cv::Mat& bgr) const { return labels(bgr); }
+  // The colour classes of an image as locate() sees it (white-balanced when the settings say so).
+  cv::Mat labelImage(const cv::Mat& bgr) const;
+  cv::Mat balanced(const cv::Mat& bgr) const;
   // Items with a homography already known (live use when markers are covered).
   const VisionSettings& settings() const { return settings_; }
   // Pixel -> undistorted pixel (identity without a calibration).
