@@ -19,6 +19,7 @@
 #include "sabci/study/run.hpp"
 #include "sabci/ui/colour_calibration_dialog.hpp"
 #include "sabci/ui/decisions_view.hpp"
+#include "sabci/ui/geometry_check_dialog.hpp"
 #include "sabci/ui/eeg_scope.hpp"
 #include "sabci/ui/experimenter_window.hpp"
 #include "sabci/ui/participant_window.hpp"
@@ -217,4 +218,28 @@ TEST(TrainingView, TrainsTheClickedFeaturesAndSavesAModelTheDecoderLoads) {
   EXPECT_EQ(QString::fromStdString(best["pipeline"].get<std::string>()), v.trainedPipeline());
   EXPECT_EQ(best["training_accuracy"]["runs"].size(), 2u) << "the paper's accuracy per recorded run";
   EXPECT_TRUE(decode::OnlineDecoder::fromModel(best, m.channels, 1000).ok()) << "every pipeline runs live";
+}
+
+// Issue 19, item 4: the arm geometry check from the console, on the simulated rig's arm.
+TEST(GeometryCheck, TheConsoleVisitsThePosesAndComparesWhatIsMeasured) {
+  ExperimenterWindow w;
+  w.setQuiet(true);
+  ASSERT_TRUE(w.loadRig(QString::fromStdString(paths::defaultRig().string()), true));
+  GeometryCheckDialog* d = w.checkGeometry();
+  ASSERT_NE(d, nullptr);
+  QSignalSpy checked(d, &GeometryCheckDialog::checked);
+  d->start();
+  ASSERT_TRUE(checked.wait(120000) || checked.count() == 1);
+  ASSERT_TRUE(checked.first().first().toBool()) << d->status().toStdString();
+  ASSERT_GE(d->rows(), 3);
+  EXPECT_EQ(d->cell(0, GeometryCheckDialog::kPose), "home");
+  EXPECT_EQ(d->cell(1, GeometryCheckDialog::kPose), "target");
+  // a measurement equal to the prediction differs by 0; a malformed one says how to write it
+  d->setMeasured(0, d->cell(0, GeometryCheckDialog::kPredicted));
+  EXPECT_EQ(d->cell(0, GeometryCheckDialog::kDifference), "0.0");
+  d->setMeasured(1, "0, 300");
+  EXPECT_EQ(d->cell(1, GeometryCheckDialog::kDifference), "x, y, z in mm");
+  d->resize(900, 380);
+  saveScreenshot(d, "geometry-check");
+  d->close();
 }

@@ -13,6 +13,8 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QMenuBar>
+
+#include "sabci/ui/geometry_check_dialog.hpp"
 #include <QMessageBox>
 #include <QProgressBar>
 #include <QPushButton>
@@ -187,6 +189,8 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
         this, tr("Open protocol"), QString::fromStdString(paths::protocolsDir().string()), tr("Protocol (*.yaml)"));
     if (!f.isEmpty()) setup_->addProtocolFile(f);
   });
+  file->addSeparator();
+  file->addAction(tr("Check the arm's &geometry…"), this, &ExperimenterWindow::checkGeometry);
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, qApp, &QApplication::quit);
   QMenu* help = menuBar()->addMenu(tr("&Help"));
@@ -434,6 +438,21 @@ void ExperimenterWindow::setRunning(bool on) {
     pause_->setText(tr("Pause"));
     release_->setEnabled(false);
   }
+}
+
+GeometryCheckDialog* ExperimenterWindow::checkGeometry() {
+  if (runner_->running()) {
+    showError(tr("Arm geometry"), tr("The check moves the arm: wait until the run has ended."));
+    return nullptr;
+  }
+  if (!rig_) {
+    showError(tr("Arm geometry"), tr("Open a rig first."));
+    return nullptr;
+  }
+  auto* d = new GeometryCheckDialog(*rig_, this);
+  d->setAttribute(Qt::WA_DeleteOnClose);
+  if (!quiet_) d->open();
+  return d;
 }
 
 bool ExperimenterWindow::startRun() {

@@ -32,6 +32,8 @@ class RobotView;
 class SessionSetupForm;
 class TrainingView;
 
+class GeometryCheckDialog;
+
 class ExperimenterWindow : public QMainWindow {
   Q_OBJECT
  public:
@@ -48,6 +50,9 @@ class ExperimenterWindow : public QMainWindow {
   void abortRun();
   void emergencyStop();
   void releaseStop();
+  // The arm geometry check (HACKING.md, "Measuring the arm") on the rig's arm; refused during a
+  // run. Returns the dialog shown (owned by the window), or nullptr with the reason shown.
+  GeometryCheckDialog* checkGeometry();
   void setQuiet(bool q) { quiet_ = q; }  // no dialogs (tests, --quit-after)
 
   SessionSetupForm* setupForm() const { return setup_; }
