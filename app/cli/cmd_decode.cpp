@@ -114,11 +114,7 @@ int runTrain(const Args& a) {
   {
     std::stringstream ss(a.get("pipeline", "paper"));
     for (std::string p; std::getline(ss, p, ',');) {
-      if (!makePipeline(p)) {
-        std::string names;
-        for (const auto& n : pipelineNames()) names += (names.empty() ? "" : ", ") + n;
-        throw UsageError("--pipeline: unknown '" + p + "' (" + names + ")");
-      }
+      if (!makePipeline(p)) throw UsageError("--pipeline: unknown '" + p + "' (" + pipelineNamesText() + ")");
       candidates.push_back(p);
     }
     if (candidates.empty()) throw UsageError("--pipeline: no pipeline named");

@@ -63,11 +63,8 @@ int runEvaluate(const Args& a) {
   {
     std::stringstream ss(*list);
     for (std::string p; std::getline(ss, p, ',');) {
-      if (!decode::makePipeline(p)) {
-        std::string names;
-        for (const auto& n : decode::pipelineNames()) names += (names.empty() ? "" : ", ") + n;
-        throw UsageError("--pipelines: unknown '" + p + "' (" + names + ")");
-      }
+      if (!decode::makePipeline(p))
+        throw UsageError("--pipelines: unknown '" + p + "' (" + decode::pipelineNamesText() + ")");
       pipelines.push_back(p);
     }
   }

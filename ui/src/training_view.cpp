@@ -291,6 +291,14 @@ QString TrainingView::status() const {
       .arg(chosen.join(" / "));
 }
 
+QString TrainingView::runsText(const std::vector<decode::RunAccuracy>& runs) {
+  const auto [mean, sd] = decode::meanSdOfRuns(runs);
+  return tr("The paper's training accuracy (the classifier re-run on each of %1 recorded runs): %2 % ± %3")
+      .arg(runs.size())
+      .arg(100 * mean, 0, 'f', 1)
+      .arg(100 * sd, 0, 'f', 1);
+}
+
 void TrainingView::setPipeline(const QString& choice) {
   const int i = pipeline_->findData(choice);
   if (i >= 0) pipeline_->setCurrentIndex(i);
@@ -351,10 +359,7 @@ void TrainingView::train() {
                           .arg(100 * (*all)[i].cv.mean_accuracy, 0, 'f', 1);
             candidates_html_ = tr("Pipelines (CV accuracy): %1").arg(rows.join(", "));
           }
-          runs_html_ = tr("The paper's training accuracy (the classifier re-run on each of %1 recorded runs): %2 % ± %3")
-                           .arg(t.runs.size())
-                           .arg(100 * t.run_mean, 0, 'f', 1)
-                           .arg(100 * t.run_sd, 0, 'f', 1);
+          runs_html_ = runsText(t.runs);
           // what was trained on every trial: the features of each pair
           for (std::size_t i = 0; i < pairs_.size() && i < maps_.size(); ++i) {
             maps_[i]->setFeatures({});
@@ -435,15 +440,7 @@ bool TrainingView::loadModel(const QString& file) {
   trained_pipeline_ = QString::fromStdString(m->pipeline());
   candidates_html_.clear();
   runs_html_.clear();
-  if (!m->training_runs.empty()) {
-    std::vector<double> acc;
-    for (const auto& r : m->training_runs) acc.push_back(r.accuracy);
-    const auto [mean, sd] = decode::meanSd(acc);
-    runs_html_ = tr("The paper's training accuracy (the classifier re-run on each of %1 recorded runs): %2 % ± %3")
-                     .arg(acc.size())
-                     .arg(100 * mean, 0, 'f', 1)
-                     .arg(100 * sd, 0, 'f', 1);
-  }
+  if (!m->training_runs.empty()) runs_html_ = runsText(m->training_runs);
   classes_ = m->layout.classes;
   // mark the model's features on the maps loaded (by channel name)
   const auto& clf = *m->classifier;

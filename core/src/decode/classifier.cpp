@@ -194,6 +194,12 @@ std::size_t chooseBest(const std::vector<TrainedModel>& c) {
   return best;
 }
 
+std::pair<double, double> meanSdOfRuns(const std::vector<RunAccuracy>& runs) {
+  std::vector<double> acc;
+  for (const auto& r : runs) acc.push_back(r.accuracy);
+  return meanSd(acc);
+}
+
 TrainedModel trainModel(const EpochSet& e, const std::string& pipeline, int folds, int repeats, std::uint64_t seed,
                         const PipelineOptions& o, nlohmann::json provenance,
                         const std::function<void(int, int)>& progress) {
@@ -206,14 +212,8 @@ TrainedModel trainModel(const EpochSet& e, const std::string& pipeline, int fold
   t.features = clf.pairFeatures();
   t.model = clf.toJson(e);
   t.runs = runAccuracy(clf, e);
-  std::vector<double> acc;
-  nlohmann::json runs = nlohmann::json::array();
-  for (const auto& r : t.runs) {
-    acc.push_back(r.accuracy);
-    runs.push_back({{"file", r.file}, {"trials", r.trials}, {"accuracy", r.accuracy}});
-  }
-  std::tie(t.run_mean, t.run_sd) = meanSd(acc);
-  t.model["training_accuracy"] = {{"mean", t.run_mean}, {"sd", t.run_sd}, {"runs", runs}};
+  std::tie(t.run_mean, t.run_sd) = meanSdOfRuns(t.runs);
+  t.model["training_accuracy"] = trainingAccuracyJson(t.runs);
   const auto now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));

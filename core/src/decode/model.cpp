@@ -17,11 +17,8 @@ Result<Model> modelFromJson(const nlohmann::json& j) {
     m.version = j.contains("model_version") ? integer(j.at("model_version"), "model_version", 1, kModelVersion) : 1;
     const std::string name = text(at(j, "pipeline", ""), "pipeline");
     const auto& names = pipelineNames();
-    if (std::find(names.begin(), names.end(), name) == names.end()) {
-      std::string list;
-      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-      fail("pipeline", "'" + name.substr(0, 40) + "' is not one of " + list);
-    }
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      fail("pipeline", "'" + name.substr(0, 40) + "' is not one of " + pipelineNamesText());
     EpochSet& l = m.layout;
     l.fs = finite(at(j, "sampling_rate_hz", ""), "sampling_rate_hz", 1, 1e5);
     const auto& ch = array(at(j, "channels", ""), "channels", 1, kMaxModelChannels);
@@ -135,6 +132,13 @@ Result<Model> loadModel(const std::filesystem::path& file) {
   return m;
 }
 
+nlohmann::json trainingAccuracyJson(const std::vector<RunAccuracy>& runs) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& r : runs) list.push_back({{"file", r.file}, {"trials", r.trials}, {"accuracy", r.accuracy}});
+  const auto [mean, sd] = meanSdOfRuns(runs);
+  return {{"mean", mean}, {"sd", sd}, {"runs", list}};
+}
+
 nlohmann::json cvJson(const CvResult& cv) {
   nlohmann::json j = {{"accuracy", cv.mean_accuracy}, {"sd", cv.sd_accuracy}, {"folds", cv.folds},
                       {"repeats", cv.repeats},        {"seed", cv.seed}};
@@ -147,16 +151,7 @@ nlohmann::json modelJson(const Model& m) {
   nlohmann::json j = m.classifier->toJson(m.layout);
   if (m.cv) j["cv"] = cvJson(*m.cv);
   if (!m.provenance.is_null()) j["provenance"] = m.provenance;
-  if (!m.training_runs.empty()) {
-    nlohmann::json runs = nlohmann::json::array();
-    std::vector<double> acc;
-    for (const auto& r : m.training_runs) {
-      runs.push_back({{"file", r.file}, {"trials", r.trials}, {"accuracy", r.accuracy}});
-      acc.push_back(r.accuracy);
-    }
-    const auto [mean, sd] = meanSd(acc);
-    j["training_accuracy"] = {{"mean", mean}, {"sd", sd}, {"runs", runs}};
-  }
+  if (!m.training_runs.empty()) j["training_accuracy"] = trainingAccuracyJson(m.training_runs);
   return j;
 }
 

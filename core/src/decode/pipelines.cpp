@@ -290,6 +290,12 @@ const std::vector<std::string>& pipelineNames() {
   return n;
 }
 
+std::string pipelineNamesText() {
+  std::string list;
+  for (const auto& n : pipelineNames()) list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
+
 std::unique_ptr<PairPipeline> makePipeline(const std::string& name, const PipelineOptions& o) {
   if (name == "paper") return std::make_unique<PaperPipeline>(o);
   if (name == "csp") return std::make_unique<CspPipeline>(std::vector<std::pair<double, double>>{{8.0, 30.0}}, 3);

@@ -91,6 +91,7 @@ struct RunAccuracy {
   double accuracy = 0;
 };
 std::vector<RunAccuracy> runAccuracy(const PairwiseClassifier& clf, const EpochSet& e);
+std::pair<double, double> meanSdOfRuns(const std::vector<RunAccuracy>& runs);  // mean and SD over the runs
 
 struct TrainedModel {
   nlohmann::json model;

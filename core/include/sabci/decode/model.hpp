@@ -43,5 +43,6 @@ Result<Model> loadModel(const std::filesystem::path& file);
 // The model as its file's JSON (a loaded model's file, less the fields sabci does not read).
 nlohmann::json modelJson(const Model& m);
 nlohmann::json cvJson(const CvResult& cv);  // the model file's "cv"
+nlohmann::json trainingAccuracyJson(const std::vector<RunAccuracy>& runs);  // its "training_accuracy"
 
 }  // namespace sabci::decode

@@ -86,5 +86,6 @@ class PairPipeline {
 
 std::unique_ptr<PairPipeline> makePipeline(const std::string& name, const PipelineOptions& o = {});
 const std::vector<std::string>& pipelineNames();
+std::string pipelineNamesText();  // "paper, csp, ...": for messages
 
 }  // namespace sabci::decode

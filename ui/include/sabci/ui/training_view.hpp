@@ -85,6 +85,7 @@ class TrainingView : public QWidget {
  private:
   void showMaps();
   void showCv();
+  static QString runsText(const std::vector<decode::RunAccuracy>& runs);
   void setBusy(bool b, const QString& what);
   QLineEdit* inputs_;
   QPushButton *load_, *auto_, *train_, *save_, *open_;
