@@ -14,3 +14,4 @@ pre_stimulus:
 stimulus_s: 4
 inter_stimulus_s: [27, 29]                 # while the robot acts
 classify: true
+participant_view: [stimulus, camera]   # Figure 11: stimulus, the transformed camera image

@@ -15,3 +15,4 @@ stimulus_s: 4
 inter_stimulus_s: [27, 29]
 classify: true
 ask_intent: true
+participant_view: [stimulus, camera]   # Figure 11

@@ -13,3 +13,4 @@ pre_stimulus:
 stimulus_s: 4
 inter_stimulus_s: [2, 4]
 classify: true
+participant_view: [stimulus, axis, robot]   # Figure 10: stimulus, the axis moved along, the robot

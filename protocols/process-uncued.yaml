@@ -15,3 +15,4 @@ inter_stimulus_s: [2, 4]
 classify: true
 home_mm: [0, 155.5, 284.3]
 target_mm: [0, 300, -49]
+participant_view: [stimulus, axis, robot]   # Figure 10

@@ -13,3 +13,4 @@ pre_stimulus:
 stimulus_s: 4         # red arrow right (RHIM) / left (LHIM), black screen (REST)
 inter_stimulus_s: [2, 4]
 classify: false
+participant_view: [stimulus]   # section 3.1: the stimulus only

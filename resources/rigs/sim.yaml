@@ -24,3 +24,4 @@ servos:
 vision:
   calibration: vision/sim_camera.yaml
   sim_camera: paper
+  sees_robot: false         # true: the camera has the arm in view (the participant's robot pane shows it live)

@@ -64,7 +64,7 @@ const std::string kHead = "name: x\nbci: any\n";
 TEST(Protocol, BadFilesAreRefusedWithFileLineField) {
   EXPECT_EQ(errorOf(kHead + "stimuli: {classes: {LHIM: 2}}\nstimulus_len: 4\n"),
             "bad.yaml:4: stimulus_len: unknown field (known: name, bci, baseline_s, runs_per_session, stimuli, "
-            "pre_stimulus, stimulus_s, inter_stimulus_s, classify, ask_intent, home_mm, target_mm)");
+            "pre_stimulus, stimulus_s, inter_stimulus_s, classify, ask_intent, home_mm, target_mm, participant_view)");
   EXPECT_EQ(errorOf(kHead + "baseline_s: -3\nstimuli: {classes: {LHIM: 2}}\n"), "bad.yaml:3: baseline_s: must not be negative");
   EXPECT_EQ(errorOf(kHead + "stimuli:\n  total: 30\n  classes: {LHIM: 10, RHIM: 10, REST: 5}\n"),
             "bad.yaml:4: stimuli.total: is 30 but the classes add up to 25");
@@ -77,6 +77,37 @@ TEST(Protocol, BadFilesAreRefusedWithFileLineField) {
   EXPECT_EQ(errorOf(kHead + "stimuli: {classes: {IMAGINE: 3, LHIM: 2}}\n"),
             "bad.yaml:3: stimuli.classes: IMAGINE (uncued) cannot be mixed with cued classes");
   EXPECT_EQ(errorOf("bci: any\nstimuli: {classes: {LHIM: 2}}\n"), "bad.yaml:1: name: missing");
+}
+
+// Issue 19: what the participant's screen shows, by default the paper's layout for the BCI kind
+// (Figure 10: stimulus, axis, robot; Figure 11: stimulus and the transformed image).
+TEST(Protocol, ParticipantViewDefaultsToThePapersLayoutsAndIsChecked) {
+  using P = ParticipantPane;
+  const auto dir = paths::protocolsDir();
+  EXPECT_EQ(loadProtocol(dir / "process-cued.yaml").participant_view, (std::vector<P>{P::kStimulus, P::kAxis, P::kRobot}));
+  EXPECT_EQ(loadProtocol(dir / "goal-uncued.yaml").participant_view, (std::vector<P>{P::kStimulus, P::kCamera}));
+  EXPECT_EQ(loadProtocol(dir / "training.yaml").participant_view, (std::vector<P>{P::kStimulus}));
+  // the file may leave it out: the same defaults
+  const std::string stim = "stimuli: {classes: {LHIM: 2}}\n";
+  EXPECT_EQ(parseProtocol("name: x\nbci: process-control\n" + stim, "p.yaml").participant_view,
+            defaultParticipantView(Bci::kProcessControl));
+  EXPECT_EQ(parseProtocol("name: x\nbci: goal-selection\n" + stim, "p.yaml").participant_view,
+            (std::vector<P>{P::kStimulus, P::kCamera}));
+  // or choose: goal selection with the drawn arm beside the transformed image
+  EXPECT_EQ(parseProtocol("name: x\nbci: goal-selection\n" + stim + "participant_view: [stimulus, camera, robot]\n", "p.yaml")
+                .participant_view,
+            (std::vector<P>{P::kStimulus, P::kCamera, P::kRobot}));
+  const std::string pc = "name: x\nbci: process-control\n" + stim;
+  EXPECT_EQ(errorOf(pc + "participant_view: [stimulus, mirror]\n"),
+            "bad.yaml:4: participant_view: unknown pane 'mirror' (stimulus, axis, robot, camera)");
+  EXPECT_EQ(errorOf(pc + "participant_view: [stimulus, axis, axis]\n"), "bad.yaml:4: participant_view: 'axis' is listed twice");
+  EXPECT_EQ(errorOf(pc + "participant_view: [robot, stimulus]\n"),
+            "bad.yaml:4: participant_view: the stimulus comes first (it is always shown)");
+  EXPECT_EQ(errorOf(pc + "participant_view: []\n"), "bad.yaml:4: participant_view: expected a list of panes, the stimulus first");
+  EXPECT_EQ(errorOf("name: x\nbci: goal-selection\n" + stim + "participant_view: [stimulus, axis]\n"),
+            "bad.yaml:4: participant_view: the axis pane belongs to process-control protocols");
+  EXPECT_EQ(errorOf(kHead + stim + "participant_view: [stimulus, camera]\n"),
+            "bad.yaml:4: participant_view: a training (bci: any) protocol opens no robot or camera: only 'stimulus'");
 }
 
 // Issue 16: counts that overflowed int and defeated the total check; .inf that was accepted and

@@ -12,6 +12,7 @@
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QLabel>
+#include <QPixmap>
 #include <QMenuBar>
 
 #include "sabci/ui/geometry_check_dialog.hpp"
@@ -94,7 +95,8 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
       phase_(new QLabel(tr("idle"))),
       scale_(new QDoubleSpinBox),
       timebase_(new QDoubleSpinBox),
-      filter_(new QCheckBox(tr("filter 1-40 Hz + notch"))) {
+      filter_(new QCheckBox(tr("filter 1-40 Hz + notch"))),
+      participant_thumb_(new QLabel) {
   setWindowTitle(tr("sabci — experimenter"));
 
   // left: set-up, run control, devices, e-stop
@@ -113,6 +115,14 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
   cv->addWidget(progress_);
   cv->addWidget(phase_);
   col->addWidget(control);
+  // what the participant sees, as a thumbnail (their window may be on another screen)
+  auto* seen = new QGroupBox(tr("Participant's screen"));
+  auto* sv0 = new QVBoxLayout(seen);
+  participant_thumb_->setMinimumSize(288, 162);
+  participant_thumb_->setAlignment(Qt::AlignCenter);
+  participant_thumb_->setStyleSheet("background:black");
+  sv0->addWidget(participant_thumb_);
+  col->addWidget(seen);
   auto* dev_box = new QWidget;
   auto* dv = new QVBoxLayout(dev_box);
   dv->setContentsMargins(0, 0, 0, 0);
@@ -261,6 +271,7 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
     }
   });
   connect(runner_, &SessionRunner::joints, robot_->drawing(), &ArmDrawing::setJoints);
+  connect(runner_, &SessionRunner::joints, participant_->arm(), &ArmDrawing::setJoints);
   connect(runner_, &SessionRunner::servoStates, this,
           [this](const std::vector<robot::ServoState>& s, const robot::BusCounters& c, bool stop) {
             robot_->showServos(s, c, stop);
@@ -279,6 +290,7 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
           });
   connect(runner_, &SessionRunner::cameraSnapshot, this, [this](const CameraSnapshot& s) {
     camera_->showSnapshot(s);
+    participant_->showSnapshot(s);
     std::vector<std::pair<QString, Eigen::Vector2d>> items;
     if (s.located.disk.found) items.push_back({"disk", s.located.disk.robot_mm});
     if (s.located.red.found) items.push_back({"red", s.located.red.robot_mm});
@@ -298,6 +310,7 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
   connect(runner_, &SessionRunner::stopChanged, this, [this](bool on) {
     release_->setEnabled(on);
     robot_->drawing()->setStopped(on);
+    participant_->arm()->setStopped(on);
     if (on) statusBar()->showMessage(tr("EMERGENCY STOP: the arm is halted and the session paused"));
   });
   participant_->setSessionClock([this] { return runner_->sessionNow(); });
@@ -318,6 +331,10 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
   auto* progress_timer = new QTimer(this);
   progress_timer->setInterval(250);
   connect(progress_timer, &QTimer::timeout, this, &ExperimenterWindow::showProgress);
+  auto* thumb_timer = new QTimer(this);
+  thumb_timer->setInterval(1000);  // rendered small, once a second: no load on the stimulus frames
+  connect(thumb_timer, &QTimer::timeout, this, &ExperimenterWindow::showParticipantThumbnail);
+  thumb_timer->start();
   progress_timer->start();
   connect(runner_, &SessionRunner::deviceHealth, this, &ExperimenterWindow::showEegHealth);
   setRunning(false);
@@ -420,12 +437,19 @@ void ExperimenterWindow::showDevices() {
                             .arg(g.l3_mm, 0, 'f', 0)
                             .arg(g.l4_mm, 0, 'f', 0)
                             .arg(g.l3_mm + g.l4_mm, 0, 'f', 0));
-    robot_->drawing()->setModel(std::make_shared<const kinematics::ArmModel>(arm));
+    auto model = std::make_shared<const kinematics::ArmModel>(arm);
+    robot_->drawing()->setModel(model);
+    participant_->arm()->setModel(model);
   } catch (const LoadError& e) {
     devices_->setDevice(tr("Arm model"), QString::fromStdString(r.urdf.filename().string()), DeviceState::kError,
                         QString::fromStdString(e.what()));
     log::error("console", e.what());
   }
+}
+
+void ExperimenterWindow::showParticipantThumbnail() {
+  if (!participant_->isVisible()) return;
+  participant_thumb_->setPixmap(QPixmap::fromImage(participant_->thumbnail(participant_thumb_->width() - 4)));
 }
 
 void ExperimenterWindow::setRunning(bool on) {
@@ -503,11 +527,15 @@ void ExperimenterWindow::onStarted(const RunStarted& info) {
   info_ = info;
   scope_->setStream(info.eeg.labels, info.eeg.sampling_rate_hz);
   const bool process = info.bci == "process-control";
-  if (info.model) robot_->drawing()->setModel(info.model);  // training runs open no arm: keep the rig's
-  robot_->drawing()->setTarget(info.target_mm);
-  robot_->drawing()->setHome(info.home_mm);
+  participant_->setPanes(info.participant_view, info.camera_sees_robot);
+  for (ArmDrawing* d : {robot_->drawing(), participant_->arm()}) {
+    if (info.model) d->setModel(info.model);  // training runs open no arm: keep the rig's
+    d->setTarget(info.target_mm);
+    d->setHome(info.home_mm);
+  }
   robot_->drawing()->setAxis(process ? "y" : "");
   participant_->setAxis(process ? "y" : "");
+  showParticipantThumbnail();
   camera_->setEnabled(info.has_robot);
   devices_->setDevice(tr("EEG"), QString::fromStdString(rig_ ? rig_->eeg.text : ""), DeviceState::kOk,
                       tr("%1 channels at %2 Hz").arg(info.eeg.channelCount()).arg(info.eeg.sampling_rate_hz));

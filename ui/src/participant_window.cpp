@@ -2,24 +2,119 @@
 
 #include <QEvent>
 #include <QGuiApplication>
+#include <QHBoxLayout>
+#include <QPainter>
 #include <QScreen>
 #include <QSoundEffect>
 #include <QTimer>
 #include <QVBoxLayout>
+#include <algorithm>
 #include <cmath>
+
+#include "sabci/ui/camera_view.hpp"
+#include "sabci/ui/robot_view.hpp"
 
 namespace sabci::ui {
 
+AxisView::AxisView(QWidget* parent) : QWidget(parent) {
+  setAttribute(Qt::WA_OpaquePaintEvent);
+  setMinimumSize(160, 90);
+}
+
+void AxisView::setAxis(const QString& axis) {
+  if (axis == axis_) return;
+  axis_ = axis;
+  update();
+}
+
+void AxisView::paintEvent(QPaintEvent*) {
+  QPainter p(this);
+  p.setRenderHint(QPainter::Antialiasing);
+  p.fillRect(rect(), Qt::black);
+  QFont f = font();
+  f.setPixelSize(std::max(12, height() / 8));
+  p.setFont(f);
+  p.setPen(QColor(170, 170, 170));
+  p.drawText(QRectF(0, height() * 0.06, width(), height() * 0.2), Qt::AlignCenter, tr("axis"));
+  f.setPixelSize(std::max(16, static_cast<int>(height() * 0.5)));
+  f.setBold(true);
+  p.setFont(f);
+  p.setPen(axis_.isEmpty() ? QColor(80, 80, 80) : QColor(90, 170, 255));
+  p.drawText(QRectF(0, height() * 0.25, width(), height() * 0.7), Qt::AlignCenter,
+             axis_.isEmpty() ? QStringLiteral("-") : axis_.toUpper());
+}
+
 ParticipantWindow::ParticipantWindow(QWidget* parent)
-    : QWidget(parent, Qt::Window), view_(new StimulusView(this)), beep_(new QSoundEffect(this)) {
+    : QWidget(parent, Qt::Window),
+      view_(new StimulusView(this)),
+      axis_(new AxisView),
+      arm_(new ArmDrawing),
+      robot_camera_(new CameraImage(CameraImage::Kind::kRaw)),
+      warped_(new CameraImage(CameraImage::Kind::kTop)),
+      side_(new QWidget),
+      beep_(new QSoundEffect(this)) {
   setWindowTitle(tr("sabci — participant"));
-  auto* layout = new QVBoxLayout(this);
+  setAutoFillBackground(true);
+  QPalette pal = palette();
+  pal.setColor(QPalette::Window, Qt::black);
+  setPalette(pal);
+  auto* layout = new QHBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
-  layout->addWidget(view_);
-  resize(640, 480);
+  layout->setSpacing(6);
+  layout->addWidget(view_, 1);
+  auto* col = new QVBoxLayout(side_);
+  col->setContentsMargins(0, 0, 0, 0);
+  col->setSpacing(6);
+  arm_->setAxisPanel(false);  // the axis has its own pane
+  arm_->setMinimumSize(240, 160);
+  robot_camera_->setMinimumSize(200, 150);
+  warped_->setMinimumSize(200, 200);
+  col->addWidget(axis_, 1);
+  col->addWidget(arm_, 3);
+  col->addWidget(robot_camera_, 3);
+  col->addWidget(warped_, 1);
+  layout->addWidget(side_, 1);
+  resize(1024, 576);
   beep_->setSource(QUrl("qrc:/sabci/sounds/beep.wav"));
   beep_->setVolume(0.8f);
   reset();
+}
+
+void ParticipantWindow::setPanes(const std::vector<protocol::ParticipantPane>& panes, bool robot_from_camera) {
+  using P = protocol::ParticipantPane;
+  panes_ = panes.empty() ? std::vector<P>{P::kStimulus} : panes;
+  robot_from_camera_ = robot_from_camera;
+  auto has = [&](P p) { return std::find(panes_.begin(), panes_.end(), p) != panes_.end(); };
+  axis_->setVisible(has(P::kAxis));
+  arm_->setVisible(has(P::kRobot) && !robot_from_camera);
+  robot_camera_->setVisible(has(P::kRobot) && robot_from_camera);
+  warped_->setVisible(has(P::kCamera));
+  side_->setVisible(panes_.size() > 1);
+  layout()->activate();
+  setAxis(axis_->axis().isEmpty() ? view_->axis() : axis_->axis());
+}
+
+void ParticipantWindow::setAxis(const QString& axis) {
+  const bool pane = std::find(panes_.begin(), panes_.end(), protocol::ParticipantPane::kAxis) != panes_.end();
+  axis_->setAxis(axis);
+  view_->setAxis(pane ? QString() : axis);  // one place shows it
+}
+
+void ParticipantWindow::showSnapshot(const CameraSnapshot& s) {
+  if (robot_camera_->isVisible()) robot_camera_->setSnapshot(s);
+  if (warped_->isVisible()) warped_->setSnapshot(s);
+}
+
+QImage ParticipantWindow::thumbnail(int width) const {
+  const QSize full = size();
+  if (full.isEmpty() || width <= 0) return {};
+  const int height = std::max(1, full.height() * width / full.width());
+  QImage img(width, height, QImage::Format_RGB32);
+  img.fill(Qt::black);
+  QPainter p(&img);
+  p.scale(double(width) / full.width(), double(height) / full.height());
+  const_cast<ParticipantWindow*>(this)->render(&p, QPoint(), QRegion(), QWidget::DrawChildren);
+  return img;
 }
 
 void ParticipantWindow::showOnScreen(int index) {
@@ -43,7 +138,7 @@ void ParticipantWindow::reset() {
   ++generation_;
   pending_id_ = 0;
   view_->setCue(StimulusView::Cue::kBlack);
-  view_->setAxis(QString());
+  setAxis(QString());
 }
 
 void ParticipantWindow::present(const protocol::SessionEvent& e, double rate) {

@@ -35,10 +35,10 @@ void ArmDrawing::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.setRenderHint(QPainter::Antialiasing);
   p.fillRect(rect(), Qt::white);
-  const int axis_w = 110;
+  const int axis_w = axis_panel_ ? 110 : 0;
   const double w = (width() - axis_w) / 2.0, h = height();
   // the current axis, large
-  {
+  if (axis_panel_) {
     QFont f = font();
     f.setPixelSize(60);
     f.setBold(true);

@@ -141,6 +141,8 @@ void SessionRunner::work(study::RunConfig c) {
       if (ri.model) info.model = std::make_shared<const kinematics::ArmModel>(*ri.model);  // training runs: none
       info.target_mm = ri.target_mm;
       info.home_mm = ri.home_mm;
+      info.participant_view = ri.participant_view;
+      info.camera_sees_robot = ri.camera_sees_robot;
       bool aborted_early = false;
       {
         std::lock_guard lock(mutex_);

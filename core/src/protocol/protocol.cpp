@@ -13,6 +13,26 @@ int Protocol::stimulusCount() const {
   return n;
 }
 
+std::string_view paneName(ParticipantPane p) {
+  switch (p) {
+    case ParticipantPane::kStimulus: return "stimulus";
+    case ParticipantPane::kAxis: return "axis";
+    case ParticipantPane::kRobot: return "robot";
+    case ParticipantPane::kCamera: return "camera";
+  }
+  return "?";
+}
+
+std::vector<ParticipantPane> defaultParticipantView(Bci bci) {
+  using P = ParticipantPane;
+  switch (bci) {
+    case Bci::kProcessControl: return {P::kStimulus, P::kAxis, P::kRobot};  // Figure 10
+    case Bci::kGoalSelection: return {P::kStimulus, P::kCamera};            // Figure 11
+    case Bci::kAny: break;
+  }
+  return {P::kStimulus};  // training: the stimulus only (section 3.1)
+}
+
 bool Protocol::cued() const {
   return std::all_of(classes.begin(), classes.end(), [](const auto& c) { return c.first.cued(); });
 }
@@ -21,7 +41,7 @@ Protocol parseProtocol(const std::string& text, const std::string& name) {
   const YamlFile f = YamlFile::parse(text, name);
   const YAML::Node& r = f.root();
   f.allowOnly(r, {"name", "bci", "baseline_s", "runs_per_session", "stimuli", "pre_stimulus", "stimulus_s",
-                  "inter_stimulus_s", "classify", "ask_intent", "home_mm", "target_mm"},
+                  "inter_stimulus_s", "classify", "ask_intent", "home_mm", "target_mm", "participant_view"},
               "");
   Protocol p;
   p.file = name;
@@ -104,6 +124,28 @@ Protocol parseProtocol(const std::string& text, const std::string& name) {
   };
   p.home_mm = point("home_mm");
   p.target_mm = point("target_mm");
+
+  p.participant_view = defaultParticipantView(p.bci);
+  if (const YAML::Node v = r["participant_view"]) {
+    if (!v.IsSequence() || v.size() == 0) f.fail(v, "participant_view", "expected a list of panes, the stimulus first");
+    p.participant_view.clear();
+    for (const auto& n : v) {
+      const std::string pane = f.as<std::string>(n, "participant_view");
+      std::optional<ParticipantPane> which;
+      for (auto c : {ParticipantPane::kStimulus, ParticipantPane::kAxis, ParticipantPane::kRobot, ParticipantPane::kCamera})
+        if (pane == paneName(c)) which = c;
+      if (!which) f.fail(n, "participant_view", "unknown pane '" + pane + "' (stimulus, axis, robot, camera)");
+      if (std::find(p.participant_view.begin(), p.participant_view.end(), *which) != p.participant_view.end())
+        f.fail(n, "participant_view", "'" + pane + "' is listed twice");
+      if (*which == ParticipantPane::kAxis && p.bci != Bci::kProcessControl)
+        f.fail(n, "participant_view", "the axis pane belongs to process-control protocols");
+      if (*which != ParticipantPane::kStimulus && p.bci == Bci::kAny)
+        f.fail(n, "participant_view", "a training (bci: any) protocol opens no robot or camera: only 'stimulus'");
+      p.participant_view.push_back(*which);
+    }
+    if (p.participant_view.front() != ParticipantPane::kStimulus)
+      f.fail(v, "participant_view", "the stimulus comes first (it is always shown)");
+  }
   return p;
 }
 

@@ -141,7 +141,8 @@ Rig parseRig(const std::string& yaml_text, const std::string& name, const std::f
   r.sim_profile = f.get<std::string>(root, "sim_profile", "sim_profile", "default");
   r.seed = f.get<std::uint64_t>(root, "seed", "seed", 1);
   if (const YAML::Node v = root["vision"]) {
-    f.allowOnly(v, {"calibration", "sim_camera", "thresholds"}, "vision");
+    f.allowOnly(v, {"calibration", "sim_camera", "thresholds", "sees_robot"}, "vision");
+    r.camera_sees_robot = f.get<bool>(v, "sees_robot", "vision.sees_robot", false);
     if (v["calibration"]) {
       const auto cal = f.get<std::string>(v, "calibration", "vision.calibration");
       r.camera_calibration = paths::resolve(cal, base_dir);

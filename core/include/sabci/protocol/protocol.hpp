@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "sabci/common/vocabulary.hpp"
@@ -14,6 +15,16 @@ namespace sabci::protocol {
 
 enum class Bci { kAny, kProcessControl, kGoalSelection };
 enum class Order { kSeededRandom, kFixed };
+
+// What the participant's screen shows besides the stimulus (paper, Figures 10-11): process
+// control had three windows (stimulus, the axis the robot moves along, the robot and its
+// movements), goal selection two (stimulus, the transformed camera image). YAML names:
+// stimulus, axis, robot, camera.
+enum class ParticipantPane { kStimulus, kAxis, kRobot, kCamera };
+std::string_view paneName(ParticipantPane p);
+// The paper's layout for a BCI kind: process control {stimulus, axis, robot}, goal selection
+// {stimulus, camera}, training (any) {stimulus}.
+std::vector<ParticipantPane> defaultParticipantView(Bci bci);
 
 struct Protocol {
   std::filesystem::path file;
@@ -28,6 +39,9 @@ struct Protocol {
   bool classify = false;
   bool ask_intent = false;
   std::optional<Eigen::Vector3d> home_mm, target_mm;
+  // `participant_view`: the panes of the participant's screen, the stimulus first; the
+  // paper's layout for the BCI kind when the file does not say.
+  std::vector<ParticipantPane> participant_view;
 
   int stimulusCount() const;
   bool cued() const;  // stimuli name the class (arrows / black screen), not "Imagine"

@@ -51,6 +51,9 @@ struct Rig {
   // colour thresholds overriding the defaults (cyan, orange, magenta, yellow, disk, red, green).
   std::filesystem::path camera_calibration;
   std::string sim_camera = "paper";
+  // `vision.sees_robot`: the camera has the arm in view, so the participant's robot pane shows
+  // the live camera image; otherwise the arm drawn from the URDF at the angles read back.
+  bool camera_sees_robot = false;
   std::map<std::string, HsvThreshold> colour_thresholds;
 
   const Servo* servoForJoint(const std::string& joint) const;

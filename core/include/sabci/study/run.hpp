@@ -59,6 +59,10 @@ struct RunInfo {
   const kinematics::ArmModel* model = nullptr;  // with a robot; lives as long as the Run
   std::optional<Eigen::Vector3d> target_mm;     // process control
   Eigen::Vector3d home_mm = robot::Arm::homeMm();
+  // The participant's screen (protocol `participant_view`), and whether its robot pane is the
+  // live camera (rig `vision.sees_robot`) rather than the arm drawn from the URDF.
+  std::vector<protocol::ParticipantPane> participant_view{protocol::ParticipantPane::kStimulus};
+  bool camera_sees_robot = false;
 };
 
 class RunObserver : public protocol::SessionObserver {

@@ -22,6 +22,7 @@ class CameraImage : public QWidget {
     snap_ = s;
     update();
   }
+  const CameraSnapshot& snapshot() const { return snap_; }
 
  protected:
   void paintEvent(QPaintEvent*) override;

@@ -67,6 +67,7 @@ class ExperimenterWindow : public QMainWindow {
   TrainingView* training() const { return training_; }
   ResultsView* results() const { return results_; }
   QTabWidget* tabs() const { return tabs_; }
+  QLabel* participantThumbnail() const { return participant_thumb_; }
   QString progressText() const;
   int progressValue() const;
   QPushButton* startButton() const { return start_; }
@@ -91,6 +92,7 @@ class ExperimenterWindow : public QMainWindow {
   void showEegHealth(const DeviceHealthSnapshot& h);
   void showError(const QString& title, const QString& text);
   void setRunning(bool on);
+  void showParticipantThumbnail();
 
   SessionSetupForm* setup_;
   DeviceStatusPanel* devices_;
@@ -111,6 +113,7 @@ class ExperimenterWindow : public QMainWindow {
   QLabel* phase_;
   QDoubleSpinBox *scale_, *timebase_;
   QCheckBox* filter_;
+  QLabel* participant_thumb_;
   std::optional<rig::Rig> rig_;
   QString last_error_;
   RunStarted info_;

@@ -1,16 +1,23 @@
 #pragma once
-// The participant's stimulus window: its own top-level window, full screen on the screen the
-// rig names when that screen exists, else a window beside the experimenter's. It turns the
-// session's events into what the participant sees and hears (paper sections 3.1-3.5): black
-// baseline, green cross, the beep (Qt Multimedia, resources/sounds/beep.wav), red arrows,
-// black rest, "Imagine"; in process-control runs the current axis. Each cue's onset is stamped
+// The participant's window: its own top-level window, full screen on the screen the rig names
+// when that screen exists, else a window beside the experimenter's. It turns the session's
+// events into what the participant sees and hears (paper sections 3.1-3.5): black baseline,
+// green cross, the beep (Qt Multimedia, resources/sounds/beep.wav), red arrows, black rest,
+// "Imagine". Beside the stimulus, the panes the protocol's `participant_view` lists, as the
+// paper's participants saw them: process control (Figure 10) the current axis and the robot
+// moving (the live camera when the rig's camera sees the arm, else the arm drawn from the URDF
+// at the angles read back); goal selection (Figure 11) the transformed camera image with the
+// disk and the targets. The stimulus keeps the left half. Each cue's onset is stamped
 // when its frame has been flushed to the window (after the paint and the backing store's
 // flush), and reported; a frame later than one refresh period after the software onset counts
 // its missed refreshes as dropped frames.
 #include <QHash>
+#include <QImage>
 #include <QWidget>
 #include <functional>
+#include <vector>
 
+#include "sabci/protocol/protocol.hpp"
 #include "sabci/protocol/session_ports.hpp"
 #include "sabci/ui/stimulus_view.hpp"
 
@@ -18,18 +25,51 @@ class QSoundEffect;
 
 namespace sabci::ui {
 
+class ArmDrawing;
+class CameraImage;
+struct CameraSnapshot;
+
+// The participant's axis pane (Figure 10's second window): the axis the effector moves along,
+// large, white on black.
+class AxisView : public QWidget {
+  Q_OBJECT
+ public:
+  explicit AxisView(QWidget* parent = nullptr);
+  void setAxis(const QString& axis);
+  QString axis() const { return axis_; }
+
+ protected:
+  void paintEvent(QPaintEvent*) override;
+
+ private:
+  QString axis_;
+};
+
 class ParticipantWindow : public QWidget {
   Q_OBJECT
  public:
   explicit ParticipantWindow(QWidget* parent = nullptr);
   StimulusView* stimulus() const { return view_; }
+  // The panes beside the stimulus (protocol `participant_view`); `robot_from_camera`: the
+  // robot pane shows the live camera image instead of the drawn arm.
+  void setPanes(const std::vector<protocol::ParticipantPane>& panes, bool robot_from_camera);
+  const std::vector<protocol::ParticipantPane>& panes() const { return panes_; }
+  bool robotFromCamera() const { return robot_from_camera_; }
+  AxisView* axisView() const { return axis_; }
+  ArmDrawing* arm() const { return arm_; }            // the robot pane, drawn
+  CameraImage* robotCamera() const { return robot_camera_; }  // the robot pane, live
+  CameraImage* warped() const { return warped_; }     // the camera pane: the transformed image
+  void showSnapshot(const CameraSnapshot& s);
+  // What the participant sees, `width` pixels wide (the experimenter's thumbnail).
+  QImage thumbnail(int width) const;
   // Full screen on screen `index` if there is more than one screen, else a normal window.
   void showOnScreen(int index);
 
   // A session event (cue changes, beeps); `rate`: session seconds per wall second (0: simulated
   // time, when nothing is timed or stamped).
   void present(const protocol::SessionEvent& e, double rate);
-  void setAxis(const QString& axis) { view_->setAxis(axis); }
+  // The current axis: in the axis pane when the protocol lists one, else small on the stimulus.
+  void setAxis(const QString& axis);
   void reset();  // idle: black, no axis
   // When each stamped frame was shown: `now_session_s()` gives the session clock.
   void setSessionClock(std::function<double()> now_session_s) { now_ = std::move(now_session_s); }
@@ -51,6 +91,12 @@ class ParticipantWindow : public QWidget {
  private:
   void showCue(StimulusView::Cue cue, std::int64_t stamp_id, double onset_s, double duration_s, double rate);
   StimulusView* view_;
+  AxisView* axis_;
+  ArmDrawing* arm_;
+  CameraImage *robot_camera_, *warped_;
+  QWidget* side_;  // the column beside the stimulus
+  std::vector<protocol::ParticipantPane> panes_{protocol::ParticipantPane::kStimulus};
+  bool robot_from_camera_ = false;
   QSoundEffect* beep_;
   std::function<double()> now_;
   std::int64_t pending_id_ = 0;

@@ -44,6 +44,14 @@ class ArmDrawing : public QWidget {
     stopped_ = s;
     update();
   }
+  // The current axis drawn large at the right (the experimenter's view; the participant's
+  // window gives the axis a pane of its own).
+  void setAxisPanel(bool on) {
+    axis_panel_ = on;
+    update();
+  }
+  const kinematics::ArmAngles& joints() const { return q_; }
+  bool hasModel() const { return model_ != nullptr; }
   QString axis() const { return axis_; }
   Eigen::Vector3d effector() const;
 
@@ -59,6 +67,7 @@ class ArmDrawing : public QWidget {
   std::vector<std::pair<QString, Eigen::Vector2d>> items_;  // robot frame x, y (mm)
   std::deque<Eigen::Vector3d> trace_;
   bool stopped_ = false;
+  bool axis_panel_ = true;
 };
 
 class RobotView : public QWidget {

@@ -42,6 +42,8 @@ struct RunStarted {
   std::shared_ptr<const kinematics::ArmModel> model;  // a copy of the station's arm model
   std::optional<Eigen::Vector3d> target_mm;           // process control
   Eigen::Vector3d home_mm = robot::Arm::homeMm();
+  std::vector<protocol::ParticipantPane> participant_view{protocol::ParticipantPane::kStimulus};
+  bool camera_sees_robot = false;
 };
 
 struct CameraSnapshot {
