@@ -103,14 +103,64 @@ TEST_F(FatigueStudy, ReportRecomputesEveryRunsPerformanceAndHasEveryFigure) {
   const CliRun r = runCli("report " + kRoot + " --out " + out);
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string index = slurp(out + "/index.html");
-  for (const char* part : {"Table III", "Figures 12-13", "Figure 11", "Figures 14-15", "Table IV", "Table V"})
-    EXPECT_NE(index.find(part), std::string::npos) << part;
-  for (const char* f : {"fig11_p300_02_processuncued.svg", "fig11_p300_02_processuncued.csv",
-                        "fig12_performance_02_uncued.svg", "fig14_amplitude_02_processuncued_Pz.svg",
-                        "fig15_latency_02_processuncued_Pz.svg", "table4_anova2_02_processuncued.csv",
-                        "table5_anova1_02_processuncued.csv", "performance_sessions.csv", "table3_features.csv", "p300.csv"})
+  // numbered as in the paper, in its order
+  std::size_t at = 0;
+  for (const char* part : {"Table III:", "Figure 12:", "Figure 13:", "Figure 14:", "Figure 15:", "Figure 16:",
+                           "Table IV:", "Table V:", "goal-selection users compared"}) {
+    const std::size_t found = index.find(part, at);
+    EXPECT_NE(found, std::string::npos) << part << " missing or out of order";
+    if (found != std::string::npos) at = found;
+  }
+  EXPECT_NE(index.find("No goal selection users in this study"), std::string::npos);  // Figure 14 for this study
+  for (const char* f : {"fig12_p300_02_processuncued.svg", "fig12_p300_02_processuncued.csv",
+                        "fig13_performance_02_uncued.svg", "fig13_performance_02_training.svg",
+                        "fig15_amplitude_02_processuncued.svg", "fig15_amplitude_02_processuncued_Pz.svg",
+                        "fig16_latency_02_processuncued.svg", "fig16_latency_02_processuncued_Pz.svg",
+                        "table4_anova2.csv", "table5_anova1.csv", "comparison_channels.csv", "comparison_bci.csv",
+                        "performance_sessions.csv", "table3_features.csv", "p300.csv"})
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
-  EXPECT_NE(slurp(out + "/fig11_p300_02_processuncued.svg").find("<svg"), std::string::npos);
+  EXPECT_NE(slurp(out + "/fig12_p300_02_processuncued.svg").find("<svg"), std::string::npos);
+  // Table III: the model trained on session 1's training runs, at session 1, with the paper's
+  // training accuracy over the two recorded runs (an SD, not a CV figure with SD 0)
+  {
+    std::ifstream t3(out + "/table3_features.csv");
+    std::string head, row;
+    std::getline(t3, head);
+    EXPECT_EQ(head, "subject,session,pair,channel,band_lo_hz,band_hi_hz,cv_accuracy,training_accuracy,training_sd,training_runs");
+    int rows = 0;
+    while (std::getline(t3, row)) {
+      ++rows;
+      EXPECT_EQ(row.substr(0, 5), "02,1,") << row;
+      EXPECT_EQ(row.substr(row.rfind(',')), ",2") << row;  // two training runs
+    }
+    EXPECT_GE(rows, 3);  // three pairs, a feature or more each
+  }
+  // the training bar is that accuracy, with its SD over the runs
+  bool training_bar = false;
+  {
+    std::ifstream ps(out + "/performance_sessions.csv");
+    std::string row;
+    while (std::getline(ps, row))
+      if (row.rfind("02,1,training,", 0) == 0) training_bar = row.substr(row.rfind(',')) == ",2";
+  }
+  EXPECT_TRUE(training_bar);
+  // the comparison channel is the one with the lowest one-way latency p of Table V
+  {
+    std::ifstream a1(out + "/table5_anova1.csv"), cc(out + "/comparison_channels.csv");
+    std::string row;
+    std::getline(a1, row);
+    std::string best;
+    double best_p = 2;
+    while (std::getline(a1, row)) {
+      std::vector<std::string> c;
+      std::stringstream ss(row);
+      for (std::string cell; std::getline(ss, cell, ',');) c.push_back(cell);
+      if (c.size() == 8 && c[3] == "latency" && std::stod(c[5]) < best_p) best_p = std::stod(c[5]), best = c[2];
+    }
+    std::getline(cc, row);
+    std::getline(cc, row);
+    EXPECT_EQ(row.substr(0, row.rfind(',')), "02,processuncued,process control," + best);
+  }
   // the report's per-run performance, recomputed from the files, equals what each run reported
   std::map<std::string, double> reported;
   for (const auto* list : {&cued_, &uncued_})

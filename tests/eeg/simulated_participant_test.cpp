@@ -5,6 +5,10 @@
 #include <cmath>
 #include <numeric>
 
+#include <filesystem>
+#include <fstream>
+
+#include "sabci/common/load_error.hpp"
 #include "sabci/dsp/spectrum.hpp"
 #include "sabci/eeg/simulated_participant.hpp"
 #include "sabci/rig/rig.hpp"
@@ -33,8 +37,9 @@ struct ErdMeasurement {
   double c3_rhim, c4_rhim, c3_lhim, c4_lhim;  // relative drop of mu-band power vs REST trials
 };
 
-ErdMeasurement measureErd(const ParticipantProfile& prof, std::uint64_t seed) {
+ErdMeasurement measureErd(const ParticipantProfile& prof, std::uint64_t seed, bool online = false) {
   SimulatedParticipant p(prof, rig::paperMontage(), 1000.0, seed);
+  p.setOnline(online);
   EXPECT_TRUE(p.start(time::Nanos(0)).ok());
   const int trials = 60;  // 20 of each class, interleaved
   std::vector<Intent> intents;
@@ -166,4 +171,47 @@ TEST(SimulatedParticipant, ArtefactsAreWhereTheyBelong) {
   // 60 Hz line noise is in the spectrum
   const auto psd = dsp::welch(trace(c, channel(p, "Cz"), 0, 60000), 1000.0, 2048);
   EXPECT_GT(dsp::bandPower(psd, 59, 61), 3.0 * dsp::bandPower(psd, 55, 57));
+}
+
+// Issue 19: the paper's S1-S4 change from one session to the next and perform worse online
+// than in training; the profile says so per session.
+TEST(ParticipantProfile, SessionsOverrideTheSkillAndTheFatigueTrend) {
+  const ParticipantProfile s2 = loadProfileByName("paper-s2");
+  EXPECT_DOUBLE_EQ(s2.forSession(1).fatigue_amplitude_per_repetition, 0.03);
+  EXPECT_DOUBLE_EQ(s2.forSession(3).fatigue_amplitude_per_repetition, -0.03);  // rising in session 3
+  EXPECT_DOUBLE_EQ(s2.forSession(9).fatigue_amplitude_per_repetition, -0.03);  // later: the last entry
+  EXPECT_DOUBLE_EQ(s2.forSession(3).fatigue_latency_ms_per_repetition, s2.fatigue_latency_ms_per_repetition);
+  const ParticipantProfile s3 = loadProfileByName("paper-s3");
+  EXPECT_GT(s3.forSession(3).consistency, s3.forSession(1).consistency);  // S3 learnt
+  const auto dir = std::filesystem::temp_directory_path() / "sabci_profile_test";
+  std::filesystem::create_directories(dir);
+  auto error = [&](const std::string& text) -> std::string {
+    const auto f = dir / "p.yaml";
+    std::ofstream(f) << text;
+    try {
+      loadProfile(f);
+    } catch (const LoadError& e) {
+      return std::string(e.what()).substr(f.string().size());
+    }
+    return "";
+  };
+  EXPECT_EQ(error("name: x\nsessions:\n  - {erd_depth: 2}\n"), ":3: sessions[0].erd_depth: must be between 0.000000 and 1.000000");
+  EXPECT_EQ(error("name: x\nsessions:\n  - {consistency: 0.5}\n  - {mood: 1}\n").substr(0, 24), ":4: sessions[1].mood: un");
+  EXPECT_EQ(error("name: x\nsessions: 3\n"), ":2: sessions: expected a list of at most 100 sessions");
+  EXPECT_EQ(error("name: x\nmotor_imagery: {online_consistency: 1.5}\n"),
+            ":2: motor_imagery.online_consistency: must be between 0.000000 and 1.000000");
+  std::filesystem::remove_all(dir);
+}
+
+TEST(SimulatedParticipant, OnlineConsistencyGovernsTheErdInManipulationRuns) {
+  ParticipantProfile prof;
+  prof.erd_depth = 0.6;
+  prof.consistency = 1.0;
+  prof.online_consistency = 0.0;  // never an ERD once the decoder is online
+  const ErdMeasurement training = measureErd(prof, 5, false), online = measureErd(prof, 5, true);
+  EXPECT_GT(training.c3_rhim, 0.3);
+  EXPECT_GT(training.c4_lhim, 0.3);
+  EXPECT_LT(std::abs(online.c3_rhim), 0.15);
+  EXPECT_LT(std::abs(online.c4_lhim), 0.15);
+  std::printf("mu drop at C3 (RHIM): training %.2f, online %.2f\n", training.c3_rhim, online.c3_rhim);
 }

@@ -62,9 +62,9 @@ ResultsView::ResultsView(QWidget* parent)
       analyse_(new QPushButton(tr("Analyse study"))),
       open_(new QPushButton(tr("Open HTML report"))),
       channel_(new QComboBox),
-      performance_(chartView(tr("Performance per session (Figures 12-13)"))),
+      performance_(chartView(tr("Performance per session (Figures 13-14)"))),
       amplitude_(chartView(tr("P300 amplitude over trials (Figure 15)"))),
-      latency_(chartView(tr("P300 latency over trials (Figure 14)"))) {
+      latency_(chartView(tr("P300 latency over trials (Figure 16)"))) {
   auto* v = new QVBoxLayout(this);
   run_->setWordWrap(true);
   run_->setTextFormat(Qt::RichText);
@@ -148,7 +148,7 @@ void ResultsView::analyse() {
 
 void ResultsView::showReport(const QString& dir) {
   report_dir_ = dir;
-  // Figures 12-13: mean per session and kind; the SD in the bar's label
+  // Figures 13-14: mean per session and kind; the SD in the bar's label
   const auto rows = readCsv(dir + "/performance_sessions.csv");
   std::set<int> sessions;
   for (const auto& r : rows) sessions.insert(r.at("session").toInt());
@@ -200,7 +200,11 @@ void ResultsView::showReport(const QString& dir) {
   channel_->blockSignals(true);
   channel_->clear();
   for (const auto& c : channels) channel_->addItem(c);
+  // the channel the report compares at (the first participant's lowest one-way latency p)
+  const auto chosen = readCsv(dir + "/comparison_channels.csv");
+  const QString best = chosen.empty() || !chosen.front().count("channel") ? QString() : chosen.front().at("channel");
   channel_->setCurrentText(channels.count(keep)   ? keep
+                           : channels.count(best) ? best
                            : channels.count("Pz") ? "Pz"
                                                   : (channels.empty() ? "" : *channels.begin()));
   channel_->blockSignals(false);
@@ -250,7 +254,8 @@ void ResultsView::showP300() {
       s->attachAxis(y);
     }
     chart->setTitle(QString("%1 at %2")
-                        .arg(column == std::string("amplitude_uv") ? tr("P300 amplitude") : tr("P300 latency"),
+                        .arg(column == std::string("amplitude_uv") ? tr("Figure 15: P300 amplitude")
+                                                                   : tr("Figure 16: P300 latency"),
                              ch.isEmpty() ? tr("(no uncued runs yet)") : ch));
   }
 }

@@ -3,33 +3,21 @@
 #include <cmath>
 #include <fstream>
 #include <map>
-#include <nlohmann/json.hpp>
-#include <regex>
 #include <set>
 #include <sstream>
 
-#include "sabci/analysis/p300.hpp"
-#include "sabci/analysis/performance.hpp"
+#include "report_study.hpp"
 #include "sabci/analysis/svg_plot.hpp"
-#include "sabci/common/load_error.hpp"
-#include "sabci/decode/model.hpp"
-#include "sabci/protocol/protocol.hpp"
-#include "sabci/session/bids_files.hpp"
 
 namespace sabci::analysis {
 
 namespace fs = std::filesystem;
+using report::RunKind;
+using report::Study;
+using report::Subject;
+using report::TaskP300;
 
 namespace {
-
-struct Run {
-  fs::path eeg, ses_dir;
-  std::string stem, subject, task, kind;  // kind: training | cued | uncued
-  int session = 1, run = 1;
-  protocol::Protocol protocol;
-  RunPerformance performance;
-  session::RunLayout layout;
-};
 
 std::string html(const std::string& s) {
   std::string o;
@@ -45,6 +33,8 @@ std::string num(double v, int precision = 4) {
   return s.str();
 }
 
+std::string pct(double fraction) { return std::isfinite(fraction) ? num(100 * fraction, 3) + " %" : "n/a"; }
+
 void meanSd(const std::vector<double>& v, double& mean, double& sd) {
   mean = 0;
   for (double x : v) mean += x;
@@ -54,300 +44,405 @@ void meanSd(const std::vector<double>& v, double& mean, double& sd) {
   sd = v.size() > 1 ? std::sqrt(sd / static_cast<double>(v.size() - 1)) : 0.0;
 }
 
+double mean(const std::vector<double>& v) {
+  if (v.empty()) return NAN;
+  double m = 0, sd = 0;
+  meanSd(v, m, sd);
+  return m;
+}
+
 void save(const fs::path& p, const std::string& text) {
   std::ofstream o(p);
   o << text;
 }
 
-}  // namespace
+const char* bciText(protocol::Bci b) {
+  return b == protocol::Bci::kProcessControl  ? "process control"
+         : b == protocol::Bci::kGoalSelection ? "goal selection"
+                                              : "training only";
+}
 
-Result<ReportSummary> writeReport(const fs::path& root, const fs::path& out) {
-  if (!fs::is_directory(root)) return makeError(ErrorCode::kBadInput, root.string() + ": not a folder");
-  static const std::regex name_re(R"(sub-([A-Za-z0-9]+)_ses-([0-9]+)_task-([A-Za-z0-9]+)_run-([0-9]+)_eeg\.bdf)");
-  std::vector<Run> runs;
-  for (const auto& e : fs::recursive_directory_iterator(root)) {
-    std::smatch m;
-    const std::string name = e.path().filename().string();
-    if (!e.is_regular_file() || !std::regex_match(name, m, name_re)) continue;
-    Run r;
-    r.eeg = e.path();
-    r.ses_dir = e.path().parent_path().parent_path();
-    r.stem = name.substr(0, name.size() - 8);
-    r.subject = m[1];
-    r.session = std::stoi(m[2]);
-    r.task = m[3];
-    r.run = std::stoi(m[4]);
-    r.layout = session::runLayoutOfEeg(e.path());
-    const fs::path proto = r.layout.protocol_copy;
-    if (!fs::exists(proto)) continue;  // not a sabci run
-    try {
-      r.protocol = protocol::loadProtocol(proto);
-    } catch (const LoadError& err) {
-      return makeError(ErrorCode::kBadInput, err.what());
+std::string pSpan(double p) { return std::string(p < 0.05 ? "<b class=\"sig\">" : "<span>") + "p=" + num(p) + (p < 0.05 ? "</b>" : "</span>"); }
+
+// Table III: per participant and training session, each pair's features and the classifiers'
+// accuracy (the paper: re-run on each recorded training run, mean over runs; and the CV figure).
+void table3(std::ostream& page, const Study& st, const fs::path& out) {
+  std::ofstream csv(out / "table3_features.csv");
+  csv << "subject,session,pair,channel,band_lo_hz,band_hi_hz,cv_accuracy,training_accuracy,training_sd,training_runs\n";
+  page << "<h2>Table III: features (channel, band in Hz) and mean accuracy of the classifiers per training "
+          "session</h2>\n<p>Accuracy as the paper reports it: the classifier re-run on each recorded training run, "
+          "mean &plusmn; SD over the runs; beside it the cross-validated accuracy.</p>\n"
+          "<table><tr><th>participant</th><th>session</th><th>pair</th><th>features</th><th>training accuracy</th>"
+          "<th>CV accuracy</th><th>pipeline</th></tr>\n";
+  if (st.models.empty()) page << "<tr><td colspan=\"7\">no run used a model</td></tr>\n";
+  for (const auto& sm : st.models) {
+    const auto& m = sm.model;
+    const auto& clf = *m.classifier;
+    for (std::size_t i = 0; i < clf.pairs().size(); ++i) {
+      const auto& names = m.layout.classes;
+      const std::string pname = names[static_cast<std::size_t>(clf.pairs()[i].first)] + "-" +
+                                names[static_cast<std::size_t>(clf.pairs()[i].second)];
+      std::string feats;
+      for (const auto& f : clf.pipeline(i).features()) {
+        const std::string& ch = m.layout.channels[f.channel];
+        feats += (feats.empty() ? "" : ", ") + ch + " (" + num(f.lo_hz) + "-" + num(f.hi_hz) + ")";
+        csv << sm.subject << ',' << sm.session << ',' << pname << ',' << ch << ',' << f.lo_hz << ',' << f.hi_hz << ','
+            << num(sm.cv_mean, 6) << ',' << num(sm.train_mean, 6) << ',' << num(sm.train_sd, 6) << ',' << sm.train_runs
+            << '\n';
+      }
+      if (feats.empty()) feats = "(" + m.pipeline() + ": spatial filters, no band features)";
+      page << "<tr><td>" << html(sm.subject) << "</td><td>" << sm.session
+           << (sm.from_training_runs ? "" : " (used; not trained here)") << "</td><td>" << html(pname)
+           << "</td><td style=\"text-align:left\">" << html(feats) << "</td><td>"
+           << (sm.train_runs ? pct(sm.train_mean) + " &plusmn; " + num(100 * sm.train_sd, 3) + " (" +
+                                   std::to_string(sm.train_runs) + " runs)"
+                             : "n/a")
+           << "</td><td>" << pct(sm.cv_mean) << "</td><td>" << html(m.pipeline()) << "</td></tr>\n";
     }
-    r.kind = r.protocol.bci == protocol::Bci::kAny ? "training" : r.protocol.cued() ? "cued" : "uncued";
-    try {
-      r.performance = performanceFromFiles(r.protocol, r.layout.events, r.layout.decisions);
-    } catch (const LoadError& err) {
-      return makeError(ErrorCode::kBadInput, err.what());
-    }
-    runs.push_back(r);
   }
-  if (runs.empty()) return makeError(ErrorCode::kNotFound, root.string() + ": no sabci run recordings in it");
-  std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) {
-    return std::tie(a.subject, a.session, a.task, a.run) < std::tie(b.subject, b.session, b.task, b.run);
-  });
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) return makeError(ErrorCode::kIo, "cannot create " + out.string() + ": " + ec.message());
+  page << "</table>\n";
+}
 
-  std::set<std::string> subjects;
-  for (const auto& r : runs) subjects.insert(r.subject);
-  std::ostringstream page;
-  page << "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>sabci report</title><style>"
-          "body{font-family:sans-serif;margin:2em;max-width:1200px}table{border-collapse:collapse;margin:1em 0}"
-          "td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}"
-          "img{margin:4px;border:1px solid #ddd}.sig{font-weight:bold;color:#b00}</style></head><body>\n"
-       << "<h1>sabci report</h1>\n<p>" << html(root.string()) << ": " << runs.size() << " runs of " << subjects.size()
-       << " participant(s). Every figure has its CSV next to it.</p>\n";
-
-  // Per-run performance (CSV), per session summaries (Figs 12-13).
+// Figures 13-14: performance per session (mean ± SD over runs) for training, cued and uncued
+// runs; Figure 13 the process-control users, Figure 14 the goal-selection users. The training
+// bar is Table III's accuracy at the training session.
+void performanceFigures(std::ostream& page, const Study& st, const fs::path& out) {
   {
     std::ofstream csv(out / "performance_runs.csv");
     csv << "subject,session,task,run,kind,performance_percent,hits,stimuli\n";
-    for (const auto& r : runs)
-      csv << r.subject << ',' << r.session << ',' << r.task << ',' << r.run << ',' << r.kind << ','
+    for (const auto& r : st.runs)
+      csv << r.subject << ',' << r.session << ',' << r.task << ',' << r.run << ',' << report::kindName(r.kind) << ','
           << (r.performance.defined() ? num(r.performance.percent(), 6) : "") << ',' << r.performance.hits << ','
           << r.performance.stimuli << '\n';
   }
   std::ofstream summary(out / "performance_sessions.csv");
   summary << "subject,session,kind,mean_percent,sd_percent,runs\n";
-  std::ofstream features_csv(out / "table3_features.csv");
-  features_csv << "subject,session,pair,channel,band_lo_hz,band_hi_hz,cv_accuracy\n";
-  std::size_t p300_total = 0;
-  std::ofstream p300_csv(out / "p300.csv");
-  std::vector<P300Row> all_rows;
-
-  for (const auto& subject : subjects) {
-    page << "<h2>Participant " << html(subject) << "</h2>\n";
-    std::set<int> sessions;
-    for (const auto& r : runs)
-      if (r.subject == subject) sessions.insert(r.session);
-    std::vector<std::string> categories;
-    for (int s : sessions) categories.push_back("session " + std::to_string(s));
-
-    // Table III: the model used in each session (its features and cross-validated accuracy).
-    page << "<h3>Table III: features and classifier accuracy per session</h3>\n<table><tr><th>session</th><th>pair</th>"
-            "<th>features (channel: band Hz)</th><th>CV accuracy</th></tr>\n";
-    std::map<int, double> training_accuracy;
-    for (int s : sessions) {
-      for (const auto& r : runs) {
-        if (r.subject != subject || r.session != s) continue;
-        const fs::path& model = r.layout.model_copy;
-        if (!fs::exists(model)) continue;
-        const auto m = decode::loadModel(model);
-        if (!m) continue;
-        const double acc = m->cv ? m->cv->mean_accuracy : NAN;
-        training_accuracy[s] = acc;
-        const auto& clf = *m->classifier;
-        for (std::size_t i = 0; i < clf.pairs().size(); ++i) {
-          const auto& names = m->layout.classes;
-          const std::string pname = names[static_cast<std::size_t>(clf.pairs()[i].first)] + " vs " +
-                                    names[static_cast<std::size_t>(clf.pairs()[i].second)];
-          std::string feats;
-          for (const auto& f : clf.pipeline(i).features()) {
-            const std::string& ch = m->layout.channels[f.channel];
-            feats += (feats.empty() ? "" : ", ") + ch + ": " + num(f.lo_hz) + "-" + num(f.hi_hz);
-            features_csv << subject << ',' << s << ',' << pname << ',' << ch << ',' << f.lo_hz << ',' << f.hi_hz << ','
-                         << num(acc, 6) << '\n';
+  std::ostringstream table;
+  table << "<h3>Mean performance per session (the numbers of Figures 13-14)</h3>\n<table><tr><th>participant</th>"
+           "<th>BCI</th><th>session</th><th>training</th><th>cued</th><th>uncued</th></tr>\n";
+  for (const auto* fig : {"13", "14"}) {
+    const protocol::Bci bci = std::string(fig) == "13" ? protocol::Bci::kProcessControl : protocol::Bci::kGoalSelection;
+    page << "<h2>Figure " << fig << ": performance of the " << bciText(bci)
+         << " users during training, cued and uncued manipulation runs (mean &plusmn; SD over runs)</h2>\n";
+    bool any = false;
+    for (const Subject& s : st.subjects) {
+      const bool here = s.bci == bci || (bci == protocol::Bci::kProcessControl && s.bci == protocol::Bci::kAny);
+      if (!here) continue;
+      any = true;
+      page << "<p>" << html(s.id) << (s.bci == protocol::Bci::kAny ? " (training runs only)" : "") << "</p>\n";
+      std::vector<std::string> categories;
+      for (int k : s.sessions) categories.push_back("session " + std::to_string(k));
+      std::map<int, std::map<std::string, std::string>> cells;
+      for (const RunKind kind : {RunKind::kTraining, RunKind::kCued, RunKind::kUncued}) {
+        const std::string kname = report::kindName(kind);
+        PlotSeries series;
+        series.name = kname;
+        std::size_t i = 0;
+        for (int k : s.sessions) {
+          std::vector<double> v;
+          for (const auto& r : st.runs)
+            if (r.subject == s.id && r.session == k && r.kind == kind && r.performance.defined())
+              v.push_back(r.performance.percent());
+          double m = NAN, sd = NAN;
+          int n = static_cast<int>(v.size());
+          if (kind == RunKind::kTraining) {
+            // a bar where the participant trained: a model from this session's training runs (or,
+            // for a model that names none, training runs recorded in this session)
+            bool trained_here = false;
+            for (const auto& r : st.runs) trained_here |= r.subject == s.id && r.session == k && r.kind == RunKind::kTraining;
+            const auto* sm = st.model(s.id, k);
+            if (sm && (sm->from_training_runs || trained_here) && std::isfinite(sm->accuracy())) {
+              m = 100 * sm->accuracy();
+              sd = std::isfinite(sm->accuracySd()) ? 100 * sm->accuracySd() : 0.0;
+              n = sm->train_runs;
+            }
+          } else if (!v.empty()) {
+            meanSd(v, m, sd);
           }
-          page << "<tr><td>" << s << "</td><td>" << html(pname) << "</td><td style=\"text-align:left\">" << html(feats)
-               << "</td><td>" << num(100 * acc, 3) << " %</td></tr>\n";
-        }
-        break;  // one model per session
-      }
-    }
-    page << "</table>\n";
-
-    // Figures 12-13: performance per session for training, cued and uncued runs.
-    page << "<h3>Figures 12-13: performance per session (mean &plusmn; SD over runs)</h3>\n";
-    for (const char* kind : {"training", "cued", "uncued"}) {
-      PlotSeries series;
-      series.name = kind;
-      std::size_t i = 0;
-      for (int s : sessions) {
-        std::vector<double> v;
-        for (const auto& r : runs)
-          if (r.subject == subject && r.session == s && r.kind == kind && r.performance.defined())
-            v.push_back(r.performance.percent());
-        double mean = NAN, sd = NAN;
-        bool trained_here = false;  // the training bar needs training runs in that session
-        for (const auto& r : runs) trained_here |= r.subject == subject && r.session == s && r.kind == "training";
-        if (v.empty() && std::string(kind) == "training" && trained_here && training_accuracy.count(s)) {
-          mean = 100 * training_accuracy[s];  // the classifier's CV accuracy (Table III)
-          sd = 0;
-          v.push_back(mean);
-        } else if (!v.empty()) {
-          meanSd(v, mean, sd);
-        }
-        if (!v.empty())
-          summary << subject << ',' << s << ',' << kind << ',' << num(mean, 6) << ',' << num(sd, 6) << ',' << v.size()
-                  << '\n';
-        series.x.push_back(static_cast<double>(i++));
-        series.y.push_back(mean);
-        series.err.push_back(sd);
-      }
-      PlotAxes axes;
-      axes.title = std::string(kind) + " runs";
-      axes.x_label = "session";
-      axes.y_label = "performance (%)";
-      axes.y_from_zero = true;
-      axes.y_max = 100;
-      axes.x_categories = categories;
-      const std::string file = "fig12_performance_" + subject + "_" + kind + ".svg";
-      save(out / file, barChartSvg(axes, {series}));
-      page << "<img src=\"" << file << "\" alt=\"" << kind << " performance\">\n";
-    }
-
-    // P300 of the uncued runs, per uncued task (the paper: each participant used one BCI).
-    std::set<std::string> tasks;
-    for (const auto& r : runs)
-      if (r.subject == subject && r.kind == "uncued") tasks.insert(r.task);
-    if (tasks.empty()) page << "<p>No uncued runs: no P300 analysis.</p>\n";
-    for (const auto& task : tasks) {
-      const std::string tag = subject + "_" + task;
-      page << "<h3>P300 in the " << html(task) << " runs</h3>\n";
-      std::vector<fs::path> uncued;
-      for (const auto& r : runs)
-        if (r.subject == subject && r.task == task) uncued.push_back(r.eeg);
-      P300Settings ps;
-      std::map<std::string, std::vector<double>> grand;
-      std::map<std::string, int> grand_n;
-      std::vector<double> t_ms;
-      std::vector<P300Row> rows;
-      for (const auto& f : uncued) {
-        auto rec = eeg::loadRecording(f);
-        if (!rec) return rec.error();
-        auto avg = p300Averages(*rec, {{"IMAGINE", "IMAGINE"}}, ps);
-        if (!avg) continue;
-        for (const auto& a : *avg) {
-          auto& g = grand[a.channel];
-          if (g.empty()) g.assign(a.uv.size(), 0.0);
-          for (std::size_t i = 0; i < a.uv.size() && i < g.size(); ++i) g[i] += a.uv[i];
-          ++grand_n[a.channel];
-          if (t_ms.empty())
-            for (std::size_t i = 0; i < a.uv.size(); ++i) t_ms.push_back(1000.0 * a.timeS(i));
-          rows.push_back(p300Row(f.filename().string(), 0, a, ps));
-        }
-      }
-      all_rows.insert(all_rows.end(), rows.begin(), rows.end());
-      p300_total += rows.size();
-      {
-        std::vector<PlotSeries> lines;
-        std::ofstream wcsv(out / ("fig11_p300_" + tag + ".csv"));
-        wcsv << "time_ms";
-        for (const auto& [ch, g] : grand) wcsv << ',' << ch << "_uv";
-        wcsv << '\n';
-        for (std::size_t i = 0; i < t_ms.size(); ++i) {
-          wcsv << t_ms[i];
-          for (const auto& [ch, g] : grand) wcsv << ',' << g[i] / grand_n[ch];
-          wcsv << '\n';
-        }
-        for (const auto& [ch, g] : grand) {
-          PlotSeries s;
-          s.name = ch;
-          s.x = t_ms;
-          for (double v : g) s.y.push_back(v / grand_n[ch]);
-          lines.push_back(s);
+          if (std::isfinite(m)) {
+            summary << s.id << ',' << k << ',' << kname << ',' << num(m, 6) << ',' << num(sd, 6) << ',' << n << '\n';
+            cells[k][kname] = num(m, 3) + " &plusmn; " + num(sd, 3);
+          }
+          series.x.push_back(static_cast<double>(i++));
+          series.y.push_back(m);
+          series.err.push_back(sd);
         }
         PlotAxes axes;
-        axes.title = "P300 waveform (uncued runs, grand average)";
-        axes.x_label = "time after the stimulus (ms)";
-        axes.y_label = "µV (1-10 Hz)";
-        const std::string file = "fig11_p300_" + tag + ".svg";
-        save(out / file, lineChartSvg(axes, lines));
-        page << "<h3>Figure 11: P300 waveform</h3>\n<img src=\"" << file << "\" alt=\"P300 waveform\">\n";
+        axes.title = s.id + ": " + kname + (kind == RunKind::kTraining ? " (classifier accuracy)" : " runs");
+        axes.x_label = "session";
+        axes.y_label = "performance (%)";
+        axes.y_from_zero = true;
+        axes.y_max = 100;
+        axes.x_categories = categories;
+        const std::string file = "fig" + std::string(fig) + "_performance_" + s.id + "_" + kname + ".svg";
+        save(out / file, barChartSvg(axes, {series}));
+        page << "<img src=\"" << file << "\" alt=\"" << html(axes.title) << "\">\n";
       }
-      // Figures 14-15: amplitude and latency over trials, one line per session, at each channel.
-      page << "<h3>Figures 14-15: P300 amplitude and latency over trial repetitions</h3>\n";
-      std::set<std::string> channels;
-      for (const auto& r : rows) channels.insert(r.channel);
-      for (bool latency : {false, true}) {
-        for (const auto& ch : channels) {
-          std::vector<PlotSeries> lines;
-          for (int s : sessions) {
-            PlotSeries line;
-            line.name = "session " + std::to_string(s);
-            for (const auto& r : rows)
-              if (r.session == s && r.channel == ch) {
-                line.x.push_back(r.trial);
-                line.y.push_back(latency ? r.latency_ms : r.amplitude_uv);
-              }
-            if (!line.x.empty()) lines.push_back(line);
-          }
-          PlotAxes axes;
-          axes.title = std::string(latency ? "P300 latency" : "P300 amplitude") + " at " + ch;
-          axes.x_label = "trial (run)";
-          axes.y_label = latency ? "latency (ms)" : "amplitude (µV)";
-          const std::string file =
-              std::string(latency ? "fig15_latency_" : "fig14_amplitude_") + tag + "_" + ch + ".svg";
-          save(out / file, lineChartSvg(axes, lines));
-          page << "<img src=\"" << file << "\" alt=\"" << axes.title << "\">\n";
+      for (int k : s.sessions) {
+        auto& c = cells[k];
+        auto get = [&](const char* key) { return c.count(key) ? c[key] : std::string("-"); };
+        table << "<tr><td>" << html(s.id) << "</td><td>" << bciText(s.bci) << "</td><td>" << k << "</td><td>"
+              << get("training") << "</td><td>" << get("cued") << "</td><td>" << get("uncued") << "</td></tr>\n";
+      }
+    }
+    if (!any) page << "<p>No " << bciText(bci) << " users in this study.</p>\n";
+  }
+  table << "</table>\n";
+  page << table.str();
+}
+
+// Figure 12: the P300 waveform at each channel (grand average of a participant's uncued runs).
+void waveform(std::ostream& page, const Subject& s, const TaskP300& t, const fs::path& out) {
+  const std::string tag = s.id + "_" + t.task;
+  std::ofstream csv(out / ("fig12_p300_" + tag + ".csv"));
+  csv << "time_ms";
+  for (const auto& [ch, g] : t.grand) csv << ',' << ch << "_uv";
+  csv << '\n';
+  for (std::size_t i = 0; i < t.t_ms.size(); ++i) {
+    csv << t.t_ms[i];
+    for (const auto& [ch, g] : t.grand) csv << ',' << g[i];
+    csv << '\n';
+  }
+  std::vector<PlotSeries> lines;
+  for (const auto& [ch, g] : t.grand) lines.push_back({ch, t.t_ms, g, {}});
+  PlotAxes axes;
+  axes.title = s.id + ", " + t.task + ": P300 waveform (grand average of the uncued runs)";
+  axes.x_label = "time after the stimulus (ms)";
+  axes.y_label = "µV (1-10 Hz)";
+  const std::string file = "fig12_p300_" + tag + ".svg";
+  save(out / file, lineChartSvg(axes, lines));
+  page << "<img src=\"" << file << "\" alt=\"" << html(axes.title) << "\">\n";
+}
+
+// One line per session of `measure` over trials at `channel`.
+std::string trendSvg(const Subject& s, const TaskP300& t, const std::string& channel, bool latency) {
+  std::vector<PlotSeries> lines;
+  for (int k : s.sessions) {
+    PlotSeries line;
+    line.name = "session " + std::to_string(k);
+    for (const auto& r : t.rows)
+      if (r.session == k && r.channel == channel) {
+        line.x.push_back(r.trial);
+        line.y.push_back(latency ? r.latency_ms : r.amplitude_uv);
+      }
+    if (!line.x.empty()) lines.push_back(line);
+  }
+  PlotAxes axes;
+  axes.title = s.id + ": P300 " + (latency ? "latency" : "amplitude") + " at " + channel;
+  axes.x_label = "trial (run)";
+  axes.y_label = latency ? "latency (ms)" : "amplitude (µV)";
+  return lineChartSvg(axes, lines);
+}
+
+// Figures 15 (amplitude) and 16 (latency) over trial repetitions, one panel per participant at
+// the channel with its lowest one-way latency p, one line per session; every channel below.
+void trends(std::ostream& page, const Study& st, const fs::path& out) {
+  std::ofstream chosen(out / "comparison_channels.csv");
+  chosen << "subject,task,bci,channel,latency_p\n";
+  for (const Subject& s : st.subjects)
+    for (const auto& t : s.p300) {
+      const double p = t.stats && t.stats->one_way.count(t.best_channel) ? t.stats->one_way.at(t.best_channel).latency_p : NAN;
+      chosen << s.id << ',' << t.task << ',' << bciText(s.bci) << ',' << t.best_channel << ',' << num(p, 8) << '\n';
+    }
+  for (const bool latency : {false, true}) {
+    const char* fig = latency ? "16" : "15";
+    const std::string what = latency ? "latency" : "amplitude";
+    page << "<h2>Figure " << fig << ": P300 " << what
+         << " over the trials of every session, per participant (uncued runs; each at its channel with the lowest "
+            "one-way latency p)</h2>\n";
+    for (const Subject& s : st.subjects)
+      for (const auto& t : s.p300) {
+        if (t.best_channel.empty()) continue;
+        const std::string file = "fig" + std::string(fig) + "_" + what + "_" + s.id + "_" + t.task + ".svg";
+        save(out / file, trendSvg(s, t, t.best_channel, latency));
+        page << "<img src=\"" << file << "\" alt=\"" << html(s.id) << " " << what << "\">\n";
+      }
+    page << "<details><summary>every channel</summary>\n";
+    for (const Subject& s : st.subjects)
+      for (const auto& t : s.p300)
+        for (const auto& [ch, g] : t.grand) {
+          const std::string file = "fig" + std::string(fig) + "_" + what + "_" + s.id + "_" + t.task + "_" + ch + ".svg";
+          save(out / file, trendSvg(s, t, ch, latency));
+          page << "<img src=\"" << file << "\" alt=\"" << html(s.id) << " " << what << " " << ch << "\">\n";
         }
-      }
-      // Tables IV-V.
-      auto st = fatigueStats(rows, subject, "IMAGINE", task);
-      if (!st) {
-        page << "<p>No ANOVA: " << html(st.error().message) << "</p>\n";
+    page << "</details>\n";
+  }
+}
+
+// Tables IV (two-way ANOVA: trial x channel, sessions as replicates) and V (one-way per
+// channel, factor trial), one row per participant as in the paper.
+void anovaTables(std::ostream& page, const Study& st, const fs::path& out) {
+  std::ofstream a2(out / "table4_anova2.csv"), a1(out / "table5_anova1.csv");
+  a2 << "subject,task,measure,factor,F,p,df,df_error\n";
+  a1 << "subject,task,channel,measure,F,p,df,df_error\n";
+  std::set<std::string> channels;
+  for (const Subject& s : st.subjects)
+    for (const auto& t : s.p300)
+      if (t.stats)
+        for (const auto& [ch, c] : t.stats->one_way) channels.insert(ch);
+  page << "<h2>Table IV: two-way ANOVA results for P300 latency and amplitude (trial x channel, sessions as "
+          "replicates)</h2>\n<table><tr><th rowspan=\"2\">participant</th><th colspan=\"3\">latency</th><th "
+          "colspan=\"3\">amplitude</th></tr><tr><th>trial</th><th>channel</th><th>interaction</th><th>trial</th>"
+          "<th>channel</th><th>interaction</th></tr>\n";
+  std::ostringstream t5;
+  t5 << "<h2>Table V: one-way ANOVA results for P300 latency and amplitude per channel (factor: trial)</h2>\n"
+        "<table><tr><th rowspan=\"2\">participant</th><th colspan=\""
+     << channels.size() << "\">latency</th><th colspan=\"" << channels.size() << "\">amplitude</th></tr><tr>";
+  for (int k = 0; k < 2; ++k)
+    for (const auto& ch : channels) t5 << "<th>" << ch << "</th>";
+  t5 << "</tr>\n";
+  for (const Subject& s : st.subjects)
+    for (const auto& t : s.p300) {
+      const std::string who = html(s.id) + (s.p300.size() > 1 ? " (" + html(t.task) + ")" : "");
+      if (!t.stats) {
+        page << "<tr><td>" << who << "</td><td colspan=\"6\">" << html(t.stats_error) << "</td></tr>\n";
+        t5 << "<tr><td>" << who << "</td><td colspan=\"" << 2 * channels.size() << "\">" << html(t.stats_error)
+           << "</td></tr>\n";
         continue;
       }
-      auto cell = [](double f, double p, int df1, int df2) {
-        std::ostringstream c;
-        c << "<td>" << num(f) << "</td><td" << (p < 0.05 ? " class=\"sig\"" : "") << ">" << num(p) << "</td><td>" << df1
-          << ", " << df2 << "</td>";
-        return c.str();
-      };
-      std::ofstream a2(out / ("table4_anova2_" + tag + ".csv"));
-      a2 << "measure,factor,F,p,df,df_error\n";
-      page << "<h3>Table IV: two-way ANOVA (trial x channel, sessions as replicates)</h3>\n<table><tr><th>measure</th>"
-              "<th>factor</th><th>F</th><th>p</th><th>df</th></tr>\n";
-      for (const auto& [measure, factors] : st->two_way)
+      page << "<tr><td>" << who << "</td>";
+      for (const char* measure : {"latency", "amplitude"})
         for (const char* factor : {"trial", "channel", "interaction"}) {
-          const auto& f = factors.at(factor);
-          a2 << measure << ',' << factor << ',' << num(f.f, 8) << ',' << num(f.p, 8) << ',' << f.df << ','
-             << st->df_error_two_way << '\n';
-          page << "<tr><td>" << measure << "</td><td>" << factor << "</td>"
-               << cell(f.f, f.p, f.df, st->df_error_two_way) << "</tr>\n";
+          const auto& f = t.stats->two_way.at(measure).at(factor);
+          a2 << s.id << ',' << t.task << ',' << measure << ',' << factor << ',' << num(f.f, 8) << ',' << num(f.p, 8)
+             << ',' << f.df << ',' << t.stats->df_error_two_way << '\n';
+          page << "<td>F(" << f.df << ", " << t.stats->df_error_two_way << ")=" << num(f.f, 3) << "<br>" << pSpan(f.p)
+               << "</td>";
         }
-      page << "</table>\n";
-      std::ofstream a1(out / ("table5_anova1_" + tag + ".csv"));
-      a1 << "channel,measure,F,p,df,df_error\n";
-      page << "<h3>Table V: one-way ANOVA per channel (factor: trial)</h3>\n<table><tr><th>channel</th><th>measure</th>"
-              "<th>F</th><th>p</th><th>df</th></tr>\n";
-      for (const auto& [ch, c] : st->one_way) {
-        a1 << ch << ",latency," << num(c.latency_f, 8) << ',' << num(c.latency_p, 8) << ',' << c.df_trial << ','
-           << c.df_error << '\n';
-        a1 << ch << ",amplitude," << num(c.amplitude_f, 8) << ',' << num(c.amplitude_p, 8) << ',' << c.df_trial << ','
-           << c.df_error << '\n';
-        page << "<tr><td>" << ch << "</td><td>latency</td>" << cell(c.latency_f, c.latency_p, c.df_trial, c.df_error)
-             << "</tr>\n<tr><td>" << ch << "</td><td>amplitude</td>"
-             << cell(c.amplitude_f, c.amplitude_p, c.df_trial, c.df_error) << "</tr>\n";
-      }
-      page << "</table>\n";
-    }  // task
+      page << "</tr>\n";
+      t5 << "<tr><td>" << who << "</td>";
+      for (const bool latency : {true, false})
+        for (const auto& ch : channels) {
+          if (!t.stats->one_way.count(ch)) {
+            t5 << "<td>-</td>";
+            continue;
+          }
+          const auto& c = t.stats->one_way.at(ch);
+          const double f = latency ? c.latency_f : c.amplitude_f, p = latency ? c.latency_p : c.amplitude_p;
+          a1 << s.id << ',' << t.task << ',' << ch << ',' << (latency ? "latency" : "amplitude") << ',' << num(f, 8)
+             << ',' << num(p, 8) << ',' << c.df_trial << ',' << c.df_error << '\n';
+          t5 << "<td>F(" << c.df_trial << ", " << c.df_error << ")=" << num(f, 3) << "<br>" << pSpan(p) << "</td>";
+        }
+      t5 << "</tr>\n";
+    }
+  page << "</table>\n" << t5.str() << "</table>\n";
+}
+
+// The paper's comparison (Discussion): within each BCI, the users by uncued performance with
+// their P300 amplitude and latency at the chosen channel; and the two BCIs side by side.
+void comparison(std::ostream& page, const Study& st, const fs::path& out) {
+  std::ofstream csv(out / "comparison_bci.csv");
+  csv << "bci,subject,cued_percent,uncued_percent,channel,amplitude_uv,latency_ms\n";
+  page << "<h2>Process-control and goal-selection users compared</h2>\n<p>Per participant: mean performance of the "
+          "manipulation runs and the mean P300 amplitude and latency of the uncued runs at the channel of Figures "
+          "15-16.</p>\n<table><tr><th>BCI</th><th>participant</th><th>cued</th><th>uncued</th><th>channel</th>"
+          "<th>amplitude (µV)</th><th>latency (ms)</th></tr>\n";
+  std::map<std::string, std::vector<double>> by_bci_perf, by_bci_amp, by_bci_lat;
+  for (const auto bci : {protocol::Bci::kProcessControl, protocol::Bci::kGoalSelection})
+    for (const Subject& s : st.subjects) {
+      if (s.bci != bci) continue;
+      std::vector<double> cued, uncued;
+      for (const auto& r : st.runs)
+        if (r.subject == s.id && r.performance.defined() && r.kind != RunKind::kTraining)
+          (r.kind == RunKind::kCued ? cued : uncued).push_back(r.performance.percent());
+      std::vector<double> amp, lat;
+      std::string channel = s.p300.empty() ? "" : s.p300.front().best_channel;
+      if (!s.p300.empty())
+        for (const auto& r : s.p300.front().rows)
+          if (r.channel == channel) amp.push_back(r.amplitude_uv), lat.push_back(r.latency_ms);
+      const std::string b = bciText(bci);
+      csv << b << ',' << s.id << ',' << num(mean(cued), 6) << ',' << num(mean(uncued), 6) << ',' << channel << ','
+          << num(mean(amp), 6) << ',' << num(mean(lat), 6) << '\n';
+      page << "<tr><td>" << b << "</td><td>" << html(s.id) << "</td><td>" << num(mean(cued), 3) << " %</td><td>"
+           << num(mean(uncued), 3) << " %</td><td>" << channel << "</td><td>" << num(mean(amp), 3) << "</td><td>"
+           << num(mean(lat), 3) << "</td></tr>\n";
+      by_bci_perf[b].push_back(mean(uncued));
+      by_bci_amp[b].push_back(mean(amp));
+      by_bci_lat[b].push_back(mean(lat));
+    }
+  page << "</table>\n";
+  if (by_bci_perf.empty()) return;
+  std::vector<std::string> cats;
+  for (const auto& [b, v] : by_bci_perf) cats.push_back(b);
+  for (const auto& [title, data, unit, file] :
+       {std::tuple{"uncued performance", &by_bci_perf, "performance (%)", "comparison_performance.svg"},
+        std::tuple{"P300 amplitude", &by_bci_amp, "amplitude (µV)", "comparison_amplitude.svg"},
+        std::tuple{"P300 latency", &by_bci_lat, "latency (ms)", "comparison_latency.svg"}}) {
+    PlotSeries s;
+    s.name = title;
+    std::size_t i = 0;
+    for (const auto& c : cats) {
+      std::vector<double> v;
+      for (double x : data->at(c))
+        if (std::isfinite(x)) v.push_back(x);
+      double m = NAN, sd = NAN;
+      if (!v.empty()) meanSd(v, m, sd);
+      s.x.push_back(static_cast<double>(i++));
+      s.y.push_back(m);
+      s.err.push_back(sd);
+    }
+    PlotAxes axes;
+    axes.title = std::string(title) + " by BCI (mean ± SD over users)";
+    axes.y_label = unit;
+    axes.y_from_zero = true;
+    axes.x_categories = cats;
+    save(out / file, barChartSvg(axes, {s}));
+    page << "<img src=\"" << file << "\" alt=\"" << title << "\">\n";
   }
-  writeP300Csv(p300_csv, all_rows);
+}
+
+}  // namespace
+
+Result<ReportSummary> writeReport(const fs::path& root, const fs::path& out) {
+  auto study = report::collectStudy(root);
+  if (!study) return study.error();
+  const Study& st = *study;
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) return makeError(ErrorCode::kIo, "cannot create " + out.string() + ": " + ec.message());
+
+  std::ostringstream page;
+  page << "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>sabci report</title><style>"
+          "body{font-family:sans-serif;margin:2em;max-width:1200px}table{border-collapse:collapse;margin:1em 0}"
+          "td,th{border:1px solid #bbb;padding:3px 8px;text-align:right}th{background:#eee}"
+          "img{margin:4px;border:1px solid #ddd}.sig{font-weight:bold;color:#b00}</style></head><body>\n"
+       << "<h1>sabci report</h1>\n<p>" << html(root.string()) << ": " << st.runs.size() << " runs of "
+       << st.subjects.size()
+       << " participant(s). Figures and tables are numbered as in the paper; every figure and table has its CSV "
+          "next to it.</p>\n";
+  table3(page, st, out);
+  page << "<h2>Figure 12: P300 waveform at O1, O2 and Pz</h2>\n";
+  bool any_p300 = false;
+  for (const Subject& s : st.subjects)
+    for (const auto& t : s.p300) {
+      any_p300 = true;
+      waveform(page, s, t, out);
+    }
+  if (!any_p300) page << "<p>No uncued runs: no P300 analysis.</p>\n";
+  performanceFigures(page, st, out);
+  std::vector<P300Row> all_rows;
+  for (const Subject& s : st.subjects)
+    for (const auto& t : s.p300) all_rows.insert(all_rows.end(), t.rows.begin(), t.rows.end());
+  if (any_p300) {
+    trends(page, st, out);
+    anovaTables(page, st, out);
+  }
+  comparison(page, st, out);
+  {
+    std::ofstream p300_csv(out / "p300.csv");
+    writeP300Csv(p300_csv, all_rows);
+  }
 
   page << "<h2>Runs</h2>\n<table><tr><th>participant</th><th>session</th><th>task</th><th>run</th><th>performance</th>"
           "<th>measure</th></tr>\n";
-  for (const auto& r : runs)
+  for (const auto& r : st.runs)
     page << "<tr><td>" << html(r.subject) << "</td><td>" << r.session << "</td><td>" << html(r.task) << "</td><td>"
          << r.run << "</td><td>" << (r.performance.defined() ? num(r.performance.percent(), 3) + " %" : "n/a")
          << "</td><td style=\"text-align:left\">" << html(r.performance.defined() ? r.performance.measure : "")
          << "</td></tr>\n";
   page << "</table>\n</body></html>\n";
   save(out / "index.html", page.str());
-  return ReportSummary{out / "index.html", static_cast<int>(runs.size()), p300_total};
+  return ReportSummary{out / "index.html", static_cast<int>(st.runs.size()), all_rows.size()};
 }
 
 }  // namespace sabci::analysis

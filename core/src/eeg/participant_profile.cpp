@@ -1,14 +1,28 @@
 #include "sabci/eeg/participant_profile.hpp"
 
+#include <algorithm>
+
 #include "common/yaml_file.hpp"
 #include "sabci/common/paths.hpp"
 
 namespace sabci::eeg {
 
+ParticipantProfile ParticipantProfile::forSession(int session) const {
+  ParticipantProfile p = *this;
+  if (sessions.empty() || session < 1) return p;
+  const SessionProfile& s = sessions[static_cast<std::size_t>(std::min<int>(session, static_cast<int>(sessions.size())) - 1)];
+  if (s.erd_depth) p.erd_depth = *s.erd_depth;
+  if (s.consistency) p.consistency = *s.consistency;
+  if (s.online_consistency) p.online_consistency = *s.online_consistency;
+  if (s.fatigue_amplitude_per_repetition) p.fatigue_amplitude_per_repetition = *s.fatigue_amplitude_per_repetition;
+  if (s.fatigue_latency_ms_per_repetition) p.fatigue_latency_ms_per_repetition = *s.fatigue_latency_ms_per_repetition;
+  return p;
+}
+
 ParticipantProfile loadProfile(const std::filesystem::path& file) {
   const YamlFile f = YamlFile::load(file);
   const YAML::Node& r = f.root();
-  f.allowOnly(r, {"name", "motor_imagery", "rhythms", "p300", "artefacts"}, "");
+  f.allowOnly(r, {"name", "motor_imagery", "rhythms", "p300", "artefacts", "sessions"}, "");
   ParticipantProfile p;
   p.name = f.get<std::string>(r, "name", "name", file.stem().string());
   auto num = [&](const YAML::Node& map, const char* key, const std::string& prefix, double fallback, double lo,
@@ -20,9 +34,10 @@ ParticipantProfile loadProfile(const std::filesystem::path& file) {
     return v;
   };
   if (const YAML::Node m = r["motor_imagery"]) {
-    f.allowOnly(m, {"erd_depth", "consistency", "erd_onset_s"}, "motor_imagery");
+    f.allowOnly(m, {"erd_depth", "consistency", "online_consistency", "erd_onset_s"}, "motor_imagery");
     p.erd_depth = num(m, "erd_depth", "motor_imagery", p.erd_depth, 0, 1);
     p.consistency = num(m, "consistency", "motor_imagery", p.consistency, 0, 1);
+    if (m["online_consistency"]) p.online_consistency = num(m, "online_consistency", "motor_imagery", 0.0, 0, 1);
     p.erd_onset_s = num(m, "erd_onset_s", "motor_imagery", p.erd_onset_s, 0, 3);
   }
   if (const YAML::Node m = r["rhythms"]) {
@@ -43,7 +58,7 @@ ParticipantProfile loadProfile(const std::filesystem::path& file) {
     p.p300_latency_ms = num(m, "latency_ms", "p300", p.p300_latency_ms, 150, 700);
     p.p300_width_ms = num(m, "width_ms", "p300", p.p300_width_ms, 20, 300);
     p.p300_jitter_ms = num(m, "jitter_ms", "p300", p.p300_jitter_ms, 0, 200);
-    p.fatigue_amplitude_per_repetition = num(m, "fatigue_amplitude_per_repetition", "p300", 0.0, 0, 0.25);
+    p.fatigue_amplitude_per_repetition = num(m, "fatigue_amplitude_per_repetition", "p300", 0.0, -0.25, 0.25);
     p.fatigue_latency_ms_per_repetition = num(m, "fatigue_latency_ms_per_repetition", "p300", 0.0, -50, 100);
   }
   if (const YAML::Node m = r["artefacts"]) {
@@ -57,6 +72,28 @@ ParticipantProfile loadProfile(const std::filesystem::path& file) {
     if (p.line_hz != 0 && p.line_hz != 50 && p.line_hz != 60) f.fail(m["line_hz"], "artefacts.line_hz", "must be 50 or 60 (or 0: none)");
     p.line_uv = num(m, "line_uv", "artefacts", p.line_uv, 0, 200);
     p.drift_uv = num(m, "drift_uv", "artefacts", p.drift_uv, 0, 500);
+  }
+  if (const YAML::Node list = r["sessions"]) {
+    if (!list.IsSequence() || list.size() > 100) f.fail(list, "sessions", "expected a list of at most 100 sessions");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const YAML::Node m = list[i];
+      const std::string prefix = "sessions[" + std::to_string(i) + "]";
+      f.requireMap(m, prefix);
+      f.allowOnly(m, {"erd_depth", "consistency", "online_consistency", "fatigue_amplitude_per_repetition",
+                      "fatigue_latency_ms_per_repetition"},
+                  prefix);
+      SessionProfile s;
+      auto opt = [&](const char* key, double lo, double hi) -> std::optional<double> {
+        if (!m[key]) return std::nullopt;
+        return num(m, key, prefix, 0.0, lo, hi);
+      };
+      s.erd_depth = opt("erd_depth", 0, 1);
+      s.consistency = opt("consistency", 0, 1);
+      s.online_consistency = opt("online_consistency", 0, 1);
+      s.fatigue_amplitude_per_repetition = opt("fatigue_amplitude_per_repetition", -0.25, 0.25);
+      s.fatigue_latency_ms_per_repetition = opt("fatigue_latency_ms_per_repetition", -50, 100);
+      p.sessions.push_back(s);
+    }
   }
   return p;
 }

@@ -189,7 +189,9 @@ void SimulatedParticipant::imagine(Intent intent, double onset_s, double duratio
   if (intent == Intent::kRest) return;
   std::uniform_real_distribution<double> u(0, 1);
   std::normal_distribution<double> n(0, 1);
-  const bool shows = u(event_rng_) < profile_.consistency;
+  const double consistency =
+      online_ && profile_.online_consistency >= 0 ? profile_.online_consistency : profile_.consistency;
+  const bool shows = u(event_rng_) < consistency;
   const double depth = shows ? std::clamp(source_depth_ * (1 + 0.15 * n(event_rng_)), 0.0, 1.0) : 0.0;
   erd_.push_back({onset_s, onset_s + duration_s, intent == Intent::kRightHand ? -1 : 1, depth, 0, 0});
 }

@@ -20,7 +20,7 @@ Result<std::unique_ptr<Station>> Station::open(const rig::Rig& rig, time::Clock&
   // EEG
   if (rig.eeg.kind == "sim") {
     const std::string name = o.sim_profile.empty() ? rig.sim_profile : o.sim_profile;
-    auto p = std::make_unique<eeg::SimulatedParticipant>(eeg::loadProfileByName(name), rig.montage, 1000.0, o.seed);
+    auto p = std::make_unique<eeg::SimulatedParticipant>(eeg::loadProfileByName(name).forSession(o.session), rig.montage, 1000.0, o.seed);
     st->participant_ = p.get();
     st->eeg_description_ = "simulated participant (profile " + name + ")";
     st->eeg_ = std::move(p);

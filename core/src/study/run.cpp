@@ -136,6 +136,7 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
   station::StationOptions so;
   so.seed = seed;
   so.sim_profile = c.sim_profile;
+  so.session = c.session;
   so.need_robot = proto.bci != protocol::Bci::kAny;
   so.as_fast_as_possible = c.speed == Speed::kMax;
   // refused before any device is opened
@@ -240,6 +241,7 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
 
   if (eeg::SimulatedParticipant* sp = st.simulatedParticipant()) {
     sp->setRepetition(run);
+    sp->setOnline(classify);
     p->behaviour = std::make_unique<sim::SimulatedBehaviour>(*sp, engine, seed, process);
     engine.addObserver(p->behaviour.get());
     engine.setIntentSource(p->behaviour.get());

@@ -1,11 +1,16 @@
 #pragma once
 // `sabci-cli report ROOT --out DIR`: a study's HTML report with figures of the paper's kind and
-// the CSV behind every figure and table:
-//   Table III   features and cross-validated accuracy of the model used in each session
-//   Figs 12-13  performance per session (mean ± SD over runs) for training, cued and uncued runs
-//   Fig 11      the P300 waveform at each channel (grand average of the uncued runs)
-//   Figs 14-15  P300 amplitude and latency over trial repetitions, one line per session
-//   Tables IV-V two-way and one-way ANOVA of P300 latency and amplitude
+// the CSV behind every figure and table, numbered as in the paper:
+//   Table III   per training session and pair, the features and the classifiers' accuracy (the
+//               paper's per-run training accuracy, mean ± SD; and the CV accuracy)
+//   Fig 12      the P300 waveform at each channel (grand average of the uncued runs)
+//   Figs 13-14  performance per session (mean ± SD over runs) in training, cued and uncued runs:
+//               13 the process-control users, 14 the goal-selection users; and the table of means
+//   Figs 15-16  P300 amplitude (15) and latency (16) over trial repetitions, one line per session,
+//               per participant at the channel with the lowest one-way latency p (every channel too)
+//   Table IV    two-way ANOVA (trial x channel) of P300 latency and amplitude, a row per participant
+//   Table V     one-way ANOVA per channel (factor trial), a row per participant
+//   and process-control users compared with goal-selection users (performance, P300).
 // Everything is recomputed from the recorded files (performance from _decisions.tsv and
 // _events.tsv with the run's protocol copy; P300 from the BDF+ recordings).
 #include <filesystem>

@@ -2,15 +2,29 @@
 // A simulated participant's profile (resources/participants/NAME.yaml): motor-imagery skill,
 // individual rhythms, the P300 and its mental-fatigue trend, artefacts.
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <vector>
 
 namespace sabci::eeg {
+
+// What changes from one session (day) to the next (`sessions:` list, session 1 first; later
+// sessions keep the last entry): motor-imagery skill, and the P300's fatigue trend over the
+// session's runs, whose sign may turn (the paper's S2: amplitude falling in sessions 1-2,
+// rising in 3).
+struct SessionProfile {
+  std::optional<double> erd_depth, consistency, online_consistency;
+  std::optional<double> fatigue_amplitude_per_repetition, fatigue_latency_ms_per_repetition;
+};
 
 struct ParticipantProfile {
   std::string name = "default";
   // Motor imagery: event-related desynchronisation over the contralateral sensorimotor cortex.
   double erd_depth = 0.5;     // fraction of mu/beta-band power lost at C3 (RHIM) or C4 (LHIM)
   double consistency = 0.8;   // probability that a trial of imagery shows the ERD at all
+  // The same in manipulation runs, with the robot and its feedback on the screen (the paper's
+  // online performance is well below its training accuracy); < 0: as `consistency`.
+  double online_consistency = -1;
   double erd_onset_s = 0.5;   // after the cue
   double mu_hz = 11.0, beta_hz = 22.0, alpha_hz = 10.0;  // individual reactive bands
   double background_uv = 10.0;  // 1/f background, RMS per channel
@@ -20,7 +34,7 @@ struct ParticipantProfile {
   double p300_uv = 8.0;
   double p300_latency_ms = 320.0;
   double p300_width_ms = 90.0;
-  double fatigue_amplitude_per_repetition = 0.0;  // fraction of the first run's amplitude lost per run
+  double fatigue_amplitude_per_repetition = 0.0;  // fraction of the first run's amplitude lost per run (< 0: gained)
   double fatigue_latency_ms_per_repetition = 0.0;
   double p300_jitter_ms = 20.0;  // trial-to-trial latency jitter (SD)
   // Artefacts.
@@ -31,6 +45,10 @@ struct ParticipantProfile {
   double line_hz = 60.0;  // the paper's lab (Mexico): 60 Hz mains
   double line_uv = 2.0;
   double drift_uv = 15.0;
+  std::vector<SessionProfile> sessions;
+
+  // The profile as it is in session `session` (1, 2, ...): the entry's values over the base ones.
+  ParticipantProfile forSession(int session) const;
 };
 
 ParticipantProfile loadProfile(const std::filesystem::path& file);  // throws LoadError

@@ -40,6 +40,9 @@ class SimulatedParticipant final : public EegSource {
   void stimulus(double onset_s);
   // The trial repetition (run 1, 2, ...) for the fatigue trend.
   void setRepetition(int run) { repetition_ = run; }
+  // A manipulation run (the decoder online): imagery as consistent as the profile's
+  // `online_consistency`.
+  void setOnline(bool online) { online_ = online; }
   int repetition() const { return repetition_; }
 
   // Generate `n` samples directly (benchmarks, offline datasets), continuing the stream.
@@ -84,6 +87,7 @@ class SimulatedParticipant final : public EegSource {
   time::Nanos t0_{0};
   std::int64_t next_ = 0;
   int repetition_ = 1;
+  bool online_ = false;
   double source_depth_ = 0;
 
   // per site

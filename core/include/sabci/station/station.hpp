@@ -21,6 +21,7 @@ namespace sabci::station {
 struct StationOptions {
   std::uint64_t seed = 1;
   std::string sim_profile;           // empty: the rig's
+  int session = 1;                   // the simulated participant's profile of that session
   bool need_robot = true;            // training runs do not touch the arm or the camera
   bool as_fast_as_possible = false;  // file playback pacing (VirtualClock runs)
 };
