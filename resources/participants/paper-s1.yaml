@@ -6,7 +6,7 @@ name: paper-s1
 motor_imagery: {erd_depth: 0.5, consistency: 0.75, online_consistency: 0.0, erd_onset_s: 0.5}
 rhythms: {mu_hz: 11, beta_hz: 22, alpha_hz: 10, background_uv: 10, mu_uv: 8, beta_uv: 4, alpha_uv: 12}
 p300: {amplitude_uv: 9, latency_ms: 330, width_ms: 90, jitter_ms: 20,
-       fatigue_amplitude_per_repetition: 0.03, fatigue_latency_ms_per_repetition: 6}
+       fatigue_amplitude_per_repetition: 0.02, fatigue_latency_ms_per_repetition: 6}
 sessions:
   - {fatigue_latency_ms_per_repetition: 25}
   - {fatigue_latency_ms_per_repetition: -5, online_consistency: 0.1}

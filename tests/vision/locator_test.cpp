@@ -89,7 +89,8 @@ TEST(Locator, ItemCentresWithin1point5mmAtThe95thPercentile) {
 // channel (each of B, G, R drawn in [0.8, 1.2]) and an auto-exposure change between frames
 // (gain 0.6-1.4), with tilt, lighting gradient, noise, blur and JPEG: every scene is located.
 TEST(Locator, ColourCastsUpTo20PercentAndExposureChangesAreAllLocated) {
-  std::mt19937 rng(23);
+  const char* seed = std::getenv("SABCI_SCENE_SEED");  // more scenes: other seeds (HACKING.md)
+  std::mt19937 rng(seed ? static_cast<unsigned>(std::atoi(seed)) : 23u);
   std::uniform_real_distribution<double> tilt(0, 45), az(0, 360), dist(700, 900), gain(0.6, 1.4), grad(-0.3, 0.3),
       cast(0.8, 1.2), noise(1, 4), blur(0.3, 1.0);
   std::uniform_int_distribution<int> jpeg(60, 95);

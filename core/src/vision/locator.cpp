@@ -3,6 +3,8 @@
 #include "sabci/vision/scene_renderer.hpp"
 
 #include <algorithm>
+#include <array>
+#include <climits>
 #include <optional>
 #include <numbers>
 #include <Eigen/SVD>
@@ -206,6 +208,116 @@ std::optional<std::array<HueQuad, 4>> markersByRelativeHue(const cv::Mat& bgr, d
   for (int k = 0; k < 4; ++k) out[static_cast<std::size_t>(k)] = cand[static_cast<std::size_t>(pick[static_cast<std::size_t>(k)])];
   return out;
 }
+// The paper's markers lie on the white table, inside the delimited square: a marker candidate
+// is kept only if much (40 %) of the ring around it is table. Table pixels: bright (above 55 %
+// of the picture's 90th-percentile brightness) and either nearly neutral or of the table's
+// chromaticity (within 0.06 of the mean normalised r, g, b of the brightest pixels), so a colour
+// cast the white balance could not remove (the white clipped) still leaves the table the table. A fragment of a wooden floor,
+// a shadow or a blob cut by the image's edge is not surrounded by it.
+cv::Mat tableMask(const cv::Mat& bgr) {
+  std::array<std::size_t, 256> hist{};
+  for (int y = 0; y < bgr.rows; ++y) {
+    const auto* p = bgr.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < bgr.cols; ++x) ++hist[std::max({p[x][0], p[x][1], p[x][2]})];
+  }
+  const auto total = static_cast<double>(bgr.total());
+  std::size_t below = 0;
+  int bright = 255;  // the 90th percentile of the brightness: the table's white
+  for (int k = 0; k < 256; ++k)
+    if ((below += hist[static_cast<std::size_t>(k)]) >= 0.9 * total) {
+      bright = k;
+      break;
+    }
+  std::array<double, 3> chroma{0, 0, 0};
+  double n = 0;
+  for (int y = 0; y < bgr.rows; ++y) {
+    const auto* p = bgr.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < bgr.cols; ++x) {
+      if (std::max({p[x][0], p[x][1], p[x][2]}) < bright) continue;
+      const double sum = double(p[x][0]) + p[x][1] + p[x][2] + 1e-9;
+      for (int c = 0; c < 3; ++c) chroma[static_cast<std::size_t>(c)] += p[x][c] / sum;
+      ++n;
+    }
+  }
+  for (double& c : chroma) c = n > 0 ? c / n : 1.0 / 3;
+  cv::Mat out(bgr.size(), CV_8U);
+  const double v_min = 0.55 * bright;
+  for (int y = 0; y < bgr.rows; ++y) {
+    const auto* p = bgr.ptr<cv::Vec3b>(y);
+    auto* o = out.ptr<std::uint8_t>(y);
+    for (int x = 0; x < bgr.cols; ++x) {
+      const double v = std::max({p[x][0], p[x][1], p[x][2]});
+      const double sum = double(p[x][0]) + p[x][1] + p[x][2] + 1e-9;
+      double d2 = 0;
+      for (int c = 0; c < 3; ++c) d2 += (p[x][c] / sum - chroma[static_cast<std::size_t>(c)]) * (p[x][c] / sum - chroma[static_cast<std::size_t>(c)]);
+      const double lo = std::min({p[x][0], p[x][1], p[x][2]});
+      const bool neutral = v > 0 && (v - lo) / v < 0.28;  // HSV saturation below 70 of 255
+      o[x] = v >= v_min && (neutral || d2 < 0.06 * 0.06) ? 255 : 0;
+    }
+  }
+  return out;
+}
+
+bool surroundedByTable(const std::vector<cv::Point>& contour, const cv::Mat& table) {
+  const cv::Rect box = cv::boundingRect(contour);
+  const int pad = std::max(3, std::max(box.width, box.height) / 4);
+  const cv::Rect roi = (box + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) & cv::Rect(0, 0, table.cols, table.rows);
+  if (roi.x > box.x - pad || roi.y > box.y - pad || roi.br().x < box.br().x + pad || roi.br().y < box.br().y + pad)
+    return false;  // at the image's edge: cut off, or not on the table
+  cv::Mat blob = cv::Mat::zeros(roi.size(), CV_8U);
+  cv::drawContours(blob, std::vector<std::vector<cv::Point>>{contour}, 0, cv::Scalar(255), cv::FILLED, cv::LINE_8, cv::noArray(),
+                   INT_MAX, -roi.tl());
+  cv::Mat grown;
+  cv::dilate(blob, grown, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * pad + 1, 2 * pad + 1)));
+  const cv::Mat ring = grown & ~blob;
+  const double n = cv::countNonZero(ring);
+  return n > 0 && cv::countNonZero(ring & table(roi)) >= 0.4 * n;
+}
+
+struct LabelledQuad {
+  Colour label;
+  Blob blob;
+  std::array<Eigen::Vector2d, 4> corners;
+};
+
+// The markers by their place in the known layout (issue 19): when exactly four marker squares
+// are seen but two carry the same colour (under a strong cast with the table's white clipped,
+// orange and yellow both look yellow), the assignment of the four squares to cyan (15, 15),
+// orange (385, 15), yellow (385, 385), magenta (15, 385) is the one whose corners, in that order
+// around the square, make a convex quadrilateral turning the way the table does (a camera does
+// not mirror), keeping the most of the colours seen: at least three, and no other as good.
+std::optional<std::array<std::size_t, 4>> markersByLayout(const std::vector<LabelledQuad>& q) {
+  if (q.size() != 4) return std::nullopt;
+  // kMarkers order is cyan, orange, magenta, yellow; around the square: cyan, orange, yellow, magenta
+  constexpr std::array<std::size_t, 4> around{0, 1, 3, 2};
+  auto turn = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+    const Eigen::Vector2d u = b - a, v = c - b;
+    return u.x() * v.y() - u.y() * v.x();
+  };
+  double table_turn = 0;  // the sign the table's own order has (in its frame, y down as in an image)
+  {
+    std::array<Eigen::Vector2d, 4> t;
+    for (std::size_t k = 0; k < 4; ++k) t[k] = markerCentre(kMarkers[around[k]]);
+    table_turn = turn(t[0], t[1], t[2]);
+  }
+  std::array<std::size_t, 4> perm{0, 1, 2, 3}, best{};
+  int best_agree = -1, ties = 0;
+  do {  // perm[k]: the square taken as marker kMarkers[k]
+    std::array<Eigen::Vector2d, 4> p;
+    for (std::size_t k = 0; k < 4; ++k) p[k] = q[perm[around[k]]].blob.centroid;
+    bool convex = true;
+    for (std::size_t k = 0; k < 4 && convex; ++k)
+      convex = turn(p[k], p[(k + 1) % 4], p[(k + 2) % 4]) * table_turn > 0;
+    if (!convex) continue;
+    int agree = 0;
+    for (std::size_t k = 0; k < 4; ++k) agree += q[perm[k]].label == kMarkers[k];
+    if (agree > best_agree) best_agree = agree, best = perm, ties = 0;
+    else if (agree == best_agree) ++ties;
+  } while (std::next_permutation(perm.begin(), perm.end()));
+  if (best_agree < 3 || ties > 0) return std::nullopt;
+  return best;
+}
+
 }  // namespace
 
 CameraPose poseFromHomography(const Eigen::Matrix3d& H, const Eigen::Matrix3d& K) {
@@ -325,15 +437,21 @@ LocateResult Locator::locate(const cv::Mat& raw, bool want_top_view) const {
   if (settings_.white_balance) r.white_balance = tableWhiteBalance(raw);
   const cv::Mat bgr = settings_.white_balance ? applyGains(raw, r.white_balance) : raw;
   const cv::Mat lab = labels(bgr);
+  const cv::Mat table = tableMask(bgr);
   // Markers (found in the camera image, their corners then undistorted).
   std::vector<std::string> missing;
   std::size_t marker_squares = 0;  // squares of marker colours the thresholds see (of similar size per colour)
+  std::vector<LabelledQuad> squares;  // those squares
   for (Colour m : kMarkers) {
     const auto found = blobs(lab == static_cast<int>(m) + 1, settings_.min_marker_area_px);
     std::vector<std::pair<Blob, std::array<Eigen::Vector2d, 4>>> quads;
     for (const auto& b : found)
-      if (auto q = quadCorners(b.contour)) quads.emplace_back(b, *q);
-    for (std::size_t k = 0; k < quads.size(); ++k) marker_squares += k == 0 || quads[k].first.area > 0.5 * quads[0].first.area;
+      if (auto q = quadCorners(b.contour); q && surroundedByTable(b.contour, table)) quads.emplace_back(b, *q);
+    for (std::size_t k = 0; k < quads.size(); ++k)
+      if (k == 0 || quads[k].first.area > 0.5 * quads[0].first.area) {
+        ++marker_squares;
+        squares.push_back({m, quads[k].first, quads[k].second});
+      }
     if (quads.empty()) {
       missing.push_back(std::string("marker ") + colourName(m) + " not found");
       continue;
@@ -366,6 +484,24 @@ LocateResult Locator::locate(const cv::Mat& raw, bool want_top_view) const {
         r.markers[kMarkers[k]] = d;
       }
       r.markers_by_relative_hue = true;
+      missing.clear();
+    }
+  }
+  if (!missing.empty()) {
+    // still not: the four squares by their places in the known layout
+    if (const auto order = markersByLayout(squares)) {
+      for (std::size_t k = 0; k < 4; ++k) {
+        const LabelledQuad& sq = squares[(*order)[k]];
+        MarkerDetection d;
+        std::vector<cv::Point2d> pts{{sq.blob.centroid.x(), sq.blob.centroid.y()}};
+        for (const auto& c : sq.corners) pts.emplace_back(c.x(), c.y());
+        pts = undistortPoints(pts);
+        d.centroid_px = {pts[0].x, pts[0].y};
+        for (std::size_t j = 0; j < 4; ++j) d.corners_px[j] = {pts[j + 1].x, pts[j + 1].y};
+        d.area_px = sq.blob.area;
+        r.markers[kMarkers[k]] = d;
+      }
+      r.markers_by_layout = true;
       missing.clear();
     }
   }
@@ -429,6 +565,9 @@ void Locator::locateItems(const cv::Mat& bgr, const cv::Mat& lab, LocateResult& 
       for (const auto& p : pts) poly.push_back(apply(r.homography, {p.x, p.y}));
       const auto [area, centroid] = polygonMoments(poly);
       if (area < 0.25 * expected_area_mm2 || area > 3.0 * expected_area_mm2 || area <= best_area) continue;
+      // the items lie inside the delimited square (the paper, section 2.3): a blob of the colour
+      // outside it is something else (a reddish floor under a warm cast)
+      if (!(centroid.x() >= 0 && centroid.x() <= kSquareMm && centroid.y() >= 0 && centroid.y() <= kSquareMm)) continue;
       best_area = area;
       out.found = true;
       out.area_mm2 = area;

@@ -58,6 +58,7 @@ struct LocateResult {
   cv::Mat top_view;                        // 400 x 400, when asked for (white-balanced)
   std::array<double, 3> white_balance{1.0, 1.0, 1.0};  // the gains applied (B, G, R)
   bool markers_by_relative_hue = false;  // the fixed thresholds failed; the markers' relative hues told them apart
+  bool markers_by_layout = false;        // ... and so did the hues: four squares placed by the known layout
 };
 
 class Locator {

@@ -1,0 +1,117 @@
+// scripts/reproduce-paper and scripts/paper-comparison (issue 19, item 3): the comparison marks
+// exactly the cells where a reproduction disagrees with the paper; a reproduction of S1 over two
+// sessions runs end to end through the real sabci-cli and writes the report and the comparison.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli_test_util.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string lineStarting(const std::string& text, const std::string& start) {
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(start, 0) == 0) return line;
+  return "";
+}
+
+void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+int shell(const std::string& cmd) { return WEXITSTATUS(std::system(cmd.c_str())); }
+
+}  // namespace
+
+TEST(PaperComparison, MarksExactlyTheDisagreements) {
+  const fs::path dir = fs::temp_directory_path() / ("sabci_cmp_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  // S1 session 1: training 66 (paper 65: agrees), cued 40 (paper 18: more than 10 apart)
+  write(dir / "performance_sessions.csv",
+        "subject,session,kind,mean_percent,sd_percent,runs\nS1,1,training,66,5,5\nS1,1,cued,40,3,3\n");
+  // S1 latency trial p 0.01 (paper 0.0147: both significant), amplitude trial 0.01 (paper 0.0676: not)
+  write(dir / "table4_anova2.csv",
+        "subject,task,measure,factor,F,p,df,df_error\nS1,processuncued,latency,trial,4,0.01,4,30\n"
+        "S1,processuncued,amplitude,trial,4,0.01,4,30\n");
+  // S4 Pz amplitude p 0.5 (paper 0.0019: significant there)
+  write(dir / "table5_anova1.csv",
+        "subject,task,channel,measure,F,p,df,df_error\nS4,goaluncued,Pz,amplitude,1,0.5,4,10\n");
+  write(dir / "comparison_channels.csv", "subject,task,bci,channel,latency_p\nS1,processuncued,process control,Pz,0.01\n");
+  // S1 session 1 at Pz: amplitude falling (as the paper), latency falling (the paper: rising)
+  std::string p300 = "subject,session,trial,channel,amplitude_uv,latency_ms,class,epochs,task\n";
+  for (int t = 1; t <= 5; ++t)
+    p300 += "S1,1," + std::to_string(t) + ",Pz," + std::to_string(10 - t) + "," + std::to_string(400 - 10 * t) +
+            ",IMAGINE,20,processuncued\n";
+  write(dir / "p300.csv", p300);
+  const fs::path md = dir / "cmp.md";
+  ASSERT_EQ(shell(std::string(SABCI_SOURCE_DIR) + "/scripts/paper-comparison " + dir.string() + " > " + md.string()), 0);
+  const std::string text = slurp(md);
+  EXPECT_EQ(lineStarting(text, "| S1 | training"), "| S1 | training | 65 | 66 | 64 | - | 63 | - |");
+  EXPECT_EQ(lineStarting(text, "| S1 | cued"), "| S1 | cued | 18 | **40** | 25 | - | 29 | - |");
+  const std::string t4 = lineStarting(text, "| S1 | 0.0147");
+  EXPECT_NE(t4.find("0.0147 / 0.01 |"), std::string::npos) << t4;
+  EXPECT_NE(t4.find("0.0676 / **0.01**"), std::string::npos) << t4;
+  const std::string t5 = lineStarting(text, "| S4 | 0.2311");
+  EXPECT_NE(t5.find("0.0019 / **0.5**"), std::string::npos) << t5;
+  const std::string tr = lineStarting(text, "| S1 | Pz");
+  EXPECT_NE(tr.find("| - / - (-1)"), std::string::npos) << tr;     // amplitude s1: falling in both
+  EXPECT_NE(tr.find("| + / **-** (-10)"), std::string::npos) << tr;  // latency s1: the other sign
+  // a missing file is refused by name
+  fs::remove(dir / "p300.csv");
+  EXPECT_EQ(shell(std::string(SABCI_SOURCE_DIR) + "/scripts/paper-comparison " + dir.string() + " > /dev/null 2>&1"), 2);
+  fs::remove_all(dir);
+}
+
+TEST(ReproducePaper, S1OverTwoSessionsEndToEnd) {
+  const fs::path out = fs::temp_directory_path() / ("sabci_paper_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const std::string cmd = std::string(SABCI_SOURCE_DIR) + "/scripts/reproduce-paper --cli " + SABCI_CLI +
+                          " --subjects S1 --sessions 2 --out " + out.string() + " 2> " + out.string() + ".err";
+  ASSERT_EQ(shell(cmd), 0) << slurp(out.string() + ".err") << slurp(out / "reproduce.log");
+  // 2 sessions x (5 training + 3 cued + 5 uncued) runs, a model per session
+  int bdf = 0;
+  for (const auto& e : fs::recursive_directory_iterator(out)) bdf += e.path().extension() == ".bdf";
+  EXPECT_EQ(bdf, 26);
+  EXPECT_TRUE(fs::exists(out / "models" / "S1-ses-1.json"));
+  EXPECT_TRUE(fs::exists(out / "models" / "S1-ses-2.json"));
+  EXPECT_TRUE(fs::exists(out / "report" / "index.html"));
+  const std::string md = slurp(out / "paper-comparison.md");
+  for (const char* part : {"## Performance per session", "## Table IV", "## Table V", "## Figures 15-16"})
+    EXPECT_NE(md.find(part), std::string::npos) << part;
+  // the training row: the paper's per-run training accuracy of each session's classifier
+  const std::string training = lineStarting(md, "| S1 | training");
+  EXPECT_EQ(training.rfind("| S1 | training | 65 | ", 0), 0u) << training;
+  EXPECT_TRUE(training.size() > 10 && training.substr(training.size() - 10) == "| 63 | - |") << training;  // no session 3
+  std::istringstream cells(training);
+  std::string cell;
+  std::vector<std::string> c;
+  while (std::getline(cells, cell, '|')) c.push_back(cell);
+  ASSERT_GE(c.size(), 7u);
+  for (const std::size_t k : {4u, 6u}) {  // sabci s1, s2
+    std::string v = c[k];
+    v.erase(std::remove(v.begin(), v.end(), '*'), v.end());
+    const double pct = std::stod(v);
+    EXPECT_GT(pct, 40.0) << training;  // 3 classes: chance is 33 %
+    EXPECT_LE(pct, 100.0) << training;
+  }
+  // the two-way ANOVA had sessions as replicates: a p for S1's latency trial effect
+  const std::string t4 = lineStarting(md, "| S1 | 0.0147");
+  EXPECT_EQ(t4.find("0.0147 / - "), std::string::npos) << t4;
+  fs::remove_all(out);
+  fs::remove(out.string() + ".err");
+}
