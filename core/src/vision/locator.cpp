@@ -278,39 +278,62 @@ struct LabelledQuad {
   Colour label;
   Blob blob;
   std::array<Eigen::Vector2d, 4> corners;
+  std::vector<Colour> also;  // labels of squares found on top of this one (a marker half orange, half yellow)
+  bool is(Colour c) const { return label == c || std::find(also.begin(), also.end(), c) != also.end(); }
 };
 
-// The markers by their place in the known layout (issue 19): when exactly four marker squares
-// are seen but two carry the same colour (under a strong cast with the table's white clipped,
-// orange and yellow both look yellow), the assignment of the four squares to cyan (15, 15),
-// orange (385, 15), yellow (385, 385), magenta (15, 385) is the one whose corners, in that order
-// around the square, make a convex quadrilateral turning the way the table does (a camera does
-// not mirror), keeping the most of the colours seen: at least three, and no other as good.
-std::optional<std::array<std::size_t, 4>> markersByLayout(const std::vector<LabelledQuad>& q) {
-  if (q.size() != 4) return std::nullopt;
-  // kMarkers order is cyan, orange, magenta, yellow; around the square: cyan, orange, yellow, magenta
+// Whether four centroids, given in kMarkers order (cyan, orange, magenta, yellow), go round the
+// square as the table's markers do: cyan, orange, yellow, magenta make a convex quadrilateral.
+// (Either way round: which way depends on the side the table frame is seen from, which the
+// paper does not fix; two colours swapped make a bow tie.)
+bool inTableOrder(const std::array<Eigen::Vector2d, 4>& by_marker) {
   constexpr std::array<std::size_t, 4> around{0, 1, 3, 2};
   auto turn = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
     const Eigen::Vector2d u = b - a, v = c - b;
     return u.x() * v.y() - u.y() * v.x();
   };
-  double table_turn = 0;  // the sign the table's own order has (in its frame, y down as in an image)
-  {
-    std::array<Eigen::Vector2d, 4> t;
-    for (std::size_t k = 0; k < 4; ++k) t[k] = markerCentre(kMarkers[around[k]]);
-    table_turn = turn(t[0], t[1], t[2]);
+  int positive = 0, negative = 0;
+  for (std::size_t k = 0; k < 4; ++k) {
+    const double t = turn(by_marker[around[k]], by_marker[around[(k + 1) % 4]], by_marker[around[(k + 2) % 4]]);
+    positive += t > 0;
+    negative += t < 0;
   }
+  return positive == 4 || negative == 4;
+}
+
+// Squares of two colours on the same spot are one square (its colour between two thresholds).
+std::vector<LabelledQuad> mergeOverlapping(std::vector<LabelledQuad> q) {
+  std::sort(q.begin(), q.end(), [](const LabelledQuad& a, const LabelledQuad& b) { return a.blob.area > b.blob.area; });
+  std::vector<LabelledQuad> out;
+  for (auto& sq : q) {
+    bool merged = false;
+    for (auto& o : out)
+      if ((o.blob.centroid - sq.blob.centroid).norm() < 0.6 * std::sqrt(o.blob.area)) {
+        o.also.push_back(sq.label);
+        merged = true;
+        break;
+      }
+    if (!merged) out.push_back(std::move(sq));
+  }
+  return out;
+}
+
+// The markers by their place in the known layout (issue 19): when exactly four marker squares
+// are seen but the colours collide (under a strong cast with the table's white clipped, orange
+// and yellow both look yellow), the assignment of the four squares to cyan (15, 15), orange
+// (385, 15), yellow (385, 385), magenta (15, 385) that goes round the square in the table's
+// order (inTableOrder) keeping the most of the colours seen: at least three, and no other as good
+// (a mirrored assignment keeps at most two).
+std::optional<std::array<std::size_t, 4>> markersByLayout(const std::vector<LabelledQuad>& q) {
+  if (q.size() != 4) return std::nullopt;
   std::array<std::size_t, 4> perm{0, 1, 2, 3}, best{};
   int best_agree = -1, ties = 0;
   do {  // perm[k]: the square taken as marker kMarkers[k]
     std::array<Eigen::Vector2d, 4> p;
-    for (std::size_t k = 0; k < 4; ++k) p[k] = q[perm[around[k]]].blob.centroid;
-    bool convex = true;
-    for (std::size_t k = 0; k < 4 && convex; ++k)
-      convex = turn(p[k], p[(k + 1) % 4], p[(k + 2) % 4]) * table_turn > 0;
-    if (!convex) continue;
+    for (std::size_t k = 0; k < 4; ++k) p[k] = q[perm[k]].blob.centroid;
+    if (!inTableOrder(p)) continue;
     int agree = 0;
-    for (std::size_t k = 0; k < 4; ++k) agree += q[perm[k]].label == kMarkers[k];
+    for (std::size_t k = 0; k < 4; ++k) agree += q[perm[k]].is(kMarkers[k]);
     if (agree > best_agree) best_agree = agree, best = perm, ties = 0;
     else if (agree == best_agree) ++ties;
   } while (std::next_permutation(perm.begin(), perm.end()));
@@ -440,18 +463,14 @@ LocateResult Locator::locate(const cv::Mat& raw, bool want_top_view) const {
   const cv::Mat table = tableMask(bgr);
   // Markers (found in the camera image, their corners then undistorted).
   std::vector<std::string> missing;
-  std::size_t marker_squares = 0;  // squares of marker colours the thresholds see (of similar size per colour)
-  std::vector<LabelledQuad> squares;  // those squares
+  std::vector<LabelledQuad> squares;  // squares of marker colours the thresholds see (of similar size per colour)
   for (Colour m : kMarkers) {
     const auto found = blobs(lab == static_cast<int>(m) + 1, settings_.min_marker_area_px);
     std::vector<std::pair<Blob, std::array<Eigen::Vector2d, 4>>> quads;
     for (const auto& b : found)
       if (auto q = quadCorners(b.contour); q && surroundedByTable(b.contour, table)) quads.emplace_back(b, *q);
     for (std::size_t k = 0; k < quads.size(); ++k)
-      if (k == 0 || quads[k].first.area > 0.5 * quads[0].first.area) {
-        ++marker_squares;
-        squares.push_back({m, quads[k].first, quads[k].second});
-      }
+      if (k == 0 || quads[k].first.area > 0.5 * quads[0].first.area) squares.push_back({m, quads[k].first, quads[k].second, {}});
     if (quads.empty()) {
       missing.push_back(std::string("marker ") + colourName(m) + " not found");
       continue;
@@ -470,7 +489,18 @@ LocateResult Locator::locate(const cv::Mat& raw, bool want_top_view) const {
     d.area_px = quads[0].first.area;
     r.markers[m] = d;
   }
-  if (!missing.empty() && marker_squares <= 4) {
+  if (missing.empty()) {
+    // four markers, one of each colour: they must go round the square in the table's order (two
+    // adjacent colours swapped under a cast do not)
+    std::array<Eigen::Vector2d, 4> c;
+    for (std::size_t k = 0; k < 4; ++k) c[k] = r.markers[kMarkers[k]].centroid_px;
+    if (!inTableOrder(c)) {
+      r.markers.clear();
+      missing.push_back("markers not in the table's order (colours swapped?)");
+    }
+  }
+  squares = mergeOverlapping(std::move(squares));
+  if (!missing.empty() && squares.size() <= 4) {
     // the fixed thresholds failed: the markers by their hues relative to each other
     if (const auto rel = markersByRelativeHue(bgr, settings_.min_marker_area_px)) {
       for (std::size_t k = 0; k < 4; ++k) {
