@@ -185,8 +185,18 @@ TEST(Locator, MissingItemsAndAmbiguousMarkersAreStates) {
   const auto q = cam.project(Eigen::Vector3d(230, 90, 0));
   cv::rectangle(img, cv::Point(int(p->x()), int(p->y())), cv::Point(int(q->x()), int(q->y())), cv::Scalar(239, 174, 0), -1);
   r = Locator(s).locate(img);
+  // the known layout tells: only the corner square fits one homography with the other three
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_TRUE(r.markers_by_layout);
+  const auto cyan = cam.project(Eigen::Vector3d(15, 15, 0));
+  EXPECT_LT((r.markers[Colour::kCyan].centroid_px - *cyan).norm(), 8.0);  // undistorted; the other square is 200 mm away
+  EXPECT_LT(r.reprojection_error_px, 1.0);
+  // with a marker covered as well, nothing tells: a state, named
+  const auto m = cam.project(Eigen::Vector3d(15, 385, 0));
+  cv::circle(img, cv::Point(int(m->x()), int(m->y())), 30, cv::Scalar(120, 120, 120), -1);
+  r = Locator(s).locate(img);
   EXPECT_FALSE(r.ok);
-  EXPECT_EQ(r.error, "marker cyan ambiguous (2 candidates)");
+  EXPECT_EQ(r.error, "marker cyan ambiguous (2 candidates); marker magenta not found");
 }
 
 TEST(Locator, ThresholdsFromClickedPixels) {

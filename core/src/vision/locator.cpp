@@ -6,6 +6,7 @@
 #include <array>
 #include <climits>
 #include <optional>
+#include <set>
 #include <numbers>
 #include <Eigen/SVD>
 #include <opencv2/calib3d.hpp>
@@ -212,56 +213,61 @@ std::optional<std::array<HueQuad, 4>> markersByRelativeHue(const cv::Mat& bgr, d
 // is kept only if much (40 %) of the ring around it is table. Table pixels: bright (above 55 %
 // of the picture's 90th-percentile brightness) and either nearly neutral or of the table's
 // chromaticity (within 0.06 of the mean normalised r, g, b of the brightest pixels), so a colour
-// cast the white balance could not remove (the white clipped) still leaves the table the table. A fragment of a wooden floor,
-// a shadow or a blob cut by the image's edge is not surrounded by it.
-cv::Mat tableMask(const cv::Mat& bgr) {
-  std::array<std::size_t, 256> hist{};
-  for (int y = 0; y < bgr.rows; ++y) {
-    const auto* p = bgr.ptr<cv::Vec3b>(y);
-    for (int x = 0; x < bgr.cols; ++x) ++hist[std::max({p[x][0], p[x][1], p[x][2]})];
+// cast the white balance could not remove (the white clipped) still leaves the table the table.
+// A fragment of a wooden floor, a shadow or a blob cut by the image's edge is not surrounded by
+// it. The table's colour is read once a frame from a sparse grid; the test runs on the rings only.
+struct TableColour {
+  double v_min = 0;
+  std::array<double, 3> chroma{1.0 / 3, 1.0 / 3, 1.0 / 3};
+  bool isTable(const cv::Vec3b& p) const {
+    const double v = std::max({p[0], p[1], p[2]});
+    if (v < v_min || v <= 0) return false;
+    const double lo = std::min({p[0], p[1], p[2]});
+    if ((v - lo) / v < 0.28) return true;  // nearly neutral: HSV saturation below 70 of 255
+    const double sum = double(p[0]) + p[1] + p[2];
+    double d2 = 0;
+    for (int c = 0; c < 3; ++c) d2 += (p[c] / sum - chroma[static_cast<std::size_t>(c)]) * (p[c] / sum - chroma[static_cast<std::size_t>(c)]);
+    return d2 < 0.06 * 0.06;
   }
-  const auto total = static_cast<double>(bgr.total());
+};
+
+// From every 4th pixel of every 4th row: the table is most of the picture.
+TableColour tableColour(const cv::Mat& bgr) {
+  std::array<std::size_t, 256> hist{};
+  std::size_t total = 0;
+  for (int y = 0; y < bgr.rows; y += 4) {
+    const auto* p = bgr.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < bgr.cols; x += 4, ++total) ++hist[std::max({p[x][0], p[x][1], p[x][2]})];
+  }
   std::size_t below = 0;
   int bright = 255;  // the 90th percentile of the brightness: the table's white
   for (int k = 0; k < 256; ++k)
-    if ((below += hist[static_cast<std::size_t>(k)]) >= 0.9 * total) {
+    if ((below += hist[static_cast<std::size_t>(k)]) >= 0.9 * static_cast<double>(total)) {
       bright = k;
       break;
     }
+  TableColour t;
+  t.v_min = 0.55 * bright;
   std::array<double, 3> chroma{0, 0, 0};
   double n = 0;
-  for (int y = 0; y < bgr.rows; ++y) {
+  for (int y = 0; y < bgr.rows; y += 4) {
     const auto* p = bgr.ptr<cv::Vec3b>(y);
-    for (int x = 0; x < bgr.cols; ++x) {
+    for (int x = 0; x < bgr.cols; x += 4) {
       if (std::max({p[x][0], p[x][1], p[x][2]}) < bright) continue;
       const double sum = double(p[x][0]) + p[x][1] + p[x][2] + 1e-9;
       for (int c = 0; c < 3; ++c) chroma[static_cast<std::size_t>(c)] += p[x][c] / sum;
       ++n;
     }
   }
-  for (double& c : chroma) c = n > 0 ? c / n : 1.0 / 3;
-  cv::Mat out(bgr.size(), CV_8U);
-  const double v_min = 0.55 * bright;
-  for (int y = 0; y < bgr.rows; ++y) {
-    const auto* p = bgr.ptr<cv::Vec3b>(y);
-    auto* o = out.ptr<std::uint8_t>(y);
-    for (int x = 0; x < bgr.cols; ++x) {
-      const double v = std::max({p[x][0], p[x][1], p[x][2]});
-      const double sum = double(p[x][0]) + p[x][1] + p[x][2] + 1e-9;
-      double d2 = 0;
-      for (int c = 0; c < 3; ++c) d2 += (p[x][c] / sum - chroma[static_cast<std::size_t>(c)]) * (p[x][c] / sum - chroma[static_cast<std::size_t>(c)]);
-      const double lo = std::min({p[x][0], p[x][1], p[x][2]});
-      const bool neutral = v > 0 && (v - lo) / v < 0.28;  // HSV saturation below 70 of 255
-      o[x] = v >= v_min && (neutral || d2 < 0.06 * 0.06) ? 255 : 0;
-    }
-  }
-  return out;
+  if (n > 0)
+    for (int c = 0; c < 3; ++c) t.chroma[static_cast<std::size_t>(c)] = chroma[static_cast<std::size_t>(c)] / n;
+  return t;
 }
 
-bool surroundedByTable(const std::vector<cv::Point>& contour, const cv::Mat& table) {
+bool surroundedByTable(const std::vector<cv::Point>& contour, const cv::Mat& bgr, const TableColour& table) {
   const cv::Rect box = cv::boundingRect(contour);
   const int pad = std::max(3, std::max(box.width, box.height) / 4);
-  const cv::Rect roi = (box + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) & cv::Rect(0, 0, table.cols, table.rows);
+  const cv::Rect roi = (box + cv::Size(2 * pad, 2 * pad) - cv::Point(pad, pad)) & cv::Rect(0, 0, bgr.cols, bgr.rows);
   if (roi.x > box.x - pad || roi.y > box.y - pad || roi.br().x < box.br().x + pad || roi.br().y < box.br().y + pad)
     return false;  // at the image's edge: cut off, or not on the table
   cv::Mat blob = cv::Mat::zeros(roi.size(), CV_8U);
@@ -269,10 +275,21 @@ bool surroundedByTable(const std::vector<cv::Point>& contour, const cv::Mat& tab
                    INT_MAX, -roi.tl());
   cv::Mat grown;
   cv::dilate(blob, grown, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * pad + 1, 2 * pad + 1)));
-  const cv::Mat ring = grown & ~blob;
-  const double n = cv::countNonZero(ring);
-  return n > 0 && cv::countNonZero(ring & table(roi)) >= 0.4 * n;
+  int ring = 0, on_table = 0;
+  for (int y = 0; y < roi.height; ++y) {
+    const auto* g = grown.ptr<std::uint8_t>(y);
+    const auto* b = blob.ptr<std::uint8_t>(y);
+    const auto* p = bgr.ptr<cv::Vec3b>(roi.y + y) + roi.x;
+    for (int x = 0; x < roi.width; ++x)
+      if (g[x] && !b[x]) {
+        ++ring;
+        on_table += table.isTable(p[x]);
+      }
+  }
+  return ring > 0 && on_table >= 0.4 * ring;
 }
+
+constexpr double kMaxMarkerResidualPx = 6.0;
 
 struct LabelledQuad {
   Colour label;
@@ -318,26 +335,83 @@ std::vector<LabelledQuad> mergeOverlapping(std::vector<LabelledQuad> q) {
   return out;
 }
 
-// The markers by their place in the known layout (issue 19): when exactly four marker squares
-// are seen but the colours collide (under a strong cast with the table's white clipped, orange
-// and yellow both look yellow), the assignment of the four squares to cyan (15, 15), orange
-// (385, 15), yellow (385, 385), magenta (15, 385) that goes round the square in the table's
-// order (inTableOrder) keeping the most of the colours seen: at least three, and no other as good
-// (a mirrored assignment keeps at most two).
-std::optional<std::array<std::size_t, 4>> markersByLayout(const std::vector<LabelledQuad>& q) {
-  if (q.size() != 4) return std::nullopt;
-  std::array<std::size_t, 4> perm{0, 1, 2, 3}, best{};
-  int best_agree = -1, ties = 0;
-  do {  // perm[k]: the square taken as marker kMarkers[k]
-    std::array<Eigen::Vector2d, 4> p;
-    for (std::size_t k = 0; k < 4; ++k) p[k] = q[perm[k]].blob.centroid;
-    if (!inTableOrder(p)) continue;
-    int agree = 0;
-    for (std::size_t k = 0; k < 4; ++k) agree += q[perm[k]].is(kMarkers[k]);
-    if (agree > best_agree) best_agree = agree, best = perm, ties = 0;
-    else if (agree == best_agree) ++ties;
-  } while (std::next_permutation(perm.begin(), perm.end()));
-  if (best_agree < 3 || ties > 0) return std::nullopt;
+
+// The table homography from four markers: a first one from the centroids orders each marker's
+// corners (in place); the final one uses all 16 corners (least squares), so its residual (RMS,
+// px) says how well the markers agree. nullopt when they define none.
+struct MarkerFit {
+  Eigen::Matrix3d H;
+  double residual_px = 0;
+};
+std::optional<MarkerFit> fitMarkers(std::map<Colour, MarkerDetection>& markers) {
+  std::vector<cv::Point2f> img_c, tab_c;
+  for (Colour m : kMarkers) {
+    img_c.emplace_back(static_cast<float>(markers[m].centroid_px.x()), static_cast<float>(markers[m].centroid_px.y()));
+    tab_c.emplace_back(static_cast<float>(markerCentre(m).x()), static_cast<float>(markerCentre(m).y()));
+  }
+  const Eigen::Matrix3d H0 = toEigen(cv::getPerspectiveTransform(img_c, tab_c));
+  std::vector<cv::Point2d> img_pts, tab_pts;
+  for (Colour m : kMarkers) {
+    auto& d = markers[m];
+    const auto expected = markerCorners(m);
+    std::array<Eigen::Vector2d, 4> ordered;
+    for (int k = 0; k < 4; ++k) {
+      int best = 0;
+      for (int j = 1; j < 4; ++j)
+        if ((apply(H0, d.corners_px[j]) - expected[k]).norm() < (apply(H0, d.corners_px[best]) - expected[k]).norm())
+          best = j;
+      ordered[k] = d.corners_px[best];
+      img_pts.emplace_back(ordered[k].x(), ordered[k].y());
+      tab_pts.emplace_back(expected[k].x(), expected[k].y());
+    }
+    d.corners_px = ordered;
+  }
+  const cv::Mat Hcv = cv::findHomography(img_pts, tab_pts, 0);
+  if (Hcv.empty()) return std::nullopt;
+  MarkerFit f;
+  f.H = toEigen(Hcv);
+  const Eigen::Matrix3d Hinv = f.H.inverse();
+  double sq = 0;
+  for (std::size_t i = 0; i < img_pts.size(); ++i)
+    sq += (apply(Hinv, {tab_pts[i].x, tab_pts[i].y}) - Eigen::Vector2d(img_pts[i].x, img_pts[i].y)).squaredNorm();
+  f.residual_px = std::sqrt(sq / static_cast<double>(img_pts.size()));
+  return f;
+}
+
+// The markers by their place in the known layout (issue 19), when the colours alone do not
+// tell them (under a strong cast with the table's white clipped orange and yellow both look
+// yellow; the disk may pass for cyan): of the squares seen (4 to 8, each with the colours the
+// thresholds gave it), the four taken for cyan (15, 15), orange (385, 15), yellow (385, 385) and
+// magenta (15, 385) that go round the square in the table's order (inTableOrder), keep at least
+// three of the colours seen and fit one homography (residual at most kMaxMarkerResidualPx); the
+// most colours kept, then the smallest residual. A mirrored assignment keeps at most two.
+std::optional<std::pair<std::map<Colour, MarkerDetection>, MarkerFit>> placeByLayout(
+    const std::vector<LabelledQuad>& q, const std::vector<MarkerDetection>& d) {
+  const std::size_t n = q.size();
+  if (n < 4 || n > 8 || d.size() != n) return std::nullopt;
+  std::optional<std::pair<std::map<Colour, MarkerDetection>, MarkerFit>> best;
+  int best_agree = 0;
+  std::array<std::size_t, 4> pick{};
+  for (pick[0] = 0; pick[0] < n; ++pick[0])
+    for (pick[1] = 0; pick[1] < n; ++pick[1])
+      for (pick[2] = 0; pick[2] < n; ++pick[2])
+        for (pick[3] = 0; pick[3] < n; ++pick[3]) {
+          const std::set<std::size_t> distinct(pick.begin(), pick.end());
+          if (distinct.size() != 4) continue;
+          int agree = 0;
+          for (std::size_t k = 0; k < 4; ++k) agree += q[pick[k]].is(kMarkers[k]);
+          if (agree < 3 || agree < best_agree) continue;
+          std::array<Eigen::Vector2d, 4> c;
+          for (std::size_t k = 0; k < 4; ++k) c[k] = d[pick[k]].centroid_px;
+          if (!inTableOrder(c)) continue;
+          std::map<Colour, MarkerDetection> m;
+          for (std::size_t k = 0; k < 4; ++k) m[kMarkers[k]] = d[pick[k]];
+          const auto fit = fitMarkers(m);
+          if (!fit || fit->residual_px > kMaxMarkerResidualPx) continue;
+          if (best && agree == best_agree && fit->residual_px >= best->second.residual_px) continue;
+          best_agree = agree;
+          best = std::make_pair(std::move(m), *fit);
+        }
   return best;
 }
 
@@ -460,15 +534,25 @@ LocateResult Locator::locate(const cv::Mat& raw, bool want_top_view) const {
   if (settings_.white_balance) r.white_balance = tableWhiteBalance(raw);
   const cv::Mat bgr = settings_.white_balance ? applyGains(raw, r.white_balance) : raw;
   const cv::Mat lab = labels(bgr);
-  const cv::Mat table = tableMask(bgr);
+  const TableColour table = tableColour(bgr);
   // Markers (found in the camera image, their corners then undistorted).
+  auto detection = [this](const Blob& blob, const std::array<Eigen::Vector2d, 4>& corners) {
+    MarkerDetection d;
+    std::vector<cv::Point2d> pts{{blob.centroid.x(), blob.centroid.y()}};
+    for (const auto& c : corners) pts.emplace_back(c.x(), c.y());
+    pts = undistortPoints(pts);
+    d.centroid_px = {pts[0].x, pts[0].y};
+    for (std::size_t j = 0; j < 4; ++j) d.corners_px[j] = {pts[j + 1].x, pts[j + 1].y};
+    d.area_px = blob.area;
+    return d;
+  };
   std::vector<std::string> missing;
   std::vector<LabelledQuad> squares;  // squares of marker colours the thresholds see (of similar size per colour)
   for (Colour m : kMarkers) {
     const auto found = blobs(lab == static_cast<int>(m) + 1, settings_.min_marker_area_px);
     std::vector<std::pair<Blob, std::array<Eigen::Vector2d, 4>>> quads;
     for (const auto& b : found)
-      if (auto q = quadCorners(b.contour); q && surroundedByTable(b.contour, table)) quads.emplace_back(b, *q);
+      if (auto q = quadCorners(b.contour); q && surroundedByTable(b.contour, bgr, table)) quads.emplace_back(b, *q);
     for (std::size_t k = 0; k < quads.size(); ++k)
       if (k == 0 || quads[k].first.area > 0.5 * quads[0].first.area) squares.push_back({m, quads[k].first, quads[k].second, {}});
     if (quads.empty()) {
@@ -480,14 +564,7 @@ LocateResult Locator::locate(const cv::Mat& raw, bool want_top_view) const {
                         " candidates)");
       continue;
     }
-    MarkerDetection d;
-    std::vector<cv::Point2d> pts{{quads[0].first.centroid.x(), quads[0].first.centroid.y()}};
-    for (const auto& c : quads[0].second) pts.emplace_back(c.x(), c.y());
-    pts = undistortPoints(pts);
-    d.centroid_px = {pts[0].x, pts[0].y};
-    for (int k = 0; k < 4; ++k) d.corners_px[k] = {pts[k + 1].x, pts[k + 1].y};
-    d.area_px = quads[0].first.area;
-    r.markers[m] = d;
+    r.markers[m] = detection(quads[0].first, quads[0].second);
   }
   if (missing.empty()) {
     // four markers, one of each colour: they must go round the square in the table's order (two
@@ -503,34 +580,17 @@ LocateResult Locator::locate(const cv::Mat& raw, bool want_top_view) const {
   if (!missing.empty() && squares.size() <= 4) {
     // the fixed thresholds failed: the markers by their hues relative to each other
     if (const auto rel = markersByRelativeHue(bgr, settings_.min_marker_area_px)) {
-      for (std::size_t k = 0; k < 4; ++k) {
-        MarkerDetection d;
-        std::vector<cv::Point2d> pts{{(*rel)[k].blob.centroid.x(), (*rel)[k].blob.centroid.y()}};
-        for (const auto& c : (*rel)[k].corners) pts.emplace_back(c.x(), c.y());
-        pts = undistortPoints(pts);
-        d.centroid_px = {pts[0].x, pts[0].y};
-        for (int j = 0; j < 4; ++j) d.corners_px[static_cast<std::size_t>(j)] = {pts[static_cast<std::size_t>(j) + 1].x, pts[static_cast<std::size_t>(j) + 1].y};
-        d.area_px = (*rel)[k].blob.area;
-        r.markers[kMarkers[k]] = d;
-      }
+      for (std::size_t k = 0; k < 4; ++k) r.markers[kMarkers[k]] = detection((*rel)[k].blob, (*rel)[k].corners);
       r.markers_by_relative_hue = true;
       missing.clear();
     }
   }
+  std::vector<MarkerDetection> square_detections;
+  for (const auto& sq : squares) square_detections.push_back(detection(sq.blob, sq.corners));
   if (!missing.empty()) {
-    // still not: the four squares by their places in the known layout
-    if (const auto order = markersByLayout(squares)) {
-      for (std::size_t k = 0; k < 4; ++k) {
-        const LabelledQuad& sq = squares[(*order)[k]];
-        MarkerDetection d;
-        std::vector<cv::Point2d> pts{{sq.blob.centroid.x(), sq.blob.centroid.y()}};
-        for (const auto& c : sq.corners) pts.emplace_back(c.x(), c.y());
-        pts = undistortPoints(pts);
-        d.centroid_px = {pts[0].x, pts[0].y};
-        for (std::size_t j = 0; j < 4; ++j) d.corners_px[j] = {pts[j + 1].x, pts[j + 1].y};
-        d.area_px = sq.blob.area;
-        r.markers[kMarkers[k]] = d;
-      }
+    // still not: the squares by their places in the known layout
+    if (auto placed = placeByLayout(squares, square_detections)) {
+      r.markers = std::move(placed->first);
       r.markers_by_layout = true;
       missing.clear();
     }
@@ -539,41 +599,24 @@ LocateResult Locator::locate(const cv::Mat& raw, bool want_top_view) const {
     for (const auto& s : missing) r.error += (r.error.empty() ? "" : "; ") + s;
     return r;
   }
-  // A first homography from the four centroids orders each marker's corners; the final one uses
-  // all 16 corners (least squares), so its residual says how well the markers agree.
-  std::vector<cv::Point2f> img_c, tab_c;
-  for (Colour m : kMarkers) {
-    img_c.emplace_back(static_cast<float>(r.markers[m].centroid_px.x()), static_cast<float>(r.markers[m].centroid_px.y()));
-    tab_c.emplace_back(static_cast<float>(markerCentre(m).x()), static_cast<float>(markerCentre(m).y()));
-  }
-  const Eigen::Matrix3d H0 = toEigen(cv::getPerspectiveTransform(img_c, tab_c));
-  std::vector<cv::Point2d> img_pts, tab_pts;
-  for (Colour m : kMarkers) {
-    auto& d = r.markers[m];
-    const auto expected = markerCorners(m);
-    std::array<Eigen::Vector2d, 4> ordered;
-    for (int k = 0; k < 4; ++k) {
-      int best = 0;
-      for (int j = 1; j < 4; ++j)
-        if ((apply(H0, d.corners_px[j]) - expected[k]).norm() < (apply(H0, d.corners_px[best]) - expected[k]).norm())
-          best = j;
-      ordered[k] = d.corners_px[best];
-      img_pts.emplace_back(ordered[k].x(), ordered[k].y());
-      tab_pts.emplace_back(expected[k].x(), expected[k].y());
+  std::optional<MarkerFit> fit = fitMarkers(r.markers);
+  if (!fit || fit->residual_px > kMaxMarkerResidualPx) {
+    // sixteen corners of four squares fit one homography to a pixel or two; far more means one
+    // "marker" is something else (the disk taken for cyan under a cast): the squares placed by
+    // the known layout instead, or refused, never used
+    auto placed = r.markers_by_layout ? std::nullopt : placeByLayout(squares, square_detections);
+    if (!placed) {
+      r.error = fit ? "the markers do not fit one homography (residual " +
+                          std::to_string(fit->residual_px).substr(0, 5) + " px): a marker mistaken for another object?"
+                    : "the markers do not define a homography";
+      return r;
     }
-    d.corners_px = ordered;
+    r.markers = std::move(placed->first);
+    fit = placed->second;
+    r.markers_by_layout = true;
   }
-  const cv::Mat Hcv = cv::findHomography(img_pts, tab_pts, 0);
-  if (Hcv.empty()) {
-    r.error = "the markers do not define a homography";
-    return r;
-  }
-  r.homography = toEigen(Hcv);
-  const Eigen::Matrix3d Hinv = r.homography.inverse();
-  double sq = 0;
-  for (std::size_t i = 0; i < img_pts.size(); ++i)
-    sq += (apply(Hinv, {tab_pts[i].x, tab_pts[i].y}) - Eigen::Vector2d(img_pts[i].x, img_pts[i].y)).squaredNorm();
-  r.reprojection_error_px = std::sqrt(sq / static_cast<double>(img_pts.size()));
+  r.homography = fit->H;
+  r.reprojection_error_px = fit->residual_px;
   r.ok = true;
   locateItems(bgr, lab, r, want_top_view);
   return r;
