@@ -6,7 +6,6 @@
 #include <array>
 #include <climits>
 #include <optional>
-#include <set>
 #include <numbers>
 #include <Eigen/SVD>
 #include <opencv2/calib3d.hpp>
@@ -41,10 +40,15 @@ struct Blob {
 };
 
 std::vector<Blob> blobs(const cv::Mat& mask, double min_area) {
+  // every outer boundary, also of islands inside another blob's hole: a marker on the table
+  // inside a floor of the marker's colour is its own blob (RETR_EXTERNAL would drop it)
   std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(mask, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
+  std::vector<cv::Vec4i> hierarchy;
+  cv::findContours(mask, contours, hierarchy, cv::RETR_CCOMP, cv::CHAIN_APPROX_NONE);
   std::vector<Blob> out;
-  for (auto& c : contours) {
+  for (std::size_t i = 0; i < contours.size(); ++i) {
+    if (hierarchy[i][3] >= 0) continue;  // a hole's boundary
+    auto& c = contours[i];
     const cv::Moments m = cv::moments(c);  // of the filled contour: holes (a disk on a target) do not bias it
     if (m.m00 < min_area) continue;
     out.push_back({c, m.m00, {m.m10 / m.m00, m.m01 / m.m00}});
@@ -380,7 +384,7 @@ std::optional<MarkerFit> fitMarkers(std::map<Colour, MarkerDetection>& markers) 
 
 // The markers by their place in the known layout (issue 19), when the colours alone do not
 // tell them (under a strong cast with the table's white clipped orange and yellow both look
-// yellow; the disk may pass for cyan): of the squares seen (4 to 8, each with the colours the
+// yellow; the disk may pass for cyan): of the squares seen (4 to 12, each with the colours the
 // thresholds gave it), the four taken for cyan (15, 15), orange (385, 15), yellow (385, 385) and
 // magenta (15, 385) that go round the square in the table's order (inTableOrder), keep at least
 // three of the colours seen and fit one homography (residual at most kMaxMarkerResidualPx); the
@@ -388,7 +392,7 @@ std::optional<MarkerFit> fitMarkers(std::map<Colour, MarkerDetection>& markers) 
 std::optional<std::pair<std::map<Colour, MarkerDetection>, MarkerFit>> placeByLayout(
     const std::vector<LabelledQuad>& q, const std::vector<MarkerDetection>& d) {
   const std::size_t n = q.size();
-  if (n < 4 || n > 8 || d.size() != n) return std::nullopt;
+  if (n < 4 || n > 12 || d.size() != n) return std::nullopt;
   std::optional<std::pair<std::map<Colour, MarkerDetection>, MarkerFit>> best;
   int best_agree = 0;
   std::array<std::size_t, 4> pick{};
@@ -396,8 +400,9 @@ std::optional<std::pair<std::map<Colour, MarkerDetection>, MarkerFit>> placeByLa
     for (pick[1] = 0; pick[1] < n; ++pick[1])
       for (pick[2] = 0; pick[2] < n; ++pick[2])
         for (pick[3] = 0; pick[3] < n; ++pick[3]) {
-          const std::set<std::size_t> distinct(pick.begin(), pick.end());
-          if (distinct.size() != 4) continue;
+          if (pick[0] == pick[1] || pick[0] == pick[2] || pick[0] == pick[3] || pick[1] == pick[2] ||
+              pick[1] == pick[3] || pick[2] == pick[3])
+            continue;
           int agree = 0;
           for (std::size_t k = 0; k < 4; ++k) agree += q[pick[k]].is(kMarkers[k]);
           if (agree < 3 || agree < best_agree) continue;
@@ -456,7 +461,8 @@ Locator::Locator(VisionSettings s) : settings_(std::move(s)) {
 std::array<double, 3> tableWhiteBalance(const cv::Mat& bgr) {
   std::array<double, 3> gains{1.0, 1.0, 1.0};
   if (bgr.empty() || bgr.type() != CV_8UC3) return gains;
-  // bright (top 40 % of the brightest channel) and nearly neutral ((max - min) / max <= 0.3)
+  // bright (top 40 % of the brightest channel) and nearly neutral ((max - min) / max <= 0.36: a
+  // white table under casts of ±20 % in two channels is at 0.33)
   std::vector<int> peak;
   peak.reserve(static_cast<std::size_t>(bgr.total() / 16 + 1));
   for (int y = 0; y < bgr.rows; y += 4)
@@ -476,7 +482,7 @@ std::array<double, 3> tableWhiteBalance(const cv::Mat& bgr) {
       for (int x = 0; x < bgr.cols; x += 4) {
         const auto p = bgr.at<cv::Vec3b>(y, x);
         const int hi = std::max({p[0], p[1], p[2]}), lo = std::min({p[0], p[1], p[2]});
-        if (hi < bright || hi >= clip || (hi - lo) > 0.3 * hi) continue;
+        if (hi < bright || hi >= clip || (hi - lo) > 0.36 * hi) continue;
         for (int c = 0; c < 3; ++c) channel[static_cast<std::size_t>(c)].push_back(p[c]);
       }
     if (channel[0].size() >= peak.size() / 20) break;
@@ -584,6 +590,18 @@ LocateResult Locator::locate(const cv::Mat& raw, bool want_top_view) const {
       r.markers_by_relative_hue = true;
       missing.clear();
     }
+  }
+  // for the layout: also the marker-sized squares the thresholds gave an item's colour (an orange
+  // marker taken for red under a warm cast); the targets and the disk are round, and fit no
+  // homography with three markers
+  if (!missing.empty() || !squares.empty()) {
+    double marker_area = 0;
+    for (const auto& sq : squares) marker_area = std::max(marker_area, sq.blob.area);
+    for (Colour c : {Colour::kRed, Colour::kBlue, Colour::kGreen})
+      for (const auto& b : blobs(lab == static_cast<int>(c) + 1, settings_.min_marker_area_px))
+        if (b.area < 2.0 * marker_area && b.area > 0.3 * marker_area)
+          if (auto q = quadCorners(b.contour); q && surroundedByTable(b.contour, bgr, table)) squares.push_back({c, b, *q, {}});
+    squares = mergeOverlapping(std::move(squares));
   }
   std::vector<MarkerDetection> square_detections;
   for (const auto& sq : squares) square_detections.push_back(detection(sq.blob, sq.corners));
