@@ -18,12 +18,6 @@ namespace {
 const std::string kRoot = "/tmp/sabci_fatigue_" + std::to_string(::getpid());
 const std::string kProtocols = std::string(SABCI_SOURCE_DIR) + "/protocols/";
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 class FatigueStudy : public ::testing::Test {
  protected:

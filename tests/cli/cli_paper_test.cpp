@@ -18,13 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::string lineStarting(const std::string& text, const std::string& start) {
   std::istringstream in(text);
   for (std::string line; std::getline(in, line);)
@@ -34,7 +27,7 @@ std::string lineStarting(const std::string& text, const std::string& start) {
 
 void write(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
 
-int shell(const std::string& cmd) { return WEXITSTATUS(std::system(cmd.c_str())); }
+int shell(const std::string& cmd) { return runShell(cmd).status; }
 
 }  // namespace
 

@@ -15,6 +15,18 @@ struct CliRun {
   std::string err;  // stderr
 };
 
+// A whole file's bytes ("" when it cannot be read).
+inline std::string slurp(const std::filesystem::path& path) {
+  std::string s;
+  if (FILE* f = std::fopen(path.c_str(), "rb")) {
+    std::array<char, 4096> buf;
+    size_t n;
+    while ((n = std::fread(buf.data(), 1, buf.size(), f)) > 0) s.append(buf.data(), n);
+    std::fclose(f);
+  }
+  return s;
+}
+
 // Any shell command (another project's tool, e.g. the BIDS validator), output captured.
 inline CliRun runShell(const std::string& command, const std::string& stdin_text = "") {
   static std::atomic<int> counter{0};  // tests call it from several threads
@@ -31,16 +43,6 @@ inline CliRun runShell(const std::string& command, const std::string& stdin_text
   CliRun r;
   const int raw = std::system(cmd.c_str());
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  auto slurp = [](const std::string& path) {
-    std::string s;
-    if (FILE* f = std::fopen(path.c_str(), "r")) {
-      std::array<char, 4096> buf;
-      size_t n;
-      while ((n = std::fread(buf.data(), 1, buf.size(), f)) > 0) s.append(buf.data(), n);
-      std::fclose(f);
-    }
-    return s;
-  };
   r.out = slurp(base + ".out");
   r.err = slurp(base + ".err");
   std::remove((base + ".out").c_str());

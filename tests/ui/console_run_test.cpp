@@ -30,6 +30,7 @@
 #include "sabci/ui/robot_view.hpp"
 #include "sabci/ui/session_setup_form.hpp"
 #include "screenshots.hpp"
+#include "wait_for.hpp"
 
 using namespace sabci;
 using namespace sabci::ui;
@@ -39,17 +40,6 @@ namespace {
 
 QString defaultRig() { return QString::fromStdString(paths::defaultRig().string()); }
 QString simModel() { return QString::fromStdString((paths::resourcesDir() / "models/sim-default.json").string()); }
-
-// Processes events until `cond` holds (QTRY_* macros report to QTest, not to GoogleTest).
-bool waitFor(const std::function<bool()>& cond, int timeout_ms) {
-  QElapsedTimer t;
-  t.start();
-  while (!cond()) {
-    if (t.elapsed() > timeout_ms) return false;
-    QTest::qWait(10);
-  }
-  return true;
-}
 
 QString simRigWithEeg(const QString& file, const std::string& eeg) {
   test::simRigWithEeg(file.toStdString(), eeg);

@@ -18,22 +18,13 @@
 #include "sabci/ui/robot_view.hpp"
 #include "sabci/ui/session_setup_form.hpp"
 #include "screenshots.hpp"
+#include "wait_for.hpp"
 
 using namespace sabci;
 using namespace sabci::ui;
 using Pane = protocol::ParticipantPane;
 
 namespace {
-
-bool waitFor(const std::function<bool()>& cond, int timeout_ms) {
-  QElapsedTimer t;
-  t.start();
-  while (!cond()) {
-    if (t.elapsed() > timeout_ms) return false;
-    QTest::qWait(10);
-  }
-  return true;
-}
 
 void setUp(ExperimenterWindow& w, const QString& protocol, const QString& root) {
   w.setQuiet(true);

@@ -5,8 +5,10 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "report_study.hpp"
+#include "sabci/decode/classifier.hpp"
 #include "sabci/analysis/svg_plot.hpp"
 
 namespace sabci::analysis {
@@ -35,21 +37,8 @@ std::string num(double v, int precision = 4) {
 
 std::string pct(double fraction) { return std::isfinite(fraction) ? num(100 * fraction, 3) + " %" : "n/a"; }
 
-void meanSd(const std::vector<double>& v, double& mean, double& sd) {
-  mean = 0;
-  for (double x : v) mean += x;
-  mean /= static_cast<double>(v.size());
-  sd = 0;
-  for (double x : v) sd += (x - mean) * (x - mean);
-  sd = v.size() > 1 ? std::sqrt(sd / static_cast<double>(v.size() - 1)) : 0.0;
-}
-
-double mean(const std::vector<double>& v) {
-  if (v.empty()) return NAN;
-  double m = 0, sd = 0;
-  meanSd(v, m, sd);
-  return m;
-}
+// the mean of `v` (NaN when empty), as decode::meanSd computes it
+double mean(const std::vector<double>& v) { return decode::meanSd(v).first; }
 
 void save(const fs::path& p, const std::string& text) {
   std::ofstream o(p);
@@ -157,7 +146,7 @@ void performanceFigures(std::ostream& page, const Study& st, const fs::path& out
               n = sm->train_runs;
             }
           } else if (!v.empty()) {
-            meanSd(v, m, sd);
+            std::tie(m, sd) = decode::meanSd(v);
           }
           if (std::isfinite(m)) {
             summary << s.id << ',' << k << ',' << kname << ',' << num(m, 6) << ',' << num(sd, 6) << ',' << n << '\n';
@@ -376,7 +365,7 @@ void comparison(std::ostream& page, const Study& st, const fs::path& out) {
       for (double x : data->at(c))
         if (std::isfinite(x)) v.push_back(x);
       double m = NAN, sd = NAN;
-      if (!v.empty()) meanSd(v, m, sd);
+      if (!v.empty()) std::tie(m, sd) = decode::meanSd(v);
       s.x.push_back(static_cast<double>(i++));
       s.y.push_back(m);
       s.err.push_back(sd);
