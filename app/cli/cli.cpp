@@ -30,6 +30,12 @@ double Args::number(const std::string& name, double fallback) const {
   return v ? parseNumber(*v, "--" + name) : fallback;
 }
 
+bool zeroPhaseFilter(const Args& a) {
+  const std::string f = a.get("filter", "zero-phase");
+  if (f != "zero-phase" && f != "causal") throw UsageError("--filter: expected zero-phase or causal, not '" + f + "'");
+  return f == "zero-phase";
+}
+
 double parseNumber(const std::string& text, const std::string& what) {
   std::size_t used = 0;
   double v = 0;

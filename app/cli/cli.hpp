@@ -57,6 +57,10 @@ struct Command {
 };
 
 double parseNumber(const std::string& text, const std::string& what);  // throws UsageError
+// train's and evaluate's --filter: zero-phase (default) or causal (decode::PipelineOptions).
+bool zeroPhaseFilter(const Args& a);
+inline const Option kFilterOption{"filter", "zero-phase|causal",
+                                  "band-pass of csp, fbcsp and the covariance pipelines (default zero-phase; paper: causal)"};
 std::vector<double> parseList(const std::string& text, const std::string& what, std::size_t n);
 
 // Command groups, one file each.

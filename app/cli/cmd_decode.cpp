@@ -127,6 +127,7 @@ int runTrain(const Args& a) {
   std::vector<TrainedModel> all;
   for (const auto& p : candidates) {
     PipelineOptions o;
+    o.zero_phase = zeroPhaseFilter(a);
     if (a.has("paper-sub-epochs")) o.sub_epochs.anchor = SubEpochs::Anchor::kEnding;
     if (a.has("paper-procedure")) {
       if (std::find(candidates.begin(), candidates.end(), "paper") == candidates.end())
@@ -207,7 +208,7 @@ Command decodeTrain() {
   c.name = "train";
   c.summary = "train and cross-validate a decoder (paper, csp, fbcsp, riemann, ts-lr, ts-en, acm, mdm)";
   c.usage =
-      "INPUT... --pipeline NAME [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--paper-procedure] [--out model.json] "
+      "INPUT... --pipeline NAME [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--paper-procedure] [--filter zero-phase|causal] [--out model.json] "
       "[--json]";
   c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann | ts-lr | ts-en | acm | mdm (default paper); a,b,...: the best by CV accuracy"},
                {"events", "MAP", "event label -> class"},
@@ -217,6 +218,7 @@ Command decodeTrain() {
                {"seed", "S", "seed of the splits (default 0)", Check::kCount},
                {"paper-sub-epochs", "", "the paper's 64 sub-epochs ending every 62.5 ms in the epoch"},
                {"paper-procedure", "", "paper: Table III's selection (3-5 features, 2/4/6 Hz bands in 7-29 Hz, Laplacian after)"},
+               kFilterOption,
                {"out", "model.json", "write the model trained on all trials"},
                {"json", "", "JSON output"}};
   c.minPositional = 1;

@@ -16,9 +16,10 @@ namespace {
 
 using nlohmann::json;
 
-json figure(double mean, double sd, std::size_t folds) {
+// mean, SD, the number of folds and each fold's score (sessions, repeats, folds in order)
+json figure(double mean, double sd, const std::vector<double>& folds) {
   if (!std::isfinite(mean)) return nullptr;
-  return {{"mean", mean}, {"sd", sd}, {"folds", folds}};
+  return {{"mean", mean}, {"sd", sd}, {"folds", folds.size()}, {"per_fold", folds}};
 }
 
 // Grouped bars (accuracy, ROC-AUC) per pipeline with ±SD whiskers, the chance level dashed.
@@ -81,10 +82,14 @@ int runEvaluate(const Args& a) {
     if (!l) throw UsageError(l.error().message);
     sessions.push_back({input, std::move(l->epochs)});
   }
-  const auto ev = decode::evaluateWithinSession(sessions, pipelines, folds, repeats,
-                                                static_cast<std::uint64_t>(a.number("seed", 0)), [&](int done, int total) {
-                                                  if (!a.json()) std::fprintf(stderr, "\r%d/%d folds", done, total);
-                                                });
+  decode::PipelineOptions options;
+  options.zero_phase = zeroPhaseFilter(a);
+  const auto ev = decode::evaluateWithinSession(
+      sessions, pipelines, folds, repeats, static_cast<std::uint64_t>(a.number("seed", 0)),
+      [&](int done, int total) {
+        if (!a.json()) std::fprintf(stderr, "\r%d/%d folds", done, total);
+      },
+      options);
   if (!a.json()) std::fprintf(stderr, "\n");
   std::size_t classes = 0;
   for (const auto& s : sessions) classes = std::max(classes, s.epochs.classes.size());
@@ -101,12 +106,13 @@ int runEvaluate(const Args& a) {
                      {"n_trials", sessions[i].epochs.size()},
                      {"accuracy", e.sessions[i].mean_accuracy},
                      {"roc_auc", std::isfinite(e.sessions[i].mean_auc) ? json(e.sessions[i].mean_auc) : json(nullptr)}});
-      per[e.pipeline] = {{"accuracy", figure(e.mean_accuracy, e.sd_accuracy, e.accuracy.size())},
-                         {"roc_auc", figure(e.mean_auc, e.sd_auc, e.auc.size())},
+      per[e.pipeline] = {{"accuracy", figure(e.mean_accuracy, e.sd_accuracy, e.accuracy)},
+                         {"roc_auc", figure(e.mean_auc, e.sd_auc, e.auc)},
                          {"sessions", s}};
     }
     out["pipelines"] = per;
-    out["evaluation"] = {{"kind", "within-session"}, {"folds", folds}, {"repeats", repeats}, {"window_s", w}};
+    out["evaluation"] = {{"kind", "within-session"}, {"folds", folds},     {"repeats", repeats},
+                         {"window_s", w},            {"filter", a.get("filter", "zero-phase")}};
     std::cout << out.dump(2) << "\n";
     return kOk;
   }
@@ -127,13 +133,14 @@ Command decodeEvaluate() {
   Command c;
   c.name = "evaluate";
   c.summary = "compare pipelines as MOABB does: within-session k-fold CV, accuracy and ROC-AUC";
-  c.usage = "INPUT... --events MAP --pipelines a,b,... [--window T0,T1] [--cv 5 --repeats 1 --seed 0] [--json] [--png OUT.png]";
+  c.usage = "INPUT... --events MAP --pipelines a,b,... [--window T0,T1] [--cv 5 --repeats 1 --seed 0] [--filter zero-phase|causal] [--json] [--png OUT.png]";
   c.options = {{"events", "MAP", "event label -> class"},
                {"pipelines", "a,b,...", "the pipelines to compare"},
                {"window", "T0,T1", "seconds after the cue (default 0.5,3.5)"},
                {"cv", "K", "folds per session (default 5, MOABB's)", Check::kCount},
                {"repeats", "N", "repeats of the k-fold split (default 1)", Check::kCount},
-               {"seed", "S", "seed of the splits (default 0)", Check::kCount},
+               {"seed", "S", "seed of the splits (default 0: scikit-learn's random_state 0, 1, ... per repeat)", Check::kCount},
+               kFilterOption,
                {"json", "", "JSON output"},
                {"png", "OUT.png", "a bar plot of the scores"}};
   c.minPositional = 1;

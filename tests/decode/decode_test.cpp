@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <optional>
 #include <random>
 
 #include "sabci/decode/classifier.hpp"
@@ -102,14 +103,44 @@ TEST(Decode, AccuracyFollowsTheSimulatedParticipantsSkill) {
   }
 }
 
-TEST(Decode, StratifiedFoldsKeepProportionsAndAreSeeded) {
+// The folds scikit-learn 1.2's StratifiedKFold(k, shuffle=random_state is not None,
+// random_state) gives (test fold of each trial), printed by tests/reference/sklearn_folds.py.
+TEST(Decode, StratifiedFoldsAreScikitLearns) {
+  struct Case {
+    std::vector<int> y;
+    int k;
+    std::optional<std::uint32_t> seed;
+    std::vector<int> fold;
+  };
+  const std::vector<Case> cases = {
+      {{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1}, 5, 0,
+       {0, 1, 2, 2, 4, 1, 0, 4, 3, 2, 4, 3, 0, 0, 1, 3, 1, 1, 1, 4, 0, 3, 3, 2, 4, 3, 4, 2, 2, 0}},
+      {{0, 1, 2, 0, 1, 2, 0, 1, 2, 0, 1, 2, 0, 1, 2, 0, 1, 2, 0, 1, 2, 0, 1, 2, 0, 1, 2, 0, 1, 2}, 5, 7,
+       {4, 0, 1, 2, 1, 2, 0, 1, 0, 1, 2, 4, 0, 4, 3, 4, 0, 4, 3, 2, 3, 1, 3, 0, 3, 3, 2, 2, 4, 1}},
+      {{1, 0, 0, 1, 2, 2, 1, 0, 1, 1, 2, 0, 0, 1, 2, 1, 0, 2, 2, 1, 0, 0, 0}, 4, 3,
+       {2, 3, 0, 3, 1, 1, 2, 1, 3, 1, 2, 0, 2, 0, 2, 0, 0, 0, 3, 1, 1, 3, 2}},
+      {{3, 3, 1, 1, 1, 3, 1, 3, 3, 1, 1, 3, 1, 3}, 3, std::nullopt, {0, 0, 0, 0, 1, 0, 1, 1, 1, 1, 2, 2, 2, 2}},
+      {{0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1,
+        0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1, 0, 1},
+       5, 123456789u,
+       {4, 1, 0, 0, 2, 0, 1, 4, 2, 2, 2, 4, 0, 3, 1, 1, 2, 0, 3, 3,
+        0, 0, 4, 2, 4, 3, 3, 1, 0, 4, 3, 1, 1, 3, 1, 2, 3, 4, 4, 2}},
+  };
+  for (const auto& c : cases) {
+    const auto folds = stratifiedFolds(c.y, c.k, c.seed);
+    ASSERT_EQ(folds.size(), static_cast<std::size_t>(c.k));
+    std::vector<int> got(c.y.size(), -1);
+    for (std::size_t f = 0; f < folds.size(); ++f) {
+      EXPECT_TRUE(std::is_sorted(folds[f].begin(), folds[f].end()));
+      for (auto i : folds[f]) got[i] = static_cast<int>(f);
+    }
+    EXPECT_EQ(got, c.fold) << "k " << c.k << " seed " << (c.seed ? static_cast<long>(*c.seed) : -1L);
+  }
+  // another seed, other folds; the proportions kept
   std::vector<int> labels;
   for (int i = 0; i < 30; ++i) labels.push_back(i % 3);
-  std::mt19937_64 r1(5), r2(5), r3(6);
-  const auto f1 = stratifiedFolds(labels, 5, r1), f2 = stratifiedFolds(labels, 5, r2), f3 = stratifiedFolds(labels, 5, r3);
-  EXPECT_EQ(f1, f2);
-  EXPECT_NE(f1, f3);
-  for (const auto& f : f1) {
+  EXPECT_NE(stratifiedFolds(labels, 5, 5u), stratifiedFolds(labels, 5, 6u));
+  for (const auto& f : stratifiedFolds(labels, 5, 5u)) {
     int count[3] = {0, 0, 0};
     for (auto i : f) ++count[labels[i]];
     EXPECT_EQ(count[0], 2);

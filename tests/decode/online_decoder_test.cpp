@@ -102,7 +102,8 @@ TEST(OnlineDecoder, EveryModelFieldIsCheckedAndNamed) {
   EXPECT_EQ(error("/margin_s", -1), "model: margin_s: must be a finite number in [0.000000, 30.000000]");
   EXPECT_EQ(error("/channels", {"C3", "C3", "Cz"}), "model: channels: 'C3' twice");
   EXPECT_EQ(error("/pipeline", "deep"), "model: pipeline: 'deep' is not one of paper, csp, fbcsp, riemann, ts-lr, ts-en, acm, mdm");
-  EXPECT_EQ(error("/model_version", 3), "model: model_version: must be in [1, 2]");
+  EXPECT_EQ(error("/model_version", 4), "model: model_version: must be in [1, 3]");
+  EXPECT_EQ(error("/model_version", 3), "model: margin_after_s: missing");  // version 3 has it
   EXPECT_EQ(error("/pairs/0/sub_epochs/anchor", "middle"), "model: pairs[0].sub_epochs.anchor: expected inside or ending");
   // a model written is a model read, with the same fields
   const auto m = modelFromJson(good);

@@ -27,7 +27,7 @@ struct Case {
 std::vector<std::int64_t> cueSamples(const eeg::Recording& r, const EpochSet& e, const EventMap& map) {
   std::vector<std::int64_t> out;
   const auto before = std::llround((e.margin_s - e.window_start_s) * e.fs);
-  const auto length = std::llround((e.margin_s + e.window_end_s - e.window_start_s) * e.fs);
+  const auto length = std::llround((e.margin_s + e.window_end_s - e.window_start_s + e.margin_after_s) * e.fs);
   for (const auto& ev : r.events) {
     const auto it = map.find(ev.label);
     if (it == map.end() || std::find(e.classes.begin(), e.classes.end(), it->second) == e.classes.end()) continue;
@@ -45,7 +45,7 @@ void streamAndCompare(const Case& c, const std::string& pipeline, std::size_t ch
   SCOPED_TRACE(std::string(c.file) + " " + pipeline + " chunk " + std::to_string(chunk));
   auto rec = eeg::loadRecording(std::string(SABCI_SHARED_EEG) + "/" + c.file);
   ASSERT_TRUE(rec.ok()) << rec.error().message;
-  auto e = makeEpochs({*rec}, c.map, 0.5, 3.5, 2.0);
+  auto e = makeEpochs({*rec}, c.map, 0.5, 3.5);  // 2 s before the window, 0.5 s after
   ASSERT_TRUE(e.ok()) << e.error().message;
   PairwiseClassifier offline(pipeline, o);
   std::vector<std::size_t> all(e->size());
@@ -115,4 +115,48 @@ TEST(OnlineIsOffline, EveryPipelineRunsLive) {
   o.acm_order = 4;
   o.acm_lag = 3;
   streamAndCompare(kGraz, "acm", 29, o);
+  // filtered causally (the model then reads nothing after the window; its epoch is shorter)
+  PipelineOptions causal;
+  causal.zero_phase = false;
+  for (const char* p : {"ts-lr", "csp"}) streamAndCompare(kGraz, p, 97, causal);
+}
+
+// A zero-phase model's epoch reaches past the window by its margin after, a causal model's not:
+// the decision waits for exactly what the pipeline reads.
+TEST(OnlineIsOffline, TheDecisionWaitsForTheMarginAfterOnlyWhenItIsRead) {
+  auto rec = eeg::loadRecording(std::string(SABCI_SHARED_EEG) + "/" + kGraz.file);
+  ASSERT_TRUE(rec.ok());
+  auto e = makeEpochs({*rec}, kGraz.map, 0.5, 3.5);
+  ASSERT_TRUE(e.ok());
+  std::vector<std::size_t> all(e->size());
+  std::iota(all.begin(), all.end(), std::size_t{0});
+  for (const bool zero_phase : {true, false}) {
+    PipelineOptions o;
+    o.zero_phase = zero_phase;
+    PairwiseClassifier clf("ts-lr", o);
+    clf.fit(*e, all);
+    const nlohmann::json j = clf.toJson(*e);
+    EXPECT_EQ(j.at("margin_after_s").get<double>(), zero_phase ? 0.5 : 0.0);
+    EXPECT_EQ(j.at("pairs")[0].at("filter"), zero_phase ? "zero-phase" : "causal");
+    nlohmann::json bad = j;
+    bad["pairs"][0]["filter"] = "acausal";
+    EXPECT_EQ(modelFromJson(bad).error().message, "model: pairs[0].filter: expected causal or zero-phase");
+    bad["pairs"][0]["filter"] = "zero-phase";
+    bad["window_s"] = {0.5, 0.55};
+    bad["margin_s"] = 0.0;
+    bad["margin_after_s"] = 0.0;
+    EXPECT_EQ(modelFromJson(bad).error().message, "model: pairs[0].filter: the epoch is too short for zero-phase filtering");
+    auto model = modelFromJson(j);
+    ASSERT_TRUE(model.ok()) << model.error().message;
+    auto dec = OnlineDecoder::fromModel(*model, rec->info.labels, rec->info.sampling_rate_hz);
+    ASSERT_TRUE(dec.ok());
+    const std::int64_t cue = 5000, end = cue + std::llround((zero_phase ? 4.0 : 3.5) * e->fs);
+    const std::size_t nc = rec->info.channelCount();
+    dec->process(&rec->data[0], static_cast<std::size_t>(cue));
+    dec->beginEpoch(cue, 0);
+    dec->process(&rec->data[static_cast<std::size_t>(cue) * nc], static_cast<std::size_t>(end - cue - 1));
+    EXPECT_FALSE(dec->decisionReady()) << "one sample before the epoch's end";
+    dec->process(&rec->data[static_cast<std::size_t>(end - 1) * nc], 1);
+    EXPECT_TRUE(dec->decisionReady());
+  }
 }

@@ -106,3 +106,25 @@ TEST(SosFilter, StreamingEqualsOneShotAcrossChunksAndChannels) {
     for (std::size_t s = 0; s < len; s += 97) EXPECT_DOUBLE_EQ(y[s], whole[s * ch + c]);
   }
 }
+
+// The zero-phase filter of many channels at once (what the decoding pipelines run on an epoch) is
+// each channel's scipy-checked filtfilt, and refuses a signal shorter than its padding.
+TEST(FiltFilt, ManyChannelsAtOnceAreEachChannelAlone) {
+  const Sos sos = butterworth(4, FilterType::kBandPass, 160.0, 8.0, 30.0);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 10.0);
+  const std::size_t samples = 800, channels = 5;
+  std::vector<double> data(samples * channels);
+  for (double& v : data) v = n(rng);
+  std::vector<double> together = data;
+  filtfilt(sos, together.data(), samples, channels);
+  for (std::size_t c = 0; c < channels; ++c) {
+    std::vector<double> one(samples);
+    for (std::size_t s = 0; s < samples; ++s) one[s] = data[s * channels + c];
+    const std::vector<double> alone = filtfilt(sos, one);
+    for (std::size_t s = 0; s < samples; ++s) ASSERT_EQ(together[s * channels + c], alone[s]) << c << " " << s;
+  }
+  EXPECT_EQ(filtfiltPadding(sos), 27u);  // scipy: 3 (2 x 4 sections + 1)
+  std::vector<double> short_signal(27 * channels, 1.0);
+  EXPECT_THROW(filtfilt(sos, short_signal.data(), 27, channels), std::invalid_argument);
+}

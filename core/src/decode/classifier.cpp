@@ -62,6 +62,8 @@ int PairwiseClassifier::predict(const EpochSet& e, std::size_t t) const {
 
 nlohmann::json PairwiseClassifier::toJson(const EpochSet& e) const {
   nlohmann::json pairs = nlohmann::json::array();
+  bool after = false;  // does a pipeline read the signal after the window?
+  for (const auto& p : pipelines_) after = after || p->readsAfterWindow();
   for (std::size_t i = 0; i < pairs_.size(); ++i) {
     nlohmann::json p = pipelines_[i]->toJson(e);
     p["classes"] = {e.classes[static_cast<std::size_t>(pairs_[i].first)],
@@ -75,6 +77,7 @@ nlohmann::json PairwiseClassifier::toJson(const EpochSet& e) const {
           {"sampling_rate_hz", e.fs},
           {"window_s", {e.window_start_s, e.window_end_s}},
           {"margin_s", e.margin_s},
+          {"margin_after_s", after ? e.margin_after_s : 0.0},
           {"pairs", pairs},
           {"vote",
            e.classes.size() == 3 ? "two of three pairwise classifiers agree, else NONE" : "the single pair decides"}};
@@ -108,17 +111,50 @@ std::pair<double, double> meanSd(const std::vector<double>& x) {
   return {mean, n > 1 ? std::sqrt(ss / (n - 1)) : 0.0};
 }
 
-std::vector<std::vector<std::size_t>> stratifiedFolds(const std::vector<int>& labels, int k, std::mt19937_64& rng) {
-  std::vector<std::vector<std::size_t>> folds(static_cast<std::size_t>(k));
-  const int classes = labels.empty() ? 0 : *std::max_element(labels.begin(), labels.end()) + 1;
-  int next = 0;
-  for (int c = 0; c < classes; ++c) {
-    std::vector<std::size_t> idx;
-    for (std::size_t i = 0; i < labels.size(); ++i)
-      if (labels[i] == c) idx.push_back(i);
-    std::shuffle(idx.begin(), idx.end(), rng);
-    for (auto i : idx) folds[static_cast<std::size_t>(next++ % k)].push_back(i);
+namespace {
+// numpy's legacy RandomState: MT19937 seeded by init_genrand(seed) (std::mt19937), and
+// shuffle() as Fisher-Yates from the last element with random_interval(i): the next 32-bit
+// output masked to i's bit width, drawn again while above i.
+void numpyShuffle(std::vector<int>& x, std::mt19937& mt) {
+  for (std::size_t i = x.size(); i-- > 1;) {
+    std::uint32_t mask = static_cast<std::uint32_t>(i);
+    for (int s = 1; s < 32; s *= 2) mask |= mask >> s;
+    std::uint32_t j = 0;
+    while ((j = static_cast<std::uint32_t>(mt()) & mask) > i) {
+    }
+    std::swap(x[i], x[j]);
   }
+}
+}  // namespace
+
+std::vector<std::vector<std::size_t>> stratifiedFolds(const std::vector<int>& labels, int k,
+                                                      std::optional<std::uint32_t> random_state) {
+  std::vector<std::vector<std::size_t>> folds(static_cast<std::size_t>(std::max(k, 0)));
+  if (k <= 0) return folds;
+  // classes numbered by first appearance (scikit-learn's y_encoded)
+  std::vector<int> order, encoded;
+  for (const int l : labels) {
+    auto it = std::find(order.begin(), order.end(), l);
+    if (it == order.end()) it = order.insert(order.end(), l);
+    encoded.push_back(static_cast<int>(it - order.begin()));
+  }
+  const std::size_t n_classes = order.size();
+  // allocation[f][c]: class c's trials in test fold f, round robin over the sorted labels
+  std::vector<int> sorted = encoded;
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<std::vector<int>> allocation(folds.size(), std::vector<int>(n_classes, 0));
+  for (std::size_t i = 0; i < sorted.size(); ++i) ++allocation[i % folds.size()][static_cast<std::size_t>(sorted[i])];
+  std::vector<int> test_fold(labels.size(), 0);
+  std::mt19937 mt(random_state.value_or(0));
+  for (std::size_t c = 0; c < n_classes; ++c) {
+    std::vector<int> for_class;
+    for (std::size_t f = 0; f < folds.size(); ++f) for_class.insert(for_class.end(), allocation[f][c], static_cast<int>(f));
+    if (random_state) numpyShuffle(for_class, mt);
+    std::size_t next = 0;
+    for (std::size_t i = 0; i < labels.size(); ++i)
+      if (encoded[i] == static_cast<int>(c)) test_fold[i] = for_class[next++];
+  }
+  for (std::size_t i = 0; i < labels.size(); ++i) folds[static_cast<std::size_t>(test_fold[i])].push_back(i);
   return folds;
 }
 
@@ -129,15 +165,18 @@ CvResult crossValidate(const EpochSet& e, const std::string& pipeline, int folds
   r.repeats = repeats;
   r.seed = seed;
   r.confusion.assign(e.classes.size(), std::vector<int>(e.classes.size() + 1, 0));
-  std::mt19937_64 rng(seed);
+  PipelineOptions folds_options = o;  // the folds share each trial's covariances
+  folds_options.cache = std::make_shared<TrialCache>(e);
   for (int rep = 0; rep < repeats; ++rep) {
-    const auto f = stratifiedFolds(e.label, folds, rng);
+    // repeat r: scikit-learn's StratifiedKFold(folds, shuffle=True, random_state=seed + r)
+    const auto f = stratifiedFolds(e.label, folds, static_cast<std::uint32_t>(seed + static_cast<std::uint64_t>(rep)));
     for (int k = 0; k < folds; ++k) {
-      std::vector<std::size_t> train;
-      for (int j = 0; j < folds; ++j)
-        if (j != k)
-          train.insert(train.end(), f[static_cast<std::size_t>(j)].begin(), f[static_cast<std::size_t>(j)].end());
-      PairwiseClassifier clf(pipeline, o);
+      std::vector<std::size_t> train;  // ascending, as scikit-learn's train indices
+      for (std::size_t i = 0; i < e.size(); ++i)
+        if (std::find(f[static_cast<std::size_t>(k)].begin(), f[static_cast<std::size_t>(k)].end(), i) ==
+            f[static_cast<std::size_t>(k)].end())
+          train.push_back(i);
+      PairwiseClassifier clf(pipeline, folds_options);
       clf.fit(e, train);
       int correct = 0;
       std::vector<double> scores;

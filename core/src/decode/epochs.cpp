@@ -29,15 +29,17 @@ std::vector<int> EpochSet::countPerClass() const {
 }
 
 Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recs, const EventMap& map, double t0, double t1,
-                            double margin, const std::vector<std::string>& only) {
+                            double margin, const std::vector<std::string>& only, double margin_after) {
   if (recs.empty()) return makeError(ErrorCode::kBadInput, "no recordings");
   if (!(t1 > t0)) return makeError(ErrorCode::kBadInput, "window: the end must come after the start");
+  if (!(margin >= 0 && margin_after >= 0)) return makeError(ErrorCode::kBadInput, "window: negative margin");
   EpochSet e;
   e.channels = recs[0].info.labels;
   e.fs = recs[0].info.sampling_rate_hz;
   e.window_start_s = t0;
   e.window_end_s = t1;
   e.margin_s = margin;
+  e.margin_after_s = margin_after;
   std::set<std::string> names;
   for (const auto& [label, cls] : map)
     if (only.empty() || std::find(only.begin(), only.end(), cls) != only.end()) names.insert(cls);
@@ -45,7 +47,7 @@ Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recs, const Event
     if (names.erase(c)) e.classes.push_back(c);
   e.classes.insert(e.classes.end(), names.begin(), names.end());
   const auto before = static_cast<std::int64_t>(std::llround((margin - t0) * e.fs));
-  const auto length = static_cast<std::int64_t>(std::llround((margin + t1 - t0) * e.fs));
+  const auto length = static_cast<std::int64_t>(std::llround((margin + t1 - t0 + margin_after) * e.fs));
   for (const auto& r : recs) {
     if (r.info.labels != e.channels || r.info.sampling_rate_hz != e.fs)
       return makeError(ErrorCode::kBadInput,
@@ -87,7 +89,7 @@ Result<LoadedEpochs> loadEpochs(const std::vector<std::string>& inputs, const st
   }
   auto map = parseEventMap(event_map);
   if (!map) return makeError(map.error().code, "events: " + map.error().message);
-  auto e = makeEpochs(recs, *map, t0_s, t1_s, 2.0, only_classes);
+  auto e = makeEpochs(recs, *map, t0_s, t1_s, kMarginBefore_s, only_classes);
   if (!e) return e.error();
   out.epochs = std::move(e.value());
   return out;

@@ -4,7 +4,8 @@ namespace sabci::decode {
 
 std::vector<PipelineEvaluation> evaluateWithinSession(const std::vector<EvaluationSession>& sessions,
                                                       const std::vector<std::string>& pipelines, int folds, int repeats,
-                                                      std::uint64_t seed, const std::function<void(int, int)>& progress) {
+                                                      std::uint64_t seed, const std::function<void(int, int)>& progress,
+                                                      const PipelineOptions& options) {
   std::vector<PipelineEvaluation> out;
   const int total = static_cast<int>(pipelines.size() * sessions.size()) * folds * repeats;
   int done = 0;
@@ -13,7 +14,7 @@ std::vector<PipelineEvaluation> evaluateWithinSession(const std::vector<Evaluati
     ev.pipeline = p;
     for (const auto& s : sessions) {
       const int before = done;
-      CvResult r = crossValidate(s.epochs, p, folds, repeats, seed, {}, [&](int d, int) {
+      CvResult r = crossValidate(s.epochs, p, folds, repeats, seed, options, [&](int d, int) {
         done = before + d;
         if (progress) progress(done, total);
       });

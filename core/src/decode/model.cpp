@@ -40,6 +40,7 @@ Result<Model> modelFromJson(const nlohmann::json& j) {
       fail("window_s", "expected [start, end] s with start < end, at most " + std::to_string(kMaxEpoch_s) + " s apart");
     if (l.windowSamples() < 1) fail("window_s", "shorter than one sample");
     l.margin_s = m.version >= 2 ? finite(at(j, "margin_s", ""), "margin_s", 0, 30) : 2.0;
+    l.margin_after_s = m.version >= 3 ? finite(at(j, "margin_after_s", ""), "margin_after_s", 0, 30) : 0.0;
 
     const std::size_t n = l.classes.size(), want = n * (n - 1) / 2;
     const auto& pairs = array(at(j, "pairs", ""), "pairs", want, want);

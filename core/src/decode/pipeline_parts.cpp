@@ -6,6 +6,19 @@
 
 #include "model_fields.hpp"
 
+namespace sabci::decode {
+
+Eigen::MatrixXd TrialCache::get(const EpochSet& e, std::size_t trial, const std::string& key,
+                                const std::function<Eigen::MatrixXd()>& compute) {
+  if (&e != epochs_) return compute();
+  const auto k = std::make_pair(trial, key);
+  auto it = values_.find(k);
+  if (it == values_.end()) it = values_.emplace(k, compute()).first;
+  return it->second;
+}
+
+}  // namespace sabci::decode
+
 namespace sabci::decode::parts {
 
 std::vector<int> pairLabels(const EpochSet& e, const std::vector<std::size_t>& t, int b) {
@@ -14,24 +27,52 @@ std::vector<int> pairLabels(const EpochSet& e, const std::vector<std::size_t>& t
   return y;
 }
 
-// Causal band-pass of a whole trial (margin included), then the window only.
-MatrixXd bandWindow(const EpochSet& e, std::size_t trial, const dsp::Sos& sos) {
-  return bandWindow(e.data[trial], e.windowOffset(), e.windowSamples(), sos);
+MatrixXd bandWindow(const EpochSet& e, std::size_t trial, const dsp::Sos& sos, Phase phase) {
+  return bandWindow(e.data[trial], e.windowOffset(), e.windowSamples(), sos, phase);
 }
 
-MatrixXd bandWindow(const MatrixXd& x, std::size_t off, std::size_t len, const dsp::Sos& sos) {
-  std::vector<double> buf(static_cast<std::size_t>(x.size()));
+MatrixXd bandWindow(const MatrixXd& x, std::size_t off, std::size_t len, const dsp::Sos& sos, Phase phase) {
   const auto nc = static_cast<std::size_t>(x.rows()), ns = static_cast<std::size_t>(x.cols());
+  MatrixXd w(static_cast<Eigen::Index>(nc), static_cast<Eigen::Index>(len));
+  std::vector<double> buf(static_cast<std::size_t>(x.size()));  // sample-major: channels side by side
   for (std::size_t s = 0; s < ns; ++s)
     for (std::size_t c = 0; c < nc; ++c)
       buf[s * nc + c] = x(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(s));
-  dsp::SosFilter f(sos, nc);
-  f.process(buf.data(), ns);
-  MatrixXd w(static_cast<Eigen::Index>(nc), static_cast<Eigen::Index>(len));
+  if (phase == Phase::kZeroPhase) {
+    dsp::filtfilt(sos, buf.data(), ns, nc);
+  } else {
+    dsp::SosFilter f(sos, nc);
+    f.process(buf.data(), ns);
+  }
   for (std::size_t s = 0; s < len; ++s)
     for (std::size_t c = 0; c < nc; ++c)
       w(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(s)) = buf[(off + s) * nc + c];
   return w;
+}
+
+MatrixXd cached(const std::shared_ptr<TrialCache>& cache, const EpochSet& e, std::size_t trial, const std::string& key,
+                const std::function<MatrixXd()>& compute) {
+  return cache ? cache->get(e, trial, key, compute) : compute();
+}
+
+std::string bandKey(const char* what, std::pair<double, double> band, Phase phase) {
+  return std::string(what) + " " + std::to_string(band.first) + "-" + std::to_string(band.second) +
+         (phase == Phase::kZeroPhase ? " zero-phase" : " causal");
+}
+
+nlohmann::json phaseJson(Phase p) { return p == Phase::kZeroPhase ? "zero-phase" : "causal"; }
+
+Phase phaseFromJson(const nlohmann::json& pair, const std::string& field, const EpochSet& layout, const dsp::Sos& sos) {
+  if (!pair.contains("filter")) return Phase::kCausal;
+  const std::string f = fields::join(field, "filter");
+  const std::string v = fields::text(pair.at("filter"), f);
+  if (v == "causal") return Phase::kCausal;
+  if (v != "zero-phase") fields::fail(f, "expected causal or zero-phase");
+  const auto samples = static_cast<std::size_t>(
+      std::llround((layout.margin_s + layout.window_end_s - layout.window_start_s + layout.margin_after_s) * layout.fs));
+  if (samples <= dsp::filtfiltPadding(sos))
+    fields::fail(f, "the epoch is too short for zero-phase filtering");
+  return Phase::kZeroPhase;
 }
 
 MatrixXd covariance(const MatrixXd& x) {

@@ -20,10 +20,20 @@ using Eigen::VectorXd;
 std::vector<int> pairLabels(const EpochSet& e, const std::vector<std::size_t>& t, int b);
 // The trials of `train` whose class is a or b.
 std::vector<std::size_t> pairTrials(const EpochSet& e, const std::vector<std::size_t>& train, int a, int b);
-// Causal band-pass of a whole trial (margin included), then the window only.
-MatrixXd bandWindow(const EpochSet& e, std::size_t trial, const dsp::Sos& sos);
-// The same for any signals (rows) of a trial's samples: samples [off, off + len) after filtering from 0.
-MatrixXd bandWindow(const MatrixXd& x, std::size_t off, std::size_t len, const dsp::Sos& sos);
+// How a pipeline band-passes an epoch. kCausal: forward from the epoch's first sample (the
+// margin before the window lets the filter settle). kZeroPhase: forward and backward over the
+// whole epoch, margins before and after the window included, with odd padding at both ends
+// (scipy.signal.sosfiltfilt; what MNE's IIR filter does to a whole recording): no phase shift,
+// and the window's end sees the signal after it. Both run online, on the epoch the decoder cuts.
+enum class Phase { kCausal, kZeroPhase };
+// The band-pass of a whole trial (margins included), then the window only.
+MatrixXd bandWindow(const EpochSet& e, std::size_t trial, const dsp::Sos& sos, Phase phase);
+// The same for any signals (rows) of a trial's samples: samples [off, off + len) after filtering.
+MatrixXd bandWindow(const MatrixXd& x, std::size_t off, std::size_t len, const dsp::Sos& sos, Phase phase);
+// The model file's "filter" of a pair ("causal" | "zero-phase"; absent: causal, as models before
+// issue 18 were), checked against the layout: a zero-phase epoch must be longer than the padding.
+nlohmann::json phaseJson(Phase p);
+Phase phaseFromJson(const nlohmann::json& pair, const std::string& field, const EpochSet& layout, const dsp::Sos& sos);
 MatrixXd covariance(const MatrixXd& x);  // sample covariance of channels x samples, 1/n
 // Oracle approximating shrinkage (Chen et al. 2010) as scikit-learn's oas(): the sample
 // covariance shrunk towards mu I by min(1, (alpha + mu²) / ((n + 1)(alpha - mu²/p))), alpha the
@@ -51,10 +61,17 @@ Lda ldaFromJson(const nlohmann::json& pair, const std::string& field, std::size_
 std::pair<double, double> bandFromJson(const nlohmann::json& j, const std::string& field, double fs);
 dsp::Sos bandPass(double fs, double lo, double hi);
 
-// The Riemannian pipelines (riemann_pipelines.cpp).
-std::unique_ptr<PairPipeline> makeRiemannPipeline();  // log-Euclidean reference + shrinkage LDA
+// A trial's matrix from `cache` when there is one (crossValidate's folds), else computed. The key
+// names what it depends on besides the trial.
+MatrixXd cached(const std::shared_ptr<TrialCache>& cache, const EpochSet& e, std::size_t trial, const std::string& key,
+                const std::function<MatrixXd()>& compute);
+std::string bandKey(const char* what, std::pair<double, double> band, Phase phase);
+
+// The Riemannian pipelines (riemann_pipelines.cpp); `cache` as in PipelineOptions.
+std::unique_ptr<PairPipeline> makeRiemannPipeline(Phase phase, std::shared_ptr<TrialCache> cache);  // log-Euclidean reference + shrinkage LDA
 // ts-lr, ts-en, acm (order, lag 0: chosen by nested CV)
-std::unique_ptr<PairPipeline> makeTangentSpacePipeline(bool elastic_net, bool augmented = false, int order = 0, int lag = 0);
-std::unique_ptr<PairPipeline> makeMdmPipeline();
+std::unique_ptr<PairPipeline> makeTangentSpacePipeline(Phase phase, std::shared_ptr<TrialCache> cache, bool elastic_net,
+                                                       bool augmented = false, int order = 0, int lag = 0);
+std::unique_ptr<PairPipeline> makeMdmPipeline(Phase phase, std::shared_ptr<TrialCache> cache);
 
 }  // namespace sabci::decode::parts

@@ -190,7 +190,8 @@ class PaperPipeline final : public PairPipeline {
 // ---- CSP (and the filter bank) ----------------------------------------------------------
 class CspPipeline final : public PairPipeline {
  public:
-  CspPipeline(std::vector<std::pair<double, double>> bands, int pairs) : bands_(std::move(bands)), pairs_(pairs) {}
+  CspPipeline(std::vector<std::pair<double, double>> bands, int pairs, Phase phase, std::shared_ptr<TrialCache> cache)
+      : bands_(std::move(bands)), pairs_(pairs), phase_(phase), cache_(std::move(cache)) {}
 
   void fit(const EpochSet& e, const std::vector<std::size_t>& train, int a, int b) override {
     filters_.clear();
@@ -199,16 +200,16 @@ class CspPipeline final : public PairPipeline {
     for (auto t : train)
       if (e.label[t] == a || e.label[t] == b) use.push_back(t);
     const std::vector<int> y = pairLabels(e, use, b);
-    std::vector<std::vector<MatrixXd>> windows(bands_.size());
     for (std::size_t k = 0; k < bands_.size(); ++k) {
       sos_.push_back(bandPass(e.fs, bands_[k].first, bands_[k].second));
       const auto nc = static_cast<Eigen::Index>(e.channels.size());
       MatrixXd c[2] = {MatrixXd::Zero(nc, nc), MatrixXd::Zero(nc, nc)};
       int n[2] = {0, 0};
       for (std::size_t i = 0; i < use.size(); ++i) {
-        windows[k].push_back(bandWindow(e, use[i], sos_[k]));
-        MatrixXd cov = covariance(windows[k].back());
-        c[y[i]] += cov / cov.trace();
+        c[y[i]] += cached(cache_, e, use[i], bandKey("normalised covariance", bands_[k], phase_), [&] {
+          const MatrixXd cov = covariance(bandWindow(e, use[i], sos_[k], phase_));
+          return MatrixXd(cov / cov.trace());
+        });
         ++n[y[i]];
       }
       c[0] /= n[0];
@@ -237,7 +238,7 @@ class CspPipeline final : public PairPipeline {
     VectorXd f(static_cast<Eigen::Index>(bands_.size() * 2 * pairs_));
     Eigen::Index at = 0;
     for (std::size_t k = 0; k < bands_.size(); ++k) {
-      const MatrixXd z = bandWindow(filters_[k] * e.data[t], e.windowOffset(), e.windowSamples(), sos_[k]);
+      const MatrixXd z = bandWindow(filters_[k] * e.data[t], e.windowOffset(), e.windowSamples(), sos_[k], phase_);
       const VectorXd var = (z.array().square().rowwise().mean()).matrix();
       const double total = var.sum();
       for (Eigen::Index r = 0; r < var.size(); ++r) f(at++) = std::log(var(r) / total);
@@ -245,6 +246,7 @@ class CspPipeline final : public PairPipeline {
     return {f};
   }
   double decision(const VectorXd& f) const override { return lda_.decision(f); }
+  bool readsAfterWindow() const override { return phase_ == Phase::kZeroPhase; }
 
   nlohmann::json toJson(const EpochSet&) const override {
     nlohmann::json bands = nlohmann::json::array(), filters = nlohmann::json::array();
@@ -252,7 +254,8 @@ class CspPipeline final : public PairPipeline {
       bands.push_back({bands_[k].first, bands_[k].second});
       filters.push_back(matrixJson(filters_[k]));
     }
-    return {{"bands_hz", bands}, {"csp_filters", filters}, {"feature", "log variance"}, {"lda", ldaJson(lda_)}};
+    return {{"bands_hz", bands},       {"filter", phaseJson(phase_)}, {"csp_filters", filters},
+            {"feature", "log variance"}, {"lda", ldaJson(lda_)}};
   }
   void load(const nlohmann::json& p, const EpochSet& layout, const std::string& pf) override {
     using namespace fields;
@@ -273,11 +276,14 @@ class CspPipeline final : public PairPipeline {
       }
     }
     lda_ = ldaFromJson(p, pf, bands_.size() * 2 * static_cast<std::size_t>(pairs_));
+    phase_ = phaseFromJson(p, pf, layout, sos_[0]);
   }
 
  private:
   std::vector<std::pair<double, double>> bands_;
   int pairs_;
+  Phase phase_;
+  std::shared_ptr<TrialCache> cache_;
   std::vector<dsp::Sos> sos_;
   std::vector<MatrixXd> filters_;
   Lda lda_;
@@ -298,17 +304,18 @@ std::string pipelineNamesText() {
 
 std::unique_ptr<PairPipeline> makePipeline(const std::string& name, const PipelineOptions& o) {
   if (name == "paper") return std::make_unique<PaperPipeline>(o);
-  if (name == "csp") return std::make_unique<CspPipeline>(std::vector<std::pair<double, double>>{{8.0, 30.0}}, 3);
+  const Phase phase = o.zero_phase ? Phase::kZeroPhase : Phase::kCausal;
+  if (name == "csp") return std::make_unique<CspPipeline>(std::vector<std::pair<double, double>>{{8.0, 30.0}}, 3, phase, o.cache);
   if (name == "fbcsp") {
     std::vector<std::pair<double, double>> bands;
     for (double f = 4; f < 40; f += 4) bands.emplace_back(f, f + 4);
-    return std::make_unique<CspPipeline>(bands, 2);
+    return std::make_unique<CspPipeline>(bands, 2, phase, o.cache);
   }
-  if (name == "riemann") return parts::makeRiemannPipeline();
-  if (name == "ts-lr") return parts::makeTangentSpacePipeline(false);
-  if (name == "ts-en") return parts::makeTangentSpacePipeline(true);
-  if (name == "acm") return parts::makeTangentSpacePipeline(false, true, o.acm_order, o.acm_lag);
-  if (name == "mdm") return parts::makeMdmPipeline();
+  if (name == "riemann") return parts::makeRiemannPipeline(phase, o.cache);
+  if (name == "ts-lr") return parts::makeTangentSpacePipeline(phase, o.cache, false);
+  if (name == "ts-en") return parts::makeTangentSpacePipeline(phase, o.cache, true);
+  if (name == "acm") return parts::makeTangentSpacePipeline(phase, o.cache, false, true, o.acm_order, o.acm_lag);
+  if (name == "mdm") return parts::makeMdmPipeline(phase, o.cache);
   return nullptr;
 }
 

@@ -30,6 +30,7 @@ constexpr std::pair<double, double> kBand{8.0, 30.0};
 
 class RiemannPipeline final : public PairPipeline {
  public:
+  RiemannPipeline(Phase phase, std::shared_ptr<TrialCache> cache) : phase_(phase), cache_(std::move(cache)) {}
   void fit(const EpochSet& e, const std::vector<std::size_t>& train, int a, int b) override {
     sos_ = bandPass(e.fs, band_.first, band_.second);
     const auto use = pairTrials(e, train, a, b);
@@ -48,8 +49,12 @@ class RiemannPipeline final : public PairPipeline {
     return {tangentVector(whiten_, cov(e, t))};
   }
   double decision(const VectorXd& f) const override { return lda_.decision(f); }
+  bool readsAfterWindow() const override { return phase_ == Phase::kZeroPhase; }
   nlohmann::json toJson(const EpochSet&) const override {
-    return {{"band_hz", {band_.first, band_.second}}, {"reference_whitening", matrixJson(whiten_)}, {"lda", ldaJson(lda_)}};
+    return {{"band_hz", {band_.first, band_.second}},
+            {"filter", phaseJson(phase_)},
+            {"reference_whitening", matrixJson(whiten_)},
+            {"lda", ldaJson(lda_)}};
   }
   void load(const nlohmann::json& p, const EpochSet& layout, const std::string& pf) override {
     using namespace fields;
@@ -58,14 +63,19 @@ class RiemannPipeline final : public PairPipeline {
     const auto nc = static_cast<long>(layout.channels.size());
     whiten_ = matrix(at(p, "reference_whitening", pf), pf + ".reference_whitening", nc, nc);
     lda_ = ldaFromJson(p, pf, static_cast<std::size_t>(tangentSize(nc)));
+    phase_ = phaseFromJson(p, pf, layout, sos_);
   }
 
  private:
   MatrixXd cov(const EpochSet& e, std::size_t t) const {
-    MatrixXd c = covariance(bandWindow(e, t, sos_));
-    c += 1e-6 * c.trace() / static_cast<double>(c.rows()) * MatrixXd::Identity(c.rows(), c.cols());
-    return c;
+    return cached(cache_, e, t, bandKey("covariance", band_, phase_), [&] {
+      MatrixXd c = covariance(bandWindow(e, t, sos_, phase_));
+      c += 1e-6 * c.trace() / static_cast<double>(c.rows()) * MatrixXd::Identity(c.rows(), c.cols());
+      return c;
+    });
   }
+  Phase phase_;
+  std::shared_ptr<TrialCache> cache_;
   std::pair<double, double> band_ = kBand;
   dsp::Sos sos_;
   MatrixXd whiten_;
@@ -78,8 +88,8 @@ class RiemannPipeline final : public PairPipeline {
 // the epoch's margin, so the window's own samples stay the window's).
 class TangentSpacePipeline final : public PairPipeline {
  public:
-  TangentSpacePipeline(bool elastic_net, bool augmented, int order, int lag)
-      : augmented_(augmented), fixed_order_(order), fixed_lag_(lag) {
+  TangentSpacePipeline(Phase phase, std::shared_ptr<TrialCache> cache, bool elastic_net, bool augmented, int order, int lag)
+      : phase_(phase), cache_(std::move(cache)), augmented_(augmented), fixed_order_(order), fixed_lag_(lag) {
     options_.l1_ratio = elastic_net ? 0.15 : 0.0;
   }
   void fit(const EpochSet& e, const std::vector<std::size_t>& train, int a, int b) override {
@@ -94,11 +104,13 @@ class TangentSpacePipeline final : public PairPipeline {
     fitWith(e, use, b);
   }
   std::vector<VectorXd> featureVectors(const EpochSet& e, std::size_t t) const override {
-    return {tangentVector(whiten_, oasCovariance(embedded(e, t)))};
+    return {tangentVector(whiten_, embeddedCovariance(e, t))};
   }
   double decision(const VectorXd& f) const override { return lr_.decision(f); }
+  bool readsAfterWindow() const override { return phase_ == Phase::kZeroPhase; }
   nlohmann::json toJson(const EpochSet&) const override {
     nlohmann::json j = {{"band_hz", {band_.first, band_.second}},
+                        {"filter", phaseJson(phase_)},
                         {"covariance", "oas"},
                         {"reference", "riemannian mean"},
                         {"reference_whitening", matrixJson(whiten_)},
@@ -131,15 +143,20 @@ class TangentSpacePipeline final : public PairPipeline {
     const std::string lf = join(pf, "logistic");
     lr_.w = vector(at(l, "w", lf), lf + ".w", static_cast<std::size_t>(tangentSize(d)));
     lr_.b = finite(at(l, "b", lf), lf + ".b", -1e12, 1e12);
+    phase_ = phaseFromJson(p, pf, layout, sos_);
   }
 
  private:
   static constexpr long kMaxDimension = 64;  // order x channels: the embedding's covariances stay small
+  MatrixXd embeddedCovariance(const EpochSet& e, std::size_t t) const {
+    const std::string key = bandKey("oas", band_, phase_) + " order " + std::to_string(order_) + " lag " + std::to_string(lag_);
+    return cached(cache_, e, t, key, [&] { return oasCovariance(embedded(e, t)); });
+  }
   // The band-passed window, with its delayed copies.
   MatrixXd embedded(const EpochSet& e, std::size_t t) const {
     const auto off = e.windowOffset(), len = e.windowSamples();
     const auto reach = static_cast<std::size_t>((order_ - 1) * lag_);
-    const MatrixXd w = bandWindow(e.data[t], off - reach, len + reach, sos_);
+    const MatrixXd w = bandWindow(e.data[t], off - reach, len + reach, sos_, phase_);
     if (order_ == 1) return w;
     const Eigen::Index nc = w.rows(), n = static_cast<Eigen::Index>(len);
     MatrixXd x(nc * order_, n);
@@ -149,7 +166,7 @@ class TangentSpacePipeline final : public PairPipeline {
   }
   void fitWith(const EpochSet& e, const std::vector<std::size_t>& use, int b) {
     std::vector<MatrixXd> covs;
-    for (auto t : use) covs.push_back(oasCovariance(embedded(e, t)));
+    for (auto t : use) covs.push_back(embeddedCovariance(e, t));
     whiten_ = spdFunction(riemannianMean(covs), invSqrtOf);
     MatrixXd X(static_cast<Eigen::Index>(covs.size()), tangentSize(whiten_.rows()));
     for (std::size_t i = 0; i < covs.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = tangentVector(whiten_, covs[i]).transpose();
@@ -162,8 +179,7 @@ class TangentSpacePipeline final : public PairPipeline {
     const double margin = e.margin_s * e.fs;
     std::vector<int> y;
     for (auto t : use) y.push_back(e.label[t] == b ? 1 : 0);
-    std::mt19937_64 rng(12345);
-    const auto folds = stratifiedFolds(y, 3, rng);
+    const auto folds = stratifiedFolds(y, 3, std::nullopt);  // GridSearchCV's StratifiedKFold(3)
     double best = -1;
     int best_order = 1, best_lag = 1;
     for (const int order : {1, 2, 3, 4, 6, 8}) {
@@ -193,6 +209,8 @@ class TangentSpacePipeline final : public PairPipeline {
     lag_ = best_lag;
   }
   LogisticOptions options_;
+  Phase phase_;
+  std::shared_ptr<TrialCache> cache_;
   bool augmented_ = false;
   int fixed_order_ = 0, fixed_lag_ = 0;
   int order_ = 1, lag_ = 1;
@@ -204,25 +222,28 @@ class TangentSpacePipeline final : public PairPipeline {
 
 class MdmPipeline final : public PairPipeline {
  public:
+  MdmPipeline(Phase phase, std::shared_ptr<TrialCache> cache) : phase_(phase), cache_(std::move(cache)) {}
   void fit(const EpochSet& e, const std::vector<std::size_t>& train, int a, int b) override {
     sos_ = bandPass(e.fs, band_.first, band_.second);
     for (int k = 0; k < 2; ++k) {
       std::vector<MatrixXd> covs;
       for (auto t : pairTrials(e, train, a, b))
-        if (e.label[t] == (k == 0 ? a : b)) covs.push_back(oasCovariance(bandWindow(e, t, sos_)));
+        if (e.label[t] == (k == 0 ? a : b)) covs.push_back(oas(e, t));
       whiten_[k] = spdFunction(riemannianMean(covs), invSqrtOf);
     }
   }
   // the squared distances to the two class means
   std::vector<VectorXd> featureVectors(const EpochSet& e, std::size_t t) const override {
-    const MatrixXd c = oasCovariance(bandWindow(e, t, sos_));
+    const MatrixXd c = oas(e, t);
     VectorXd d(2);
     for (int k = 0; k < 2; ++k) d(k) = riemannDistance2(whiten_[k], c);
     return {d};
   }
   double decision(const VectorXd& f) const override { return f(0) - f(1); }
+  bool readsAfterWindow() const override { return phase_ == Phase::kZeroPhase; }
   nlohmann::json toJson(const EpochSet&) const override {
     return {{"band_hz", {band_.first, band_.second}},
+            {"filter", phaseJson(phase_)},
             {"covariance", "oas"},
             {"mean_whitening", {matrixJson(whiten_[0]), matrixJson(whiten_[1])}}};
   }
@@ -233,9 +254,15 @@ class MdmPipeline final : public PairPipeline {
     const auto nc = static_cast<long>(layout.channels.size());
     const auto& m = array(at(p, "mean_whitening", pf), pf + ".mean_whitening", 2, 2);
     for (std::size_t k = 0; k < 2; ++k) whiten_[k] = matrix(m[k], item(pf + ".mean_whitening", k), nc, nc);
+    phase_ = phaseFromJson(p, pf, layout, sos_);
   }
 
  private:
+  MatrixXd oas(const EpochSet& e, std::size_t t) const {
+    return cached(cache_, e, t, bandKey("oas", band_, phase_), [&] { return oasCovariance(bandWindow(e, t, sos_, phase_)); });
+  }
+  Phase phase_;
+  std::shared_ptr<TrialCache> cache_;
   std::pair<double, double> band_ = kBand;
   dsp::Sos sos_;
   MatrixXd whiten_[2];
@@ -243,10 +270,15 @@ class MdmPipeline final : public PairPipeline {
 
 }  // namespace
 
-std::unique_ptr<PairPipeline> makeRiemannPipeline() { return std::make_unique<RiemannPipeline>(); }
-std::unique_ptr<PairPipeline> makeTangentSpacePipeline(bool elastic_net, bool augmented, int order, int lag) {
-  return std::make_unique<TangentSpacePipeline>(elastic_net, augmented, order, lag);
+std::unique_ptr<PairPipeline> makeRiemannPipeline(Phase phase, std::shared_ptr<TrialCache> cache) {
+  return std::make_unique<RiemannPipeline>(phase, std::move(cache));
 }
-std::unique_ptr<PairPipeline> makeMdmPipeline() { return std::make_unique<MdmPipeline>(); }
+std::unique_ptr<PairPipeline> makeTangentSpacePipeline(Phase phase, std::shared_ptr<TrialCache> cache, bool elastic_net,
+                                                       bool augmented, int order, int lag) {
+  return std::make_unique<TangentSpacePipeline>(phase, std::move(cache), elastic_net, augmented, order, lag);
+}
+std::unique_ptr<PairPipeline> makeMdmPipeline(Phase phase, std::shared_ptr<TrialCache> cache) {
+  return std::make_unique<MdmPipeline>(phase, std::move(cache));
+}
 
 }  // namespace sabci::decode::parts

@@ -216,21 +216,19 @@ std::vector<double> filter(const Sos& sos, const std::vector<double>& x) {
   return y;
 }
 
-std::vector<double> filtfilt(const Sos& sos, const std::vector<double>& x) {
-  // scipy.signal.sosfiltfilt: odd extension of padlen samples, sosfilt_zi initial conditions.
+std::size_t filtfiltPadding(const Sos& sos) {
   std::size_t zeros_b = 0, zeros_a = 0;
   for (const Biquad& q : sos) {
     zeros_b += q.b2 == 0.0;
     zeros_a += q.a2 == 0.0;
   }
-  const std::size_t padlen = 3 * (2 * sos.size() + 1 - std::min(zeros_b, zeros_a));
-  if (x.size() <= padlen) throw std::invalid_argument("signal too short for zero-phase filtering");
-  std::vector<double> ext;
-  ext.reserve(x.size() + 2 * padlen);
-  for (std::size_t i = padlen; i >= 1; --i) ext.push_back(2 * x.front() - x[i]);
-  ext.insert(ext.end(), x.begin(), x.end());
-  for (std::size_t i = 1; i <= padlen; ++i) ext.push_back(2 * x.back() - x[x.size() - 1 - i]);
-  // steady-state initial conditions of each section for a unit step, scaled by the gains before it
+  return 3 * (2 * sos.size() + 1 - std::min(zeros_b, zeros_a));
+}
+
+namespace {
+// The steady-state state of each section for a unit step (scipy.signal.sosfilt_zi), scaled by
+// the gains of the sections before it.
+std::vector<std::array<double, 2>> unitStepState(const Sos& sos) {
   std::vector<std::array<double, 2>> zi(sos.size());
   double scale = 1;
   for (std::size_t k = 0; k < sos.size(); ++k) {
@@ -242,29 +240,57 @@ std::vector<double> filtfilt(const Sos& sos, const std::vector<double>& x) {
     zi[k] = {scale * (B0 * m11 - m01 * B1) / det, scale * (m00 * B1 - m10 * B0) / det};
     scale *= (q.b0 + q.b1 + q.b2) / (1 + q.a1 + q.a2);
   }
-  auto pass = [&](std::vector<double>& v) {
-    std::vector<double> st(sos.size() * 2);
-    for (std::size_t k = 0; k < sos.size(); ++k) {
-      st[2 * k] = zi[k][0] * v.front();
-      st[2 * k + 1] = zi[k][1] * v.front();
+  return zi;
+}
+
+void reverseFrames(std::vector<double>& v, std::size_t channels) {
+  const std::size_t n = v.size() / channels;
+  for (std::size_t i = 0, j = n - 1; i < j; ++i, --j)
+    std::swap_ranges(v.begin() + static_cast<long>(i * channels), v.begin() + static_cast<long>((i + 1) * channels),
+                     v.begin() + static_cast<long>(j * channels));
+}
+}  // namespace
+
+void SosFilter::setSteadyState(const std::vector<std::array<double, 2>>& zi, const double* frame) {
+  const std::size_t ns = sos_.size();
+  for (std::size_t c = 0; c < channels_; ++c)
+    for (std::size_t k = 0; k < ns; ++k) {
+      state_[(c * ns + k) * 2] = zi[k][0] * frame[c];
+      state_[(c * ns + k) * 2 + 1] = zi[k][1] * frame[c];
     }
-    for (double& s : v) {
-      double xx = s;
-      for (std::size_t k = 0; k < sos.size(); ++k) {
-        const Biquad& q = sos[k];
-        const double y = q.b0 * xx + st[2 * k];
-        st[2 * k] = q.b1 * xx - q.a1 * y + st[2 * k + 1];
-        st[2 * k + 1] = q.b2 * xx - q.a2 * y;
-        xx = y;
-      }
-      s = xx;
+}
+
+void filtfilt(const Sos& sos, double* data, std::size_t samples, std::size_t channels) {
+  // scipy.signal.sosfiltfilt: odd extension of padlen samples, sosfilt_zi initial conditions.
+  const std::size_t padlen = filtfiltPadding(sos);
+  if (samples <= padlen) throw std::invalid_argument("signal too short for zero-phase filtering");
+  if (channels == 0) return;
+  const std::size_t n = samples + 2 * padlen;
+  std::vector<double> ext(n * channels);
+  auto x = [&](std::size_t s, std::size_t c) { return data[s * channels + c]; };
+  for (std::size_t c = 0; c < channels; ++c) {
+    for (std::size_t i = 1; i <= padlen; ++i) {
+      ext[(padlen - i) * channels + c] = 2 * x(0, c) - x(i, c);
+      ext[(padlen + samples - 1 + i) * channels + c] = 2 * x(samples - 1, c) - x(samples - 1 - i, c);
     }
-  };
-  pass(ext);
-  std::reverse(ext.begin(), ext.end());
-  pass(ext);
-  std::reverse(ext.begin(), ext.end());
-  return std::vector<double>(ext.begin() + static_cast<long>(padlen), ext.end() - static_cast<long>(padlen));
+  }
+  std::copy(data, data + samples * channels, ext.begin() + static_cast<long>(padlen * channels));
+  const auto zi = unitStepState(sos);
+  SosFilter f(sos, channels);
+  f.setSteadyState(zi, ext.data());
+  f.process(ext.data(), n);
+  reverseFrames(ext, channels);
+  f.setSteadyState(zi, ext.data());
+  f.process(ext.data(), n);
+  reverseFrames(ext, channels);
+  std::copy(ext.begin() + static_cast<long>(padlen * channels), ext.begin() + static_cast<long>((padlen + samples) * channels),
+            data);
+}
+
+std::vector<double> filtfilt(const Sos& sos, const std::vector<double>& x) {
+  std::vector<double> y = x;
+  filtfilt(sos, y.data(), y.size(), 1);
+  return y;
 }
 
 }  // namespace sabci::dsp

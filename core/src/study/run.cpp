@@ -110,12 +110,16 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
     auto m = decode::loadModel(c.model_file);
     if (!m) return m.error();
     model = std::move(*m);
-    // the decision is taken on the model's window after the onset: it must lie within the stimulus
-    if (model->layout.window_end_s > proto.stimulus_s + 1e-9 || model->layout.window_start_s < -proto.cross_s - proto.beep_s)
-      return makeError(ErrorCode::kBadInput, c.model_file.string() + ": the model's window " +
-                                                 std::to_string(model->layout.window_start_s) + "-" +
-                                                 std::to_string(model->layout.window_end_s) + " s does not lie within protocol " +
-                                                 proto.name + "'s trial (stimulus " + std::to_string(proto.stimulus_s) + " s)");
+    // the decision is taken on the model's window after the onset (and the margin after it a
+    // zero-phase filter reads): it must lie within the stimulus
+    const auto& l = model->layout;
+    if (l.window_end_s + l.margin_after_s > proto.stimulus_s + 1e-9 || l.window_start_s < -proto.cross_s - proto.beep_s)
+      return makeError(ErrorCode::kBadInput,
+                       c.model_file.string() + ": the model's window " + std::to_string(l.window_start_s) + "-" +
+                           std::to_string(l.window_end_s) + " s" +
+                           (l.margin_after_s > 0 ? " and " + std::to_string(l.margin_after_s) + " s after it" : "") +
+                           " does not lie within protocol " + proto.name + "'s trial (stimulus " +
+                           std::to_string(proto.stimulus_s) + " s)");
   }
   if (proto.classify && !model)
     return makeError(ErrorCode::kBadInput, "protocol " + proto.name + " classifies every stimulus: give --model");

@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 
 #include "sabci/decode/pipeline.hpp"
@@ -70,15 +71,22 @@ double rocAuc(const std::vector<double>& scores, const std::vector<int>& labels)
 // Mean and sample SD (NaN for none, SD 0 for one).
 std::pair<double, double> meanSd(const std::vector<double>& x);
 
-// Stratified: every fold keeps the class proportions. Deterministic for a seed.
-std::vector<std::vector<std::size_t>> stratifiedFolds(const std::vector<int>& labels, int k, std::mt19937_64& rng);
-// `progress(done, total)` is called after each fold (the console's progress bar).
+// The test trials of each of k stratified folds, exactly as scikit-learn's
+// StratifiedKFold(k, shuffle=True, random_state) splits (1.2; MOABB's within-session folds):
+// classes numbered by first appearance, each class's fold numbers allocated round robin over the
+// sorted labels and shuffled with numpy's RandomState(random_state); without random_state,
+// unshuffled (StratifiedKFold(k)). Indices ascending in each fold.
+std::vector<std::vector<std::size_t>> stratifiedFolds(const std::vector<int>& labels, int k,
+                                                      std::optional<std::uint32_t> random_state);
+// Repeat r uses stratifiedFolds(labels, folds, seed + r): with seed 0, scikit-learn's and
+// MOABB's random_state 0, 1, ... `progress(done, total)` is called after each fold (the console's
+// progress bar).
 CvResult crossValidate(const EpochSet& e, const std::string& pipeline, int folds, int repeats, std::uint64_t seed,
                        const PipelineOptions& o = {}, const std::function<void(int, int)>& progress = {});
 
 // The model file's format (decode/model.hpp): 1 = without model_version and margin_s (read as
-// margin 2 s), 2 = with them.
-inline constexpr int kModelVersion = 2;
+// margin 2 s), 2 = with them, 3 = with margin_after_s (read as 0 before).
+inline constexpr int kModelVersion = 3;
 
 // What `sabci-cli train --out` and the console's Train write: the classifier fitted on every
 // trial, its cross-validation, and where it came from. `provenance` (inputs, events) is

@@ -20,6 +20,9 @@ struct EpochSet {
   std::vector<std::string> classes;             // LHIM, REST, RHIM first (the paper's I = 1, 2, 3), then others
   double window_start_s = 0, window_end_s = 0;  // relative to the cue
   double margin_s = 0;                          // data before the window kept for filter settling
+  // data after the window: what a zero-phase filter's backward pass starts from (pipeline.hpp);
+  // in a model's layout 0 when no pipeline reads it (the decision then waits for no more)
+  double margin_after_s = 0;
   std::vector<Eigen::MatrixXd> data;            // per trial: channels x (margin + window) samples, µV
   std::vector<int> label;                       // index into classes
   std::vector<std::string> source;              // file of each trial
@@ -29,10 +32,15 @@ struct EpochSet {
   std::vector<int> countPerClass() const;
 };
 
+// The margins sabci cuts around a window: 2 s before (the filters settle), 0.5 s after (a
+// zero-phase filter's end; a 0.5-3.5 s window then ends with the paper's 4 s stimulus).
+inline constexpr double kMarginBefore_s = 2.0, kMarginAfter_s = 0.5;
 // Epochs of every mapped event in the recordings (all with the same channels and rate), from
-// cue + t0 to cue + t1, with `margin_s` of signal before (trials too close to the start skipped).
+// cue + t0 to cue + t1, with `margin_s` of signal before and `margin_after_s` after (trials too
+// close to a recording's start or end skipped).
 Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recordings, const EventMap& map, double t0_s,
-                            double t1_s, double margin_s = 2.0, const std::vector<std::string>& only_classes = {});
+                            double t1_s, double margin_s = kMarginBefore_s,
+                            const std::vector<std::string>& only_classes = {}, double margin_after_s = kMarginAfter_s);
 
 // The recordings `inputs` name (files; session folders give their runs) cut into epochs: what
 // `sabci-cli train`/`r2` and the console's training view load. Errors name the file.

@@ -29,6 +29,7 @@ struct PipelineEvaluation {
 std::vector<PipelineEvaluation> evaluateWithinSession(const std::vector<EvaluationSession>& sessions,
                                                       const std::vector<std::string>& pipelines, int folds = 5,
                                                       int repeats = 1, std::uint64_t seed = 0,
-                                                      const std::function<void(int, int)>& progress = {});
+                                                      const std::function<void(int, int)>& progress = {},
+                                                      const PipelineOptions& options = {});
 
 }  // namespace sabci::decode

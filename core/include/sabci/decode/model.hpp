@@ -4,11 +4,14 @@
 // them: every field is checked before anything is sized from it, and an error names the file and
 // the field ("model.json:0: model: pairs[0].lda.w: expected a list of 4..4 entries").
 //
-// The file (model_version 2):
-//   model_version, pipeline (paper | csp | fbcsp | riemann), classes, channels, sampling_rate_hz,
+// The file (model_version 3):
+//   model_version, pipeline (pipelineNames()), classes, channels, sampling_rate_hz,
 //   window_s [start, end] (relative to the cue), margin_s (signal before the window the filters
-//   settle on), pairs[] (each: classes [a, b] and the pipeline's own fields), vote, cv, provenance.
-// Version 1 files (before margin_s) are read with the 2 s margin they were trained with.
+//   settle on), margin_after_s (signal after it a zero-phase filter reads; the decision waits for
+//   it), pairs[] (each: classes [a, b] and the pipeline's own fields, "filter" causal | zero-phase),
+//   vote, cv, provenance.
+// Version 1 files (before margin_s) are read with the 2 s margin they were trained with, version
+// 1 and 2 files with no margin after (their pipelines filtered causally).
 #include <filesystem>
 #include <memory>
 #include <optional>

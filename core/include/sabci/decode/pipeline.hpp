@@ -16,6 +16,7 @@
 //   acm:      ts-lr on the augmented covariance (time-delay embedding; order and lag by nested CV).
 //   mdm:      8-30 Hz OAS covariances, minimum distance to the Riemannian class means.
 #include <Eigen/Core>
+#include <functional>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -40,6 +41,23 @@ struct SubEpochs {
   std::vector<std::pair<std::size_t, std::size_t>> windows(const EpochSet& e) const;
 };
 
+// What a trial gives that does not depend on the training set (its band-passed covariance),
+// kept while one cross-validation runs its folds over the same epochs: crossValidate makes one
+// and hands it to every fold's pipelines (PipelineOptions::cache). It serves the epochs it was made
+// for only; any other EpochSet (the online decoder's epoch, a final fit) is computed afresh, so a
+// model's numbers never depend on it. One cross-validation, one thread.
+class TrialCache {
+ public:
+  explicit TrialCache(const EpochSet& e) : epochs_(&e) {}
+  // compute() once per (trial, key) of the cache's epochs; every time for other epochs.
+  Eigen::MatrixXd get(const EpochSet& e, std::size_t trial, const std::string& key,
+                      const std::function<Eigen::MatrixXd()>& compute);
+
+ private:
+  const EpochSet* epochs_;
+  std::map<std::pair<std::size_t, std::string>, Eigen::MatrixXd> values_;
+};
+
 struct PipelineOptions {
   int paper_features = 4;
   SubEpochs sub_epochs;
@@ -47,11 +65,16 @@ struct PipelineOptions {
   // paper: the paper's Table III procedure (selectPaperFeatures on r² maps without the Laplacian,
   // which is applied to the selected channels only) instead of the top 4 cells of Laplacian maps
   bool paper_procedure = false;
+  // csp, fbcsp, riemann, ts-lr, ts-en, acm, mdm: the band-pass runs forward and backward over
+  // the whole epoch, margins included (zero phase, scipy's sosfiltfilt); false: forward from the
+  // epoch's first sample only. `paper` always filters causally, as the paper's online filters do.
+  bool zero_phase = true;
   // acm: the embedding's order and lag (samples); 0: chosen by nested CV in each training set
   int acm_order = 0, acm_lag = 0;
   // paper: features chosen by hand for a pair of class indices (a, b) (the console's clicked
   // r² cells) instead of the top cells of the training folds' r² map.
   std::map<std::pair<int, int>, std::vector<Feature>> chosen_features;
+  std::shared_ptr<TrialCache> cache;  // set by crossValidate for its folds
 };
 
 // One pair's verdict on one epoch: how many sub-epochs voted for class b, the sum of the
@@ -80,6 +103,8 @@ class PairPipeline {
   virtual nlohmann::json toJson(const EpochSet& e) const = 0;
   virtual void load(const nlohmann::json& pair, const EpochSet& layout, const std::string& field) = 0;
   virtual std::vector<Feature> features() const { return {}; }
+  // Whether the features depend on the epoch's margin after the window (a zero-phase filter).
+  virtual bool readsAfterWindow() const { return false; }
   // The layout's channels the pipeline reads (a live stream must carry them); default: all.
   virtual std::vector<std::size_t> channelsUsed(const EpochSet& layout) const;
 };

@@ -40,6 +40,8 @@ class SosFilter {
   void process(float* data, std::size_t samples);
   void process(double* data, std::size_t samples);
   void reset();
+  // Each section's state as after a long run of the value frame[c] (zi: sosfilt_zi per section).
+  void setSteadyState(const std::vector<std::array<double, 2>>& zi, const double* frame);
   const Sos& sos() const { return sos_; }
 
  private:
@@ -54,6 +56,10 @@ class SosFilter {
 std::vector<double> filter(const Sos& sos, const std::vector<double>& x);
 // Zero-phase forward-backward filtering with odd padding and steady-state initial conditions,
 // as scipy.signal.sosfiltfilt.
+// Throws std::invalid_argument for a signal not longer than filtfiltPadding(sos).
 std::vector<double> filtfilt(const Sos& sos, const std::vector<double>& x);
+// The same for many channels at once, in place, sample-major data [s * channels + c].
+void filtfilt(const Sos& sos, double* data, std::size_t samples, std::size_t channels);
+std::size_t filtfiltPadding(const Sos& sos);  // scipy's padlen: 3 (2 sections + 1 - zeros)
 
 }  // namespace sabci::dsp
