@@ -24,7 +24,7 @@ inline nlohmann::json paperModel(const std::vector<std::string>& channels) {
                        {"lda", {{"w", {1.0, -1.0, 0.5, -0.5}}, {"b", 0.1}}}});
     }
   return {{"model_version", decode::kModelVersion}, {"pipeline", "paper"}, {"classes", {"LHIM", "REST", "RHIM"}},
-          {"channels", channels}, {"sampling_rate_hz", 1000.0}, {"window_s", {0.5, 3.5}}, {"margin_s", 2.0},
+          {"channels", channels}, {"sampling_rate_hz", 1000.0}, {"window_s", {0.5, 3.5}}, {"margin_s", 2.0}, {"margin_after_s", 0.0},
           {"pairs", pairs}};
 }
 

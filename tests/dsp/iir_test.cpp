@@ -124,6 +124,10 @@ TEST(FiltFilt, ManyChannelsAtOnceAreEachChannelAlone) {
     const std::vector<double> alone = filtfilt(sos, one);
     for (std::size_t s = 0; s < samples; ++s) ASSERT_EQ(together[s * channels + c], alone[s]) << c << " " << s;
   }
+  // from sample 300 on only: the same samples there, the others untouched
+  std::vector<double> part = data;
+  filtfilt(sos, part.data(), samples, channels, 300);
+  for (std::size_t i = 0; i < data.size(); ++i) ASSERT_EQ(part[i], i < 300 * channels ? data[i] : together[i]) << i;
   EXPECT_EQ(filtfiltPadding(sos), 27u);  // scipy: 3 (2 x 4 sections + 1)
   std::vector<double> short_signal(27 * channels, 1.0);
   EXPECT_THROW(filtfilt(sos, short_signal.data(), 27, channels), std::invalid_argument);

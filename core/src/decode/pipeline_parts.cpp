@@ -39,7 +39,7 @@ MatrixXd bandWindow(const MatrixXd& x, std::size_t off, std::size_t len, const d
     for (std::size_t c = 0; c < nc; ++c)
       buf[s * nc + c] = x(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(s));
   if (phase == Phase::kZeroPhase) {
-    dsp::filtfilt(sos, buf.data(), ns, nc);
+    dsp::filtfilt(sos, buf.data(), ns, nc, off);  // only the window is kept
   } else {
     dsp::SosFilter f(sos, nc);
     f.process(buf.data(), ns);

@@ -184,30 +184,39 @@ void transferFunction(const Sos& sos, std::vector<double>& b, std::vector<double
 
 SosFilter::SosFilter(Sos sos, std::size_t channels) : sos_(std::move(sos)), channels_(channels) { reset(); }
 
-void SosFilter::reset() { state_.assign(channels_ * sos_.size() * 2, 0.0); }
+void SosFilter::reset() {
+  state_.assign(channels_ * sos_.size() * 2, 0.0);
+  frame_.assign(channels_, 0.0);
+}
 
+// The state is [section][0 | 1][channel]: the channel loop innermost and contiguous, so that the
+// compiler can run several channels in one vector instruction.
 template <class T>
-void SosFilter::run(T* data, std::size_t samples) {
-  const std::size_t ns = sos_.size();
-  for (std::size_t s = 0; s < samples; ++s) {
-    T* frame = data + s * channels_;
-    for (std::size_t c = 0; c < channels_; ++c) {
-      double x = frame[c];
-      double* st = &state_[c * ns * 2];
-      for (std::size_t k = 0; k < ns; ++k, st += 2) {
-        const Biquad& q = sos_[k];
-        const double y = q.b0 * x + st[0];
-        st[0] = q.b1 * x - q.a1 * y + st[1];
-        st[1] = q.b2 * x - q.a2 * y;
-        x = y;
+void SosFilter::run(T* data, std::size_t samples, bool backward) {
+  const std::size_t ns = sos_.size(), nc = channels_;
+  std::vector<double>& x = frame_;
+  for (std::size_t i = 0; i < samples; ++i) {
+    T* frame = data + (backward ? samples - 1 - i : i) * nc;
+    for (std::size_t c = 0; c < nc; ++c) x[c] = frame[c];
+    for (std::size_t k = 0; k < ns; ++k) {
+      const Biquad& q = sos_[k];
+      double* s0 = &state_[(2 * k) * nc];
+      double* s1 = s0 + nc;
+      for (std::size_t c = 0; c < nc; ++c) {
+        const double in = x[c];
+        const double y = q.b0 * in + s0[c];
+        s0[c] = q.b1 * in - q.a1 * y + s1[c];
+        s1[c] = q.b2 * in - q.a2 * y;
+        x[c] = y;
       }
-      frame[c] = static_cast<T>(x);
     }
+    for (std::size_t c = 0; c < nc; ++c) frame[c] = static_cast<T>(x[c]);
   }
 }
 
-void SosFilter::process(float* data, std::size_t samples) { run(data, samples); }
-void SosFilter::process(double* data, std::size_t samples) { run(data, samples); }
+void SosFilter::process(float* data, std::size_t samples) { run(data, samples, false); }
+void SosFilter::process(double* data, std::size_t samples) { run(data, samples, false); }
+void SosFilter::processBackward(double* data, std::size_t samples) { run(data, samples, true); }
 
 std::vector<double> filter(const Sos& sos, const std::vector<double>& x) {
   std::vector<double> y = x;
@@ -243,28 +252,23 @@ std::vector<std::array<double, 2>> unitStepState(const Sos& sos) {
   return zi;
 }
 
-void reverseFrames(std::vector<double>& v, std::size_t channels) {
-  const std::size_t n = v.size() / channels;
-  for (std::size_t i = 0, j = n - 1; i < j; ++i, --j)
-    std::swap_ranges(v.begin() + static_cast<long>(i * channels), v.begin() + static_cast<long>((i + 1) * channels),
-                     v.begin() + static_cast<long>(j * channels));
-}
 }  // namespace
 
 void SosFilter::setSteadyState(const std::vector<std::array<double, 2>>& zi, const double* frame) {
   const std::size_t ns = sos_.size();
   for (std::size_t c = 0; c < channels_; ++c)
     for (std::size_t k = 0; k < ns; ++k) {
-      state_[(c * ns + k) * 2] = zi[k][0] * frame[c];
-      state_[(c * ns + k) * 2 + 1] = zi[k][1] * frame[c];
+      state_[(2 * k) * channels_ + c] = zi[k][0] * frame[c];
+      state_[(2 * k + 1) * channels_ + c] = zi[k][1] * frame[c];
     }
 }
 
-void filtfilt(const Sos& sos, double* data, std::size_t samples, std::size_t channels) {
+void filtfilt(const Sos& sos, double* data, std::size_t samples, std::size_t channels, std::size_t from) {
   // scipy.signal.sosfiltfilt: odd extension of padlen samples, sosfilt_zi initial conditions.
   const std::size_t padlen = filtfiltPadding(sos);
   if (samples <= padlen) throw std::invalid_argument("signal too short for zero-phase filtering");
   if (channels == 0) return;
+  from = std::min(from, samples);
   const std::size_t n = samples + 2 * padlen;
   std::vector<double> ext(n * channels);
   auto x = [&](std::size_t s, std::size_t c) { return data[s * channels + c]; };
@@ -279,12 +283,12 @@ void filtfilt(const Sos& sos, double* data, std::size_t samples, std::size_t cha
   SosFilter f(sos, channels);
   f.setSteadyState(zi, ext.data());
   f.process(ext.data(), n);
-  reverseFrames(ext, channels);
-  f.setSteadyState(zi, ext.data());
-  f.process(ext.data(), n);
-  reverseFrames(ext, channels);
-  std::copy(ext.begin() + static_cast<long>(padlen * channels), ext.begin() + static_cast<long>((padlen + samples) * channels),
-            data);
+  // backwards from the end; outputs before `from` are not wanted and depend on nothing after them
+  const std::size_t first = padlen + from;
+  f.setSteadyState(zi, ext.data() + (n - 1) * channels);
+  f.processBackward(ext.data() + first * channels, n - first);
+  std::copy(ext.begin() + static_cast<long>(first * channels), ext.begin() + static_cast<long>((padlen + samples) * channels),
+            data + from * channels);
 }
 
 std::vector<double> filtfilt(const Sos& sos, const std::vector<double>& x) {

@@ -39,6 +39,8 @@ class SosFilter {
   // In place, sample-major data [s * channels + c].
   void process(float* data, std::size_t samples);
   void process(double* data, std::size_t samples);
+  // From the last sample to the first (the backward pass of a zero-phase filter).
+  void processBackward(double* data, std::size_t samples);
   void reset();
   // Each section's state as after a long run of the value frame[c] (zi: sosfilt_zi per section).
   void setSteadyState(const std::vector<std::array<double, 2>>& zi, const double* frame);
@@ -46,10 +48,11 @@ class SosFilter {
 
  private:
   template <class T>
-  void run(T* data, std::size_t samples);
+  void run(T* data, std::size_t samples, bool backward);
   Sos sos_;
   std::size_t channels_ = 0;
-  std::vector<double> state_;  // [channel][section][2]
+  std::vector<double> state_;  // [section][2][channel]
+  std::vector<double> frame_;  // one sample of every channel, while filtering
 };
 
 // One channel, one shot.
@@ -58,8 +61,10 @@ std::vector<double> filter(const Sos& sos, const std::vector<double>& x);
 // as scipy.signal.sosfiltfilt.
 // Throws std::invalid_argument for a signal not longer than filtfiltPadding(sos).
 std::vector<double> filtfilt(const Sos& sos, const std::vector<double>& x);
-// The same for many channels at once, in place, sample-major data [s * channels + c].
-void filtfilt(const Sos& sos, double* data, std::size_t samples, std::size_t channels);
+// The same for many channels at once, in place, sample-major data [s * channels + c]. Samples
+// before `from` are left as they were (the backward pass stops there; what it gives from `from`
+// on is the same).
+void filtfilt(const Sos& sos, double* data, std::size_t samples, std::size_t channels, std::size_t from = 0);
 std::size_t filtfiltPadding(const Sos& sos);  // scipy's padlen: 3 (2 sections + 1 - zeros)
 
 }  // namespace sabci::dsp
