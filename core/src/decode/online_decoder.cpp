@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <malloc.h>
 
 #include "sabci/eeg/montage.hpp"
 
@@ -10,6 +11,19 @@ namespace sabci::decode {
 namespace {
 constexpr double kSlack_s = 10.0;                 // the stream may run this far ahead of the epoch's opening
 constexpr std::int64_t kMaxBuffered = 32 << 20;  // samples x channels held (256 MB)
+
+// A trial's buffers (the epoch filtered, its products: a few MB) would each be mapped anew from
+// the system and page-faulted in, which made one decision in a few take 3-4 times the others
+// (bench_decode: fbcsp's worst 15 ms against its mean 4.2 ms). Freed memory is kept in the heap
+// instead, for the whole process (glibc's mallopt), once a decoder is made.
+void keepFreedMemory() {
+  static const bool once = [] {
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    mallopt(M_TRIM_THRESHOLD, 512 << 20);
+    return true;
+  }();
+  (void)once;
+}
 }  // namespace
 
 Result<OnlineDecoder> OnlineDecoder::fromModel(const nlohmann::json& j, const std::vector<std::string>& chans, double fs) {
@@ -24,6 +38,7 @@ Result<OnlineDecoder> OnlineDecoder::fromModel(Model m, const std::vector<std::s
   if (std::abs(fs - l.fs) > 1e-6 * l.fs)
     return makeError(ErrorCode::kBadInput, "the model was trained at " + std::to_string(l.fs) + " Hz; the stream runs at " +
                                                std::to_string(fs) + " Hz");
+  keepFreedMemory();
   OnlineDecoder d;
   // the participant's classes drive a controller
   for (const auto& c : l.classes) {

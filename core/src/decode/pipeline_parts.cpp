@@ -33,21 +33,26 @@ MatrixXd bandWindow(const EpochSet& e, std::size_t trial, const dsp::Sos& sos, P
 
 MatrixXd bandWindow(const MatrixXd& x, std::size_t off, std::size_t len, const dsp::Sos& sos, Phase phase) {
   const auto nc = static_cast<std::size_t>(x.rows()), ns = static_cast<std::size_t>(x.cols());
-  MatrixXd w(static_cast<Eigen::Index>(nc), static_cast<Eigen::Index>(len));
-  std::vector<double> buf(static_cast<std::size_t>(x.size()));  // sample-major: channels side by side
-  for (std::size_t s = 0; s < ns; ++s)
-    for (std::size_t c = 0; c < nc; ++c)
-      buf[s * nc + c] = x(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(s));
+  MatrixXd buf = x;  // column-major: sample-major, the channels of a sample side by side
   if (phase == Phase::kZeroPhase) {
     dsp::filtfilt(sos, buf.data(), ns, nc, off);  // only the window is kept
   } else {
     dsp::SosFilter f(sos, nc);
     f.process(buf.data(), ns);
   }
-  for (std::size_t s = 0; s < len; ++s)
-    for (std::size_t c = 0; c < nc; ++c)
-      w(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(s)) = buf[(off + s) * nc + c];
-  return w;
+  return buf.middleCols(static_cast<Eigen::Index>(off), static_cast<Eigen::Index>(len));
+}
+
+MatrixXd bandWindow(const MatrixXd& x, std::size_t off, std::size_t len, const std::vector<dsp::Sos>& per_row, Phase phase) {
+  MatrixXd buf = x;  // sample-major, as above
+  const auto ns = static_cast<std::size_t>(x.cols());
+  if (phase == Phase::kZeroPhase) {
+    dsp::filtfilt(per_row, buf.data(), ns, off);
+  } else {
+    dsp::SosFilter f(per_row);
+    f.process(buf.data(), ns);
+  }
+  return buf.middleCols(static_cast<Eigen::Index>(off), static_cast<Eigen::Index>(len));
 }
 
 MatrixXd cached(const std::shared_ptr<TrialCache>& cache, const EpochSet& e, std::size_t trial, const std::string& key,

@@ -30,6 +30,8 @@ enum class Phase { kCausal, kZeroPhase };
 MatrixXd bandWindow(const EpochSet& e, std::size_t trial, const dsp::Sos& sos, Phase phase);
 // The same for any signals (rows) of a trial's samples: samples [off, off + len) after filtering.
 MatrixXd bandWindow(const MatrixXd& x, std::size_t off, std::size_t len, const dsp::Sos& sos, Phase phase);
+// Each row through its own band-pass (a filter bank: per_row[r] for row r), in one pass.
+MatrixXd bandWindow(const MatrixXd& x, std::size_t off, std::size_t len, const std::vector<dsp::Sos>& per_row, Phase phase);
 // The model file's "filter" of a pair ("causal" | "zero-phase"; absent: causal, as models before
 // issue 18 were), checked against the layout: a zero-phase epoch must be longer than the padding.
 nlohmann::json phaseJson(Phase p);

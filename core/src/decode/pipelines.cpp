@@ -227,6 +227,7 @@ class CspPipeline final : public PairPipeline {
       }
       filters_.push_back(w);
     }
+    stack();
     MatrixXd X(static_cast<Eigen::Index>(use.size()), static_cast<Eigen::Index>(bands_.size() * 2 * pairs_));
     for (std::size_t i = 0; i < use.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = featureVectors(e, use[i])[0].transpose();
     lda_ = fitLda(X, y, true);
@@ -236,9 +237,11 @@ class CspPipeline final : public PairPipeline {
   // every channel, for 2 x pairs signals instead of every channel).
   std::vector<VectorXd> featureVectors(const EpochSet& e, std::size_t t) const override {
     VectorXd f(static_cast<Eigen::Index>(bands_.size() * 2 * pairs_));
+    // every band's spatial filters in one product, then each row through its band's band-pass
+    const MatrixXd all = bandWindow(stacked_ * e.data[t], e.windowOffset(), e.windowSamples(), row_sos_, phase_);
     Eigen::Index at = 0;
     for (std::size_t k = 0; k < bands_.size(); ++k) {
-      const MatrixXd z = bandWindow(filters_[k] * e.data[t], e.windowOffset(), e.windowSamples(), sos_[k], phase_);
+      const auto z = all.middleRows(static_cast<Eigen::Index>(k) * 2 * pairs_, 2 * pairs_);
       const VectorXd var = (z.array().square().rowwise().mean()).matrix();
       const double total = var.sum();
       for (Eigen::Index r = 0; r < var.size(); ++r) f(at++) = std::log(var(r) / total);
@@ -277,15 +280,26 @@ class CspPipeline final : public PairPipeline {
     }
     lda_ = ldaFromJson(p, pf, bands_.size() * 2 * static_cast<std::size_t>(pairs_));
     phase_ = phaseFromJson(p, pf, layout, sos_[0]);
+    stack();
   }
 
  private:
+  void stack() {
+    stacked_.resize(static_cast<Eigen::Index>(filters_.size()) * 2 * pairs_, filters_.empty() ? 0 : filters_[0].cols());
+    row_sos_.clear();
+    for (std::size_t k = 0; k < filters_.size(); ++k) {
+      stacked_.middleRows(static_cast<Eigen::Index>(k) * 2 * pairs_, 2 * pairs_) = filters_[k];
+      row_sos_.insert(row_sos_.end(), static_cast<std::size_t>(2 * pairs_), sos_[k]);
+    }
+  }
   std::vector<std::pair<double, double>> bands_;
   int pairs_;
   Phase phase_;
   std::shared_ptr<TrialCache> cache_;
   std::vector<dsp::Sos> sos_;
   std::vector<MatrixXd> filters_;
+  MatrixXd stacked_;  // filters_ one above the other
+  std::vector<dsp::Sos> row_sos_;  // the band-pass of each of stacked_'s rows
   Lda lda_;
 };
 

@@ -184,6 +184,23 @@ void transferFunction(const Sos& sos, std::vector<double>& b, std::vector<double
 
 SosFilter::SosFilter(Sos sos, std::size_t channels) : sos_(std::move(sos)), channels_(channels) { reset(); }
 
+SosFilter::SosFilter(std::vector<Sos> per_channel) : bank_(std::move(per_channel)) {
+  if (bank_.empty()) throw std::invalid_argument("a filter bank needs a filter");
+  sos_ = bank_[0];
+  channels_ = bank_.size();
+  const std::size_t ns = sos_.size(), nc = channels_;
+  coef_.assign(ns * 5 * nc, 0.0);
+  for (std::size_t c = 0; c < nc; ++c) {
+    if (bank_[c].size() != ns) throw std::invalid_argument("a filter bank's filters need as many sections each");
+    for (std::size_t k = 0; k < ns; ++k) {
+      const Biquad& q = bank_[c][k];
+      const double v[5] = {q.b0, q.b1, q.b2, q.a1, q.a2};
+      for (int j = 0; j < 5; ++j) coef_[(k * 5 + static_cast<std::size_t>(j)) * nc + c] = v[j];
+    }
+  }
+  reset();
+}
+
 void SosFilter::reset() {
   state_.assign(channels_ * sos_.size() * 2, 0.0);
   frame_.assign(channels_, 0.0);
@@ -194,6 +211,22 @@ void SosFilter::reset() {
 template <class T>
 void SosFilter::run(T* data, std::size_t samples, bool backward) {
   const std::size_t ns = sos_.size(), nc = channels_;
+  if (nc == 1) {  // one channel: its value in a register through the sections
+    for (std::size_t i = 0; i < samples; ++i) {
+      T* v = data + (backward ? samples - 1 - i : i);
+      double x = *v;
+      for (std::size_t k = 0; k < ns; ++k) {
+        const Biquad& q = sos_[k];
+        double* st = &state_[2 * k];
+        const double y = q.b0 * x + st[0];
+        st[0] = q.b1 * x - q.a1 * y + st[1];
+        st[1] = q.b2 * x - q.a2 * y;
+        x = y;
+      }
+      *v = static_cast<T>(x);
+    }
+    return;
+  }
   std::vector<double>& x = frame_;
   for (std::size_t i = 0; i < samples; ++i) {
     T* frame = data + (backward ? samples - 1 - i : i) * nc;
@@ -214,9 +247,70 @@ void SosFilter::run(T* data, std::size_t samples, bool backward) {
   }
 }
 
-void SosFilter::process(float* data, std::size_t samples) { run(data, samples, false); }
-void SosFilter::process(double* data, std::size_t samples) { run(data, samples, false); }
-void SosFilter::processBackward(double* data, std::size_t samples) { run(data, samples, true); }
+// Doubles: one section at a time over the whole block, in place (every section's output is a
+// double either way, so the numbers are those of run()); the state of a channel stays in a
+// register across the block.
+void SosFilter::runSections(double* data, std::size_t samples, bool backward) {
+  const std::size_t nc = channels_;
+  for (std::size_t k = 0; k < sos_.size(); ++k) {
+    const Biquad q = sos_[k];
+    double* s0 = &state_[(2 * k) * nc];
+    double* s1 = s0 + nc;
+    for (std::size_t i = 0; i < samples; ++i) {
+      double* frame = data + (backward ? samples - 1 - i : i) * nc;
+      for (std::size_t c = 0; c < nc; ++c) {
+        const double in = frame[c];
+        const double y = q.b0 * in + s0[c];
+        s0[c] = q.b1 * in - q.a1 * y + s1[c];
+        s1[c] = q.b2 * in - q.a2 * y;
+        frame[c] = y;
+      }
+    }
+  }
+}
+
+namespace {
+// One section of a bank on one sample of every channel (restrict: the compiler vectorises it).
+inline void bankSection(double* __restrict frame, double* __restrict s0, double* __restrict s1,
+                        const double* __restrict b0, const double* __restrict b1, const double* __restrict b2,
+                        const double* __restrict a1, const double* __restrict a2, std::size_t nc) {
+  for (std::size_t c = 0; c < nc; ++c) {
+    const double in = frame[c];
+    const double y = b0[c] * in + s0[c];
+    s0[c] = b1[c] * in - a1[c] * y + s1[c];
+    s1[c] = b2[c] * in - a2[c] * y;
+    frame[c] = y;
+  }
+}
+}  // namespace
+
+void SosFilter::runBank(double* data, std::size_t samples, bool backward) {
+  const std::size_t nc = channels_;
+  for (std::size_t k = 0; k < sos_.size(); ++k) {
+    const double *b0 = &coef_[(k * 5) * nc], *b1 = b0 + nc, *b2 = b1 + nc, *a1 = b2 + nc, *a2 = a1 + nc;
+    double* s0 = &state_[(2 * k) * nc];
+    double* s1 = s0 + nc;
+    for (std::size_t i = 0; i < samples; ++i)
+      bankSection(data + (backward ? samples - 1 - i : i) * nc, s0, s1, b0, b1, b2, a1, a2, nc);
+  }
+}
+
+void SosFilter::process(float* data, std::size_t samples) {
+  if (!bank_.empty()) throw std::logic_error("a filter bank filters doubles");
+  run(data, samples, false);
+}
+// Many channels vectorise across channels one section at a time; a few run faster sample by sample,
+// the sections of consecutive samples overlapping in the processor. The same numbers either way.
+void SosFilter::process(double* data, std::size_t samples) {
+  if (!bank_.empty()) runBank(data, samples, false);
+  else if (channels_ >= 8) runSections(data, samples, false);
+  else run(data, samples, false);
+}
+void SosFilter::processBackward(double* data, std::size_t samples) {
+  if (!bank_.empty()) runBank(data, samples, true);
+  else if (channels_ >= 8) runSections(data, samples, true);
+  else run(data, samples, true);
+}
 
 std::vector<double> filter(const Sos& sos, const std::vector<double>& x) {
   std::vector<double> y = x;
@@ -254,18 +348,23 @@ std::vector<std::array<double, 2>> unitStepState(const Sos& sos) {
 
 }  // namespace
 
-void SosFilter::setSteadyState(const std::vector<std::array<double, 2>>& zi, const double* frame) {
+void SosFilter::settle(const double* frame) {
   const std::size_t ns = sos_.size();
-  for (std::size_t c = 0; c < channels_; ++c)
+  const auto uniform = unitStepState(sos_);
+  for (std::size_t c = 0; c < channels_; ++c) {
+    const auto zi = bank_.empty() ? uniform : unitStepState(bank_[c]);
     for (std::size_t k = 0; k < ns; ++k) {
       state_[(2 * k) * channels_ + c] = zi[k][0] * frame[c];
       state_[(2 * k + 1) * channels_ + c] = zi[k][1] * frame[c];
     }
+  }
 }
 
-void filtfilt(const Sos& sos, double* data, std::size_t samples, std::size_t channels, std::size_t from) {
-  // scipy.signal.sosfiltfilt: odd extension of padlen samples, sosfilt_zi initial conditions.
-  const std::size_t padlen = filtfiltPadding(sos);
+namespace {
+// scipy.signal.sosfiltfilt with filter f: odd extension of padlen samples at both ends, steady-
+// state initial conditions; the backward pass stops at `from`.
+void filtfiltWith(SosFilter& f, std::size_t padlen, double* data, std::size_t samples, std::size_t channels,
+                  std::size_t from) {
   if (samples <= padlen) throw std::invalid_argument("signal too short for zero-phase filtering");
   if (channels == 0) return;
   from = std::min(from, samples);
@@ -279,16 +378,27 @@ void filtfilt(const Sos& sos, double* data, std::size_t samples, std::size_t cha
     }
   }
   std::copy(data, data + samples * channels, ext.begin() + static_cast<long>(padlen * channels));
-  const auto zi = unitStepState(sos);
-  SosFilter f(sos, channels);
-  f.setSteadyState(zi, ext.data());
+  f.settle(ext.data());
   f.process(ext.data(), n);
   // backwards from the end; outputs before `from` are not wanted and depend on nothing after them
   const std::size_t first = padlen + from;
-  f.setSteadyState(zi, ext.data() + (n - 1) * channels);
+  f.settle(ext.data() + (n - 1) * channels);
   f.processBackward(ext.data() + first * channels, n - first);
   std::copy(ext.begin() + static_cast<long>(first * channels), ext.begin() + static_cast<long>((padlen + samples) * channels),
             data + from * channels);
+}
+}  // namespace
+
+void filtfilt(const Sos& sos, double* data, std::size_t samples, std::size_t channels, std::size_t from) {
+  SosFilter f(sos, channels);
+  filtfiltWith(f, filtfiltPadding(sos), data, samples, channels, from);
+}
+
+void filtfilt(const std::vector<Sos>& per_channel, double* data, std::size_t samples, std::size_t from) {
+  SosFilter f(per_channel);
+  std::size_t padlen = 0;
+  for (const Sos& s : per_channel) padlen = std::max(padlen, filtfiltPadding(s));
+  filtfiltWith(f, padlen, data, samples, per_channel.size(), from);
 }
 
 std::vector<double> filtfilt(const Sos& sos, const std::vector<double>& x) {

@@ -36,20 +36,27 @@ class SosFilter {
  public:
   SosFilter() = default;
   SosFilter(Sos sos, std::size_t channels);
+  // A filter bank: channel c through per_channel[c] (the same number of sections each; doubles
+  // only). Throws std::invalid_argument for none or unequal section counts.
+  explicit SosFilter(std::vector<Sos> per_channel);
   // In place, sample-major data [s * channels + c].
   void process(float* data, std::size_t samples);
   void process(double* data, std::size_t samples);
   // From the last sample to the first (the backward pass of a zero-phase filter).
   void processBackward(double* data, std::size_t samples);
   void reset();
-  // Each section's state as after a long run of the value frame[c] (zi: sosfilt_zi per section).
-  void setSteadyState(const std::vector<std::array<double, 2>>& zi, const double* frame);
+  // Each channel's state as after a long run of the value frame[c] (scipy's sosfilt_zi x frame[c]).
+  void settle(const double* frame);
   const Sos& sos() const { return sos_; }
 
  private:
   template <class T>
   void run(T* data, std::size_t samples, bool backward);
+  void runSections(double* data, std::size_t samples, bool backward);
+  void runBank(double* data, std::size_t samples, bool backward);
   Sos sos_;
+  std::vector<Sos> bank_;      // a filter per channel (empty: sos_ for all)
+  std::vector<double> coef_;   // the bank's [section][b0 b1 b2 a1 a2][channel]
   std::size_t channels_ = 0;
   std::vector<double> state_;  // [section][2][channel]
   std::vector<double> frame_;  // one sample of every channel, while filtering
@@ -65,6 +72,8 @@ std::vector<double> filtfilt(const Sos& sos, const std::vector<double>& x);
 // before `from` are left as they were (the backward pass stops there; what it gives from `from`
 // on is the same).
 void filtfilt(const Sos& sos, double* data, std::size_t samples, std::size_t channels, std::size_t from = 0);
+// A bank: channel c through per_channel[c] (as SosFilter's bank).
+void filtfilt(const std::vector<Sos>& per_channel, double* data, std::size_t samples, std::size_t from = 0);
 std::size_t filtfiltPadding(const Sos& sos);  // scipy's padlen: 3 (2 sections + 1 - zeros)
 
 }  // namespace sabci::dsp
