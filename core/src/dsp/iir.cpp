@@ -284,6 +284,9 @@ inline void bankSection(double* __restrict frame, double* __restrict s0, double*
 }
 }  // namespace
 
+// A bank's loop is runSections' with each channel's own coefficients. One loop could serve both
+// (the same coefficients in every channel's slot), but loading five coefficient vectors per
+// section costs the uniform filter about 25 % (bench_decode: ts-lr 1.9 -> 2.45 ms a trial).
 void SosFilter::runBank(double* data, std::size_t samples, bool backward) {
   const std::size_t nc = channels_;
   for (std::size_t k = 0; k < sos_.size(); ++k) {
