@@ -158,3 +158,30 @@ TEST(CliDecode, ARecordedRunsDecisionsComeOutAgainFromItsRecording) {
   EXPECT_EQ(runCli("decode " + files["eeg"].get<std::string>()).status, 2) << "no --model";
   std::filesystem::remove_all(dir);
 }
+
+// A zero-phase model reads 0.5 s after its window: a session refuses it when that outlasts the
+// stimulus (the decision would come after the stimulus ends), and says why; the same window
+// filtered causally reads nothing after it and passes that check.
+TEST(CliDecode, ARunRefusesAModelWhoseMarginAfterOutlastsTheStimulus) {
+  const std::string dir = "/tmp/sabci_cli_margin_after_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  json m = json::parse(slurp(std::string(SABCI_SOURCE_DIR) + "/tests/fuzz/corpus/model_json/graz-ts-lr-zero-phase.json"));
+  ASSERT_EQ(m["margin_after_s"], 0.5);
+  m["window_s"] = {0.5, 3.8};
+  std::ofstream(dir + "/zero-phase.json") << m.dump();
+  const CliRun r = runCli("run --protocol goal-cued --participant 01 --session 1 --speed max --model " + dir +
+                          "/zero-phase.json --out " + dir + "/out");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("window 0.500000-3.800000 s and 0.500000 s after it does not lie within protocol goal-cued's trial"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/sub-01")) << "nothing recorded";
+  m["margin_after_s"] = 0.0;
+  m["pairs"][0]["filter"] = "causal";
+  std::ofstream(dir + "/causal.json") << m.dump();
+  const CliRun c = runCli("run --protocol goal-cued --participant 01 --session 1 --speed max --model " + dir +
+                          "/causal.json --out " + dir + "/out");
+  EXPECT_EQ(c.err.find("does not lie within"), std::string::npos) << c.err;  // refused later: Graz's channels
+  EXPECT_NE(c.status, 0);
+  std::filesystem::remove_all(dir);
+}
