@@ -27,6 +27,20 @@ Sos design(const json& d) {
   const auto f = d["f"].get<std::vector<double>>();
   return butterworth(d["order"], typeOf(d["type"]), d["fs"], f[0], f.size() > 1 ? f[1] : 0.0);
 }
+// samples x channels normal values, sample-major, drawn in that order
+std::vector<double> randomFrames(std::size_t samples, std::size_t channels, unsigned seed, double sd) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0.0, sd);
+  std::vector<double> x(samples * channels);
+  for (auto& v : x) v = n(rng);
+  return x;
+}
+// Channel c of sample-major frames.
+std::vector<double> channelOf(const std::vector<double>& frames, std::size_t channels, std::size_t c) {
+  std::vector<double> one(frames.size() / channels);
+  for (std::size_t s = 0; s < one.size(); ++s) one[s] = frames[s * channels + c];
+  return one;
+}
 double maxAbsDiff(const std::vector<double>& a, const std::vector<double>& b) {
   double m = 0;
   for (std::size_t i = 0; i < a.size(); ++i) m = std::max(m, std::abs(a[i] - b[i]));
@@ -82,11 +96,8 @@ TEST(Butterworth, HalfPowerAtTheEdgesAndBadEdgesRefused) {
 
 TEST(SosFilter, StreamingEqualsOneShotAcrossChunksAndChannels) {
   const Sos sos = acquisitionChain(1000.0);
-  std::mt19937 rng(1);
-  std::normal_distribution<double> n(0, 1);
   const std::size_t ch = 3, len = 5000;
-  std::vector<double> x(len * ch);
-  for (auto& v : x) v = n(rng);
+  const std::vector<double> x = randomFrames(len, ch, 1, 1.0);
   std::vector<double> whole = x;
   SosFilter a(sos, ch);
   a.process(whole.data(), len);
@@ -100,35 +111,43 @@ TEST(SosFilter, StreamingEqualsOneShotAcrossChunksAndChannels) {
   }
   EXPECT_EQ(whole, chunked);
   for (std::size_t c = 0; c < ch; ++c) {  // and each channel equals its own one-shot filtering
-    std::vector<double> one(len);
-    for (std::size_t s = 0; s < len; ++s) one[s] = x[s * ch + c];
-    const auto y = filter(sos, one);
+    const auto y = filter(sos, channelOf(x, ch, c));
     for (std::size_t s = 0; s < len; s += 97) EXPECT_DOUBLE_EQ(y[s], whole[s * ch + c]);
   }
 }
 
 // The zero-phase filter of many channels at once (what the decoding pipelines run on an epoch) is
-// each channel's scipy-checked filtfilt, and refuses a signal shorter than its padding.
+// each channel's scipy-checked filtfilt — a few channels (filtered sample by sample), many (one
+// section at a time) and a bank of different filters alike — and refuses a signal shorter than
+// its padding.
 TEST(FiltFilt, ManyChannelsAtOnceAreEachChannelAlone) {
   const Sos sos = butterworth(4, FilterType::kBandPass, 160.0, 8.0, 30.0);
-  std::mt19937 rng(3);
-  std::normal_distribution<double> n(0.0, 10.0);
-  const std::size_t samples = 800, channels = 5;
-  std::vector<double> data(samples * channels);
-  for (double& v : data) v = n(rng);
-  std::vector<double> together = data;
-  filtfilt(sos, together.data(), samples, channels);
-  for (std::size_t c = 0; c < channels; ++c) {
-    std::vector<double> one(samples);
-    for (std::size_t s = 0; s < samples; ++s) one[s] = data[s * channels + c];
-    const std::vector<double> alone = filtfilt(sos, one);
-    for (std::size_t s = 0; s < samples; ++s) ASSERT_EQ(together[s * channels + c], alone[s]) << c << " " << s;
+  const std::size_t samples = 800;
+  for (const std::size_t channels : {5u, 9u}) {
+    SCOPED_TRACE(channels);
+    const std::vector<double> data = randomFrames(samples, channels, 3, 10.0);
+    std::vector<double> together = data;
+    filtfilt(sos, together.data(), samples, channels);
+    for (std::size_t c = 0; c < channels; ++c) {
+      const std::vector<double> alone = filtfilt(sos, channelOf(data, channels, c));
+      for (std::size_t s = 0; s < samples; ++s) ASSERT_EQ(together[s * channels + c], alone[s]) << c << " " << s;
+    }
+    // from sample 300 on only: the same samples there, the others untouched
+    std::vector<double> part = data;
+    filtfilt(sos, part.data(), samples, channels, 300);
+    for (std::size_t i = 0; i < data.size(); ++i) ASSERT_EQ(part[i], i < 300 * channels ? data[i] : together[i]) << i;
+    std::vector<double> short_signal(27 * channels, 1.0);
+    EXPECT_THROW(filtfilt(sos, short_signal.data(), 27, channels), std::invalid_argument);
   }
-  // from sample 300 on only: the same samples there, the others untouched
-  std::vector<double> part = data;
-  filtfilt(sos, part.data(), samples, channels, 300);
-  for (std::size_t i = 0; i < data.size(); ++i) ASSERT_EQ(part[i], i < 300 * channels ? data[i] : together[i]) << i;
   EXPECT_EQ(filtfiltPadding(sos), 27u);  // scipy: 3 (2 x 4 sections + 1)
-  std::vector<double> short_signal(27 * channels, 1.0);
-  EXPECT_THROW(filtfilt(sos, short_signal.data(), 27, channels), std::invalid_argument);
+  // a bank: each channel through its own band, as that band alone
+  std::vector<Sos> bank;
+  for (int k = 0; k < 6; ++k) bank.push_back(butterworth(4, FilterType::kBandPass, 160.0, 4.0 + 4 * k, 8.0 + 4 * k));
+  const std::vector<double> data = randomFrames(samples, bank.size(), 4, 10.0);
+  std::vector<double> together = data;
+  filtfilt(bank, together.data(), samples);
+  for (std::size_t c = 0; c < bank.size(); ++c) {
+    const std::vector<double> alone = filtfilt(bank[c], channelOf(data, bank.size(), c));
+    for (std::size_t s = 0; s < samples; ++s) ASSERT_EQ(together[s * bank.size() + c], alone[s]) << c << " " << s;
+  }
 }
