@@ -124,10 +124,11 @@ int runTrain(const Args& a) {
   const int folds = static_cast<int>(a.number("cv", 5)), repeats = static_cast<int>(a.number("repeats", 10));
   const auto seed = static_cast<std::uint64_t>(a.number("seed", 0));
   if (folds < 2) throw UsageError("--cv must be at least 2");
+  const bool zero_phase = zeroPhaseFilter(a);
   std::vector<TrainedModel> all;
   for (const auto& p : candidates) {
     PipelineOptions o;
-    o.zero_phase = zeroPhaseFilter(a);
+    o.zero_phase = zero_phase;
     if (a.has("paper-sub-epochs")) o.sub_epochs.anchor = SubEpochs::Anchor::kEnding;
     if (a.has("paper-procedure")) {
       if (std::find(candidates.begin(), candidates.end(), "paper") == candidates.end())

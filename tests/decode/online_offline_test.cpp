@@ -26,8 +26,7 @@ struct Case {
 // The cue samples of the trials makeEpochs keeps, in its order.
 std::vector<std::int64_t> cueSamples(const eeg::Recording& r, const EpochSet& e, const EventMap& map) {
   std::vector<std::int64_t> out;
-  const auto before = std::llround((e.margin_s - e.window_start_s) * e.fs);
-  const auto length = std::llround((e.margin_s + e.window_end_s - e.window_start_s + e.margin_after_s) * e.fs);
+  const auto before = e.samplesBeforeCue(), length = e.epochSamples();
   for (const auto& ev : r.events) {
     const auto it = map.find(ev.label);
     if (it == map.end() || std::find(e.classes.begin(), e.classes.end(), it->second) == e.classes.end()) continue;

@@ -171,11 +171,11 @@ CvResult crossValidate(const EpochSet& e, const std::string& pipeline, int folds
     // repeat r: scikit-learn's StratifiedKFold(folds, shuffle=True, random_state=seed + r)
     const auto f = stratifiedFolds(e.label, folds, static_cast<std::uint32_t>(seed + static_cast<std::uint64_t>(rep)));
     for (int k = 0; k < folds; ++k) {
+      std::vector<bool> tested(e.size(), false);
+      for (auto i : f[static_cast<std::size_t>(k)]) tested[i] = true;
       std::vector<std::size_t> train;  // ascending, as scikit-learn's train indices
       for (std::size_t i = 0; i < e.size(); ++i)
-        if (std::find(f[static_cast<std::size_t>(k)].begin(), f[static_cast<std::size_t>(k)].end(), i) ==
-            f[static_cast<std::size_t>(k)].end())
-          train.push_back(i);
+        if (!tested[i]) train.push_back(i);
       PairwiseClassifier clf(pipeline, folds_options);
       clf.fit(e, train);
       int correct = 0;

@@ -46,8 +46,7 @@ Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recs, const Event
   for (const char* c : {"LHIM", "REST", "RHIM"})
     if (names.erase(c)) e.classes.push_back(c);
   e.classes.insert(e.classes.end(), names.begin(), names.end());
-  const auto before = static_cast<std::int64_t>(std::llround((margin - t0) * e.fs));
-  const auto length = static_cast<std::int64_t>(std::llround((margin + t1 - t0 + margin_after) * e.fs));
+  const std::int64_t before = e.samplesBeforeCue(), length = e.epochSamples();
   for (const auto& r : recs) {
     if (r.info.labels != e.channels || r.info.sampling_rate_hz != e.fs)
       return makeError(ErrorCode::kBadInput,

@@ -61,8 +61,8 @@ Result<OnlineDecoder> OnlineDecoder::fromModel(Model m, const std::vector<std::s
   d.stream_channels_ = chans.size();
   d.channels_ = l.channels.size();
   // an epoch as makeEpochs cuts it (decode/epochs.cpp)
-  d.before_ = std::llround((l.margin_s - l.window_start_s) * fs);
-  d.length_ = std::llround((l.margin_s + l.window_end_s - l.window_start_s + l.margin_after_s) * fs);
+  d.before_ = l.samplesBeforeCue();
+  d.length_ = l.epochSamples();
   if (d.length_ < 1) return makeError(ErrorCode::kBadInput, "model: window_s: the epoch is empty");
   d.capacity_ = d.length_ + std::llround(kSlack_s * fs);
   if (d.capacity_ > kMaxBuffered / static_cast<std::int64_t>(d.channels_))

@@ -73,9 +73,7 @@ Phase phaseFromJson(const nlohmann::json& pair, const std::string& field, const 
   const std::string v = fields::text(pair.at("filter"), f);
   if (v == "causal") return Phase::kCausal;
   if (v != "zero-phase") fields::fail(f, "expected causal or zero-phase");
-  const auto samples = static_cast<std::size_t>(
-      std::llround((layout.margin_s + layout.window_end_s - layout.window_start_s + layout.margin_after_s) * layout.fs));
-  if (samples <= dsp::filtfiltPadding(sos))
+  if (layout.epochSamples() <= static_cast<std::int64_t>(dsp::filtfiltPadding(sos)))
     fields::fail(f, "the epoch is too short for zero-phase filtering");
   return Phase::kZeroPhase;
 }

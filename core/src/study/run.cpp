@@ -185,9 +185,9 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
       return makeError(ErrorCode::kBadInput, "rig " + p->rig.name + " records other LSL streams: they run in real time (--speed 1)");
     std::vector<std::string> specs;
     for (const auto& d : p->rig.record) specs.push_back(d.arg);
-    auto opened = session::LslRecording::open(specs);
-    if (!opened) return opened.error();
-    extra = std::move(*opened);
+    auto recording = session::LslRecording::open(specs);
+    if (!recording) return recording.error();
+    extra = std::move(*recording);
   }
   auto recorder = session::Recorder::create(rs);
   if (!recorder) return recorder.error();

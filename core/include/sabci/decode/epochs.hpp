@@ -1,6 +1,8 @@
 #pragma once
 // Trials for training and cross-validation: epochs cut from recordings at labelled events.
 #include <Eigen/Core>
+#include <cmath>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -28,6 +30,10 @@ struct EpochSet {
   std::vector<std::string> source;              // file of each trial
   std::size_t windowOffset() const { return static_cast<std::size_t>(margin_s * fs + 0.5); }
   std::size_t windowSamples() const { return static_cast<std::size_t>((window_end_s - window_start_s) * fs + 0.5); }
+  // An epoch as cut around a cue: it starts samplesBeforeCue() before the cue's sample and holds
+  // epochSamples() (margin, window, margin after); makeEpochs and the online decoder cut with these.
+  std::int64_t samplesBeforeCue() const { return std::llround((margin_s - window_start_s) * fs); }
+  std::int64_t epochSamples() const { return std::llround((margin_s + window_end_s - window_start_s + margin_after_s) * fs); }
   std::size_t size() const { return data.size(); }
   std::vector<int> countPerClass() const;
 };
