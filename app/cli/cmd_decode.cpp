@@ -9,6 +9,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "cli.hpp"
+#include "interrupt_watcher.hpp"
+#include "sabci/study/training.hpp"
 #include "sabci/common/paths.hpp"
 #include "sabci/decode/classifier.hpp"
 
@@ -109,36 +111,45 @@ int runR2(const Args& a) {
 
 int runTrain(const Args& a) {
   // one pipeline, or candidates of which the best is kept (the paper: "the classifier with the
-  // highest performance obtained at the last training session")
-  std::vector<std::string> candidates;
-  {
-    std::stringstream ss(a.get("pipeline", "paper"));
-    for (std::string p; std::getline(ss, p, ',');) {
-      if (!makePipeline(p)) throw UsageError("--pipeline: unknown '" + p + "' (" + pipelineNamesText() + ")");
-      candidates.push_back(p);
-    }
-    if (candidates.empty()) throw UsageError("--pipeline: no pipeline named");
-  }
-  const LoadedEpochs l = loadEpochs(a, {});
-  const auto& e = l.epochs;
-  const int folds = static_cast<int>(a.number("cv", 5)), repeats = static_cast<int>(a.number("repeats", 10));
-  const auto seed = static_cast<std::uint64_t>(a.number("seed", 0));
+  // highest performance obtained at the last training session"): study::Training, as the console
+  PipelineOptions base;
+  base.zero_phase = zeroPhaseFilter(a);
+  if (a.has("paper-sub-epochs")) base.sub_epochs.anchor = SubEpochs::Anchor::kEnding;
+  const std::string choice = a.get("pipeline", "paper");
+  auto candidates = study::trainingCandidates(choice, base, a.has("paper-procedure"));
+  if (!candidates) throw UsageError("--pipeline: " + candidates.error().message);
+  if (a.has("paper-procedure") &&
+      std::none_of(candidates->begin(), candidates->end(), [](const auto& c) { return c.pipeline == "paper"; }))
+    throw UsageError("--paper-procedure is an option of --pipeline paper");
+  study::TrainingConfig config;
+  config.inputs = a.positional();
+  config.events = a.get("events", kDefaultEventMap);
+  const auto w = parseList(a.get("window", "0.5,3.5"), "--window", 2);
+  config.window_start_s = w[0];
+  config.window_end_s = w[1];
+  config.candidates = *candidates;
+  config.folds = static_cast<int>(a.number("cv", 5));
+  config.repeats = static_cast<int>(a.number("repeats", 10));
+  config.seed = static_cast<std::uint64_t>(a.number("seed", 0));
+  const int folds = config.folds, repeats = config.repeats;
   if (folds < 2) throw UsageError("--cv must be at least 2");
-  const bool zero_phase = zeroPhaseFilter(a);
-  std::vector<TrainedModel> all;
-  for (const auto& p : candidates) {
-    PipelineOptions o;
-    o.zero_phase = zero_phase;
-    if (a.has("paper-sub-epochs")) o.sub_epochs.anchor = SubEpochs::Anchor::kEnding;
-    if (a.has("paper-procedure")) {
-      if (std::find(candidates.begin(), candidates.end(), "paper") == candidates.end())
-        throw UsageError("--paper-procedure is an option of --pipeline paper");
-      o.paper_procedure = p == "paper";
-    }
-    all.push_back(trainModel(e, p, folds, repeats, seed, o, {{"inputs", l.files}, {"events", a.get("events", "")}}));
+  auto job = study::Training::open(config);
+  if (!job) throw UsageError(job.error().message);
+  Result<study::TrainingOutcome> outcome = makeError(ErrorCode::kAborted, "not run");
+  {
+    InterruptWatcher watcher(**job, "train");
+    outcome = (*job)->start();
   }
-  const std::size_t best = chooseBest(all);
-  const std::string pipeline = candidates[best];
+  if (!outcome) {
+    std::cerr << "train: " << outcome.error().message << "\n";
+    return kRuntime;
+  }
+  const auto& e = outcome->epochs->epochs;
+  const std::vector<TrainedModel>& all = outcome->trained;
+  std::vector<std::string> names;
+  for (const auto& c : outcome->candidates) names.push_back(c.pipeline);
+  const std::size_t best = outcome->best;
+  const std::string pipeline = names[best];
   const TrainedModel& trained = all[best];
   const CvResult& cv = trained.cv;
   const json& model = trained.model;
@@ -163,7 +174,7 @@ int runTrain(const Args& a) {
                      {"confusion", cv.confusion}, {"model", a.get("out") ? json(*a.get("out")) : model}};
   json cands = json::array();
   for (std::size_t i = 0; i < all.size(); ++i)
-    cands.push_back({{"pipeline", candidates[i]},
+    cands.push_back({{"pipeline", names[i]},
                      {"cv_accuracy", all[i].cv.mean_accuracy},
                      {"cv_sd", all[i].cv.sd_accuracy},
                      {"cv_auc", std::isfinite(all[i].cv.mean_auc) ? json(all[i].cv.mean_auc) : json(nullptr)},
@@ -174,7 +185,7 @@ int runTrain(const Args& a) {
     std::cout << summary.dump(2) << "\n";
   } else {
     for (std::size_t i = 0; all.size() > 1 && i < all.size(); ++i)
-      std::printf("%s %-8s CV accuracy %.3f ± %.3f\n", i == best ? "*" : " ", candidates[i].c_str(), all[i].cv.mean_accuracy,
+      std::printf("%s %-8s CV accuracy %.3f ± %.3f\n", i == best ? "*" : " ", names[i].c_str(), all[i].cv.mean_accuracy,
                   all[i].cv.sd_accuracy);
     std::printf("%s: %zu trials (%s), %d x %d-fold CV accuracy %.3f ± %.3f", pipeline.c_str(), e.size(),
                 json(e.classes).dump().c_str(), repeats, folds, cv.mean_accuracy, cv.sd_accuracy);
@@ -211,7 +222,7 @@ Command decodeTrain() {
   c.usage =
       "INPUT... --pipeline NAME [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--paper-procedure] [--filter zero-phase|causal] [--out model.json] "
       "[--json]";
-  c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann | ts-lr | ts-en | acm | mdm (default paper); a,b,...: the best by CV accuracy"},
+  c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann | ts-lr | ts-en | acm | mdm (default paper); a,b,...: the best by CV accuracy; best: every pipeline but acm (paper with the Table III procedure), as the console's \"best of all\""},
                {"events", "MAP", "event label -> class"},
                {"window", "T0,T1", "seconds after the cue (default 0.5,3.5)"},
                {"cv", "K", "folds (default 5)", Check::kCount},

@@ -8,6 +8,7 @@
 
 #include "arm_setup.hpp"
 #include "cli.hpp"
+#include "interrupt_watcher.hpp"
 #include "sabci/robot/arm.hpp"
 #include "sabci/robot/ax18a.hpp"
 #include "sabci/robot/dynamixel_bus.hpp"
@@ -16,6 +17,7 @@
 #include "sabci/robot/pty_server.hpp"
 #include "sabci/robot/serial_port.hpp"
 #include "sabci/robot/simulated_servo_bus.hpp"
+#include "sabci/study/geometry_check.hpp"
 
 namespace sabci::cli {
 namespace {
@@ -172,17 +174,34 @@ int runPickPlace(const Args& a) {
   return report(a, st, j);
 }
 
+// The rig with the bus the options name: --port DEV (a serial device) or --port sim, --baud.
+rig::Rig rigWithPort(const Args& a, rig::Rig r) {
+  if (const auto port = a.get("port")) {
+    if (*port == "sim")
+      r.robot = {"sim", "", "sim"};
+    else
+      r.robot = {"dynamixel", *port, "dynamixel:" + *port};
+  }
+  r.robot_baud = static_cast<int>(a.number("baud", r.robot_baud));
+  return r;
+}
+
 int runCheckGeometry(const Args& a) {
-  Session s(a);
-  const kinematics::CgaIk ik(s.setup.model);
-  const auto poses = geometryPoses(ik, a.number("clearance", 20.0));
-  json j{{"urdf", s.setup.rig.urdf.string()}};
+  study::GeometryCheckConfig c;
+  c.rig = rigWithPort(a, loadArmSetup(a).rig);
+  c.reply_timeout = std::chrono::microseconds(static_cast<long>(a.number("timeout", 20) * 1000));
+  if (c.reply_timeout.count() <= 0) throw UsageError("--timeout must be positive");
+  c.speed_dps = a.number("speed", 0.0);
+  c.clearance_mm = a.number("clearance", 20.0);
+  json j{{"urdf", c.rig.urdf.string()}};
+  auto job = study::GeometryCheck::open(c);
+  if (!job) return report(a, job.error(), j);  // a pose it cannot reach: refused before the bus is touched
   Result<std::vector<GeometryReading>> r = std::vector<GeometryReading>{};
-  const Status st = stoppable(*s.arm, [&]() -> Status {
-    r = checkGeometry(*s.arm, ik, poses, a.number("speed", 0.0));
-    return r ? Status{} : Status(r.error());
-  });
-  if (!st) return report(a, st, j);
+  {
+    InterruptWatcher watcher(**job, "robot check-geometry");
+    r = (*job)->start();
+  }
+  if (!r) return report(a, r.error(), j);
   auto deg = [](const kinematics::ArmAngles& q) { return json{{"J0", q[0] * kDeg}, {"J2", q[1] * kDeg}, {"J3", q[2] * kDeg}}; };
   auto mm = [](const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); };
   json out = json::array();
@@ -205,7 +224,7 @@ int runCheckGeometry(const Args& a) {
     std::printf("Measure the tool point at each pose (mm, robot frame: origin at J0, z up, y ahead); a difference from\n"
                 "'predicted' beyond a few mm means the URDF's lengths are not this arm's (HACKING.md, Measuring the arm).\n");
   }
-  return report(a, st, j);
+  return report(a, Status{}, j);
 }
 
 PtyServoServer* g_server = nullptr;

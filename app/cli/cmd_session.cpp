@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "cli.hpp"
+#include "interrupt_watcher.hpp"
 #include "sabci/common/paths.hpp"
 #include "sabci/session/recover.hpp"
 #include "sabci/study/run.hpp"
@@ -116,35 +117,6 @@ class PromptIntents final : public study::RunObserver {
   std::thread thread_;
 };
 
-std::atomic<bool> g_interrupted{false};
-extern "C" void onSigint(int) { g_interrupted.store(true); }
-
-// Ctrl-C: the one emergency stop (the arm held at once) and the run aborted cleanly (its files
-// closed), from a watcher thread: the handler itself only sets a flag.
-class InterruptWatcher {
- public:
-  explicit InterruptWatcher(study::Run& run) : previous_(std::signal(SIGINT, onSigint)), thread_([this, &run] {
-    while (!done_.load()) {
-      if (g_interrupted.exchange(false)) {
-        std::cerr << "run: interrupted: stopping the arm and aborting the run\n";
-        run.emergencyStop();
-        run.abort();
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-  }) {}
-  ~InterruptWatcher() {
-    done_ = true;
-    thread_.join();
-    std::signal(SIGINT, previous_);
-  }
-
- private:
-  std::atomic<bool> done_{false};
-  void (*previous_)(int);
-  std::thread thread_;
-};
-
 int runRun(const Args& a) {
   study::RunConfig c;
   c.protocol_file = paths::resolve(*a.get("protocol"));
@@ -188,7 +160,7 @@ int runRun(const Args& a) {
   {
     PromptIntents prompt(the_run);
     the_run.addObserver(&prompt);
-    InterruptWatcher watcher(the_run);
+    InterruptWatcher watcher(the_run, "run");
     out = the_run.start();
   }
   if (!out) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "support/sim_rig.hpp"
+#include "support/wire_tap.hpp"
 
 #include <cstdlib>
 #include <mutex>
@@ -35,50 +36,7 @@ int iterations(const char* var, int fallback) {
   return v ? std::max(1, std::atoi(v)) : fallback;
 }
 
-// What the servos received, in wire order, reduced to what matters here.
-struct Wire {
-  enum Kind { kOther, kMotion, kHold };
-  std::mutex mutex;
-  std::vector<Kind> log;
-  static Kind classify(const p1::Packet& p) {
-    const auto& a = p.params;
-    switch (p.code) {
-      case p1::kSyncWrite:
-        if (a.size() >= 2 && a[0] == ax18a::kGoalPosition && a[1] == 2) return kHold;  // goal = where it is
-        return kMotion;
-      case p1::kWrite:
-        if (!a.empty() && a[0] == ax18a::kTorqueEnable && a.size() == 2 && a[1] == 0) return kOther;  // torque off
-        return a.empty() || a[0] >= ax18a::kPresentPosition ? kOther : kMotion;
-      case p1::kRegWrite:
-      case p1::kAction:
-      case p1::kReset:
-        return kMotion;
-      default:
-        return kOther;
-    }
-  }
-  void tap(SimulatedServoChain& chain) {
-    chain.onInstruction([this](const p1::Packet& p) {
-      std::lock_guard lock(mutex);
-      log.push_back(classify(p));
-    });
-  }
-  // Motion packets after the first hold; -1 when there is no hold at all.
-  int motionAfterHold() {
-    std::lock_guard lock(mutex);
-    bool held = false;
-    int after = 0;
-    for (Kind k : log) {
-      if (k == kHold) held = true;
-      if (held && k == kMotion) ++after;
-    }
-    return held ? after : -1;
-  }
-  void clear() {
-    std::lock_guard lock(mutex);
-    log.clear();
-  }
-};
+using test::Wire;
 
 struct Tally {
   int iterations = 0, moves_before_stop = 0, iterations_with_a_race_window = 0;

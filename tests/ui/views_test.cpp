@@ -11,10 +11,14 @@
 #include <QTabWidget>
 #include <QTemporaryDir>
 #include <QTest>
+#include <atomic>
 #include <filesystem>
+#include <thread>
 #include <fstream>
 
 #include "sabci/common/paths.hpp"
+#include "sabci/robot/simulated_servo_bus.hpp"
+#include "sabci/study/geometry_check.hpp"
 #include "sabci/decode/online_decoder.hpp"
 #include "sabci/study/run.hpp"
 #include "sabci/ui/colour_calibration_dialog.hpp"
@@ -241,5 +245,73 @@ TEST(GeometryCheck, TheConsoleVisitsThePosesAndComparesWhatIsMeasured) {
   EXPECT_EQ(d->cell(1, GeometryCheckDialog::kDifference), "x, y, z in mm");
   d->resize(900, 380);
   saveScreenshot(d, "geometry-check");
+  d->close();
+}
+
+// Issue 28, item 1: Esc in the geometry dialog, and the window's Stop button, hold the arm where
+// it is while the check moves it (the dialog's job is the console's current job).
+namespace {
+struct HeldProbe final : study::GeometryObserver {
+  std::atomic<int> max_goal_error{-1};
+  std::atomic<double> max_drift{-1};
+  void onClosing(station::Station& st) override {
+    auto& chain = dynamic_cast<robot::SimulatedServoBus&>(st.bus()).servos();
+    std::vector<double> before;
+    int goal_error = 0;
+    for (auto id : chain.ids())
+      chain.withServo(id, [&](robot::SimulatedServo& s) {
+        goal_error = std::max(goal_error, std::abs(s.goalTicks() - static_cast<int>(std::lround(s.positionTicks()))));
+        before.push_back(s.positionTicks());
+        return 0;
+      });
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    double drift = 0;
+    std::size_t k = 0;
+    for (auto id : chain.ids())
+      chain.withServo(id, [&](robot::SimulatedServo& s) {
+        drift = std::max(drift, std::abs(s.positionTicks() - before[k++]));
+        return 0;
+      });
+    max_goal_error = goal_error;
+    max_drift = drift;
+  }
+};
+}  // namespace
+
+TEST(GeometryCheck, EscInTheDialogAndTheWindowsStopHoldTheArm) {
+  ExperimenterWindow w;
+  w.setQuiet(true);
+  ASSERT_TRUE(w.loadRig(QString::fromStdString(paths::defaultRig().string()), true));
+  GeometryCheckDialog* d = w.checkGeometry();
+  ASSERT_NE(d, nullptr);
+  d->show();
+  HeldProbe probe;
+  d->addObserverForTesting(&probe);
+  for (int how = 0; how < 2; ++how) {
+    SCOPED_TRACE(how == 0 ? "Esc in the dialog" : "the window's emergency stop");
+    probe.max_goal_error = -1;
+    QSignalSpy checked(d, &GeometryCheckDialog::checked);
+    d->start();
+    ASSERT_TRUE(d->running());
+    ASSERT_EQ(w.jobs()->current().get(), d->job().get()) << "the console's current job";
+    // the arm is on its way home (60 °/s): stop it in the middle of the move
+    QElapsedTimer t;
+    t.start();
+    while (d->job() && d->job()->jobProgress().step != "moving home" && t.elapsed() < 10000) QTest::qWait(5);
+    QTest::qWait(300);
+    ASSERT_TRUE(d->running()) << "still moving";
+    if (how == 0)
+      QTest::keyClick(d, Qt::Key_Escape);
+    else
+      w.stopButton()->click();
+    ASSERT_TRUE(checked.wait(20000) || checked.count() == 1);
+    EXPECT_FALSE(checked.first().first().toBool());
+    EXPECT_TRUE(d->isVisible()) << "Esc stops the arm, it does not close the dialog";
+    EXPECT_NE(d->status().indexOf("held"), -1) << d->status().toStdString();
+    EXPECT_GE(probe.max_goal_error.load(), 0) << "the check's servos were inspected";
+    EXPECT_LE(probe.max_goal_error.load(), 1) << "each servo's goal is where it is";
+    EXPECT_LE(probe.max_drift.load(), 1.0) << "the arm is still";
+    EXPECT_FALSE(w.jobs()->busy()) << "the slot is free again";
+  }
   d->close();
 }

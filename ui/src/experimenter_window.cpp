@@ -98,6 +98,8 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
       filter_(new QCheckBox(tr("filter 1-40 Hz + notch"))),
       participant_thumb_(new QLabel) {
   setWindowTitle(tr("sabci — experimenter"));
+  runner_->setJobSlot(jobs_);  // one current job: every stop reaches it
+  training_->setJobSlot(jobs_);
 
   // left: set-up, run control, devices, e-stop
   auto* left = new QWidget;
@@ -473,7 +475,11 @@ GeometryCheckDialog* ExperimenterWindow::checkGeometry() {
     showError(tr("Arm geometry"), tr("Open a rig first."));
     return nullptr;
   }
-  auto* d = new GeometryCheckDialog(*rig_, this);
+  if (const auto job = jobs_->current()) {
+    showError(tr("Arm geometry"), tr("A %1 is going: wait until it has ended.").arg(QString::fromUtf8(study::jobKindName(job->kind()))));
+    return nullptr;
+  }
+  auto* d = new GeometryCheckDialog(*rig_, jobs_, this);
   d->setAttribute(Qt::WA_DeleteOnClose);
   if (!quiet_) d->open();
   return d;
@@ -601,16 +607,26 @@ void ExperimenterWindow::abortRun() {
 }
 
 void ExperimenterWindow::emergencyStop() {
-  if (!runner_->running()) {
-    statusBar()->showMessage(tr("Emergency stop: no run is going (the arm is not powered by sabci)"));
+  const std::shared_ptr<study::Job> job = jobs_->current();
+  if (!job) {
+    statusBar()->showMessage(tr("Emergency stop: no job is going (the arm is not powered by sabci)"));
     return;
   }
-  runner_->emergencyStop();
-  paused_ = true;
-  pause_->setText(tr("Resume"));
+  job->emergencyStop();  // the arm held, on this thread, before this returns
+  log::warn("console", "EMERGENCY STOP (", study::jobKindName(job->kind()), ")");
+  if (job->kind() == study::JobKind::kRun) {
+    paused_ = true;
+    pause_->setText(tr("Resume"));
+  } else {
+    statusBar()->showMessage(job->movesArm() ? tr("EMERGENCY STOP: the %1 is stopped, the arm held where it is")
+                                                   .arg(QString::fromUtf8(study::jobKindName(job->kind())))
+                                             : tr("Stopped: the %1 is aborted").arg(QString::fromUtf8(study::jobKindName(job->kind()))));
+  }
 }
 
-void ExperimenterWindow::releaseStop() { runner_->releaseStop(); }
+void ExperimenterWindow::releaseStop() {
+  if (const auto job = jobs_->current()) job->releaseStop();
+}
 
 void ExperimenterWindow::onFinished(std::shared_ptr<const study::RunOutcome> o) {
   setRunning(false);

@@ -91,6 +91,10 @@ bool SessionRunner::start(const RunRequest& r, QString* error) {
     if (error) *error = tr("a run is already going");
     return false;
   }
+  if (const auto job = jobs_->current()) {
+    if (error) *error = tr("a %1 is going: wait until it has ended").arg(QString::fromUtf8(study::jobKindName(job->kind())));
+    return false;
+  }
   if (worker_.joinable()) worker_.join();
   request_ = r;
   study::RunConfig c;
@@ -149,6 +153,7 @@ void SessionRunner::work(study::RunConfig c) {
         run_ = run;
         aborted_early = abort_requested_;
       }
+      if (!jobs_->take(run)) aborted_early = true;  // another job came first: not run
       emit started(info);
       if (aborted_early) run->abort();
       auto r = run->start();
@@ -167,6 +172,7 @@ void SessionRunner::work(study::RunConfig c) {
     std::lock_guard lock(mutex_);
     last = std::move(run_);  // destroyed here, on the worker, not under the lock of a control
   }
+  jobs_->release(last.get());
   last.reset();
   running_ = false;
   if (outcome)

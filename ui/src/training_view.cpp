@@ -12,6 +12,7 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QTableWidget>
+#include <QTimer>
 #include <QVBoxLayout>
 #include <cmath>
 #include <fstream>
@@ -203,7 +204,9 @@ TrainingView::TrainingView(QWidget* parent)
 }
 
 TrainingView::~TrainingView() {
+  if (job_) job_->abort();
   if (worker_.joinable()) worker_.join();
+  if (job_) jobs_->release(job_.get());
 }
 
 void TrainingView::setInputs(const QStringList& in) { inputs_->setText(in.join(";")); }
@@ -305,58 +308,92 @@ void TrainingView::setPipeline(const QString& choice) {
 }
 QString TrainingView::pipeline() const { return pipeline_->currentData().toString(); }
 
-void TrainingView::train() {
-  if (busy_ || !epochs_) return;
-  if (worker_.joinable()) worker_.join();
+std::vector<study::TrainingCandidate> TrainingView::candidates() const {
   decode::PipelineOptions o;
   for (std::size_t i = 0; i < pairs_.size() && i < maps_.size(); ++i)
     if (!maps_[i]->features().empty()) o.chosen_features[pairs_[i]] = maps_[i]->features();
   const QString choice = pipeline();
-  std::vector<std::pair<std::string, decode::PipelineOptions>> candidates;
-  decode::PipelineOptions table3;
-  table3.paper_procedure = true;
-  if (choice == "paper") candidates.push_back({"paper", o});
-  else if (choice == "paper-table3") candidates.push_back({"paper", table3});
-  else if (choice == "best") {
-    candidates.push_back({"paper", table3});
-    // acm's nested CV costs about 50 times a plain fit: choose it by name
-    for (const auto& n : decode::pipelineNames())
-      if (n != "paper" && n != "acm") candidates.push_back({n, {}});
-  } else candidates.push_back({choice.toStdString(), {}});
-  setBusy(true, tr("Training and cross-validating (10 x 5-fold, %n pipeline(s))…", nullptr, static_cast<int>(candidates.size())));
-  const int per = 50;
-  progress_->setRange(0, per * static_cast<int>(candidates.size()));
+  // the console's choices in the CLI's words: paper-table3 = --pipeline paper --paper-procedure
+  const bool table3 = choice == "paper-table3";
+  if (table3) o.chosen_features.clear();
+  auto c = study::trainingCandidates(table3 ? std::string("paper") : choice.toStdString(), o, table3);
+  return c ? *c : std::vector<study::TrainingCandidate>{};
+}
+
+nlohmann::json TrainingView::provenance() const {
+  if (!model_ || !model_->contains("provenance")) return nlohmann::json();
+  return (*model_)["provenance"];
+}
+
+void TrainingView::train() {
+  if (busy_ || !epochs_) return;
+  if (worker_.joinable()) worker_.join();
+  study::TrainingConfig config;
+  config.epochs = epochs_;
+  config.candidates = candidates();
+  auto opened = study::Training::open(config);
+  if (!opened) {
+    status_->setText(tr("Not trained: %1").arg(QString::fromStdString(opened.error().message)));
+    emit trained(false);
+    return;
+  }
+  std::shared_ptr<study::Training> job = std::move(*opened);
+  if (!jobs_->take(job)) {
+    status_->setText(tr("Not trained: a %1 is going").arg(QString::fromUtf8(study::jobKindName(jobs_->current()->kind()))));
+    emit trained(false);
+    return;
+  }
+  job_ = job;
+  const int n = static_cast<int>(config.candidates.size());
+  setBusy(true, tr("Training and cross-validating (%1 x %2-fold, %n pipeline(s))…", nullptr, n)
+                    .arg(config.repeats)
+                    .arg(config.folds));
+  const int total = job->jobProgress().total;
+  progress_->setRange(0, std::max(1, total));
   progress_->setValue(0);
-  auto e = epochs_;
-  worker_ = std::thread([this, e, candidates, per] {
-    nlohmann::json provenance{{"inputs", e->files}, {"events", decode::kDefaultEventMap}, {"tool", "sabci console"}};
-    auto all = std::make_shared<std::vector<decode::TrainedModel>>();
-    for (std::size_t c = 0; c < candidates.size(); ++c)
-      all->push_back(decode::trainModel(e->epochs, candidates[c].first, 5, 10, 0, candidates[c].second, provenance,
-                                        [this, c, per](int done, int total) {
-                                          QMetaObject::invokeMethod(
-                                              this,
-                                              [this, c, per, done, total] {
-                                                progress_->setValue(static_cast<int>(c) * per + done * per / std::max(1, total));
-                                              },
-                                              Qt::QueuedConnection);
-                                        }));
+  // the bar follows the job's snapshots, redrawn on the GUI thread (not one signal per fold)
+  auto* timer = new QTimer(this);
+  timer->setInterval(100);
+  connect(timer, &QTimer::timeout, this, [this, job] {
+    const study::JobProgress p = job->jobProgress();
+    progress_->setValue(p.done);
+    progress_->setFormat(QString("%p% — %1").arg(QString::fromStdString(p.step)));
+  });
+  timer->start();
+  worker_ = std::thread([this, job, timer] {
+    Result<study::TrainingOutcome> r = makeError(ErrorCode::kAborted, "not run");
+    try {
+      r = job->start();
+    } catch (const std::exception& e) {  // no exception crosses the thread
+      r = makeError(ErrorCode::kBadInput, e.what());
+    }
+    auto out = std::make_shared<Result<study::TrainingOutcome>>(std::move(r));
     QMetaObject::invokeMethod(
         this,
-        [this, all, candidates] {
-          const std::size_t best = decode::chooseBest(*all);
-          const decode::TrainedModel& t = (*all)[best];
+        [this, out, job, timer] {
+          timer->deleteLater();
+          jobs_->release(job.get());
+          job_.reset();
+          progress_->setFormat("%p%");
+          if (!*out) {
+            setBusy(false, tr("Not trained: %1").arg(QString::fromStdString(out->error().message)));
+            emit trained(false);
+            return;
+          }
+          const study::TrainingOutcome& o = **out;
+          const std::size_t best = o.best;
+          const decode::TrainedModel& t = o.chosen();
           cv_ = t.cv;
           model_ = t.model;
-          trained_pipeline_ = QString::fromStdString(candidates[best].first);
+          trained_pipeline_ = QString::fromStdString(o.candidates[best].pipeline);
           candidates_html_.clear();
-          if (all->size() > 1) {
+          if (o.trained.size() > 1) {
             QStringList rows;
-            for (std::size_t i = 0; i < all->size(); ++i)
+            for (std::size_t i = 0; i < o.trained.size(); ++i)
               rows << QString("%1%2 %3 %</b>")
                           .arg(i == best ? "<b>&#9656; " : "<b style='font-weight:normal'>")
-                          .arg(QString::fromStdString(candidates[i].first))
-                          .arg(100 * (*all)[i].cv.mean_accuracy, 0, 'f', 1);
+                          .arg(QString::fromStdString(o.candidates[i].label()))
+                          .arg(100 * o.trained[i].cv.mean_accuracy, 0, 'f', 1);
             candidates_html_ = tr("Pipelines (CV accuracy): %1").arg(rows.join(", "));
           }
           runs_html_ = runsText(t.runs);

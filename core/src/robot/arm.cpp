@@ -362,7 +362,14 @@ std::vector<std::pair<int, int>> Arm::goals() const {
   return goals_;
 }
 
-int Arm::holdWhereItIs() { return holdOn(bus_); }
+int Arm::holdWhereItIs() {
+  if (!bus_.engaged()) return holdOn(bus_);
+  // A stop is engaged (requestStop, or a stop from another thread): the latch would refuse the
+  // hold's SYNC_WRITE, and a move in flight would run to its goal. Hold behind it, as the stop does.
+  int held = 0;
+  bus_.engage([&](ServoBus& behind) { held = holdOn(behind); });
+  return held;
+}
 
 int Arm::holdOn(ServoBus& bus) {
   std::vector<p1::SyncEntry> hold;

@@ -25,52 +25,66 @@ std::vector<GeometryPose> geometryPoses(const kinematics::CgaIk& ik, double clea
   return p;
 }
 
-Result<std::vector<GeometryReading>> checkGeometry(Arm& arm, const kinematics::CgaIk& ik,
-                                                   const std::vector<GeometryPose>& poses, double speed) {
-  std::vector<GeometryReading> out;
-  // every pose is solved before the arm moves: a pose it cannot reach refuses the whole check
-  // (a pose near the table is approached from 80 mm above it, so that no joint-space move sweeps
-  // through the table)
+Result<GeometryPlan> planGeometry(const kinematics::CgaIk& ik, const std::vector<GeometryPose>& poses) {
+  // a pose near the table is approached from 80 mm above it, so that no joint-space move sweeps
+  // through the table
   constexpr double kNearTable = 50.0, kApproach = 80.0;
-  std::vector<kinematics::IkSolution> sol, above;
+  GeometryPlan plan;
+  plan.poses = poses;
   for (const auto& p : poses) {
     auto s = ik.solveAny(p.target_mm);
     if (!s) return makeError(s.error().code, p.name + ": " + s.error().message);
-    sol.push_back(*s);
-    const Eigen::Vector3d up = p.target_mm + Eigen::Vector3d(0, 0, p.target_mm.z() < kNearTable ? kApproach : 0.0);
+    plan.at.push_back(*s);
+    const bool near_table = p.target_mm.z() < kNearTable;
+    const Eigen::Vector3d up = p.target_mm + Eigen::Vector3d(0, 0, near_table ? kApproach : 0.0);
     auto a = ik.solveAny(up);
     if (!a) return makeError(a.error().code, p.name + " (approached from above): " + a.error().message);
-    above.push_back(*a);
+    plan.above.push_back(near_table ? *a : *s);
   }
+  return plan;
+}
+
+Result<std::vector<GeometryReading>> checkGeometry(Arm& arm, const kinematics::CgaIk& ik,
+                                                   const std::vector<GeometryPose>& poses, double speed) {
+  auto plan = planGeometry(ik, poses);
+  if (!plan) return plan.error();
+  return checkGeometry(arm, *plan, speed);
+}
+
+Result<std::vector<GeometryReading>> checkGeometry(Arm& arm, const GeometryPlan& plan, double speed,
+                                                   const AtPose& at_pose) {
+  std::vector<GeometryReading> out;
+  // every failure holds the arm where it is (behind the stop latch when a stop is engaged)
   auto held = [&](const Error& e) -> Error {
     arm.holdWhereItIs();
     return e;
+  };
+  auto go = [&](const kinematics::ArmAngles& q) -> Status {
+    if (auto st = arm.moveJoints(q, 0.0, speed); !st) return st;
+    return arm.waitUntilReached();
   };
   if (auto st = arm.connect(); !st) return held(st.error());
   if (auto st = arm.setTorque(true); !st) return held(st.error());
   if (auto st = arm.home(speed); !st) return held(st.error());
   if (auto st = arm.waitUntilReached(); !st) return held(st.error());
-  for (std::size_t i = 0; i < poses.size(); ++i) {
-    const bool near_table = poses[i].target_mm.z() < kNearTable;
-    if (near_table) {
-      if (auto st = arm.moveJoints(above[i].urdf_q, 0.0, speed); !st) return held(st.error());
-      if (auto st = arm.waitUntilReached(); !st) return held(st.error());
-    }
-    if (auto st = arm.moveJoints(sol[i].urdf_q, 0.0, speed); !st) return held(st.error());
-    if (auto st = arm.waitUntilReached(); !st) return held(st.error());
+  for (std::size_t i = 0; i < plan.poses.size(); ++i) {
+    const bool approach = plan.above[i].urdf_q != plan.at[i].urdf_q;
+    if (approach)
+      if (auto st = go(plan.above[i].urdf_q); !st) return held(st.error());
+    if (auto st = go(plan.at[i].urdf_q); !st) return held(st.error());
     auto q = arm.readJoints();
     if (!q) return held(q.error());
     GeometryReading r;
-    r.pose = poses[i];
-    r.commanded = sol[i].urdf_q;
+    r.pose = plan.poses[i];
+    r.commanded = plan.at[i].urdf_q;
     r.read = *q;
     r.predicted_mm = arm.model().effector(*q);
-    r.tracking_mm = (r.predicted_mm - poses[i].target_mm).norm();
+    r.tracking_mm = (r.predicted_mm - plan.poses[i].target_mm).norm();
     out.push_back(r);
-    if (near_table) {  // back up before the next pose
-      if (auto st = arm.moveJoints(above[i].urdf_q, 0.0, speed); !st) return held(st.error());
-      if (auto st = arm.waitUntilReached(); !st) return held(st.error());
-    }
+    if (at_pose)
+      if (auto st = at_pose(r, i); !st) return held(st.error());
+    if (approach)  // back up before the next pose
+      if (auto st = go(plan.above[i].urdf_q); !st) return held(st.error());
   }
   if (auto st = arm.home(speed); !st) return held(st.error());
   if (auto st = arm.waitUntilReached(); !st) return held(st.error());

@@ -18,7 +18,8 @@ Result<std::unique_ptr<Station>> Station::open(const rig::Rig& rig, time::Clock&
   std::unique_ptr<Station> st(new Station());
   st->rig_ = rig;
   // EEG
-  if (rig.eeg.kind == "sim") {
+  if (!o.need_eeg) {
+  } else if (rig.eeg.kind == "sim") {
     const std::string name = o.sim_profile.empty() ? rig.sim_profile : o.sim_profile;
     auto p = std::make_unique<eeg::SimulatedParticipant>(eeg::loadProfileByName(name).forSession(o.session), rig.montage, 1000.0, o.seed);
     st->participant_ = p.get();
@@ -47,11 +48,14 @@ Result<std::unique_ptr<Station>> Station::open(const rig::Rig& rig, time::Clock&
   } else {
     auto serial = robot::SerialPort::open(rig.robot.arg, rig.robot_baud);
     if (!serial) return serial.error();
-    st->bus_ = std::make_unique<robot::DynamixelBus>(std::move(serial.value()));
+    robot::BusTiming timing;
+    if (o.reply_timeout.count() > 0) timing.reply_timeout = o.reply_timeout;
+    st->bus_ = std::make_unique<robot::DynamixelBus>(std::move(serial.value()), timing);
   }
   st->arm_ = std::make_unique<robot::Arm>(*st->bus_, *st->model_, st->rig_, clock);
   if (auto s = st->arm_->connect(); !s) return s.error();
   if (auto s = st->arm_->setTorque(true); !s) return s.error();
+  if (!o.need_camera) return st;
 
   // Camera, and the simulated world only for a simulated camera to film; it follows the arm
   // only when that is simulated too (a real arm's commands are not what a real disk does).

@@ -390,6 +390,16 @@ std::int64_t Run::faults() const { return p_->engine->faults(); }
 
 station::Station& Run::devicesForTesting() { return *p_->station; }
 
+JobProgress Run::jobProgress() const {
+  const Progress p = progress();
+  JobProgress j;
+  j.done = std::max(0, p.trial - 1);
+  j.total = p.trials;
+  j.step = "trial " + std::to_string(p.trial) + " of " + std::to_string(p.trials);
+  j.stop_engaged = p.stop_engaged;
+  return j;
+}
+
 Progress Run::progress() const {
   const protocol::SessionEngine& e = *p_->engine;
   Progress pr;

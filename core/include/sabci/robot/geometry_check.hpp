@@ -6,6 +6,7 @@
 // effector should be. The experimenter measures where it is; a difference beyond a few mm means
 // the URDF's lengths are not this arm's (HACKING.md, "Measuring the arm").
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -32,9 +33,23 @@ struct GeometryReading {
   double tracking_mm = 0;  // |predicted - target|: how far the servos stopped from the goal
 };
 
+// Every pose solved (and approached from above near the table) before the arm moves: a pose it
+// cannot reach refuses the whole check. What checkGeometry moves through.
+struct GeometryPlan {
+  std::vector<GeometryPose> poses;
+  std::vector<kinematics::IkSolution> at, above;
+};
+Result<GeometryPlan> planGeometry(const kinematics::CgaIk& ik, const std::vector<GeometryPose>& poses);
+
+// Told at each pose while the arm is there (the experimenter measures it); an error ends the
+// check (held) with that error.
+using AtPose = std::function<Status(const GeometryReading&, std::size_t index)>;
+
 // Connects, homes, visits every pose (each reached, then read back) and returns home. On any
 // error the arm is held where it is and the error returned (with the readings so far lost to the
 // caller: a check is repeated, not resumed).
+Result<std::vector<GeometryReading>> checkGeometry(Arm& arm, const GeometryPlan& plan, double speed_dps = 0.0,
+                                                   const AtPose& at_pose = {});
 Result<std::vector<GeometryReading>> checkGeometry(Arm& arm, const kinematics::CgaIk& ik,
                                                    const std::vector<GeometryPose>& poses, double speed_dps = 0.0);
 

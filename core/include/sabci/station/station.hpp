@@ -3,6 +3,7 @@
 // playback, an LSL stream), the servo bus and arm (simulated AX-18A servos or a Dynamixel bus
 // on a serial port), and the camera (simulated over the simulated world, V4L2, or files).
 // Everything above this (engine, controllers, recorder) sees only the ports.
+#include <chrono>
 #include <memory>
 #include <string>
 
@@ -23,6 +24,10 @@ struct StationOptions {
   std::string sim_profile;           // empty: the rig's
   int session = 1;                   // the simulated participant's profile of that session
   bool need_robot = true;            // training runs do not touch the arm or the camera
+  bool need_eeg = true;              // the arm's geometry check reads no EEG
+  bool need_camera = true;           // (with the robot) nor a camera
+  // The Dynamixel bus's reply timeout per attempt (0: the bus's default, 20 ms).
+  std::chrono::microseconds reply_timeout{0};
   bool as_fast_as_possible = false;  // file playback pacing (VirtualClock runs)
 };
 
@@ -31,11 +36,13 @@ class Station {
   // Throws LoadError for bad files the rig names (profile, URDF, calibration).
   static Result<std::unique_ptr<Station>> open(const rig::Rig& rig, time::Clock& clock, const StationOptions& o);
 
+  bool hasEeg() const { return eeg_ != nullptr; }
   eeg::EegSource& eeg() { return *eeg_; }
   eeg::SimulatedParticipant* simulatedParticipant() { return participant_; }
   bool hasRobot() const { return arm_ != nullptr; }
   robot::Arm& arm() { return *arm_; }
   robot::ServoBus& bus() { return *bus_; }
+  bool hasCamera() const { return camera_ != nullptr; }
   vision::Camera& camera() { return *camera_; }
   sim::SimWorld* world() { return world_.get(); }
   const kinematics::ArmModel& model() const { return *model_; }

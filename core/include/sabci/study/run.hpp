@@ -19,6 +19,7 @@
 #include "sabci/robot/arm.hpp"
 #include "sabci/session/recorder.hpp"
 #include "sabci/study/device_monitor.hpp"
+#include "sabci/study/job.hpp"
 
 namespace sabci::study {
 
@@ -96,13 +97,13 @@ struct RunOutcome {
   std::vector<protocol::ActionReport> actions;
 };
 
-class Run {
+class Run final : public Job {
  public:
   // Throws LoadError (file:line: field) for bad protocol, rig or model files before anything
   // opens; refusals (a real device at --speed max, no one to ask the intent) and device
   // failures are errors.
   static Result<std::unique_ptr<Run>> open(const RunConfig& config);
-  ~Run();
+  ~Run() override;
   Run(const Run&) = delete;
   Run& operator=(const Run&) = delete;
 
@@ -115,12 +116,15 @@ class Run {
   // Thread-safe, from any thread, before, during or after start().
   void pause();
   Status resume();  // refused while the emergency stop is engaged
-  void abort();
+  void abort() override;
   // The one emergency stop: the arm's latch engaged and every servo held (robot::Arm), the
   // session paused at the trial boundary. releaseStop() frees the arm; resume() goes on.
-  void emergencyStop();
-  void releaseStop();
-  bool stopEngaged() const;
+  void emergencyStop() override;
+  void releaseStop() override;
+  bool stopEngaged() const override;
+  JobKind kind() const override { return JobKind::kRun; }
+  bool movesArm() const override { return info_.has_robot; }
+  JobProgress jobProgress() const override;  // trials
   void answerIntent(int trial, std::optional<MiClass> cls);
   void reportDisplayed(std::int64_t event_id);  // the stimulus frame was shown now
   Progress progress() const;

@@ -9,6 +9,7 @@
 #include <optional>
 
 #include "sabci/rig/rig.hpp"
+#include "sabci/study/job.hpp"
 #include "sabci/ui/session_runner.hpp"
 
 class QCheckBox;
@@ -48,8 +49,11 @@ class ExperimenterWindow : public QMainWindow {
   bool startRun();
   void togglePause();
   void abortRun();
+  // The one emergency stop of the console's current job (a run, the geometry check, training),
+  // whichever window started it: the arm held at once.
   void emergencyStop();
   void releaseStop();
+  const std::shared_ptr<study::JobSlot>& jobs() const { return jobs_; }
   // The arm geometry check (HACKING.md, "Measuring the arm") on the rig's arm; refused during a
   // run. Returns the dialog shown (owned by the window), or nullptr with the reason shown.
   GeometryCheckDialog* checkGeometry();
@@ -115,6 +119,7 @@ class ExperimenterWindow : public QMainWindow {
   QCheckBox* filter_;
   QLabel* participant_thumb_;
   std::optional<rig::Rig> rig_;
+  std::shared_ptr<study::JobSlot> jobs_ = std::make_shared<study::JobSlot>();
   QString last_error_;
   RunStarted info_;
   bool quiet_ = false, paused_ = false;

@@ -2,15 +2,20 @@
 // Arm geometry a lab can trust (issue 19, item 4), in the console: the rig's arm visits known
 // poses (robot::checkGeometry: home, the paper's target, the table corners it reaches) and the
 // dialog lists for each where forward kinematics of the read-back angles puts the effector; the
-// experimenter types what the ruler says and sees the difference. The check runs in the
-// background on the rig's own devices (not during a run); Stop holds the arm where it is.
+// experimenter types what the ruler says and sees the difference. The check is core's job
+// (study::GeometryCheck) run on a worker thread, the console's current job while it runs (not
+// during a run): Stop, Esc and Space hold the arm where it is at once. With "Wait at each pose"
+// the arm stays at each pose until Next pose, so that the tool point can be measured there.
 #include <QDialog>
-#include <atomic>
+#include <memory>
 #include <thread>
 
 #include "sabci/rig/rig.hpp"
 #include "sabci/robot/geometry_check.hpp"
+#include "sabci/study/geometry_check.hpp"
+#include "sabci/study/job.hpp"
 
+class QCheckBox;
 class QLabel;
 class QPushButton;
 class QTableWidget;
@@ -20,10 +25,18 @@ namespace sabci::ui {
 class GeometryCheckDialog : public QDialog {
   Q_OBJECT
  public:
-  explicit GeometryCheckDialog(rig::Rig rig, QWidget* parent = nullptr);
+  // `jobs`: the console's one current job (its stop reaches the check); none: the dialog's own.
+  explicit GeometryCheckDialog(rig::Rig rig, std::shared_ptr<study::JobSlot> jobs = {}, QWidget* parent = nullptr);
   ~GeometryCheckDialog() override;
   void start();  // checked(ok) when done
-  void stop();
+  void stop();   // the emergency stop: the arm held where it is
+  void nextPose();
+  void setStepByStep(bool on);
+  bool running() const { return static_cast<bool>(job_); }
+  // The job, while it runs (tests: its simulated bus, its progress).
+  std::shared_ptr<study::GeometryCheck> job() const { return job_; }
+  // Tests: told by every check this dialog starts (the simulated servos, before they close).
+  void addObserverForTesting(study::GeometryObserver* o) { test_observer_ = o; }
   QString status() const;
   int rows() const;
   QString cell(int row, int column) const;
@@ -34,17 +47,27 @@ class GeometryCheckDialog : public QDialog {
 
  signals:
   void checked(bool ok);
+  void poseReached(int index);
+
+ protected:
+  void reject() override;  // Esc: the stop while the arm moves, else close
 
  private:
-  void show(const Result<std::vector<robot::GeometryReading>>& r);
+  class Observer;
+  void addRow(const robot::GeometryReading& g, int index);
+  void showResult(const Result<std::vector<robot::GeometryReading>>& r);
   void updateDifference(int row);
   rig::Rig rig_;
   QTableWidget* table_;
   QLabel* status_;
-  QPushButton *run_, *stop_;
+  QPushButton *run_, *stop_, *next_;
+  QCheckBox* step_;
   std::vector<robot::GeometryReading> readings_;
+  std::shared_ptr<study::JobSlot> jobs_;
+  std::shared_ptr<study::GeometryCheck> job_;
+  std::unique_ptr<Observer> observer_;
+  study::GeometryObserver* test_observer_ = nullptr;
   std::thread worker_;
-  std::atomic<robot::Arm*> arm_{nullptr};
   bool updating_ = false;
 };
 

@@ -17,6 +17,7 @@
 #include "sabci/protocol/session_ports.hpp"
 #include "sabci/robot/arm.hpp"
 #include "sabci/robot/servo_bus.hpp"
+#include "sabci/study/job.hpp"
 #include "sabci/study/run.hpp"
 #include "sabci/vision/locator.hpp"
 
@@ -72,7 +73,10 @@ class SessionRunner : public QObject {
   explicit SessionRunner(QObject* parent = nullptr);
   ~SessionRunner() override;  // aborts a run in progress and waits for it
 
-  // Starts a run on the worker thread; false (with `error`) if one is running.
+  // The console's one current job: the run holds it while it is open (its stop reaches the run
+  // from every window). Without one the runner has its own.
+  void setJobSlot(std::shared_ptr<study::JobSlot> jobs) { jobs_ = std::move(jobs); }
+  // Starts a run on the worker thread; false (with `error`) if one is running, or another job.
   bool start(const RunRequest& r, QString* error = nullptr);
   bool running() const { return running_.load(); }
   void pause();
@@ -116,6 +120,7 @@ class SessionRunner : public QObject {
   std::unique_ptr<Bridge> bridge_;
   mutable std::mutex mutex_;  // guards run_ (set once open, cleared when the run is over)
   std::shared_ptr<study::Run> run_;
+  std::shared_ptr<study::JobSlot> jobs_ = std::make_shared<study::JobSlot>();
   bool abort_requested_ = false;  // an abort before the run was open
 };
 

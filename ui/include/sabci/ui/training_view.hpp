@@ -4,7 +4,8 @@
 // features (each a 4 Hz band around the cell) or auto-select the top ones, train the paper's
 // pairwise classifiers (or another pipeline, or the best of all) with cross-validation (accuracy,
 // confusion matrix and the paper's per-run training accuracy shown), save the model for the
-// sessions, or load one to inspect it. All computing is core's (decode::).
+// sessions, or load one to inspect it. All computing is core's: training is the same job as
+// `sabci-cli train` (study::Training), the console's current job while it runs (its Stop aborts).
 #include <QWidget>
 #include <atomic>
 #include <memory>
@@ -14,6 +15,8 @@
 
 #include "sabci/decode/classifier.hpp"
 #include "sabci/decode/r2_map.hpp"
+#include "sabci/study/job.hpp"
+#include "sabci/study/training.hpp"
 
 class QComboBox;
 class QLabel;
@@ -62,7 +65,12 @@ class TrainingView : public QWidget {
   QStringList inputs() const;
   void load();  // in the background; loaded() when done
   void autoSelect();
-  void train();  // in the background; trained() when done
+  void train();  // in the background; trained() when done (false: failed or stopped)
+  void setJobSlot(std::shared_ptr<study::JobSlot> jobs) { jobs_ = std::move(jobs); }
+  // The candidates Train fits for the choice (pipeline()), as study::trainingCandidates gives them.
+  std::vector<study::TrainingCandidate> candidates() const;
+  // The provenance of the model trained (what `sabci-cli train` writes).
+  nlohmann::json provenance() const;
   // What Train fits: "paper" (the clicked features, or the top 4 of each fold), "paper-table3"
   // (the paper's Table III procedure), any other pipeline, or "best" (every pipeline; the one with
   // the best CV accuracy is kept, as the paper kept the best classifier of the last session).
@@ -102,6 +110,8 @@ class TrainingView : public QWidget {
   std::vector<std::string> classes_;
   std::thread worker_;
   std::atomic<bool> busy_{false};
+  std::shared_ptr<study::JobSlot> jobs_ = std::make_shared<study::JobSlot>();
+  std::shared_ptr<study::Training> job_;  // while training
 };
 
 }  // namespace sabci::ui

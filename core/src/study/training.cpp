@@ -1,0 +1,115 @@
+#include "sabci/study/training.hpp"
+
+#include <sstream>
+
+#include "sabci/common/log.hpp"
+
+namespace sabci::study {
+
+std::string TrainingCandidate::label() const {
+  return pipeline == "paper" && options.paper_procedure ? "paper (Table III procedure)" : pipeline;
+}
+
+Result<std::vector<TrainingCandidate>> trainingCandidates(const std::string& choice, const decode::PipelineOptions& base,
+                                                          bool paper_procedure) {
+  std::vector<TrainingCandidate> out;
+  std::stringstream ss(choice);
+  for (std::string name; std::getline(ss, name, ',');) {
+    if (name == "best") {
+      TrainingCandidate paper{"paper", base};
+      paper.options.paper_procedure = true;
+      paper.options.chosen_features.clear();
+      out.push_back(paper);
+      for (const auto& n : decode::pipelineNames())
+        if (n != "paper" && n != "acm") out.push_back({n, base});
+      continue;
+    }
+    if (!decode::makePipeline(name))
+      return makeError(ErrorCode::kBadInput,
+                       "unknown pipeline '" + name + "' (" + decode::pipelineNamesText() + ", or best)");
+    TrainingCandidate c{name, base};
+    if (name == "paper") c.options.paper_procedure = paper_procedure;
+    out.push_back(c);
+  }
+  if (out.empty()) return makeError(ErrorCode::kBadInput, "no pipeline named");
+  return out;
+}
+
+Result<std::unique_ptr<Training>> Training::open(const TrainingConfig& c) {
+  if (c.folds < 2) return makeError(ErrorCode::kBadInput, "cross-validation needs at least 2 folds");
+  if (c.repeats < 1) return makeError(ErrorCode::kBadInput, "cross-validation needs at least 1 repeat");
+  if (c.candidates.empty()) return makeError(ErrorCode::kBadInput, "no pipeline to train");
+  std::unique_ptr<Training> t(new Training(c));
+  if (c.epochs) {
+    t->epochs_ = c.epochs;
+  } else {
+    auto l = decode::loadEpochs(c.inputs, c.events, c.window_start_s, c.window_end_s);
+    if (!l) return l.error();
+    t->epochs_ = std::make_shared<const decode::LoadedEpochs>(std::move(*l));
+  }
+  if (t->epochs_->epochs.size() == 0) return makeError(ErrorCode::kBadInput, "no trials in the inputs");
+  t->progress_.total = static_cast<int>(c.candidates.size()) * c.folds * c.repeats;
+  t->progress_.step = "ready";
+  return t;
+}
+
+void Training::addObserver(TrainingObserver* o) {
+  if (!started_ && o) observers_.push_back(o);
+}
+
+JobProgress Training::jobProgress() const {
+  std::lock_guard lock(mutex_);
+  return progress_;
+}
+
+namespace {
+struct Aborted {};  // thrown from the fold callback to end training; caught in start(), same thread
+}  // namespace
+
+Result<TrainingOutcome> Training::start() {
+  if (started_) return makeError(ErrorCode::kRefused, "the training has already been started");
+  started_ = true;
+  TrainingOutcome out;
+  out.epochs = epochs_;
+  out.candidates = config_.candidates;
+  const decode::EpochSet& e = epochs_->epochs;
+  // what every model file says of where it came from, whichever front end trained it
+  nlohmann::json provenance{{"inputs", epochs_->files},
+                            {"events", config_.events},
+                            {"window_s", {config_.window_start_s, config_.window_end_s}}};
+  const int per = config_.folds * config_.repeats;
+  try {
+    for (std::size_t i = 0; i < config_.candidates.size(); ++i) {
+      if (aborted_) throw Aborted{};
+      const TrainingCandidate& c = config_.candidates[i];
+      auto fold = [&, i](int done, int total) {
+        JobProgress p;
+        {
+          std::lock_guard lock(mutex_);
+          progress_.done = static_cast<int>(i) * per + done;
+          progress_.step = c.label() + ": fold " + std::to_string(done) + " of " + std::to_string(total);
+          p = progress_;
+        }
+        for (auto* o : observers_) o->onProgress(p);
+        if (aborted_) throw Aborted{};
+      };
+      {
+        std::lock_guard lock(mutex_);
+        progress_.step = c.label() + ": cross-validating";
+      }
+      out.trained.push_back(decode::trainModel(e, c.pipeline, config_.folds, config_.repeats, config_.seed, c.options,
+                                               provenance, fold));
+    }
+  } catch (const Aborted&) {
+    std::lock_guard lock(mutex_);
+    progress_.step = "aborted";
+    return makeError(ErrorCode::kAborted, "training aborted");
+  }
+  out.best = decode::chooseBest(out.trained);
+  std::lock_guard lock(mutex_);
+  progress_.done = progress_.total;
+  progress_.step = "done: " + out.candidates[out.best].label() + " kept";
+  return out;
+}
+
+}  // namespace sabci::study
