@@ -1,4 +1,4 @@
-// Decision to wire (issue 17, ARCHITECTURE.md "Time and threads"): from the epoch's last chunk
+// Decision to wire (issue 17, docs/architecture.md "Time and threads"): from the epoch's last chunk
 // of EEG (62.5 ms of 19 channels at 1000 Hz) to the process-control step's SYNC_WRITE having
 // left for the servos: the online decoder's last sub-epoch and vote, the IK, the limits and
 // the write, in real time (SystemClock). Goal: within 5 ms.

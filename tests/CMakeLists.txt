@@ -76,3 +76,12 @@ add_test(NAME Cli.DoesNotLinkQt COMMAND sh -c "ldd '$<TARGET_FILE:sabci-cli>' | 
 # scripts/setup-deps names every package this build loaded a CMake config from or compiled
 # against (issue 16: Qt6Charts needs Qt6OpenGL's config, from a package nobody installed).
 add_test(NAME Deps.FromSetupDeps COMMAND ${PROJECT_SOURCE_DIR}/scripts/check-deps ${CMAKE_BINARY_DIR})
+
+# The layers are the build's (issue 28, item 6): an include across modules that is not declared
+# in core/CMakeLists.txt does not compile; every declared one does.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME Layering.AnUndeclaredIncludeAcrossModulesFailsToBuild
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_layering.py ${CMAKE_BINARY_DIR}
+                   ${PROJECT_SOURCE_DIR})
+endif()

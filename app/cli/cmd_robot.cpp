@@ -40,7 +40,7 @@ int exitFor(const Error& e) {
 
 // --port DEV (a serial device), --port sim (in-process simulated servos), else the rig's robot.
 std::unique_ptr<ServoBus> openBus(const Args& a, const rig::Rig& r, time::Clock& clock) {
-  std::string port = a.get("port", r.robot.kind == "dynamixel" ? r.robot.arg : "sim");
+  std::string port = a.get("port", r.robot.kind == rig::DeviceKind::kDynamixel ? r.robot.arg : "sim");
   const int baud = static_cast<int>(a.number("baud", r.robot_baud));
   if (port == "sim") return std::make_unique<SimulatedServoBus>(clock, servoIds(r));
   auto serial = SerialPort::open(port, baud);
@@ -178,9 +178,9 @@ int runPickPlace(const Args& a) {
 rig::Rig rigWithPort(const Args& a, rig::Rig r) {
   if (const auto port = a.get("port")) {
     if (*port == "sim")
-      r.robot = {"sim", "", "sim"};
+      r.robot = rig::DeviceSpec::sim();
     else
-      r.robot = {"dynamixel", *port, "dynamixel:" + *port};
+      r.robot = rig::DeviceSpec::of(rig::DeviceKind::kDynamixel, *port);
   }
   r.robot_baud = static_cast<int>(a.number("baud", r.robot_baud));
   return r;

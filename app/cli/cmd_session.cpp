@@ -171,7 +171,7 @@ int runRun(const Args& a) {
   json perf = o.performance.defined() ? json(o.performance.percent()) : json(nullptr);
   if (a.json()) {
     std::cout << json{{"protocol", o.protocol},
-                      {"bci", o.bci},
+                      {"bci", std::string(name(o.bci))},
                       {"run", o.run},
                       {"trials", o.trials},
                       {"aborted", o.aborted},

@@ -49,8 +49,8 @@ TEST(Performance, ProcessUncuedCountsStepsCloserAndChangesToY) {
     a.moved = moved;
     a.distance_before_mm = before;
     a.distance_after_mm = after;
-    a.axis_before = ax0;
-    a.axis_after = ax1;
+    a.axis_before = parseAxis(ax0);
+    a.axis_after = parseAxis(ax1);
     return a;
   };
   const auto r = analysis::runPerformance(

@@ -65,7 +65,7 @@ struct SlowController final : Controller {
   double task_s;
   std::vector<std::string> seen;
   SlowController(time::Clock& c, double t) : clock(c), task_s(t) {}
-  std::string bciName() const override { return "test"; }
+  Bci bci() const override { return Bci::kAny; }
   time::EventId pending = 0;
   void prepare(Done done) override { done({}); }
   void act(int trial, Decision d, Done done) override {

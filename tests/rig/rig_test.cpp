@@ -8,9 +8,9 @@ using namespace sabci;
 
 TEST(Rig, TheDefaultSimulatedRigLoads) {
   const rig::Rig r = rig::loadRig(paths::defaultRig());
-  EXPECT_EQ(r.eeg.kind, "sim");
-  EXPECT_EQ(r.robot.kind, "sim");
-  EXPECT_EQ(r.camera.kind, "sim");
+  EXPECT_EQ(rig::name(r.eeg.kind), "sim");
+  EXPECT_EQ(rig::name(r.robot.kind), "sim");
+  EXPECT_EQ(rig::name(r.camera.kind), "sim");
   EXPECT_EQ(r.montage, rig::paperMontage());
   EXPECT_EQ(r.montage.size(), 19u);
   EXPECT_TRUE(std::filesystem::exists(r.urdf));
@@ -22,7 +22,7 @@ TEST(Rig, TheDefaultSimulatedRigLoads) {
 TEST(Rig, DeviceSpecsAndBaud) {
   const rig::Rig r = rig::parseRig("eeg: lsl:Mobita\nrobot: dynamixel:/dev/ttyUSB0@57600\ncamera: v4l2:0\n", "x.yaml",
                                    paths::resourcesDir() / "rigs");
-  EXPECT_EQ(r.eeg.kind, "lsl");
+  EXPECT_EQ(rig::name(r.eeg.kind), "lsl");
   EXPECT_EQ(r.eeg.arg, "Mobita");
   EXPECT_EQ(r.robot.arg, "/dev/ttyUSB0");
   EXPECT_EQ(r.robot_baud, 57600);

@@ -203,7 +203,7 @@ TEST(GeometryCheckJob, AStopAtAnyMomentHoldsTheArmOnASerialLine) {
   ASSERT_TRUE(server.ok()) << server.error().message;
   std::thread serving([&] { (*server)->serve(); });
   rig::Rig rig = test::simRig();
-  rig.robot = {"dynamixel", (*server)->path(), "dynamixel:" + (*server)->path()};
+  rig.robot = rig::DeviceSpec::of(rig::DeviceKind::kDynamixel, (*server)->path());
   auto c = config(clock, rig);
   c.reply_timeout = 100ms;
   {

@@ -19,7 +19,9 @@
 
 #include "sabci/analysis/performance.hpp"
 #include "sabci/common/paths.hpp"
+#include "sabci/robot/simulated_servo_bus.hpp"
 #include "sabci/study/run.hpp"
+#include "sabci/vision/camera.hpp"
 #include "sabci/ui/camera_view.hpp"
 #include "sabci/ui/decisions_view.hpp"
 #include "sabci/ui/device_status_panel.hpp"
@@ -291,4 +293,36 @@ TEST(ConsoleErrors, AFasterRehearsalIsRefusedOnARigWithRealDevices) {
   ASSERT_TRUE(finished.wait(20000) || finished.count() == 1);
   EXPECT_FALSE(finished.first().first().toBool());
   EXPECT_TRUE(w.lastError().contains("simulated devices only")) << w.lastError().toStdString();
+}
+
+// Issue 28, item 3: the lights are the device monitor's verdicts with their reasons. A lamp that
+// goes out hides the markers: the camera's light turns amber and says so; a servo whose cable
+// comes off is not read: the robot's light turns red and names the failed read.
+TEST(ConsoleRun, TheLightsAreTheMonitorsVerdictsWithTheirReasons) {
+  QTemporaryDir root;
+  ExperimenterWindow w;
+  setUp(w, "goal-cued", root.path(), 5.0);
+  QSignalSpy finished(&w, &ExperimenterWindow::runFinished);
+  ASSERT_TRUE(w.startRun()) << w.lastError().toStdString();
+  ASSERT_TRUE(waitFor([&] { return w.devices()->state("Camera") == DeviceState::kOk; }, 30000))
+      << w.devices()->detail("Camera").toStdString();
+  EXPECT_EQ(w.devices()->state("Robot"), DeviceState::kOk) << w.devices()->detail("Robot").toStdString();
+  std::shared_ptr<study::Run> run = w.runner()->runForTesting();
+  ASSERT_TRUE(run);
+  auto* camera = dynamic_cast<vision::SimulatedCamera*>(&run->devicesForTesting().camera());
+  ASSERT_NE(camera, nullptr);
+  camera->setRoomLight(0.05);
+  ASSERT_TRUE(waitFor([&] { return w.devices()->state("Camera") == DeviceState::kWarning; }, 10000))
+      << w.devices()->detail("Camera").toStdString();
+  EXPECT_TRUE(w.devices()->detail("Camera").contains("not found")) << w.devices()->detail("Camera").toStdString();
+  camera->setRoomLight(1.0);
+  auto* bus = dynamic_cast<robot::SimulatedServoBus*>(&run->devicesForTesting().bus());
+  ASSERT_NE(bus, nullptr);
+  bus->servos().setFault(3, robot::ServoFault::kSilent);
+  ASSERT_TRUE(waitFor([&] { return w.devices()->state("Robot") == DeviceState::kError; }, 10000))
+      << w.devices()->detail("Robot").toStdString();
+  EXPECT_TRUE(w.devices()->detail("Robot").contains("servos not read")) << w.devices()->detail("Robot").toStdString();
+  run.reset();
+  w.abortRun();
+  ASSERT_TRUE(finished.wait(30000) || finished.count() == 1);
 }

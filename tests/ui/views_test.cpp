@@ -19,6 +19,7 @@
 #include "sabci/common/paths.hpp"
 #include "sabci/robot/simulated_servo_bus.hpp"
 #include "sabci/study/geometry_check.hpp"
+#include "sabci/study/training.hpp"
 #include "sabci/decode/online_decoder.hpp"
 #include "sabci/study/run.hpp"
 #include "sabci/ui/colour_calibration_dialog.hpp"
@@ -212,9 +213,24 @@ TEST(TrainingView, TrainsTheClickedFeaturesAndSavesAModelTheDecoderLoads) {
   ASSERT_TRUE(other.loadModel(file));
   EXPECT_NEAR(other.cv()->mean_accuracy, v.cv()->mean_accuracy, 1e-12);
   EXPECT_EQ(other.trainedPipeline(), "paper");
+  // issue 28, item 7: the console trains as `sabci-cli train` does (study::Training): the same
+  // provenance, and the same 10 x 5-fold CV
+  const auto prov = v.provenance();
+  EXPECT_EQ(prov["events"], decode::kDefaultEventMap);
+  EXPECT_EQ(prov["window_s"], nlohmann::json::array({0.5, 3.5}));
+  EXPECT_EQ(prov["inputs"].size(), 2u) << prov.dump();
+  EXPECT_FALSE(prov.contains("tool")) << "no front end of its own";
+  EXPECT_EQ(v.cv()->folds, 5);
+  EXPECT_EQ(v.cv()->repeats, 10);
   // the paper kept the best classifier of the last training session: every pipeline, the best kept
   v.setPipeline("best");
   ASSERT_EQ(v.pipeline(), "best");
+  {
+    const auto cli = study::trainingCandidates("best", {}).value();  // what `train --pipeline best` fits
+    const auto console = v.candidates();
+    ASSERT_EQ(console.size(), cli.size());
+    for (std::size_t i = 0; i < cli.size(); ++i) EXPECT_EQ(console[i].label(), cli[i].label());
+  }
   QSignalSpy again(&v, &TrainingView::trained);
   v.train();
   ASSERT_TRUE(again.wait(240000) || again.count() == 1);

@@ -32,6 +32,7 @@
 #include "sabci/common/log.hpp"
 #include "sabci/common/paths.hpp"
 #include "sabci/kinematics/arm_model.hpp"
+#include "sabci/station/station.hpp"
 #include "sabci/ui/camera_view.hpp"
 #include "sabci/ui/colour_calibration_dialog.hpp"
 #include "sabci/ui/decisions_view.hpp"
@@ -267,9 +268,10 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
   connect(runner_, &SessionRunner::decision, decisions_, &DecisionsView::addDecision);
   connect(runner_, &SessionRunner::action, this, [this](const protocol::ActionReport& a) {
     decisions_->addAction(a);
-    if (!a.axis_after.empty()) {
-      robot_->drawing()->setAxis(QString::fromStdString(a.axis_after));
-      participant_->setAxis(QString::fromStdString(a.axis_after));
+    if (a.axis_after) {
+      const QString axis = QString::fromUtf8(name(*a.axis_after).data(), static_cast<qsizetype>(name(*a.axis_after).size()));
+      robot_->drawing()->setAxis(axis);
+      participant_->setAxis(axis);
     }
   });
   connect(runner_, &SessionRunner::joints, robot_->drawing(), &ArmDrawing::setJoints);
@@ -277,18 +279,14 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
   connect(runner_, &SessionRunner::servoStates, this,
           [this](const std::vector<robot::ServoState>& s, const robot::BusCounters& c, bool stop) {
             robot_->showServos(s, c, stop);
-            const study::ServoSummary sum = study::summarise(s);  // the rule is core's (study/device_health)
-            devices_->setDevice(
-                tr("Robot"), QString::fromStdString(rig_ ? rig_->robot.text : ""),
-                toState(study::servoHealth(s, false, stop)),
-                tr("%1 servos, torque on %2, max load %3 %, max %4 °C, %5 with errors, %6 bad packets%7")
-                    .arg(sum.servos)
-                    .arg(sum.torque_on)
-                    .arg(sum.max_load / 10.0, 0, 'f', 1)
-                    .arg(sum.max_temperature_c)
-                    .arg(sum.with_errors)
-                    .arg(c.checksum_errors)
-                    .arg(stop ? tr("; EMERGENCY STOP") : QString()));
+            const study::ServoSummary sum = study::summarise(s);
+            servo_summary_ = tr("%1 servos, torque on %2, max load %3 %, max %4 °C, %5 with errors, %6 bad packets")
+                                 .arg(sum.servos)
+                                 .arg(sum.torque_on)
+                                 .arg(sum.max_load / 10.0, 0, 'f', 1)
+                                 .arg(sum.max_temperature_c)
+                                 .arg(sum.with_errors)
+                                 .arg(c.checksum_errors);
           });
   connect(runner_, &SessionRunner::cameraSnapshot, this, [this](const CameraSnapshot& s) {
     camera_->showSnapshot(s);
@@ -298,9 +296,6 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
     if (s.located.red.found) items.push_back({"red", s.located.red.robot_mm});
     if (s.located.green.found) items.push_back({"green", s.located.green.robot_mm});
     robot_->drawing()->setItems(items);
-    devices_->setDevice(tr("Camera"), QString::fromStdString(rig_ ? rig_->camera.text : ""),
-                        toState(study::cameraHealth(s.located.ok, s.located.stale)),
-                        camera_->statusText());
   });
   connect(runner_, &SessionRunner::intentRequested, this, [this](int trial) {
     decisions_->askIntent(trial);
@@ -322,7 +317,7 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
     const auto* p = participant_.get();
     devices_->setDevice(
         tr("Display"), tr("screen %1").arg(rig_ ? rig_->participant_screen : 0),
-        toState(study::displayHealth(p->droppedFrames())),
+        toState(study::displayVerdict(p->droppedFrames()).health),
         tr("%1 Hz; %2 onsets stamped, %3 dropped frames, last onset %4 ms after the software time; %5 beeps")
             .arg(p->refreshHz(), 0, 'f', 0)
             .arg(p->framesStamped())
@@ -414,12 +409,8 @@ void ExperimenterWindow::showDevices() {
       devices_->setDevice(device, QString::fromStdString(d.text), DeviceState::kIdle, sim_text);
       return;
     }
-    const bool is_path = d.kind == "file" || d.kind == "dynamixel" || (d.kind == "v4l2" && d.arg.find('/') == 0);
-    std::error_code ec;
-    const std::string where = d.kind == "dynamixel" ? d.arg.substr(0, d.arg.find('@')) : d.arg;
-    if (is_path && !std::filesystem::exists(where, ec)) {
-      devices_->setDevice(device, QString::fromStdString(d.text), DeviceState::kError,
-                          tr("%1 not found").arg(QString::fromStdString(where)));
+    if (const auto missing = station::Station::missing(d)) {  // core's check, not the console's
+      devices_->setDevice(device, QString::fromStdString(d.text), DeviceState::kError, QString::fromStdString(*missing));
     } else {
       devices_->setDevice(device, QString::fromStdString(d.text), DeviceState::kIdle,
                           tr("not connected (opened by Start)"));
@@ -532,7 +523,7 @@ bool ExperimenterWindow::startRun() {
 void ExperimenterWindow::onStarted(const RunStarted& info) {
   info_ = info;
   scope_->setStream(info.eeg.labels, info.eeg.sampling_rate_hz);
-  const bool process = info.bci == "process-control";
+  const bool process = info.bci == Bci::kProcessControl;
   participant_->setPanes(info.participant_view, info.camera_sees_robot);
   for (ArmDrawing* d : {robot_->drawing(), participant_->arm()}) {
     if (info.model) d->setModel(info.model);  // training runs open no arm: keep the rig's
@@ -567,7 +558,7 @@ QString ExperimenterWindow::progressText() const { return progress_->text(); }
 int ExperimenterWindow::progressValue() const { return progress_->value(); }
 
 void ExperimenterWindow::showEegHealth(const DeviceHealthSnapshot& h) {
-  // the EEG's rate and each channel's quality over its last second, as the run's monitor judged them
+  // every light is the run's device monitor's verdict (study/device_health), with its reason
   if (!runner_->running()) return;
   if (!h.eeg_quality.empty()) quality_->showQuality(info_.eeg.labels, h.eeg_quality);
   int bad = 0, fair = 0;
@@ -575,7 +566,7 @@ void ExperimenterWindow::showEegHealth(const DeviceHealthSnapshot& h) {
     bad += q.quality == eeg::Quality::kBad;
     fair += q.quality == eeg::Quality::kFair;
   }
-  devices_->setDevice(tr("EEG"), QString::fromStdString(rig_ ? rig_->eeg.text : ""), toState(h.eeg),
+  devices_->setDevice(tr("EEG"), QString::fromStdString(rig_ ? rig_->eeg.text : ""), toState(h.eeg.health),
                       tr("%1 channels, %2 samples/s received (%3 Hz nominal); %4 good, %5 fair, %6 bad")
                           .arg(info_.eeg.labels.size())
                           .arg(h.eeg_rate, 0, 'f', 0)
@@ -583,6 +574,15 @@ void ExperimenterWindow::showEegHealth(const DeviceHealthSnapshot& h) {
                           .arg(static_cast<int>(h.eeg_quality.size()) - bad - fair)
                           .arg(fair)
                           .arg(bad));
+  auto because = [](const study::Verdict& v, const QString& otherwise) {
+    return v.reason.empty() ? otherwise : QString::fromStdString(v.reason) + (otherwise.isEmpty() ? "" : "; " + otherwise);
+  };
+  if (h.has_robot)
+    devices_->setDevice(tr("Robot"), QString::fromStdString(rig_ ? rig_->robot.text : ""), toState(h.robot.health),
+                        because(h.robot, servo_summary_));
+  if (h.has_camera)
+    devices_->setDevice(tr("Camera"), QString::fromStdString(rig_ ? rig_->camera.text : ""), toState(h.camera.health),
+                        because(h.camera, camera_->statusText()));
 }
 
 void ExperimenterWindow::togglePause() {
@@ -637,7 +637,7 @@ void ExperimenterWindow::onFinished(std::shared_ptr<const study::RunOutcome> o) 
   participant_->reset();
   results_->showRun(*o);
   results_->analyse();
-  if (o->bci == "any")
+  if (o->bci == Bci::kAny)
     training_->setInputs({QString::fromStdString(o->files.eeg.parent_path().parent_path().string())});
   statusBar()->showMessage(tr("Run %1 of %2 %3")
                                .arg(o->run)

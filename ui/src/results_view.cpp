@@ -96,7 +96,7 @@ void ResultsView::showRun(const study::RunOutcome& o) {
   const auto& p = o.performance;
   QString text = tr("<b>Run %1 of %2</b> (%3)%4: ")
                      .arg(o.run)
-                     .arg(QString::fromStdString(o.protocol), QString::fromStdString(o.bci))
+                     .arg(QString::fromStdString(o.protocol), QString::fromUtf8(name(o.bci).data(), static_cast<qsizetype>(name(o.bci).size())))
                      .arg(o.aborted ? tr(", aborted") : QString());
   if (p.defined())
     text += tr("<b>%1 %</b> — %2 of %3 stimuli (%4)")

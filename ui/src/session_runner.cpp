@@ -40,11 +40,11 @@ class SessionRunner::Bridge final : public study::RunObserver {
   void onStopChanged(bool engaged) override { emit r_.stopChanged(engaged); }
   void onDevices(const study::DeviceSnapshot& s) override {
     DeviceHealthSnapshot h;
-    h.robot = s.robot_health;
-    h.camera = s.camera_health;
-    h.eeg = s.eeg_health;
+    h.robot = s.robot;
+    h.camera = s.camera;
+    h.eeg = s.eeg;
     h.has_robot = s.has_robot;
-    h.has_camera = s.located.has_value();
+    h.has_camera = s.located.has_value() || !s.camera.reason.empty();
     h.eeg_rate = s.eeg_rate;
     h.eeg_quality = s.eeg_quality;
     emit r_.deviceHealth(h);
@@ -136,7 +136,7 @@ void SessionRunner::work(study::RunConfig c) {
       const study::RunInfo& ri = run->info();
       RunStarted info;
       info.protocol = QString::fromStdString(ri.protocol);
-      info.bci = QString::fromStdString(ri.bci);
+      info.bci = ri.bci;
       info.trials = ri.trials;
       info.planned_s = ri.planned_s;
       info.rate = request_.rate;
@@ -187,6 +187,8 @@ std::shared_ptr<study::Run> current(std::mutex& m, const std::shared_ptr<study::
   return run;
 }
 }  // namespace
+
+std::shared_ptr<study::Run> SessionRunner::runForTesting() const { return current(mutex_, run_); }
 
 void SessionRunner::pause() {
   if (auto run = current(mutex_, run_)) run->pause();

@@ -108,16 +108,14 @@ void SessionSetupForm::showProtocol() {
     const protocol::Protocol p = protocol::loadProtocol(protocolPath().toStdString());
     QStringList parts;
     for (const auto& [c, n] : p.classes) parts << QString("%1 %2").arg(nameText(c)).arg(n);
-    const char* bci = p.bci == protocol::Bci::kProcessControl  ? "process control"
-                      : p.bci == protocol::Bci::kGoalSelection ? "goal selection"
-                                                               : "both BCIs";
+    const std::string bci = p.bci == Bci::kAny ? std::string("training (no BCI)") : std::string(text(p.bci));
     summary_->setText(tr("%1 stimuli (%2), %3 runs per session, %4 s baseline, %5 s stimuli; %6")
                           .arg(p.stimulusCount())
                           .arg(parts.join(", "))
                           .arg(p.runs_per_session)
                           .arg(p.baseline_s)
                           .arg(p.stimulus_s)
-                          .arg(bci));
+                          .arg(QString::fromStdString(bci)));
     summary_->setStyleSheet(QString());
     protocol_ok_ = true;
   } catch (const LoadError& e) {

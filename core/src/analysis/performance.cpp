@@ -36,7 +36,7 @@ RunPerformance runPerformance(const protocol::Protocol& p, const std::vector<pro
       if (it == by_trial.end()) continue;
       const auto& a = *it->second;
       const bool closer = a.ok && a.moved && a.distance_after_mm >= 0 && a.distance_after_mm < a.distance_before_mm;
-      const bool to_y = a.axis_after == "y" && a.axis_before != "y";
+      const bool to_y = a.axis_after == Axis::kY && a.axis_before != Axis::kY;
       r.hits += closer || to_y;
     }
   }
@@ -106,7 +106,7 @@ RunPerformance performanceFromFiles(const protocol::Protocol& p, const std::file
       a.trial = ++trial;
       const std::string v = e.at("value");
       a.distance_before_mm = (pos - target).norm();
-      a.axis_before = a.axis_after = "";
+      a.axis_before = a.axis_after = std::nullopt;
       if (v.rfind("step ", 0) == 0 && v.size() > 6) {
         a.ok = v.find(" (") == std::string::npos;  // refused steps carry their reason in brackets
         if (a.ok) {
@@ -117,8 +117,8 @@ RunPerformance performanceFromFiles(const protocol::Protocol& p, const std::file
           a.moved = true;
         }
       } else if (v.rfind("axis ", 0) == 0 && v.size() >= 9) {
-        a.axis_before = v.substr(5, 1);
-        a.axis_after = v.substr(v.size() - 1);
+        a.axis_before = parseAxis(v.substr(5, 1));
+        a.axis_after = parseAxis(v.substr(v.size() - 1));
       }
       a.distance_after_mm = (pos - target).norm();
       actions.push_back(a);

@@ -45,10 +45,8 @@ void save(const fs::path& p, const std::string& text) {
   o << text;
 }
 
-const char* bciText(protocol::Bci b) {
-  return b == protocol::Bci::kProcessControl  ? "process control"
-         : b == protocol::Bci::kGoalSelection ? "goal selection"
-                                              : "training only";
+std::string bciText(protocol::Bci b) {
+  return b == protocol::Bci::kAny ? std::string(text(b)) + " only" : std::string(text(b));
 }
 
 std::string pSpan(double p) { return std::string(p < 0.05 ? "<b class=\"sig\">" : "<span>") + "p=" + num(p) + (p < 0.05 ? "</b>" : "</span>"); }

@@ -23,6 +23,54 @@ std::string_view name(MiClass c) {
   return "?";
 }
 
+std::string_view name(Bci b) {
+  switch (b) {
+    case Bci::kAny:
+      return "any";
+    case Bci::kProcessControl:
+      return "process-control";
+    case Bci::kGoalSelection:
+      return "goal-selection";
+  }
+  return "?";
+}
+
+std::string_view text(Bci b) {
+  switch (b) {
+    case Bci::kAny:
+      return "training";
+    case Bci::kProcessControl:
+      return "process control";
+    case Bci::kGoalSelection:
+      return "goal selection";
+  }
+  return "?";
+}
+
+std::string_view name(Axis a) {
+  switch (a) {
+    case Axis::kX:
+      return "x";
+    case Axis::kY:
+      return "y";
+    case Axis::kZ:
+      return "z";
+  }
+  return "?";
+}
+
+std::optional<Axis> parseAxis(std::string_view s) {
+  for (Axis a : {Axis::kX, Axis::kY, Axis::kZ})
+    if (name(a) == s) return a;
+  return std::nullopt;
+}
+
+std::optional<Bci> parseBci(std::string_view s) {
+  for (Bci b : kBcis)
+    if (name(b) == s) return b;
+  return std::nullopt;
+}
+
 std::optional<MiClass> parseMiClass(std::string_view s) {
   for (MiClass c : kMiClasses)
     if (name(c) == s) return c;

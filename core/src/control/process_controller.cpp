@@ -7,17 +7,9 @@
 
 namespace sabci::control {
 
-const char* axisName(Axis a) {
-  switch (a) {
-    case Axis::kX:
-      return "x";
-    case Axis::kY:
-      return "y";
-    case Axis::kZ:
-      return "z";
-  }
-  return "?";
-}
+namespace {
+std::string axisName(Axis a) { return std::string(name(a)); }
+}  // namespace
 
 Axis nextAxis(Axis a) {
   switch (a) {
@@ -49,7 +41,7 @@ void ProcessController::prepare(Done done) {
                 if (!s) r.error = s.error().message;
                 position_ = home_;
                 pose_known_ = s.ok();
-                r.axis_before = r.axis_after = axisName(axis_);
+                r.axis_before = r.axis_after = axis_;
                 r.distance_before_mm = r.distance_after_mm = distance();
                 r.end_s = clock_.nowSeconds();
                 done(std::move(r));
@@ -61,10 +53,10 @@ void ProcessController::act(int trial, Decision decision, Done done) {
   r.trial = trial;
   r.decision = decision;
   r.start_s = clock_.nowSeconds();
-  r.axis_before = axisName(axis_);
+  r.axis_before = axis_;
   r.distance_before_mm = distance();
   auto finish = [&](protocol::ActionReport& rep) {
-    rep.axis_after = axisName(axis_);
+    rep.axis_after = axis_;
     rep.distance_after_mm = distance();
     rep.end_s = clock_.nowSeconds();
     done(std::move(rep));
@@ -104,7 +96,7 @@ void ProcessController::act(int trial, Decision decision, Done done) {
                     if (s.error().code != ErrorCode::kRefused && s.error().code != ErrorCode::kUnreachable)
                       pose_known_ = false;
                   }
-                  r.axis_after = axisName(axis_);
+                  r.axis_after = axis_;
                   r.distance_after_mm = distance();
                   r.end_s = clock_.nowSeconds();
                   done(std::move(r));

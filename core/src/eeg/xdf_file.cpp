@@ -6,7 +6,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "../common/parse_number.hpp"
+#include "common/parse_number.hpp"
 #include "sabci/eeg/montage.hpp"
 #include "sabci/lsl/limits.hpp"
 

@@ -47,9 +47,7 @@ Protocol parseProtocol(const std::string& text, const std::string& name) {
   p.file = name;
   p.name = f.get<std::string>(r, "name", "name");
   const auto bci = f.get<std::string>(r, "bci", "bci");
-  if (bci == "any") p.bci = Bci::kAny;
-  else if (bci == "process-control") p.bci = Bci::kProcessControl;
-  else if (bci == "goal-selection") p.bci = Bci::kGoalSelection;
+  if (const auto b = parseBci(bci)) p.bci = *b;
   else f.fail(r["bci"], "bci", "expected any, process-control or goal-selection");
   auto duration = [&](const YAML::Node& map, const char* key, const std::string& field, double fallback) {
     const double v = f.get<double>(map, key, field, fallback);

@@ -21,13 +21,45 @@ const Servo* Rig::servoForJoint(const std::string& joint) const {
   return nullptr;
 }
 
-DeviceSpec parseDeviceSpec(const std::string& text) {
-  DeviceSpec d;
-  d.text = text;
+std::string_view name(DeviceKind k) {
+  switch (k) {
+    case DeviceKind::kSim:
+      return "sim";
+    case DeviceKind::kFile:
+      return "file";
+    case DeviceKind::kLsl:
+      return "lsl";
+    case DeviceKind::kDynamixel:
+      return "dynamixel";
+    case DeviceKind::kV4l2:
+      return "v4l2";
+  }
+  return "?";
+}
+
+std::optional<DeviceKind> parseDeviceKind(std::string_view s) {
+  for (DeviceKind k : {DeviceKind::kSim, DeviceKind::kFile, DeviceKind::kLsl, DeviceKind::kDynamixel, DeviceKind::kV4l2})
+    if (name(k) == s) return k;
+  return std::nullopt;
+}
+
+std::string DeviceSpec::path() const {
+  switch (kind) {
+    case DeviceKind::kFile:
+    case DeviceKind::kDynamixel:  // the baud rate after '@' is the rig's robot_baud
+      return arg.substr(0, arg.find('@'));
+    case DeviceKind::kV4l2:
+      return arg.rfind('/', 0) == 0 ? arg : std::string();
+    default:
+      return {};
+  }
+}
+
+std::optional<DeviceSpec> parseDeviceSpec(const std::string& text) {
   const auto colon = text.find(':');
-  d.kind = text.substr(0, colon);
-  d.arg = colon == std::string::npos ? "" : text.substr(colon + 1);
-  return d;
+  const auto kind = parseDeviceKind(std::string_view(text).substr(0, colon));
+  if (!kind) return std::nullopt;
+  return DeviceSpec{*kind, colon == std::string::npos ? "" : text.substr(colon + 1), text};
 }
 
 namespace {
@@ -37,19 +69,20 @@ std::vector<Servo> defaultServos() {
 }
 
 DeviceSpec device(const YamlFile& f, const YAML::Node& root, const std::string& key,
-                  std::initializer_list<std::string_view> kinds, DeviceSpec fallback) {
+                  std::initializer_list<DeviceKind> kinds, DeviceSpec fallback) {
   const YAML::Node n = root[key];
   if (!n) return fallback;
-  const DeviceSpec d = parseDeviceSpec(f.as<std::string>(n, key));
+  const std::string text = f.as<std::string>(n, key);
+  const std::optional<DeviceSpec> d = parseDeviceSpec(text);
   bool known = false;
   std::string list;
   for (auto k : kinds) {
-    known = known || d.kind == k;
-    list += (list.empty() ? "" : ", ") + std::string(k);
+    known = known || (d && d->kind == k);
+    list += (list.empty() ? "" : ", ") + std::string(name(k));
   }
-  if (!known) f.fail(n, key, "unknown device '" + d.text + "' (expected one of: " + list + ")");
-  if (d.kind != "sim" && d.arg.empty()) f.fail(n, key, "'" + d.kind + ":' needs a value after the colon");
-  return d;
+  if (!known) f.fail(n, key, "unknown device '" + text + "' (expected one of: " + list + ")");
+  if (!d->isSimulated() && d->arg.empty()) f.fail(n, key, "'" + std::string(name(d->kind)) + ":' needs a value after the colon");
+  return *d;
 }
 
 }  // namespace
@@ -64,10 +97,10 @@ Rig parseRig(const std::string& yaml_text, const std::string& name, const std::f
   Rig r;
   r.file = name;
   r.name = f.get<std::string>(root, "name", "name", "unnamed rig");
-  r.eeg = device(f, root, "eeg", {"sim", "file", "lsl"}, r.eeg);
-  r.robot = device(f, root, "robot", {"sim", "dynamixel"}, r.robot);
-  r.camera = device(f, root, "camera", {"sim", "v4l2", "file"}, r.camera);
-  if (r.robot.kind == "dynamixel") {
+  r.eeg = device(f, root, "eeg", {DeviceKind::kSim, DeviceKind::kFile, DeviceKind::kLsl}, r.eeg);
+  r.robot = device(f, root, "robot", {DeviceKind::kSim, DeviceKind::kDynamixel}, r.robot);
+  r.camera = device(f, root, "camera", {DeviceKind::kSim, DeviceKind::kV4l2, DeviceKind::kFile}, r.camera);
+  if (r.robot.kind == DeviceKind::kDynamixel) {
     const auto at = r.robot.arg.find('@');
     if (at != std::string::npos) {
       try {
@@ -83,14 +116,16 @@ Rig parseRig(const std::string& yaml_text, const std::string& name, const std::f
     if (!rec.IsSequence()) f.fail(rec, "record", "expected a list of LSL streams, e.g. [lsl:type=Markers]");
     for (std::size_t i = 0; i < rec.size(); ++i) {
       const std::string field = "record[" + std::to_string(i) + "]";
-      const DeviceSpec d = parseDeviceSpec(f.as<std::string>(rec[i], field));
-      if (d.kind != "lsl" || d.arg.empty()) f.fail(rec[i], field, "'" + d.text + "' is not an LSL stream (lsl:NAME or lsl:type=TYPE)");
-      r.record.push_back(d);
+      const std::string text = f.as<std::string>(rec[i], field);
+      const std::optional<DeviceSpec> d = parseDeviceSpec(text);
+      if (!d || d->kind != DeviceKind::kLsl || d->arg.empty())
+        f.fail(rec[i], field, "'" + text + "' is not an LSL stream (lsl:NAME or lsl:type=TYPE)");
+      r.record.push_back(*d);
     }
     if (r.record.size() > 16) f.fail(rec, "record", "at most 16 streams");
   }
-  if (r.eeg.kind == "file") r.eeg.arg = paths::resolve(r.eeg.arg, base_dir).string();
-  if (r.camera.kind == "file") r.camera.arg = paths::resolve(r.camera.arg, base_dir).string();
+  if (r.eeg.kind == DeviceKind::kFile) r.eeg.arg = paths::resolve(r.eeg.arg, base_dir).string();
+  if (r.camera.kind == DeviceKind::kFile) r.camera.arg = paths::resolve(r.camera.arg, base_dir).string();
 
   if (const YAML::Node m = root["montage"]) {
     if (!m.IsSequence() || m.size() == 0) f.fail(m, "montage", "expected a list of channel labels");

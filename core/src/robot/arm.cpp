@@ -39,8 +39,41 @@ Status Arm::deviceError(const rig::Servo& s, std::uint8_t error) const {
   return makeError(ErrorCode::kDevice, "servo " + std::to_string(s.id) + " (" + s.joint + "): " + p1::describeErrors(error));
 }
 
-void Arm::notify(const ArmCommand& c) {
-  for (const auto& f : listeners_) f(c);
+void Arm::post(ArmCommand c) {
+  std::lock_guard lock(queue_mutex_);
+  c.seq = next_seq_++;
+  // bounded: commands leave a few times a second and are told at once; a listener stuck for good
+  // must not make the arm grow without end (the oldest untold are dropped, with a warning)
+  constexpr std::size_t kMaxUntold = 4096;
+  if (queue_.size() >= kMaxUntold) {
+    log::warn("robot", "arm listeners are ", queue_.size(), " commands behind: dropping the oldest");
+    queue_.erase(queue_.begin());
+  }
+  queue_.push_back(std::move(c));
+}
+
+void Arm::deliver() {
+  // Whoever holds deliver_mutex_ tells everything queued, in order, and looks again after letting
+  // go: a command queued meanwhile is told by it or by the thread that queued it, never lost.
+  std::vector<ArmCommand> batch;
+  for (;;) {
+    std::unique_lock tell(deliver_mutex_, std::try_to_lock);
+    if (!tell) return;
+    for (;;) {
+      {
+        std::lock_guard lock(queue_mutex_);
+        batch.swap(queue_);
+        queue_.clear();
+      }
+      if (batch.empty()) break;
+      for (const auto& c : batch)
+        for (const auto& f : listeners_) f(c);
+      batch.clear();
+    }
+    tell.unlock();
+    std::lock_guard lock(queue_mutex_);
+    if (queue_.empty()) return;
+  }
 }
 
 Status Arm::connect() {
@@ -131,7 +164,11 @@ Status Arm::setTorque(bool on) {
     if (!r) return r.error();
     if (r->error) return deviceError(s, r->error);
   }
-  notify({clock_.nowSeconds(), on ? ArmCommandKind::kTorqueOn : ArmCommandKind::kTorqueOff, {}, {}});
+  {
+    std::lock_guard send(send_mutex_);
+    post({clock_.nowSeconds(), on ? ArmCommandKind::kTorqueOn : ArmCommandKind::kTorqueOff, {}, {}});
+  }
+  deliver();
   return {};
 }
 
@@ -176,7 +213,11 @@ Status Arm::failSafe(Status s) {
                                            : " (" + std::to_string(held) + " of " + std::to_string(all) +
                                                  " servos holding, the rest torque off)");
   log::error("robot", message);
-  notify({clock_.nowSeconds(), ArmCommandKind::kHold, {}, {}});
+  {
+    std::lock_guard send(send_mutex_);
+    post({clock_.nowSeconds(), ArmCommandKind::kHold, {}, {}});
+  }
+  deliver();
   return makeError(s.error().code, message);
 }
 
@@ -229,17 +270,24 @@ Status Arm::moveJointsOnce(const ArmAngles& q, double wrist, double speed_dps) {
     entries.push_back({u8(g.servo->id), data});
   }
   // The latch refuses this if a stop was engaged since the check above (from another thread).
-  // Sent and told under one lock with the stop: the listeners (the robot log) hear the commands in
-  // the order they left, so a move sent before the hold is never logged after the stop.
-  std::lock_guard send(send_mutex_);
-  if (Status s = bus_.syncWrite(ax18a::kGoalPosition, 4, entries); !s) return s;
-  std::vector<std::pair<int, int>> sent;
-  for (const auto& g : goals) sent.emplace_back(g.servo->id, g.ticks);
+  // Sent and queued under one lock with the stop: the listeners (the robot log) hear the commands
+  // in the order they left, so a move sent before the hold is never logged after the stop; they
+  // are told outside the lock (deliver), so that none of them delays a stop.
   {
-    std::lock_guard lock(goals_mutex_);
-    goals_ = sent;
+    std::lock_guard send(send_mutex_);
+    if (Status s = bus_.syncWrite(ax18a::kGoalPosition, 4, entries); !s) return s;
+    std::vector<std::pair<int, int>> sent;
+    for (const auto& g : goals) sent.emplace_back(g.servo->id, g.ticks);
+    {
+      std::lock_guard lock(goals_mutex_);
+      goals_ = sent;
+    }
+    ArmCommand c{clock_.nowSeconds(), ArmCommandKind::kMove, q, sent};
+    c.table2_rad = model_.toTable2(q);
+    c.effector_mm = model_.effector(q, wrist);
+    post(std::move(c));
   }
-  notify({clock_.nowSeconds(), ArmCommandKind::kMove, q, sent});
+  deliver();
   return {};
 }
 
@@ -260,16 +308,19 @@ Status Arm::gripperOnce(bool close) {
   if (!ticks) return makeError(ErrorCode::kRefused, "gripper goal outside the servo's range");
   p1::Bytes data;
   p1::putWord(data, *ticks);
-  std::lock_guard send(send_mutex_);  // in order with a stop (moveJointsOnce)
-  auto r = bus_.write(u8(s->id), ax18a::kGoalPosition, data);
-  if (!r) return r.error();
-  if (r->error) return deviceError(*s, r->error);
-  const std::vector<std::pair<int, int>> sent{{s->id, *ticks}};
   {
-    std::lock_guard lock(goals_mutex_);
-    goals_ = sent;
+    std::lock_guard send(send_mutex_);  // in order with a stop (moveJointsOnce)
+    auto r = bus_.write(u8(s->id), ax18a::kGoalPosition, data);
+    if (!r) return r.error();
+    if (r->error) return deviceError(*s, r->error);
+    const std::vector<std::pair<int, int>> sent{{s->id, *ticks}};
+    {
+      std::lock_guard lock(goals_mutex_);
+      goals_ = sent;
+    }
+    post({clock_.nowSeconds(), close ? ArmCommandKind::kGripperClose : ArmCommandKind::kGripperOpen, {}, sent});
   }
-  notify({clock_.nowSeconds(), close ? ArmCommandKind::kGripperClose : ArmCommandKind::kGripperOpen, {}, sent});
+  deliver();
   return {};
 }
 
@@ -372,6 +423,20 @@ int Arm::holdWhereItIs() {
 }
 
 int Arm::holdOn(ServoBus& bus) {
+  // 1. At once, before any read: every servo whose position was read lately (a wait polls every
+  //    20 ms; the device monitor every 50 ms between tasks) is given it as its goal. A servo that
+  //    does not answer would otherwise delay the hold by its read's retries (3 x the timeout).
+  std::vector<p1::SyncEntry> first;
+  for (const auto& s : servos_)
+    if (const std::optional<Latest> l = settings_.hold_from_latest ? latest(s.id) : std::nullopt) {
+      p1::Bytes goal;
+      p1::putWord(goal, l->ticks);
+      first.push_back({u8(s.id), goal});
+    }
+  // Goal only (length 2): the speed each servo was given stays; the goal is where it is.
+  if (!first.empty()) (void)bus.syncWrite(ax18a::kGoalPosition, 2, first);
+  // 2. Then exactly where each servo is now (it moved on a little since its last read), or its
+  //    torque off when it cannot be read.
   std::vector<p1::SyncEntry> hold;
   for (const auto& s : servos_) {
     auto r = readPosition(bus, s.id);
@@ -382,7 +447,6 @@ int Arm::holdOn(ServoBus& bus) {
       (void)bus.write(u8(s.id), ax18a::kTorqueEnable, std::span(&off, 1));
     }
   }
-  // Goal only (length 2): the speed each servo was given stays; the goal is where it is.
   if (!hold.empty()) (void)bus.syncWrite(ax18a::kGoalPosition, 2, hold);
   std::lock_guard lock(goals_mutex_);
   goals_.clear();
@@ -393,11 +457,14 @@ int Arm::holdOn(ServoBus& bus) {
 void Arm::emergencyStop() {
   bus_.request();      // refused from now on, before the hold's bytes
   clock_.interrupt();  // end a wait at once
-  std::lock_guard send(send_mutex_);  // a move on the wire is told before the stop
   int held = 0;
-  bus_.engage([&](ServoBus& behind) { held = holdOn(behind); });
+  {
+    std::lock_guard send(send_mutex_);  // a move on the wire is queued before the stop
+    bus_.engage([&](ServoBus& behind) { held = holdOn(behind); });
+    post({clock_.nowSeconds(), ArmCommandKind::kEmergencyStop, {}, {}});
+  }
+  deliver();
   log::warn("robot", "EMERGENCY STOP: ", held, " servos held in place");
-  notify({clock_.nowSeconds(), ArmCommandKind::kEmergencyStop, {}, {}});
 }
 
 }  // namespace sabci::robot

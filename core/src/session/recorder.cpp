@@ -346,14 +346,12 @@ void Recorder::xdfString(std::uint32_t stream, const std::string& text, double s
 }
 
 void Recorder::recordArmCommands(robot::Arm& arm) {
-  const kinematics::ArmModel* model = &arm.model();
-  arm.addCommandListener([this, model](const robot::ArmCommand& c) {
+  arm.addCommandListener([this](const robot::ArmCommand& c) {
     std::lock_guard lock(mutex_);
     if (closed_) return;
     std::vector<std::string> row = {num(c.time_s - clock_zero_s_.load()), std::string(name(c.kind))};
     if (c.kind == ArmCommandKind::kMove) {
-      const auto t2 = model->toTable2(c.urdf_q);
-      for (double v : t2) row.push_back(num(v * 180.0 / M_PI, 3));
+      for (double v : c.table2_rad) row.push_back(num(v * 180.0 / M_PI, 3));  // as the arm published it
     } else {
       row.insert(row.end(), {"n/a", "n/a", "n/a"});
     }

@@ -1,5 +1,7 @@
 #include "sabci/station/station.hpp"
 
+#include <filesystem>
+
 #include "sabci/eeg/file_playback.hpp"
 #include "sabci/eeg/lsl_source.hpp"
 #include "sabci/eeg/participant_profile.hpp"
@@ -14,18 +16,25 @@ bool Station::fullySimulated(const rig::Rig& rig, bool need_robot) {
   return rig.eeg.isSimulated() && (!need_robot || (rig.robot.isSimulated() && rig.camera.isSimulated()));
 }
 
+std::optional<std::string> Station::missing(const rig::DeviceSpec& d) {
+  const std::string path = d.path();
+  std::error_code ec;
+  if (path.empty() || std::filesystem::exists(path, ec)) return std::nullopt;
+  return path + " not found";
+}
+
 Result<std::unique_ptr<Station>> Station::open(const rig::Rig& rig, time::Clock& clock, const StationOptions& o) {
   std::unique_ptr<Station> st(new Station());
   st->rig_ = rig;
   // EEG
   if (!o.need_eeg) {
-  } else if (rig.eeg.kind == "sim") {
+  } else if (rig.eeg.kind == rig::DeviceKind::kSim) {
     const std::string name = o.sim_profile.empty() ? rig.sim_profile : o.sim_profile;
     auto p = std::make_unique<eeg::SimulatedParticipant>(eeg::loadProfileByName(name).forSession(o.session), rig.montage, 1000.0, o.seed);
     st->participant_ = p.get();
     st->eeg_description_ = "simulated participant (profile " + name + ")";
     st->eeg_ = std::move(p);
-  } else if (rig.eeg.kind == "file") {
+  } else if (rig.eeg.kind == rig::DeviceKind::kFile) {
     auto p = eeg::FilePlayback::open(rig.eeg.arg, o.as_fast_as_possible ? eeg::FilePlayback::Pacing::kAsFastAsPossible
                                                                         : eeg::FilePlayback::Pacing::kRealTime);
     if (!p) return p.error();
@@ -41,7 +50,7 @@ Result<std::unique_ptr<Station>> Station::open(const rig::Rig& rig, time::Clock&
 
   // Robot
   st->model_ = std::make_unique<kinematics::ArmModel>(kinematics::ArmModel::fromUrdfFile(rig.urdf));
-  if (rig.robot.kind == "sim") {
+  if (rig.robot.kind == rig::DeviceKind::kSim) {
     std::vector<std::uint8_t> ids;
     for (const auto& s : rig.servos) ids.push_back(static_cast<std::uint8_t>(s.id));
     st->bus_ = std::make_unique<robot::SimulatedServoBus>(clock, ids);

@@ -1,5 +1,7 @@
 #include "sabci/study/device_health.hpp"
 
+#include "sabci/robot/protocol1.hpp"
+
 #include <algorithm>
 #include <cstdlib>
 
@@ -29,24 +31,64 @@ ServoSummary summarise(const std::vector<robot::ServoState>& servos) {
   return s;
 }
 
+Verdict servoVerdict(const std::vector<robot::ServoState>& servos, const std::string& read_error, bool stop_engaged,
+                     const HealthRules& rules) {
+  if (stop_engaged) return {Health::kError, "EMERGENCY STOP engaged: the arm is held"};
+  if (!read_error.empty()) return {Health::kError, "servos not read: " + read_error};
+  for (const auto& x : servos)
+    if (x.error)
+      return {Health::kError,
+              "servo " + std::to_string(x.id) + " (" + x.joint + "): " + robot::protocol1::describeErrors(x.error)};
+  for (const auto& x : servos)
+    if (x.temperature_c > rules.servo_warning_c)
+      return {Health::kWarning, "servo " + std::to_string(x.id) + " (" + x.joint + ") at " +
+                                    std::to_string(x.temperature_c) + " °C (warning above " +
+                                    std::to_string(rules.servo_warning_c) + " °C)"};
+  return {};
+}
+
 Health servoHealth(const std::vector<robot::ServoState>& servos, bool read_failed, bool stop_engaged,
                    const HealthRules& rules) {
-  const ServoSummary s = summarise(servos);
-  if (stop_engaged || read_failed || s.with_errors > 0) return Health::kError;
-  return s.max_temperature_c > rules.servo_warning_c ? Health::kWarning : Health::kOk;
+  return servoVerdict(servos, read_failed ? "read failed" : "", stop_engaged, rules).health;
+}
+
+Verdict eegVerdict(double samples_per_s, double nominal_hz, const std::vector<eeg::ChannelQuality>& channels,
+                   const HealthRules& rules) {
+  if (samples_per_s <= 0) return {Health::kError, "no samples"};
+  if (nominal_hz > 0 && samples_per_s < rules.eeg_rate_warning * nominal_hz)
+    return {Health::kWarning, std::to_string(static_cast<long>(samples_per_s + 0.5)) + " samples/s of " +
+                                  std::to_string(static_cast<long>(nominal_hz + 0.5)) + " Hz"};
+  int fair = 0, bad = 0;
+  for (const auto& c : channels) {
+    fair += c.quality == eeg::Quality::kFair;
+    bad += c.quality == eeg::Quality::kBad;
+  }
+  if (fair + bad > 0)
+    return {Health::kWarning, std::to_string(fair) + " channel(s) fair, " + std::to_string(bad) + " bad"};
+  return {};
 }
 
 Health eegHealth(double samples_per_s, double nominal_hz, const std::vector<eeg::ChannelQuality>& channels,
                  const HealthRules& rules) {
-  if (samples_per_s <= 0) return Health::kError;
-  if (nominal_hz > 0 && samples_per_s < rules.eeg_rate_warning * nominal_hz) return Health::kWarning;
-  for (const auto& c : channels)
-    if (c.quality != eeg::Quality::kGood) return Health::kWarning;
-  return Health::kOk;
+  return eegVerdict(samples_per_s, nominal_hz, channels, rules).health;
 }
 
-Health cameraHealth(bool located, bool stale) { return located && !stale ? Health::kOk : Health::kWarning; }
+Verdict cameraVerdict(bool located, bool stale, const std::string& locate_error, const std::string& grab_error) {
+  if (!grab_error.empty()) return {Health::kError, "no frame: " + grab_error};
+  if (!located) return {Health::kWarning, locate_error.empty() ? "the table is not located" : locate_error};
+  if (stale)
+    return {Health::kWarning, (locate_error.empty() ? std::string("markers not found") : locate_error) +
+                                  ": the last frame's homography is used"};
+  return {};
+}
 
-Health displayHealth(int dropped_frames) { return dropped_frames > 0 ? Health::kWarning : Health::kOk; }
+Health cameraHealth(bool located, bool stale) { return cameraVerdict(located, stale).health; }
+
+Verdict displayVerdict(int dropped_frames) {
+  if (dropped_frames > 0) return {Health::kWarning, std::to_string(dropped_frames) + " dropped frame(s): onsets may be late"};
+  return {};
+}
+
+Health displayHealth(int dropped_frames) { return displayVerdict(dropped_frames).health; }
 
 }  // namespace sabci::study

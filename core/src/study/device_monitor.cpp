@@ -40,7 +40,7 @@ void DeviceMonitor::measureEeg(DeviceSnapshot& s) {
     for (std::size_t c = 0; c < channels_; ++c)
       s.eeg_quality.push_back(eeg::channelQuality(ordered_.data() + c, window_, channels_, nominal, settings_.mains_hz));
   }
-  s.eeg_health = eegHealth(s.eeg_rate, nominal, s.eeg_quality, settings_.rules);
+  s.eeg = eegVerdict(s.eeg_rate, nominal, s.eeg_quality, settings_.rules);
 }
 
 void DeviceMonitor::start(double clock_zero_s, std::function<void(const DeviceSnapshot&)> publish) {
@@ -88,11 +88,14 @@ void DeviceMonitor::poll() {
     s.counters = arm.bus().counters();
     s.stop_engaged = arm.stopEngaged();
     if (auto q = arm.readJoints()) s.joints = *q;
-    s.robot_health = servoHealth(s.servos, !s.servo_error.empty(), s.stop_engaged, settings_.rules);
+    s.robot = servoVerdict(s.servos, s.servo_error, s.stop_engaged, settings_.rules);
     if (settings_.camera && locator_) {
-      if (auto frame = station_.camera().grab()) {
+      auto frame = station_.camera().grab();
+      if (!frame) {
+        s.camera = cameraVerdict(false, false, {}, frame.error().message);
+      } else {
         s.located = locator_->update(frame->bgr, true);
-        s.camera_health = cameraHealth(s.located->ok, s.located->stale);
+        s.camera = cameraVerdict(s.located->ok, s.located->stale, s.located->error);
         s.frame = frame->bgr;
         grabs_s_.push_back(s.session_s);
         while (grabs_s_.size() > 1 && s.session_s - grabs_s_.front() > 2.0) grabs_s_.erase(grabs_s_.begin());

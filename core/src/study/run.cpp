@@ -19,18 +19,6 @@
 
 namespace sabci::study {
 
-const char* bciName(protocol::Bci b) {
-  switch (b) {
-    case protocol::Bci::kProcessControl:
-      return "process-control";
-    case protocol::Bci::kGoalSelection:
-      return "goal-selection";
-    case protocol::Bci::kAny:
-      return "any";
-  }
-  return "any";
-}
-
 namespace {
 
 // Per run its own stimulus order and EEG noise, reproducible from (seed, participant, session,
@@ -52,7 +40,7 @@ std::uint64_t runSeed(std::uint64_t seed, const std::string& participant, int se
 class NoRobot final : public protocol::Controller {
  public:
   explicit NoRobot(time::Clock& c) : clock_(c) {}
-  std::string bciName() const override { return "any"; }
+  Bci bci() const override { return Bci::kAny; }
   void prepare(Done done) override { act(0, {}, std::move(done)); }
   void act(int trial, Decision d, Done done) override {
     protocol::ActionReport r;
@@ -169,7 +157,7 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
   rs.session = c.session;
   rs.run = run;
   rs.task = task;
-  rs.task_description = "sabci protocol " + proto.name + " (" + bciName(proto.bci) + ")";
+  rs.task_description = "sabci protocol " + proto.name + " (" + std::string(name(proto.bci)) + ")";
   rs.channels = info.labels;
   rs.rate_hz = info.sampling_rate_hz;
   rs.device = st.eegDescription();
@@ -264,7 +252,7 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
 
   RunInfo ri;
   ri.protocol = proto.name;
-  ri.bci = bciName(proto.bci);
+  ri.bci = proto.bci;
   ri.run = run;
   ri.trials = engine.trialCount();
   ri.planned_s = engine.plannedTotalS();

@@ -72,6 +72,7 @@ Result<Frame> SimulatedCamera::grab() {
   f.index = index_++;
   Photometry ph = photometry_;
   ph.seed = photometry_.seed + static_cast<std::uint64_t>(f.index);  // fresh sensor noise every frame
+  ph.light_gain *= room_light_.load();
   if (rays_.empty()) rays_ = sceneRays(model_, ph.supersample);
   f.bgr = renderScene(model_, world_(), ph, rays_);
   return f;

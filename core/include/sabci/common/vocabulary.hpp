@@ -20,6 +20,19 @@ inline constexpr std::array<MiClass, 3> kMiClasses{MiClass::kLeftHand, MiClass::
 std::string_view name(MiClass c);                         // "LHIM", "RHIM", "REST"
 std::optional<MiClass> parseMiClass(std::string_view s);  // exactly those names
 
+// Which BCI a protocol drives (paper section 2): process control (the effector ±10 mm along an
+// axis), goal selection (pick the disk, place it on the left or right target), or none (training).
+enum class Bci : std::uint8_t { kAny, kProcessControl, kGoalSelection };
+inline constexpr std::array<Bci, 3> kBcis{Bci::kAny, Bci::kProcessControl, Bci::kGoalSelection};
+std::string_view name(Bci b);                     // "any", "process-control", "goal-selection"
+std::optional<Bci> parseBci(std::string_view s);  // exactly those names
+std::string_view text(Bci b);                     // as people say it: "process control", "goal selection", "training"
+
+// The process-control BCI's axes (paper section 3.4): the effector moves along one at a time.
+enum class Axis : std::uint8_t { kX, kY, kZ };
+std::string_view name(Axis a);                      // "x", "y", "z"
+std::optional<Axis> parseAxis(std::string_view s);  // exactly those names
+
 // What a stimulus shows (paper section 3.1): one class's cue (left arrow, right arrow, black
 // screen) or, uncued, "Imagine": the participant chooses (IMAGINE).
 struct Cue {

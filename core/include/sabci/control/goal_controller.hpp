@@ -22,7 +22,7 @@ class GoalController final : public protocol::Controller {
   GoalController(robot::Arm& arm, vision::Camera& camera, vision::TrackedLocator& locator, time::Clock& clock,
                  robot::PickPlaceSettings settings = {});
 
-  std::string bciName() const override { return "goal-selection"; }
+  Bci bci() const override { return Bci::kGoalSelection; }
   void prepare(Done done) override;
   void act(int trial, Decision decision, Done done) override;
   void cancel() override { task_.cancel(); }

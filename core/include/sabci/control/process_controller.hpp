@@ -13,8 +13,7 @@
 
 namespace sabci::control {
 
-enum class Axis { kX, kY, kZ };
-const char* axisName(Axis a);
+using sabci::Axis;  // common/vocabulary
 Axis nextAxis(Axis a);  // y -> z -> x -> y
 
 class ProcessController final : public protocol::Controller {
@@ -22,7 +21,7 @@ class ProcessController final : public protocol::Controller {
   ProcessController(robot::Arm& arm, time::Clock& clock, Eigen::Vector3d home_mm,
                     std::optional<Eigen::Vector3d> target_mm, double step_mm = 10.0);
 
-  std::string bciName() const override { return "process-control"; }
+  Bci bci() const override { return Bci::kProcessControl; }
   void prepare(Done done) override;
   void act(int trial, Decision decision, Done done) override;
   void cancel() override { task_.cancel(); }

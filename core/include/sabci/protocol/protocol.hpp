@@ -13,7 +13,7 @@
 
 namespace sabci::protocol {
 
-enum class Bci { kAny, kProcessControl, kGoalSelection };
+using sabci::Bci;  // common/vocabulary: one definition of the BCI kinds and their names
 enum class Order { kSeededRandom, kFixed };
 
 // What the participant's screen shows besides the stimulus (paper, Figures 10-11): process

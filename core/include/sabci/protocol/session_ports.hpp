@@ -1,5 +1,5 @@
 #pragma once
-// What the session engine talks to (ARCHITECTURE.md, data flow): observers that record or show
+// What the session engine talks to (docs/architecture.md, data flow): observers that record or show
 // the run (recorder, GUI, LSL markers, the simulated participant), the controller that turns a
 // decision into robot action (core/control), and whoever states the participant's intent in
 // uncued goal-selection runs (the experimenter's prompt, or the simulated participant).
@@ -49,7 +49,7 @@ struct ActionReport {
   double start_s = 0, end_s = 0;
   // process control: the effector's distance to the target before and after, and the axis
   double distance_before_mm = -1, distance_after_mm = -1;
-  std::string axis_before, axis_after;
+  std::optional<Axis> axis_before, axis_after;
   std::map<std::string, double> numbers;  // extra figures for the logs (e.g. homography residual)
 };
 
@@ -76,7 +76,7 @@ class Controller {
  public:
   using Done = std::function<void(ActionReport)>;
   virtual ~Controller() = default;
-  virtual std::string bciName() const = 0;  // "process-control" | "goal-selection"
+  virtual Bci bci() const = 0;
   // Before the baseline: bring the robot to its starting state.
   virtual void prepare(Done done) = 0;
   // Act on one decision.

@@ -4,17 +4,28 @@
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace sabci::rig {
 
+// The kinds of device a rig names (one definition of their names: name(), parseDeviceKind()).
+enum class DeviceKind : std::uint8_t { kSim, kFile, kLsl, kDynamixel, kV4l2 };
+std::string_view name(DeviceKind k);                            // "sim", "file", "lsl", "dynamixel", "v4l2"
+std::optional<DeviceKind> parseDeviceKind(std::string_view s);  // exactly those names
+
 // "sim", "file:PATH", "lsl:NAME", "dynamixel:/dev/ttyUSB0@1000000", "v4l2:0".
 struct DeviceSpec {
-  std::string kind;  // sim | file | lsl | dynamixel | v4l2
+  DeviceKind kind = DeviceKind::kSim;
   std::string arg;   // what follows "kind:" (empty for sim)
   std::string text;  // as written in the file
-  bool isSimulated() const { return kind == "sim"; }
+  bool isSimulated() const { return kind == DeviceKind::kSim; }
+  // The file or device node it names (file:, dynamixel:, v4l2:/dev/...), or empty.
+  std::string path() const;
+  static DeviceSpec sim() { return {DeviceKind::kSim, "", "sim"}; }
+  static DeviceSpec of(DeviceKind k, const std::string& arg) { return {k, arg, std::string(name(k)) + ":" + arg}; }
 };
 
 // One servo of the arm: which URDF joint it drives and how its ticks relate to the joint angle:
@@ -34,9 +45,9 @@ struct HsvThreshold {
 struct Rig {
   std::filesystem::path file;  // where it was loaded from (empty for defaults)
   std::string name;
-  DeviceSpec eeg{"sim", "", "sim"};
-  DeviceSpec robot{"sim", "", "sim"};
-  DeviceSpec camera{"sim", "", "sim"};
+  DeviceSpec eeg = DeviceSpec::sim();
+  DeviceSpec robot = DeviceSpec::sim();
+  DeviceSpec camera = DeviceSpec::sim();
   int robot_baud = 1000000;          // from "dynamixel:DEV@BAUD"
   // Other LSL streams recorded into the run's XDF with their clock offsets (`record:` list of
   // "lsl:NAME" / "lsl:type=Markers"): another device, an external marker source.
@@ -65,7 +76,8 @@ const std::vector<std::string>& paperMontage();
 // Throws LoadError "file:line: field: problem" on any bad entry; nothing half-loaded escapes.
 Rig loadRig(const std::filesystem::path& file);
 Rig parseRig(const std::string& yaml_text, const std::string& name, const std::filesystem::path& base_dir);
-DeviceSpec parseDeviceSpec(const std::string& text);
+// A spec as written; an unknown kind is nullopt.
+std::optional<DeviceSpec> parseDeviceSpec(const std::string& text);
 
 // Writes `thresholds` as the rig's `vision.thresholds` (the colour-calibration dialog), keeping
 // every other line and comment of the file: the old `thresholds:` entry of `vision:` is replaced

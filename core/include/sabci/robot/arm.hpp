@@ -36,6 +36,10 @@ struct ArmSettings {
   // monitor reads them every 50 ms during a run; a wait's last poll ends each move), else from a
   // read made for it: a decision then reaches the wire without four reads first.
   time::Nanos state_fresh = std::chrono::milliseconds(100);
+  // A hold (the stop, the fail-safe) first gives every servo its latest fresh position as its goal,
+  // before any read: a servo that does not answer cannot delay it (bench_stop_latency). false: the
+  // hold reads every servo first (the peer in the bench).
+  bool hold_from_latest = true;
 };
 
 struct ServoState {
@@ -58,6 +62,11 @@ struct ArmCommand {
   ArmCommandKind kind;
   kinematics::ArmAngles urdf_q{};
   std::vector<std::pair<int, int>> goal_ticks;  // (id, ticks)
+  std::uint64_t seq = 0;                         // the order the commands left in (0, 1, ...)
+  // A move's goal as the arm publishes it (its model's, so that no listener solves kinematics):
+  // the paper's Table II joint angles (radians) and where it puts the effector (mm, robot frame).
+  kinematics::ArmAngles table2_rad{};
+  Eigen::Vector3d effector_mm = Eigen::Vector3d::Zero();
 };
 
 class Arm {
@@ -122,8 +131,10 @@ class Arm {
   const std::vector<rig::Servo>& servos() const { return servos_; }
   const kinematics::ArmModel& model() const { return model_; }
   const ArmSettings& settings() const { return settings_; }
-  // Told of every command sent (robot log, the simulated world, the GUI); called on the thread
-  // that sent it (emergencyStop() may come from any thread), in the order the commands left.
+  // Told of every command sent (robot log, the simulated world, the GUI), in the order the
+  // commands left (ArmCommand::seq), from a queue outside the lock that sends bytes: a listener
+  // that writes to disk never delays a stop. Called on a thread that sent a command (usually the
+  // one that sent this one; a command sent while another thread is telling is told by that one).
   // A listener must not call the arm. Add before the session starts.
   void addCommandListener(std::function<void(const ArmCommand&)> f) { listeners_.push_back(std::move(f)); }
 
@@ -132,7 +143,8 @@ class Arm {
   static Eigen::Vector3d homeMm() { return {0.0, 155.5, 284.3}; }
 
  private:
-  void notify(const ArmCommand& c);
+  void post(ArmCommand c);  // under send_mutex_: queued with its sequence number
+  void deliver();           // outside it: the queue to the listeners, in order
   Status moveJointsOnce(const kinematics::ArmAngles& urdf_q, double wrist_rad, double speed_dps);
   Status gripperOnce(bool close);
   Status waitOnce(time::Nanos timeout, int tolerance);
@@ -164,6 +176,10 @@ class Arm {
   mutable std::mutex latest_mutex_;  // a stop's hold reads positions from another thread
   std::map<int, Latest> latest_;
   std::vector<std::function<void(const ArmCommand&)>> listeners_;
+  std::mutex queue_mutex_;   // the commands told next
+  std::vector<ArmCommand> queue_;
+  std::uint64_t next_seq_ = 0;
+  std::mutex deliver_mutex_;  // one thread tells at a time, so in order
 };
 
 }  // namespace sabci::robot

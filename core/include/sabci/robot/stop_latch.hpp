@@ -1,5 +1,5 @@
 #pragma once
-// The emergency stop as a latch where the bytes leave (ARCHITECTURE.md, "Errors and safety"):
+// The emergency stop as a latch where the bytes leave (docs/architecture.md, "Errors and safety"):
 // a ServoBus in front of the real one. Once engaged, every instruction that could make a servo
 // move is refused here, whatever thread sends it, until release(): goal position, moving
 // speed, torque limit, compliance, EEPROM (angle limits could turn a servo into a wheel),

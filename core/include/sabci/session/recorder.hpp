@@ -1,5 +1,5 @@
 #pragma once
-// The session recorder (ARCHITECTURE.md, "Session recording (BIDS-EEG)"): one run's files,
+// The session recorder (docs/architecture.md, "Session recording (BIDS-EEG)"): one run's files,
 // written as things happen and flushed at least every second, so that a crash loses at most
 // the last second of EEG and no event.
 //

@@ -5,6 +5,7 @@
 // Everything above this (engine, controllers, recorder) sees only the ports.
 #include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "sabci/eeg/eeg_source.hpp"
@@ -52,6 +53,9 @@ class Station {
   // Every device a session with these options opens is simulated (so a VirtualClock, or a
   // faster SystemClock, may drive the run): asked before anything is opened.
   static bool fullySimulated(const rig::Rig& rig, bool need_robot);
+  // Before anything is opened: why a device the rig names cannot be there (its file or device
+  // node does not exist), or nullopt.
+  static std::optional<std::string> missing(const rig::DeviceSpec& d);
 
  private:
   Station() = default;

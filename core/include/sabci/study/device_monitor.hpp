@@ -1,5 +1,5 @@
 #pragma once
-// The run's device monitor (ARCHITECTURE.md, "Time and threads"): the only reader of devices
+// The run's device monitor (docs/architecture.md, "Time and threads"): the only reader of devices
 // besides the controllers. It runs as events on the run's clock, so it never races a controller
 // on the bus or the camera: servo states and joint angles read back, the bus counters and the
 // stop latch, (when asked) a camera frame located by the run's one locator, and the EEG's rate
@@ -36,7 +36,8 @@ struct DeviceSnapshot {
   // EEG over the last second received: samples per second of session time, each channel's quality
   double eeg_rate = 0;
   std::vector<eeg::ChannelQuality> eeg_quality;
-  Health robot_health = Health::kOk, camera_health = Health::kOk, eeg_health = Health::kOk;
+  // The health rules' verdicts (study/device_health) with their reasons: the console's lights.
+  Verdict robot, camera, eeg;
 };
 
 struct MonitorSettings {

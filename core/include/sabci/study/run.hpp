@@ -1,5 +1,5 @@
 #pragma once
-// One run of a study as one object (ARCHITECTURE.md, module `study`): `sabci-cli run` and the
+// One run of a study as one object (docs/architecture.md, module `study`): `sabci-cli run` and the
 // console's Start are thin fronts over it. open() loads the files and opens the rig's devices;
 // start() runs the protocol's timeline on the calling thread (a VirtualClock at --speed max,
 // the wall clock at --speed 1) with the model's online decoder, the BCI's controller, the
@@ -48,7 +48,7 @@ struct RunConfig {
 // What a front end needs to know once the run is open.
 struct RunInfo {
   std::string protocol;
-  std::string bci;  // process-control | goal-selection | any
+  Bci bci = Bci::kAny;
   int run = 0;
   int trials = 0;
   double planned_s = 0;
@@ -86,7 +86,7 @@ struct Progress {
 
 struct RunOutcome {
   std::string protocol;
-  std::string bci;
+  Bci bci = Bci::kAny;
   int run = 0;
   int trials = 0;
   bool aborted = false;
@@ -142,6 +142,5 @@ class Run final : public Job {
   std::atomic<bool> started_{false}, running_{false};
 };
 
-const char* bciName(protocol::Bci b);
 
 }  // namespace sabci::study

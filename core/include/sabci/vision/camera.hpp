@@ -1,6 +1,7 @@
 #pragma once
 // The camera port: OpenCvCamera (a V4L2 device, a video file, an image, or a folder of images)
 // and SimulatedCamera (the table scene rendered from the simulated world), chosen in the rig.
+#include <atomic>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -58,8 +59,12 @@ class SimulatedCamera final : public Camera {
   std::string describe() const override { return "simulated camera"; }
   double fps() const override { return 30.0; }
   const CameraModel& model() const { return model_; }
+  // The room's light as a fraction of the rig's (rehearsing a lamp that goes out: 0.05 hides the
+  // markers). Thread-safe: takes effect at the next frame.
+  void setRoomLight(double fraction) { room_light_.store(fraction); }
 
  private:
+  std::atomic<double> room_light_{1.0};
   CameraModel model_;
   std::function<TableItems()> world_;
   Photometry photometry_;

@@ -121,6 +121,7 @@ class ExperimenterWindow : public QMainWindow {
   std::optional<rig::Rig> rig_;
   std::shared_ptr<study::JobSlot> jobs_ = std::make_shared<study::JobSlot>();
   QString last_error_;
+  QString servo_summary_;  // the last servo states, in words
   RunStarted info_;
   bool quiet_ = false, paused_ = false;
 };

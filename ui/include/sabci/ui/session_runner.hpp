@@ -34,7 +34,8 @@ struct RunRequest {
 
 // What the views need to know when a run starts.
 struct RunStarted {
-  QString protocol, bci;
+  QString protocol;
+  Bci bci = Bci::kAny;
   int trials = 0;
   double planned_s = 0;
   double rate = 1;  // 0: simulated time
@@ -55,7 +56,7 @@ struct CameraSnapshot {
 
 // The health of the run's devices as the device monitor judged it (study/device_health).
 struct DeviceHealthSnapshot {
-  study::Health robot = study::Health::kOk, camera = study::Health::kOk, eeg = study::Health::kOk;
+  study::Verdict robot, camera, eeg;  // the lights, with their reasons
   bool has_robot = false, has_camera = false;
   double eeg_rate = 0;  // samples per second of session time
   std::vector<eeg::ChannelQuality> eeg_quality;
@@ -92,6 +93,8 @@ class SessionRunner : public QObject {
   void answerIntent(const QString& cls);
   Progress progress() const;
   double sessionNow() const;  // session seconds, or -1 when no run is going
+  // Tests that inject faults into the simulated devices (study::Run::devicesForTesting).
+  std::shared_ptr<study::Run> runForTesting() const;
 
  signals:
   void started(const sabci::ui::RunStarted& info);
