@@ -14,12 +14,17 @@ Result<ServoReply> DynamixelBus::transact(std::uint8_t id, const p1::Bytes& pack
   std::lock_guard lock(mutex_);
   ++counters_.requests;
   std::string last_problem = "no reply";
+  // a transport that waits: the reply window is read in slices, so that an urgent broadcast
+  // (urgent_) can end a read that gets no reply (BusTiming::urgent_quiet)
+  const bool sliced = !transport_->answersAtOnce();
+  constexpr std::chrono::microseconds kSlice{200};
   for (int attempt = 0; attempt <= timing_.retries; ++attempt) {
     if (attempt > 0) ++counters_.retries;
     transport_->discardInput();
     parser_.clear();
     if (Status s = transport_->write(packet); !s) return s.error();
-    const auto deadline = Clock::now() + timing_.reply_timeout;
+    const auto written = Clock::now();
+    const auto deadline = written + timing_.reply_timeout;
     const auto checksum_before = parser_.checksumErrors();
     bool got = false, candidate = false;  // candidate: a packet equal to the request (echo or reply)
     ServoReply reply;
@@ -27,9 +32,19 @@ Result<ServoReply> DynamixelBus::transact(std::uint8_t id, const p1::Bytes& pack
       const auto now = Clock::now();
       if (now >= deadline) break;
       std::array<std::uint8_t, 256> buf;
-      auto n = transport_->read(buf, std::chrono::duration_cast<std::chrono::microseconds>(deadline - now));
+      auto wait = std::chrono::duration_cast<std::chrono::microseconds>(deadline - now);
+      if (sliced) wait = std::min(wait, kSlice);
+      auto n = transport_->read(buf, wait);
       if (!n) return n.error();
-      if (*n == 0) break;  // timeout (a loopback transport answers at once or never)
+      if (*n == 0) {
+        if (!sliced) break;  // a loopback transport answers at once or never
+        if ((!candidate || echo_ == Echo::kYes) && urgent_.load() > 0 && Clock::now() - written >= timing_.urgent_quiet) {
+          ++counters_.timeouts;
+          return makeError(ErrorCode::kAborted, "servo " + std::to_string(id) +
+                                                    ": no reply, given up for an urgent write (the emergency stop)");
+        }
+        continue;
+      }
       parser_.feed(std::span(buf.data(), *n));
       while (auto pkt = parser_.next()) {
         if (pkt->id != id) continue;  // another servo's late reply
@@ -75,7 +90,9 @@ Result<ServoReply> DynamixelBus::transact(std::uint8_t id, const p1::Bytes& pack
 }
 
 Status DynamixelBus::broadcast(const p1::Bytes& packet) {
+  ++urgent_;  // a read in flight that gets no reply gives way (transact)
   std::lock_guard lock(mutex_);
+  --urgent_;
   ++counters_.requests;
   return transport_->write(packet);
 }

@@ -7,6 +7,7 @@
 #include <termios.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -97,8 +98,10 @@ Status SerialPort::write(std::span<const std::uint8_t> bytes) {
 
 Result<std::size_t> SerialPort::read(std::span<std::uint8_t> buffer, std::chrono::microseconds timeout) {
   pollfd p{fd_, POLLIN, 0};
-  const int ms = static_cast<int>((timeout.count() + 999) / 1000);
-  const int r = ::poll(&p, 1, ms);
+  // microseconds, not poll()'s milliseconds: the bus reads its reply window in short slices
+  const long us = std::max<long>(0, static_cast<long>(timeout.count()));
+  const timespec ts{us / 1000000, (us % 1000000) * 1000};
+  const int r = ::ppoll(&p, 1, &ts, nullptr);
   if (r < 0 && errno != EINTR) return makeError(ErrorCode::kIo, sysError("poll " + path_));
   if (r <= 0) return std::size_t{0};
   if (p.revents & (POLLERR | POLLNVAL)) return makeError(ErrorCode::kIo, path_ + ": device error");

@@ -17,6 +17,9 @@ class ByteTransport {
   virtual Result<std::size_t> read(std::span<std::uint8_t> buffer, std::chrono::microseconds timeout) = 0;
   virtual void discardInput() = 0;
   virtual std::string describe() const = 0;
+  // Whether a read answers at once or never (an in-process loopback): no reply there is no reply,
+  // without waiting out the timeout.
+  virtual bool answersAtOnce() const { return false; }
 };
 
 }  // namespace sabci::robot

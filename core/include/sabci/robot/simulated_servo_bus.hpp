@@ -21,6 +21,7 @@ class ChainTransport final : public ByteTransport {
   Result<std::size_t> read(std::span<std::uint8_t> buffer, std::chrono::microseconds timeout) override;
   void discardInput() override { inbox_.clear(); }
   std::string describe() const override { return echo_ ? "simulated servos (echoing adapter)" : "simulated servos"; }
+  bool answersAtOnce() const override { return true; }
 
  private:
   std::shared_ptr<SimulatedServoChain> chain_;
