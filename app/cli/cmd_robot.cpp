@@ -1,4 +1,6 @@
 // sabci-cli robot scan | move | home | pick-place | check-geometry | sim-bus (CLI.md, "Robot and kinematics").
+#include <unistd.h>
+
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -193,9 +195,28 @@ int runCheckGeometry(const Args& a) {
   if (c.reply_timeout.count() <= 0) throw UsageError("--timeout must be positive");
   c.speed_dps = a.number("speed", 0.0);
   c.clearance_mm = a.number("clearance", 20.0);
+  // On a terminal the arm waits at each pose until Enter, so that the tool point can be measured
+  // there; --no-wait (or --json, or no terminal) visits them all, then prints the table.
+  c.step = !a.has("no-wait") && !a.json() && ::isatty(STDIN_FILENO) && ::isatty(STDOUT_FILENO);
   json j{{"urdf", c.rig.urdf.string()}};
   auto job = study::GeometryCheck::open(c);
   if (!job) return report(a, job.error(), j);  // a pose it cannot reach: refused before the bus is touched
+  struct AtEachPose final : study::GeometryObserver {
+    study::GeometryCheck* job = nullptr;
+    void onPose(const GeometryReading& g, std::size_t i, std::size_t n) override {
+      std::printf("%zu/%zu %-18s target %.1f, %.1f, %.1f mm; predicted (measure here) %.1f, %.1f, %.1f mm; tracking "
+                  "%.1f mm\n",
+                  i + 1, n, g.pose.name.c_str(), g.pose.target_mm.x(), g.pose.target_mm.y(), g.pose.target_mm.z(),
+                  g.predicted_mm.x(), g.predicted_mm.y(), g.predicted_mm.z(), g.tracking_mm);
+      std::printf("    measure the tool point, then Enter for the next pose (Ctrl-C holds the arm)... ");
+      std::fflush(stdout);
+      std::string line;
+      std::getline(std::cin, line);
+      job->next();
+    }
+  } at_each;
+  at_each.job = job->get();
+  if (c.step) (*job)->addObserver(&at_each);
   Result<std::vector<GeometryReading>> r = std::vector<GeometryReading>{};
   {
     InterruptWatcher watcher(**job, "robot check-geometry");
@@ -303,8 +324,9 @@ Command robotCommands() {
       leaf("check-geometry",
            "move to known poses (home, the paper's target, the table corners reached) and report where FK of the "
            "read-back angles puts the effector, to measure against",
-           "--port PORT [--json]",
+           "--port PORT [--no-wait] [--json]",
            {{"speed", "DEG_S", "joint speed (default 60 °/s)", Check::kNumber},
+            {"no-wait", "", "on a terminal too: visit every pose without waiting for Enter at each"},
             {"clearance", "MM", "height of the table poses above the table (default 20)", Check::kNumber}},
            runCheckGeometry),
       leaf("sim-bus", "serve simulated AX-18A servos on a pseudo-terminal (first stdout line: its path)", "--pty",

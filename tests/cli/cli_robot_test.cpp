@@ -115,3 +115,23 @@ TEST(CliRobot, CheckGeometryOnAFaultyServoHoldsAndNamesIt) {
   EXPECT_FALSE(json::parse(r.out)["ok"].get<bool>());
   EXPECT_NE(r.err.find("servo 3"), std::string::npos) << r.err;
 }
+
+// On a terminal, `robot check-geometry` waits at each pose until Enter, with the row printed while
+// the arm is there (the experimenter measures the tool point then); `script` gives it a terminal.
+TEST(CliRobot, CheckGeometryOnATerminalWaitsAtEachPoseForEnter) {
+  const CliRun r = runShell(std::string("script -qec '") + SABCI_CLI +
+                                " robot check-geometry --port sim --speed 400' /dev/null",
+                            std::string(12, '\n'));
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  std::size_t prompts = 0;
+  for (auto at = r.out.find("then Enter for the next pose"); at != std::string::npos;
+       at = r.out.find("then Enter for the next pose", at + 1))
+    ++prompts;
+  EXPECT_GE(prompts, 4u) << r.out;
+  EXPECT_NE(r.out.find("1/" + std::to_string(prompts) + " home"), std::string::npos) << r.out;
+  EXPECT_LT(r.out.find("1/"), r.out.find("then Enter")) << "the row is printed before the wait";
+  // without a terminal (the other tests) it visits every pose and prints the table at the end
+  const CliRun plain = runCli("robot check-geometry --port sim --speed 400");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_EQ(plain.out.find("then Enter"), std::string::npos);
+}
