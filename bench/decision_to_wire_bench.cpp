@@ -16,61 +16,25 @@
 #include <thread>
 
 #include "paper_model.hpp"
-#include "sabci/common/paths.hpp"
 #include "sabci/control/process_controller.hpp"
 #include "sabci/decode/online_decoder.hpp"
 #include "sabci/eeg/simulated_participant.hpp"
-#include "sabci/kinematics/arm_model.hpp"
-#include "sabci/rig/rig.hpp"
-#include "sabci/robot/dynamixel_bus.hpp"
-#include "sabci/robot/pty_server.hpp"
-#include "sabci/robot/serial_port.hpp"
-#include "sabci/robot/simulated_servo_bus.hpp"
+#include "servo_line.hpp"
 
 using namespace sabci;
 using Clock = std::chrono::steady_clock;
 
 namespace {
 
-enum class Line { kSimulated, kPty };
+using bench::Line;
 
-struct Bench {
-  time::SystemClock clock;
-  rig::Rig rig = rig::loadRig(paths::defaultRig());
-  kinematics::ArmModel model = kinematics::ArmModel::fromUrdfFile(paths::resourcesDir() / "robot" / "ax18a_arm.urdf");
-  std::unique_ptr<robot::SimulatedServoBus> sim;
-  std::shared_ptr<robot::SimulatedServoChain> chain;
-  std::unique_ptr<robot::PtyServoServer> server;
-  std::thread serving;
-  std::unique_ptr<robot::DynamixelBus> pty;
-  std::unique_ptr<robot::Arm> arm;
-
-  Bench(Line line, bool fresh) {
-    std::vector<std::uint8_t> ids;
-    for (const auto& s : rig.servos) ids.push_back(static_cast<std::uint8_t>(s.id));
-    robot::ServoBus* bus = nullptr;
-    if (line == Line::kSimulated) {
-      sim = std::make_unique<robot::SimulatedServoBus>(clock, ids);
-      bus = sim.get();
-    } else {
-      chain = std::make_shared<robot::SimulatedServoChain>(clock, ids);
-      server = robot::PtyServoServer::open(*chain).value();
-      serving = std::thread([this] { server->serve(); });
-      pty = std::make_unique<robot::DynamixelBus>(robot::SerialPort::open(server->path(), 1000000).value());
-      bus = pty.get();
-    }
+// The arm on its line; `fresh`: moves start from the monitor's fresh positions (else read first).
+struct Bench : bench::ServoLine {
+  Bench(Line line, bool fresh) : ServoLine(line, settings(fresh)) {}
+  static robot::ArmSettings settings(bool fresh) {
     robot::ArmSettings s;
     if (!fresh) s.state_fresh = time::Nanos::zero();
-    arm = std::make_unique<robot::Arm>(*bus, model, rig, clock, s);
-    if (!arm->connect()) throw std::runtime_error("the arm does not answer");
-    (void)arm->setTorque(true);
-  }
-  ~Bench() {
-    arm.reset();
-    if (server) {
-      server->stop();
-      serving.join();
-    }
+    return s;
   }
   void runUntil(const bool& done) {
     while (!done) clock.runUntil(clock.now() + std::chrono::milliseconds(5));

@@ -19,15 +19,8 @@
 #include <thread>
 
 #include "sabci/common/log.hpp"
-#include "sabci/common/paths.hpp"
-#include "sabci/kinematics/arm_model.hpp"
-#include "sabci/rig/rig.hpp"
-#include "sabci/robot/arm.hpp"
 #include "sabci/robot/ax18a.hpp"
-#include "sabci/robot/dynamixel_bus.hpp"
-#include "sabci/robot/pty_server.hpp"
-#include "sabci/robot/serial_port.hpp"
-#include "sabci/robot/simulated_servo_bus.hpp"
+#include "servo_line.hpp"
 
 using namespace sabci;
 using namespace std::chrono_literals;
@@ -35,59 +28,27 @@ using Steady = std::chrono::steady_clock;
 
 namespace {
 
-enum class Line { kSimulated, kPty };
+using bench::Line;
 
-struct Rig {
-  time::SystemClock clock;
-  rig::Rig rig = rig::loadRig(paths::defaultRig());
-  kinematics::ArmModel model = kinematics::ArmModel::fromUrdfFile(paths::resourcesDir() / "robot" / "ax18a_arm.urdf");
-  std::unique_ptr<robot::SimulatedServoBus> sim;
-  std::unique_ptr<robot::SimulatedServoChain> chain;
-  std::unique_ptr<robot::PtyServoServer> server;
-  std::thread serving;
-  std::unique_ptr<robot::DynamixelBus> pty;
-  std::unique_ptr<robot::Arm> arm;
-  robot::SimulatedServoChain* servos = nullptr;
-  std::atomic<std::int64_t> hold_at_ns{0};  // when the servos took the first hold packet
-
-  Rig(Line line, bool hold_from_latest) {
-    std::vector<std::uint8_t> ids;
-    for (const auto& s : rig.servos) ids.push_back(static_cast<std::uint8_t>(s.id));
-    robot::ServoBus* bus = nullptr;
-    if (line == Line::kSimulated) {
-      // the real bus's timing: 20 ms a reply, 2 retries (the simulated bus's own is 2 ms)
-      sim = std::make_unique<robot::SimulatedServoBus>(clock, ids, 512, robot::BusTiming{20ms, 2});
-      bus = sim.get();
-      servos = &sim->servos();
-    } else {
-      chain = std::make_unique<robot::SimulatedServoChain>(clock, ids);
-      server = robot::PtyServoServer::open(*chain).value();
-      serving = std::thread([this] { server->serve(); });
-      pty = std::make_unique<robot::DynamixelBus>(robot::SerialPort::open(server->path(), 1000000).value());
-      bus = pty.get();
-      servos = chain.get();
-    }
-    robot::ArmSettings s;
-    s.hold_from_latest = hold_from_latest;
-    arm = std::make_unique<robot::Arm>(*bus, model, rig, clock, s);
-    if (!arm->connect()) throw std::runtime_error("the arm does not answer");
-    (void)arm->setTorque(true);
+// The arm on its line (the simulated bus with the real bus's timing: 20 ms a reply, 2 retries),
+// the gripper's servo dead, a recorder spending 100 ms of disk on every command told, and a tap
+// on when the servos took the first hold packet.
+struct Rig : bench::ServoLine {
+  std::atomic<std::int64_t> hold_at_ns{0};
+  Rig(Line line, bool hold_from_latest) : ServoLine(line, settings(hold_from_latest), robot::BusTiming{20ms, 2}) {
     servos->onInstruction([this](const robot::protocol1::Packet& p) {
       if (p.code == robot::protocol1::kSyncWrite && p.params.size() >= 2 && p.params[0] == robot::ax18a::kGoalPosition &&
           p.params[1] == 2 && hold_at_ns.load() == 0)
         hold_at_ns = Steady::now().time_since_epoch().count();
     });
     servos->setFault(static_cast<std::uint8_t>(rig.servos.back().id), robot::ServoFault::kSilent);  // the gripper
-    // the recorder: 100 ms of disk for every command told
     arm->addCommandListener([](const robot::ArmCommand&) { std::this_thread::sleep_for(100ms); });
   }
-  ~Rig() {
-    servos->onInstruction({});
-    arm.reset();
-    if (server) {
-      server->stop();
-      serving.join();
-    }
+  ~Rig() { servos->onInstruction({}); }  // before hold_at_ns goes
+  static robot::ArmSettings settings(bool hold_from_latest) {
+    robot::ArmSettings s;
+    s.hold_from_latest = hold_from_latest;
+    return s;
   }
 };
 

@@ -89,7 +89,7 @@ Result<std::vector<robot::GeometryReading>> GeometryCheck::start() {
                                 [this](const robot::GeometryReading& g, std::size_t i) { return atPose(g, i); });
   std::unique_lock lock(mutex_);
   arm_ = nullptr;  // the station closes when this returns: a stop from now on has no arm to hold
-  if (!r && stop_) {
+  if (stop_) {  // held, during the check or just after it: read back (the servos took the hold)
     lock.unlock();
     logHeld(arm);
     lock.lock();
