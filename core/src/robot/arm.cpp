@@ -52,6 +52,14 @@ void Arm::post(ArmCommand c) {
   queue_.push_back(std::move(c));
 }
 
+void Arm::tell(ArmCommand c) {
+  {
+    std::lock_guard send(send_mutex_);  // in order with the commands sent
+    post(std::move(c));
+  }
+  deliver();
+}
+
 void Arm::deliver() {
   // Whoever holds deliver_mutex_ tells everything queued, in order, and looks again after letting
   // go: a command queued meanwhile is told by it or by the thread that queued it, never lost.
@@ -164,11 +172,7 @@ Status Arm::setTorque(bool on) {
     if (!r) return r.error();
     if (r->error) return deviceError(s, r->error);
   }
-  {
-    std::lock_guard send(send_mutex_);
-    post({clock_.nowSeconds(), on ? ArmCommandKind::kTorqueOn : ArmCommandKind::kTorqueOff, {}, {}});
-  }
-  deliver();
+  tell({clock_.nowSeconds(), on ? ArmCommandKind::kTorqueOn : ArmCommandKind::kTorqueOff, {}, {}});
   return {};
 }
 
@@ -213,11 +217,7 @@ Status Arm::failSafe(Status s) {
                                            : " (" + std::to_string(held) + " of " + std::to_string(all) +
                                                  " servos holding, the rest torque off)");
   log::error("robot", message);
-  {
-    std::lock_guard send(send_mutex_);
-    post({clock_.nowSeconds(), ArmCommandKind::kHold, {}, {}});
-  }
-  deliver();
+  tell({clock_.nowSeconds(), ArmCommandKind::kHold, {}, {}});
   return makeError(s.error().code, message);
 }
 

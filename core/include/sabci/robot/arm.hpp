@@ -145,6 +145,7 @@ class Arm {
  private:
   void post(ArmCommand c);  // under send_mutex_: queued with its sequence number
   void deliver();           // outside it: the queue to the listeners, in order
+  void tell(ArmCommand c);  // a command that sent no bytes of its own: post, then deliver
   Status moveJointsOnce(const kinematics::ArmAngles& urdf_q, double wrist_rad, double speed_dps);
   Status gripperOnce(bool close);
   Status waitOnce(time::Nanos timeout, int tolerance);
