@@ -147,7 +147,7 @@ int runMove(const Args& a) {
   Status st = s.arm->connect();
   if (st) st = s.arm->setTorque(true);
   if (st) st = s.arm->moveJoints(sol->urdf_q, 0.0, a.number("speed", 0.0));
-  if (st && !a.has("no-wait")) st = stoppable(*s.arm, [&] { return s.arm->waitUntilReached(); });
+  if (st && !a.has("no-wait")) st = stoppable(*s.arm, [&] { return robot::waitUntilReached(*s.arm); });
   return report(a, st, j);
 }
 
@@ -156,7 +156,7 @@ int runHome(const Args& a) {
   Status st = s.arm->connect();
   if (st) st = s.arm->setTorque(true);
   if (st) st = s.arm->home(a.number("speed", 0.0));
-  if (st) st = s.arm->waitUntilReached();
+  if (st) st = robot::waitUntilReached(*s.arm);
   return report(a, st, json{{"target_mm", json::array({0.0, 155.5, 284.3})}});
 }
 
@@ -171,7 +171,7 @@ int runPickPlace(const Args& a) {
   Status st = s.arm->connect();
   if (st) st = s.arm->setTorque(true);
   if (st) st = s.arm->home();
-  if (st) st = s.arm->waitUntilReached();
+  if (st) st = robot::waitUntilReached(*s.arm);
   if (st) st = stoppable(*s.arm, [&] { return executePlan(*s.arm, *plan, a.number("speed", 0.0)); });
   return report(a, st, j);
 }

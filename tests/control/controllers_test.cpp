@@ -117,8 +117,8 @@ TEST(GoalController, RhimPlacesTheDiskOnTheTargetWithTheGreaterX) {
     items.red = {110, 140};    // robot x = -90
     items.green = {300, 150};  // robot x = +100
     rig.st->world()->setItems(items);
-    vision::TrackedLocator locator(rig.st->visionSettings());
-    GoalController gc(rig.st->arm(), rig.st->camera(), locator, rig.clock);
+    vision::Sight sight(rig.st->camera(), rig.st->visionSettings());
+    GoalController gc(rig.st->arm(), sight, rig.clock);
     ASSERT_TRUE(rig.prepare(gc).ok);
     int located = 0;
     gc.on_vision = [&](int, const vision::Frame&, const vision::LocateResult& l) { located += l.ok; };
@@ -137,8 +137,8 @@ TEST(GoalController, RhimPlacesTheDiskOnTheTargetWithTheGreaterX) {
 
 TEST(GoalController, RestStaysHomeAndAHiddenMarkerIsRefusedWithTheReason) {
   SimRig rig;
-  vision::TrackedLocator locator(rig.st->visionSettings());
-  GoalController gc(rig.st->arm(), rig.st->camera(), locator, rig.clock);
+  vision::Sight sight(rig.st->camera(), rig.st->visionSettings());
+  GoalController gc(rig.st->arm(), sight, rig.clock);
   ASSERT_TRUE(rig.prepare(gc).ok);
   const std::size_t sent = rig.commands.size();
   auto r = rig.act(gc, 1, MiClass::kRest);
@@ -187,8 +187,8 @@ TEST(SimExperimenter, LayoutsAreSeparatedAndReachableForBothTargets) {
 // sent; and a process-control step after a fault starts from the pose read back.
 TEST(GoalController, UnreadableJointsRefuseThePlanAndSendNothing) {
   SimRig rig;
-  vision::TrackedLocator locator(rig.st->visionSettings());
-  GoalController gc(rig.st->arm(), rig.st->camera(), locator, rig.clock);
+  vision::Sight sight(rig.st->camera(), rig.st->visionSettings());
+  GoalController gc(rig.st->arm(), sight, rig.clock);
   ASSERT_TRUE(rig.prepare(gc).ok);
   auto* sim = dynamic_cast<robot::SimulatedServoBus*>(&rig.st->bus());
   ASSERT_NE(sim, nullptr);

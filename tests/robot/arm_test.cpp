@@ -87,7 +87,7 @@ TEST(ArmOverPty, ScanMoveAndConverge) {
     EXPECT_EQ(arrived[k].first, s->id);
     EXPECT_EQ(arrived[k].second, *kinematics::angleToTicks(sol->urdf_q[k], *s));
   }
-  const Status reached = arm.waitUntilReached(5s);
+  const Status reached = waitUntilReached(arm, 5s);
   ASSERT_TRUE(reached.ok()) << reached.error().message;
   // "reached" is within 4 ticks; the servos go on to their goals (the simulated ones move with
   // the wall clock, so a loaded machine may read them mid-approach without this settling time)
@@ -119,7 +119,7 @@ TEST(ArmOverPty, FaultsAreClearErrorsNamingTheServo) {
   rig.chain.setFault(3, ServoFault::kNone);
   ASSERT_TRUE(arm.moveTo({0, 250, 0}).ok());
   rig.chain.setFault(3, ServoFault::kOverload);
-  s = arm.waitUntilReached(3s);
+  s = waitUntilReached(arm, 3s);
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.error().code, ErrorCode::kDevice);
   EXPECT_EQ(s.error().message, "servo 3 (J3): overload; arm held");  // failed safe
@@ -186,7 +186,7 @@ TEST(Arm, EmergencyStopFromAnotherThreadHaltsAMoveAtOnce) {
     std::this_thread::sleep_for(300ms);
     arm.emergencyStop();
   });
-  const Status s = arm.waitUntilReached(10s);
+  const Status s = waitUntilReached(arm, 10s);
   stopper.join();
   ASSERT_FALSE(s.ok());
   EXPECT_EQ(s.error().code, ErrorCode::kAborted);
@@ -208,7 +208,7 @@ TEST(PickPlace, WholePlanIsCheckedAndExecuted) {
   ASSERT_TRUE(arm.connect().ok());
   const kinematics::CgaIk ik(model());
   ASSERT_TRUE(arm.home().ok());
-  ASSERT_TRUE(arm.waitUntilReached().ok());
+  ASSERT_TRUE(waitUntilReached(arm).ok());
   const auto plan = planPickPlace(ik, arm, Arm::homeMm(), {-80, 250}, {120, 300});
   ASSERT_TRUE(plan.ok()) << plan.error().message;
   EXPECT_GT(plan->moves(), 30u);
@@ -240,7 +240,7 @@ TEST(ArmOverPty, ABusErrorMidPickAndPlaceHoldsTheArmWhereItIs) {
   Arm arm(*rig.bus, model(), simRig(), rig.clock, ArmSettings{.speed_dps = 60});
   ASSERT_TRUE(arm.connect().ok());
   ASSERT_TRUE(arm.home(400).ok());
-  ASSERT_TRUE(arm.waitUntilReached(5s).ok());
+  ASSERT_TRUE(waitUntilReached(arm, 5s).ok());
   kinematics::CgaIk ik(model());
   auto plan = planPickPlace(ik, arm, Arm::homeMm(), {-80, 250}, {80, 250}, {});
   ASSERT_TRUE(plan.ok()) << plan.error().message;
@@ -346,7 +346,7 @@ TEST(Arm, AMoveStartsFromFreshPositionsWithoutReadingAndReadsWhenStale) {
   const auto before = requests();
   ASSERT_TRUE(arm.home().ok());
   EXPECT_EQ(requests() - before, 1u) << "fresh positions: the SYNC_WRITE only";
-  ASSERT_TRUE(arm.waitUntilReached(5s).ok());  // its polls keep the state fresh
+  ASSERT_TRUE(waitUntilReached(arm, 5s).ok());  // its polls keep the state fresh
   clock.runUntil(clock.now() + 150ms);          // older than state_fresh (100 ms)
   EXPECT_GE(arm.stateAge(), 150ms);
   const auto stale = requests();
@@ -406,4 +406,25 @@ TEST(ArmTask, StepsRunAsClockEventsAndACancelledTaskSendsNothingMore) {
   ASSERT_FALSE(outcome.ok());
   EXPECT_EQ(outcome.error().message.rfind("below the table: ", 0), 0u) << outcome.error().message;
   EXPECT_TRUE(sent.empty());
+}
+
+TEST(ArmWait, ABlockingWaitInsideOneOfTheClocksEventsIsRefusedAndStaleStampsAreNotFresh) {
+  time::VirtualClock clock;
+  SimulatedServoBus bus(clock, rigIds());
+  Arm arm(bus, model(), simRig(), clock, ArmSettings{.speed_dps = 90});
+  ASSERT_TRUE(arm.connect().ok());
+  ASSERT_TRUE(arm.home().ok());
+  Status inside;
+  clock.scheduleIn(1ms, [&] { inside = waitUntilReached(arm); });  // would stall the clock it runs in
+  clock.runUntil(clock.now() + 2ms);
+  ASSERT_FALSE(inside.ok());
+  EXPECT_EQ(inside.error().code, ErrorCode::kRefused);
+  EXPECT_FALSE(arm.stopEngaged());
+  ASSERT_TRUE(waitUntilReached(arm).ok());  // from the timeline's owner it waits
+  // A session zero after the last read: the arm's latest positions are from before it, not fresh.
+  ASSERT_TRUE(arm.refreshPositions().ok());
+  EXPECT_LT(arm.stateAge(), 1ms);
+  clock.runUntil(clock.now() + 5s);
+  clock.startSession();
+  EXPECT_EQ(arm.stateAge(), time::Nanos::max());
 }

@@ -64,6 +64,7 @@ class SimBusProbe final : public study::GeometryObserver {
  public:
   SimBusProbe(test::Wire& wire, time::VirtualClock& clock) : wire_(wire), clock_(clock) {}
   void onOpened(station::Station& st) override {
+    arm = &st.arm();
     chain_ = &dynamic_cast<robot::SimulatedServoBus&>(st.bus()).servos();
     wire_.tap(*chain_);
   }
@@ -74,6 +75,7 @@ class SimBusProbe final : public study::GeometryObserver {
   }
   Settled settled;
   bool opened = false;
+  std::atomic<robot::Arm*> arm{nullptr};
 
  private:
   test::Wire& wire_;
@@ -89,17 +91,38 @@ study::GeometryCheckConfig config(time::Clock& clock, rig::Rig rig) {
   return c;
 }
 
-// One check, stopped from this thread after `delay` of wall time (or never, with a negative one).
+// When a stop comes: after a wall-clock delay from the start (any moment, the bus's opening
+// included), or once the servos have seen so many instructions (a moment of the check itself,
+// whatever the machine's load does to wall-clock delays).
+struct Moment {
+  std::chrono::microseconds delay{0};
+  int packets = -1;  // >= 0: by instructions seen
+};
+Moment momentOf(int i, std::mt19937& rng, long whole_us, int whole_packets) {
+  if (i % 2 == 0) return {std::chrono::microseconds(std::uniform_int_distribution<long>(0, whole_us)(rng)), -1};
+  return {{}, std::uniform_int_distribution<int>(0, whole_packets)(rng)};
+}
+
+// One check, stopped from this thread at moment `m`.
 template <class Inspect>
-void stopAt(const study::GeometryCheckConfig& c, std::chrono::microseconds delay, test::Wire& wire, Tally& t,
+void stopAt(const study::GeometryCheckConfig& c, Moment m, test::Wire& wire, Tally& t,
             study::GeometryObserver* observer, Inspect inspect) {
   auto job = study::GeometryCheck::open(c);
   ASSERT_TRUE(job.ok()) << job.error().message;
   if (observer) (*job)->addObserver(observer);
   Result<std::vector<robot::GeometryReading>> r = makeError(ErrorCode::kAborted, "not run");
-  std::thread worker([&] { r = (*job)->start(); });
-  const auto until = std::chrono::steady_clock::now() + delay;
-  while (std::chrono::steady_clock::now() < until) {
+  std::atomic<bool> ended{false};
+  std::thread worker([&] {
+    r = (*job)->start();
+    ended = true;
+  });
+  const auto until = std::chrono::steady_clock::now() + m.delay;
+  if (m.packets >= 0) {
+    while (wire.packets.load() < m.packets && !ended.load()) {
+    }
+  } else {
+    while (std::chrono::steady_clock::now() < until) {
+    }
   }
   (*job)->emergencyStop();
   EXPECT_TRUE((*job)->stopEngaged());
@@ -165,15 +188,19 @@ TEST(GeometryCheckJob, StepByStepWaitsAtEachPoseUntilNext) {
 TEST(GeometryCheckJob, AStopAtAnyMomentHoldsTheArmOnTheSimulatedBus) {
   // how long a whole check takes here, on the servos' virtual clock: the stops fall within it
   time::VirtualClock clock0;
+  test::Wire wire0;
+  SimBusProbe probe0(wire0, clock0);
   auto job0 = study::GeometryCheck::open(config(clock0, test::simRig()));
   ASSERT_TRUE(job0.ok());
+  (*job0)->addObserver(&probe0);
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_TRUE((*job0)->start().ok());
   const auto whole = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0);
+  const int whole_packets = wire0.packets.load();
+  ASSERT_GT(whole_packets, 20);
   const log::Level level = log::stderrLevel();
   log::setStderrLevel(log::Level::kError);
   std::mt19937 rng(28);
-  std::uniform_int_distribution<long> at(0, whole.count());
   Tally t;
   const int n = stops();
   for (int i = 0; i < n && !HasFailure(); ++i) {
@@ -181,7 +208,18 @@ TEST(GeometryCheckJob, AStopAtAnyMomentHoldsTheArmOnTheSimulatedBus) {
     time::VirtualClock clock;
     test::Wire wire;
     SimBusProbe probe(wire, clock);
-    stopAt(config(clock, test::simRig()), std::chrono::microseconds(at(rng)), wire, t, &probe, [&](bool stopped) {
+    const Moment m = momentOf(i, rng, whole.count(), whole_packets);
+    // A whole check here is half a millisecond of CPU: a stopping thread that the machine's load
+    // delays would land after it. At an instruction's moment the servos wait (a second at most)
+    // until the stop has engaged: the stop comes between that instruction and the next.
+    if (m.packets > 0)
+      wire.after_packet = [&probe, k = m.packets](int n) {
+        if (n != k) return;
+        const auto limit = std::chrono::steady_clock::now() + 1s;
+        while (!(probe.arm.load() && probe.arm.load()->stopEngaged()) && std::chrono::steady_clock::now() < limit) {
+        }
+      };
+    stopAt(config(clock, test::simRig()), m, wire, t, &probe, [&](bool stopped) {
       if (!probe.opened || !stopped) return;  // stopped before the bus was open: nothing moved
       EXPECT_LE(probe.settled.max_goal_error, 1) << "each servo's goal is where it is";
       EXPECT_LE(probe.settled.max_drift, 1.0) << "the arm is still a second later";
@@ -209,21 +247,23 @@ TEST(GeometryCheckJob, AStopAtAnyMomentHoldsTheArmOnASerialLine) {
   {
     auto job0 = study::GeometryCheck::open(c);
     ASSERT_TRUE(job0.ok());
+    wire.tap(chain);
     const auto t0 = std::chrono::steady_clock::now();
     const auto whole_r = (*job0)->start();
     ASSERT_TRUE(whole_r.ok()) << whole_r.error().message;
     const auto whole = std::chrono::duration_cast<std::chrono::microseconds>(std::chrono::steady_clock::now() - t0);
+    const int whole_packets = wire.packets.load();
+    ASSERT_GT(whole_packets, 20);
+    wire.clear();
     const log::Level level = log::stderrLevel();
     log::setStderrLevel(log::Level::kError);
     std::mt19937 rng(29);
-    // a check after the first starts from where the last was held: shorter; stops in its first half
-    std::uniform_int_distribution<long> at(0, whole.count() / 2);
     Tally t;
     const int n = stops();
-    wire.tap(chain);
     for (int i = 0; i < n && !HasFailure(); ++i) {
       SCOPED_TRACE("stop " + std::to_string(i));
-      stopAt(c, std::chrono::microseconds(at(rng)), wire, t, nullptr, [&](bool stopped) {
+      // a check after the first starts from where the last was held: shorter; stops in its first half
+      stopAt(c, momentOf(i, rng, whole.count() / 2, whole_packets / 2), wire, t, nullptr, [&](bool stopped) {
         const Settled s = settle(chain, clock);
         if (!stopped) return;  // the check ended at home, within the arm's tolerance
         EXPECT_LE(s.max_goal_error, 1) << "each servo's goal is where it is";

@@ -3,6 +3,8 @@
 // motion packet (goal, speed, torque on, EEPROM, REG_WRITE/ACTION/RESET, a SYNC_WRITE of goal and
 // speed), the hold (a SYNC_WRITE of the goal alone: goal = where it is), or anything else (reads,
 // pings, torque off). Tapped on a simulated servo chain (in process or behind a pty).
+#include <atomic>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -17,6 +19,10 @@ struct Wire {
   enum Kind { kOther, kMotion, kHold };
   std::mutex mutex;
   std::vector<Kind> log;
+  std::atomic<int> packets{0};  // instructions seen since the last clear()
+  // Told the count after each instruction, on the servos' thread with their lock held (a test
+  // may hold the servos there, at a moment of its choosing, until the stop has engaged).
+  std::function<void(int)> after_packet;
   static Kind classify(const robot::protocol1::Packet& p) {
     namespace p1 = robot::protocol1;
     namespace ax = robot::ax18a;
@@ -38,8 +44,12 @@ struct Wire {
   }
   void tap(robot::SimulatedServoChain& chain) {
     chain.onInstruction([this](const robot::protocol1::Packet& p) {
-      std::lock_guard lock(mutex);
-      log.push_back(classify(p));
+      {
+        std::lock_guard lock(mutex);
+        log.push_back(classify(p));
+      }
+      const int n = packets.fetch_add(1) + 1;
+      if (after_packet) after_packet(n);
     });
   }
   // Motion packets after the first hold; -1 when there is no hold at all.
@@ -68,6 +78,7 @@ struct Wire {
   void clear() {
     std::lock_guard lock(mutex);
     log.clear();
+    packets = 0;
   }
 };
 

@@ -94,3 +94,45 @@ TEST(SystemClock, ARateRunsTheClockFasterThanTheWallNeverEarly) {
   EXPECT_GE(wall, 99ms);   // 1 s of clock is 100 ms of wall at 10 x
   EXPECT_LT(wall, 900ms);  // and clearly less than the second it takes at 1 x
 }
+
+TEST(VirtualClock, SessionZeroMovesNowAndKeepsEveryPendingEventsMoment) {
+  VirtualClock clock;
+  std::vector<Nanos> fired;
+  clock.schedule(5s, [&] { fired.push_back(clock.now()); });  // due 5 s after construction
+  clock.runUntil(2s);
+  EXPECT_FALSE(clock.sessionStarted());
+  clock.startSession();  // session zero at 2 s after construction
+  EXPECT_TRUE(clock.sessionStarted());
+  EXPECT_EQ(clock.now(), 0s);
+  clock.schedule(1s, [&] { fired.push_back(clock.now()); });  // session time 1 s
+  clock.runUntil(10s);
+  ASSERT_EQ(fired.size(), 2u);
+  EXPECT_EQ(fired[0], 1s);  // session time 1 s is 3 s after construction: before the 5 s event
+  EXPECT_EQ(fired[1], 3s);  // the 5 s event kept its moment: session time 3 s
+  EXPECT_EQ(clock.now(), 10s);
+  clock.runUntil(Nanos::max());  // saturates: no overflow past the session's shift
+  EXPECT_EQ(clock.now(), Nanos::max() - 2s);
+}
+
+TEST(VirtualClock, AnEventThatRunsTheClockAgainReturnsAtOnceAndIsToldItIsInside) {
+  VirtualClock clock;
+  bool inside = false, later_ran = false;
+  std::size_t nested = 99;
+  clock.schedule(1s, [&] {
+    inside = clock.runningHere();
+    nested = clock.runUntil(clock.now() + 10s);  // would run the 5 s event inside this one
+  });
+  clock.schedule(5s, [&] { later_ran = true; });
+  EXPECT_FALSE(clock.runningHere());
+  clock.runUntil(2s);
+  EXPECT_TRUE(inside);
+  EXPECT_EQ(nested, 0u);
+  EXPECT_FALSE(later_ran);
+  EXPECT_EQ(clock.now(), 2s);
+  // another thread is not inside
+  bool other = true;
+  clock.schedule(3s, [&] { std::thread([&] { other = clock.runningHere(); }).join(); });
+  clock.runAll();
+  EXPECT_FALSE(other);
+  EXPECT_TRUE(later_ran);
+}

@@ -4,9 +4,9 @@
 
 namespace sabci::control {
 
-GoalController::GoalController(robot::Arm& arm, vision::Camera& camera, vision::TrackedLocator& locator,
-                               time::Clock& clock, robot::PickPlaceSettings settings)
-    : arm_(arm), camera_(camera), locator_(locator), clock_(clock), ik_(arm.model()), settings_(settings),
+GoalController::GoalController(robot::Arm& arm, vision::Sight& sight, time::Clock& clock,
+                               robot::PickPlaceSettings settings)
+    : arm_(arm), sight_(sight), clock_(clock), ik_(arm.model()), settings_(settings),
       task_(arm, clock) {}
 
 void GoalController::prepare(Done done) {
@@ -40,14 +40,14 @@ void GoalController::act(int trial, Decision decision, Done done) {
   const bool right = decision == MiClass::kRightHand;
   r.task = right ? "pick-place right" : "pick-place left";
 
-  auto frame = camera_.grab();
-  if (!frame) {
+  auto look = sight_.look();
+  if (!look) {
     r.ok = false;
-    r.error = "camera: " + frame.error().message;
+    r.error = "camera: " + look.error().message;
     return finish(r);
   }
-  vision::LocateResult loc = locator_.update(frame->bgr);
-  if (on_vision) on_vision(trial, *frame, loc);
+  const vision::LocateResult& loc = look->located;
+  if (on_vision) on_vision(trial, look->frame, loc);
   r.numbers["reprojection_error_px"] = loc.reprojection_error_px;
   if (!loc.ok) {
     r.ok = false;

@@ -77,15 +77,9 @@ std::int64_t SessionEngine::sampleAt(double t) const {
 
 SessionEvent SessionEngine::record(EventType type, std::string value, double duration_s, int trial, double onset_s,
                                    Cue cue) {
-  SessionEvent e{next_event_id_++, onset_s >= 0 ? onset_s : clock_.nowSeconds() - t0_, duration_s, type, std::move(value), trial, cue};
+  SessionEvent e{next_event_id_++, onset_s >= 0 ? onset_s : clock_.nowSeconds(), duration_s, type, std::move(value), trial, cue};
   for (auto* o : observers_) o->onEvent(e);
   return e;
-}
-
-ActionReport SessionEngine::toSession(ActionReport r) const {
-  r.start_s -= t0_;
-  r.end_s -= t0_;
-  return r;
 }
 
 void SessionEngine::pump() {
@@ -99,7 +93,7 @@ void SessionEngine::pump() {
   }
   eeg_failures_ = 0;
   for (const auto& incident : eeg_.takeIncidents())  // a gap in the stream, with its length
-    record(EventType::kEegGap, "", incident.duration_s, 0, incident.onset_s - t0_);
+    record(EventType::kEegGap, "", incident.duration_s, 0, incident.onset_s);
   watchEeg(*n > 0);
   if (*n == 0) return;
   samples_ += static_cast<std::int64_t>(*n);
@@ -162,9 +156,9 @@ Status SessionEngine::run() {
     return makeError(ErrorCode::kBadInput, "protocol " + protocol_.name + " classifies stimuli: a model is needed");
   if (protocol_.classify && !controller_)
     return makeError(ErrorCode::kBadInput, "protocol " + protocol_.name + " acts on decisions: a controller is needed");
-  t0_ = clock_.nowSeconds();
-  last_sample_s_ = t0_;
-  for (auto* o : observers_) o->onStarted(t0_);
+  clock_.startSession();  // session zero: every stamp from here on is session time
+  last_sample_s_ = 0;
+  for (auto* o : observers_) o->onStarted();
   if (auto s = eeg_.start(clock_.now()); !s) return s;
   schedulePump();
   phase_ = Phase::kBaseline;
@@ -173,9 +167,8 @@ Status SessionEngine::run() {
     // The robot goes to its starting state during the baseline (the EEG keeps flowing); the
     // first trial waits for both.
     in_task_ = true;
-    controller_->prepare([this](ActionReport rep) {
+    controller_->prepare([this](ActionReport r) {  // session time, as every stamp
       in_task_ = false;
-      ActionReport r = toSession(std::move(rep));
       if (!r.ok) log::error("session", "robot set-up: ", r.error);
       actions_.push_back(r);
       for (auto* o : observers_) o->onAction(r);
@@ -190,8 +183,8 @@ Status SessionEngine::run() {
 
 void SessionEngine::firstTrial() {
   if (finished_ || phase_ == Phase::kFinished) return;
-  const double first = std::max(protocol_.baseline_s, clock_.nowSeconds() - t0_);
-  pending_.push_back(clock_.schedule(time::fromSeconds(t0_ + first), [this] { startTrial(0); }));
+  const double first = std::max(protocol_.baseline_s, clock_.nowSeconds());
+  pending_.push_back(clock_.schedule(time::fromSeconds(first), [this] { startTrial(0); }));
 }
 
 void SessionEngine::startTrial(std::size_t k) {
@@ -210,19 +203,19 @@ void SessionEngine::startTrial(std::size_t k) {
   const TrialPlan& t = plan_[k];
   trial_ = t.trial;
   phase_ = Phase::kPreStimulus;
-  const double start = clock_.nowSeconds() - t0_;
+  const double start = clock_.nowSeconds();
   record(EventType::kCross, "", protocol_.cross_s, t.trial, start);
   if (protocol_.beep_s > 0) {
-    pending_.push_back(clock_.schedule(time::fromSeconds(t0_ + start + protocol_.cross_s),
+    pending_.push_back(clock_.schedule(time::fromSeconds(start + protocol_.cross_s),
                                        [this, t] { record(EventType::kBeep, "", protocol_.beep_s, t.trial); }));
   }
   const double onset = start + protocol_.cross_s + protocol_.beep_s;
-  pending_.push_back(clock_.schedule(time::fromSeconds(t0_ + onset), [this, k, onset] {
+  pending_.push_back(clock_.schedule(time::fromSeconds(onset), [this, k, onset] {
     const TrialPlan& tp = plan_[k];
     phase_ = Phase::kStimulus;
     if (decoder_) decoder_->beginEpoch(sampleAt(onset), sampleAt(onset + protocol_.stimulus_s));
     record(EventType::kStimulus, std::string(name(tp.cue)), protocol_.stimulus_s, tp.trial, onset, tp.cue);
-    pending_.push_back(clock_.schedule(time::fromSeconds(t0_ + onset + protocol_.stimulus_s),
+    pending_.push_back(clock_.schedule(time::fromSeconds(onset + protocol_.stimulus_s),
                                        [this, k, onset] { stimulusEnd(k, onset); }));
   }));
 }
@@ -237,7 +230,7 @@ void SessionEngine::stimulusEnd(std::size_t k, double onset_s) {
   pump();
   if (!decoder_->decisionReady()) {
     // A live stream may lag: wait for the epoch's last sample (at most one second).
-    const double late = clock_.nowSeconds() - t0_ - onset_s - protocol_.stimulus_s;
+    const double late = clock_.nowSeconds() - onset_s - protocol_.stimulus_s;
     if (late < 1.0) {
       pending_.push_back(
           clock_.scheduleIn(std::chrono::milliseconds(10), [this, k, onset_s] { stimulusEnd(k, onset_s); }));
@@ -291,11 +284,10 @@ void SessionEngine::act(std::size_t k, TrialDecision d) {
   controller_->act(t.trial, d.decision, [this, k](ActionReport r) { actionDone(k, std::move(r)); });
 }
 
-void SessionEngine::actionDone(std::size_t k, ActionReport rep) {
+void SessionEngine::actionDone(std::size_t k, ActionReport r) {
   in_task_ = false;
   if (finished_ || phase_ == Phase::kFinished) return;  // an abort ended the log: nothing follows it
   const TrialPlan& t = plan_[k];
-  ActionReport r = toSession(std::move(rep));
   actions_.push_back(r);
   for (auto* o : observers_) o->onAction(r);
   record(EventType::kAction, r.ok ? r.task : r.task + " (" + r.error + ")", r.end_s - r.start_s, t.trial, r.start_s);
@@ -306,7 +298,7 @@ void SessionEngine::afterTrial(std::size_t k) {
   if (finished_) return;
   phase_ = Phase::kInterStimulus;
   const TrialPlan& t = plan_[k];
-  const double now = clock_.nowSeconds() - t0_;
+  const double now = clock_.nowSeconds();
   // The inter-stimulus rest runs from the stimulus end, where the robot task starts (the
   // goal-selection BCI acts within the rest); a task that overran it delays the next trial
   // rather than shortening the rest the protocol gives the participant.
@@ -315,7 +307,7 @@ void SessionEngine::afterTrial(std::size_t k) {
   if (now > rest_start + t.inter_stimulus_s)
     log::warn("session", "trial ", t.trial, ": the robot task overran the inter-stimulus rest by ",
               now - rest_start - t.inter_stimulus_s, " s");
-  pending_.push_back(clock_.schedule(time::fromSeconds(t0_ + next), [this, k] { startTrial(k + 1); }));
+  pending_.push_back(clock_.schedule(time::fromSeconds(next), [this, k] { startTrial(k + 1); }));
 }
 
 void SessionEngine::finish(bool aborted) {
@@ -327,10 +319,10 @@ void SessionEngine::finish(bool aborted) {
   if (in_task_ && controller_) controller_->cancel();  // nothing more of the task is sent
   in_task_ = false;
   // The recording ends on the next whole second (whole BDF+ data records).
-  const double now = clock_.nowSeconds() - t0_;
+  const double now = clock_.nowSeconds();
   const double end = std::ceil(now - 1e-9);
   phase_ = Phase::kFinished;
-  clock_.schedule(time::fromSeconds(t0_ + end), [this, end, aborted] {
+  clock_.schedule(time::fromSeconds(end), [this, end, aborted] {
     pump();
     clock_.cancel(pump_event_);
     eeg_.stop();

@@ -155,13 +155,14 @@ Status Arm::refreshPositions() {
 
 time::Nanos Arm::stateAge() const {
   std::lock_guard lock(latest_mutex_);
-  time::Nanos oldest = clock_.now();
+  const time::Nanos now = clock_.now();
+  time::Nanos oldest = now;
   for (const auto& s : servos_) {
     const auto it = latest_.find(s.id);
-    if (it == latest_.end()) return time::Nanos::max();
+    if (it == latest_.end() || it->second.at > now) return time::Nanos::max();  // none, or from before session zero
     oldest = std::min(oldest, it->second.at);
   }
-  return clock_.now() - oldest;
+  return now - oldest;
 }
 
 Status Arm::setTorque(bool on) {
@@ -227,7 +228,6 @@ Status Arm::moveJoints(const ArmAngles& q, double wrist, double speed_dps) {
 
 Status Arm::gripper(bool close) { return failSafe(gripperOnce(close)); }
 
-Status Arm::waitUntilReached(time::Nanos timeout, int tolerance) { return failSafe(waitOnce(timeout, tolerance)); }
 
 Status Arm::moveJointsOnce(const ArmAngles& q, double wrist, double speed_dps) {
   if (bus_.engaged()) return makeError(ErrorCode::kRefused, "emergency stop engaged");
@@ -364,13 +364,17 @@ Result<bool> Arm::pollOnce(Wait& w) {
   return false;
 }
 
-Status Arm::waitOnce(time::Nanos timeout, int tolerance) {
-  Wait w = beginWait(timeout, tolerance);
+Status waitUntilReached(Arm& arm, time::Nanos timeout, int tolerance) {
+  time::Clock& clock = arm.clock();
+  if (clock.runningHere())
+    return makeError(ErrorCode::kRefused, "a blocking wait inside one of the clock's own events would stall it "
+                                          "(poll with Arm::pollWait from events)");
+  Arm::Wait w = arm.beginWait(timeout, tolerance);
   for (;;) {
-    auto r = pollOnce(w);
+    auto r = arm.pollWait(w);  // fails safe on an error
     if (!r) return r.error();
     if (*r) return {};
-    clock_.runUntil(clock_.now() + settings_.poll_period);  // sleeps (SystemClock) or advances (VirtualClock)
+    clock.runUntil(clock.now() + arm.settings().poll_period);  // sleeps (SystemClock) or advances (VirtualClock)
   }
 }
 
@@ -388,7 +392,9 @@ void Arm::remember(int id, int ticks, std::uint8_t error) {
 std::optional<Arm::Latest> Arm::latest(int id) const {
   std::lock_guard lock(latest_mutex_);
   const auto it = latest_.find(id);
-  if (it == latest_.end() || clock_.now() - it->second.at > settings_.state_fresh) return std::nullopt;
+  if (it == latest_.end()) return std::nullopt;
+  const time::Nanos age = clock_.now() - it->second.at;
+  if (age < time::Nanos::zero() || age > settings_.state_fresh) return std::nullopt;  // < 0: stamped before session zero
   return it->second;
 }
 

@@ -61,12 +61,12 @@ Result<std::vector<GeometryReading>> checkGeometry(Arm& arm, const GeometryPlan&
   };
   auto go = [&](const kinematics::ArmAngles& q) -> Status {
     if (auto st = arm.moveJoints(q, 0.0, speed); !st) return st;
-    return arm.waitUntilReached();
+    return waitUntilReached(arm);
   };
   if (auto st = arm.connect(); !st) return held(st.error());
   if (auto st = arm.setTorque(true); !st) return held(st.error());
   if (auto st = arm.home(speed); !st) return held(st.error());
-  if (auto st = arm.waitUntilReached(); !st) return held(st.error());
+  if (auto st = waitUntilReached(arm); !st) return held(st.error());
   for (std::size_t i = 0; i < plan.poses.size(); ++i) {
     const bool approach = plan.above[i].urdf_q != plan.at[i].urdf_q;
     if (approach)
@@ -87,7 +87,7 @@ Result<std::vector<GeometryReading>> checkGeometry(Arm& arm, const GeometryPlan&
       if (auto st = go(plan.above[i].urdf_q); !st) return held(st.error());
   }
   if (auto st = arm.home(speed); !st) return held(st.error());
-  if (auto st = arm.waitUntilReached(); !st) return held(st.error());
+  if (auto st = waitUntilReached(arm); !st) return held(st.error());
   return out;
 }
 

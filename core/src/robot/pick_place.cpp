@@ -69,7 +69,7 @@ Result<PickPlacePlan> planPickPlace(const kinematics::CgaIk& ik, const Arm& arm,
 Status executePlan(Arm& arm, const PickPlacePlan& plan, double speed_dps) {
   for (const TaskStep& step : planSteps(plan, speed_dps)) {  // the steps a run's ArmTask runs as events
     Status s = step.send(arm);
-    if (s) s = arm.waitUntilReached(time::Nanos::zero(), step.tolerance_ticks);
+    if (s) s = waitUntilReached(arm, time::Nanos::zero(), step.tolerance_ticks);
     if (!s) return makeError(s.error().code, step.label + ": " + s.error().message);
   }
   return {};

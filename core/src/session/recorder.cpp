@@ -308,8 +308,8 @@ void Recorder::onDecision(const protocol::TrialDecision& d) {
   xdfString(xdf_ids_.decisions, decisionText(d), d.onset_s);
 }
 
-void Recorder::onStarted(double clock_zero_s) {
-  clock_zero_s_ = clock_zero_s;
+void Recorder::onStarted() {
+  started_ = true;
   std::lock_guard lock(mutex_);
   if (lsl_ && xdf_) {
     lsl_started_ = true;
@@ -347,9 +347,10 @@ void Recorder::xdfString(std::uint32_t stream, const std::string& text, double s
 
 void Recorder::recordArmCommands(robot::Arm& arm) {
   arm.addCommandListener([this](const robot::ArmCommand& c) {
+    if (!started_.load()) return;  // before session zero: no session time (the run sends nothing then)
     std::lock_guard lock(mutex_);
     if (closed_) return;
-    std::vector<std::string> row = {num(c.time_s - clock_zero_s_.load()), std::string(name(c.kind))};
+    std::vector<std::string> row = {num(c.time_s), std::string(name(c.kind))};
     if (c.kind == ArmCommandKind::kMove) {
       for (double v : c.table2_rad) row.push_back(num(v * 180.0 / M_PI, 3));  // as the arm published it
     } else {
@@ -357,7 +358,7 @@ void Recorder::recordArmCommands(robot::Arm& arm) {
     }
     row.insert(row.end(), {cell(ticksText(c.goal_ticks)), "n/a", "n/a", "n/a", "n/a"});
     line(robot_, row);
-    xdfString(xdf_ids_.robot, row[1] + " " + row[5], c.time_s - clock_zero_s_.load());
+    xdfString(xdf_ids_.robot, row[1] + " " + row[5], c.time_s);
   });
 }
 

@@ -28,7 +28,7 @@ MiClass SimulatedBehaviour::choose() {
 
 void SimulatedBehaviour::onEvent(const protocol::SessionEvent& e) {
   if (e.type != EventType::kStimulus) return;
-  const double at = engine_.startClockS() + e.onset_s;
+  const double at = e.onset_s;  // session time, as the participant's samples
   participant_.stimulus(at);
   const MiClass c = e.cue.cued() ? *e.cue.cls : choose();
   imagined_[e.trial] = c;

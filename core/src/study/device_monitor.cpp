@@ -2,11 +2,12 @@
 
 #include <algorithm>
 
+#include "sabci/common/log.hpp"
+
 namespace sabci::study {
 
-DeviceMonitor::DeviceMonitor(station::Station& station, time::Clock& clock, vision::TrackedLocator* locator,
-                             MonitorSettings s)
-    : station_(station), clock_(clock), locator_(locator), settings_(s) {
+DeviceMonitor::DeviceMonitor(station::Station& station, time::Clock& clock, vision::Sight* sight, MonitorSettings s)
+    : station_(station), clock_(clock), sight_(sight), settings_(s) {
   const eeg::StreamInfo& info = station.eeg().info();
   channels_ = info.channelCount();
   window_ = static_cast<std::size_t>(std::max(1.0, info.sampling_rate_hz));
@@ -43,10 +44,12 @@ void DeviceMonitor::measureEeg(DeviceSnapshot& s) {
   s.eeg = eegVerdict(s.eeg_rate, nominal, s.eeg_quality, settings_.rules);
 }
 
-void DeviceMonitor::start(double clock_zero_s, std::function<void(const DeviceSnapshot&)> publish) {
-  zero_s_ = clock_zero_s;
+DeviceMonitor::~DeviceMonitor() { stop(); }
+
+void DeviceMonitor::start(std::function<void(const DeviceSnapshot&)> publish) {
   publish_ = std::move(publish);
   running_ = true;
+  if (settings_.reads_off_thread && !reader_.joinable()) reader_ = std::thread([this] { readerLoop(); });
   if (station_.hasRobot() && settings_.arm_period_s > 0)
     fresh_next_ = clock_.scheduleIn(time::fromSeconds(settings_.arm_period_s), [this] { keepArmFresh(); });
   if (settings_.period_s > 0) next_ = clock_.scheduleIn(time::fromSeconds(settings_.period_s), [this] { poll(); });
@@ -56,6 +59,74 @@ void DeviceMonitor::stop() {
   running_ = false;
   clock_.cancel(next_);
   clock_.cancel(fresh_next_);
+  if (!reader_.joinable()) return;
+  {
+    std::lock_guard lock(reader_mutex_);
+    quit_ = true;
+  }
+  reader_wake_.notify_all();
+  reader_.join();
+}
+
+void DeviceMonitor::toReader(std::function<void()> work) {
+  try {
+    work();
+  } catch (const std::exception& e) {  // nothing crosses the thread
+    log::error("monitor", "device read: ", e.what());
+  } catch (...) {
+    log::error("monitor", "device read: unknown error");
+  }
+}
+
+void DeviceMonitor::readerLoop() {
+  std::unique_lock lock(reader_mutex_);
+  for (;;) {
+    reader_wake_.wait(lock, [this] { return quit_ || poll_waiting_ || fresh_waiting_ || !logs_waiting_.empty(); });
+    if (!logs_waiting_.empty()) {  // the robot log's reads first, and all of them before quitting
+      auto work = std::move(logs_waiting_.front());
+      logs_waiting_.pop_front();
+      reader_busy_ = true;
+      lock.unlock();
+      toReader(work);
+      lock.lock();
+      reader_busy_ = false;
+      continue;
+    }
+    if (quit_) return;
+    if (fresh_waiting_) {
+      fresh_waiting_ = false;
+      reader_busy_ = true;
+      lock.unlock();
+      toReader([this] { (void)station_.arm().refreshPositions(); });
+      lock.lock();
+      reader_busy_ = false;
+      continue;
+    }
+    DeviceSnapshot s = std::move(*poll_waiting_);
+    poll_waiting_.reset();
+    reader_busy_ = true;
+    lock.unlock();
+    toReader([this, &s] { readDevices(s); });
+    lock.lock();
+    reader_busy_ = false;
+  }
+}
+
+void DeviceMonitor::afterAction(std::function<void(const ServoStates&)> then) {
+  auto work = [this, then = std::move(then)] {
+    const ServoStates state = station_.hasRobot() ? station_.arm().readState() : ServoStates(std::vector<robot::ServoState>{});
+    then(state);
+  };
+  if (reader_.joinable()) {
+    std::unique_lock lock(reader_mutex_);
+    if (!quit_ && logs_waiting_.size() < 64) {
+      logs_waiting_.push_back(std::move(work));
+      lock.unlock();
+      reader_wake_.notify_all();
+      return;
+    }
+  }
+  toReader(work);
 }
 
 void DeviceMonitor::keepArmFresh() {
@@ -64,21 +135,40 @@ void DeviceMonitor::keepArmFresh() {
   // A task's polls (every 20 ms) keep it fresh already; between tasks, the monitor reads. A read
   // that fails leaves the state stale: the next move then reads (and fails safe) itself.
   robot::Arm& arm = station_.arm();
-  if (arm.stateAge() >= period) (void)arm.refreshPositions();
+  if (arm.stateAge() >= period) {
+    if (reader_.joinable()) {
+      {
+        std::lock_guard lock(reader_mutex_);
+        fresh_waiting_ = true;
+      }
+      reader_wake_.notify_all();
+    } else {
+      (void)arm.refreshPositions();
+    }
+  }
   fresh_next_ = clock_.scheduleIn(period, [this] { keepArmFresh(); });
-}
-
-Result<std::vector<robot::ServoState>> DeviceMonitor::readServos() {
-  if (!station_.hasRobot()) return std::vector<robot::ServoState>{};
-  return station_.arm().readState();
 }
 
 void DeviceMonitor::poll() {
   if (!running_) return;
   DeviceSnapshot s;
-  s.session_s = clock_.nowSeconds() - zero_s_;
+  s.session_s = clock_.nowSeconds();  // the run's clock is on session time
   s.has_robot = station_.hasRobot();
-  measureEeg(s);
+  measureEeg(s);  // the EEG arrives on this thread
+  next_ = clock_.scheduleIn(time::fromSeconds(settings_.period_s), [this] { poll(); });
+  if (!reader_.joinable()) return readDevices(s);
+  {
+    std::lock_guard lock(reader_mutex_);
+    if (reader_busy_ || poll_waiting_) {
+      ++skipped_;  // the reader is still on the last one: this poll's reads are not queued
+      return;
+    }
+    poll_waiting_ = std::move(s);
+  }
+  reader_wake_.notify_all();
+}
+
+void DeviceMonitor::readDevices(DeviceSnapshot& s) {
   if (s.has_robot) {
     robot::Arm& arm = station_.arm();
     if (auto states = arm.readState())
@@ -89,14 +179,14 @@ void DeviceMonitor::poll() {
     s.stop_engaged = arm.stopEngaged();
     if (auto q = arm.readJoints()) s.joints = *q;
     s.robot = servoVerdict(s.servos, s.servo_error, s.stop_engaged, settings_.rules);
-    if (settings_.camera && locator_) {
-      auto frame = station_.camera().grab();
-      if (!frame) {
-        s.camera = cameraVerdict(false, false, {}, frame.error().message);
+    if (settings_.camera && sight_) {
+      auto look = sight_->look(true);
+      if (!look) {
+        s.camera = cameraVerdict(false, false, {}, look.error().message);
       } else {
-        s.located = locator_->update(frame->bgr, true);
+        s.located = std::move(look->located);
         s.camera = cameraVerdict(s.located->ok, s.located->stale, s.located->error);
-        s.frame = frame->bgr;
+        s.frame = look->frame.bgr;
         grabs_s_.push_back(s.session_s);
         while (grabs_s_.size() > 1 && s.session_s - grabs_s_.front() > 2.0) grabs_s_.erase(grabs_s_.begin());
         if (grabs_s_.size() > 1)
@@ -105,7 +195,6 @@ void DeviceMonitor::poll() {
     }
   }
   if (publish_) publish_(s);
-  next_ = clock_.scheduleIn(time::fromSeconds(settings_.period_s), [this] { poll(); });
 }
 
 }  // namespace sabci::study

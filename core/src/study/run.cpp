@@ -68,13 +68,22 @@ struct Run::Parts final : protocol::IntentSource {
   std::optional<decode::OnlineDecoder> decoder;
   std::unique_ptr<session::Recorder> recorder;
   std::unique_ptr<protocol::SessionEngine> engine;
-  std::unique_ptr<vision::TrackedLocator> locator;  // the run's one: the controller's and the monitor's
+  std::unique_ptr<vision::Sight> sight;  // the run's camera and one locator: the controller's and the monitor's
   std::unique_ptr<protocol::Controller> controller;
   std::unique_ptr<sim::SimExperimenter> experimenter;
   std::unique_ptr<sim::SimulatedBehaviour> behaviour;
   std::unique_ptr<session::LslStreams> streams;
   std::unique_ptr<DeviceMonitor> monitor;
   std::vector<RunObserver*> observers;  // fixed once start() runs
+  // The engine's first observer: at the end the monitor stops (its last servo reads for the
+  // robot log made and handed to the recorder) before the recorder closes the files.
+  struct MonitorEnds final : protocol::SessionObserver {
+    Parts& p;
+    explicit MonitorEnds(Parts& parts) : p(parts) {}
+    void onFinished(double, bool) override {
+      if (p.monitor) p.monitor->stop();
+    }
+  } monitor_ends{*this};
 
   void askIntent(int trial) override {
     for (auto* o : observers) o->onIntentRequested(trial);
@@ -185,6 +194,7 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
 
   p->engine = std::make_unique<protocol::SessionEngine>(p->run_proto, protocol::planRun(proto, seed), clock, st.eeg());
   protocol::SessionEngine& engine = *p->engine;
+  engine.addObserver(&p->monitor_ends);
   engine.addObserver(&rec);
   if (p->decoder) engine.setDecoder(&*p->decoder);
 
@@ -192,7 +202,7 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
   control::ProcessController* process = nullptr;
   if (st.hasRobot()) {
     rec.recordArmCommands(st.arm());
-    p->locator = std::make_unique<vision::TrackedLocator>(st.visionSettings());
+    p->sight = std::make_unique<vision::Sight>(st.camera(), st.visionSettings());
     if (proto.bci == protocol::Bci::kProcessControl) {
       auto pc = std::make_unique<control::ProcessController>(
           st.arm(), clock, proto.home_mm.value_or(robot::Arm::homeMm()), proto.target_mm);
@@ -200,9 +210,9 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
       p->controller = std::move(pc);
     } else {
       const robot::PickPlaceSettings pps;
-      auto gc = std::make_unique<control::GoalController>(st.arm(), st.camera(), *p->locator, clock, pps);
-      gc->on_vision = [&rec, &clock, &engine](int trial, const vision::Frame& f, const vision::LocateResult& l) {
-        rec.logVision(trial, clock.nowSeconds() - engine.startClockS(), f, l);
+      auto gc = std::make_unique<control::GoalController>(st.arm(), *p->sight, clock, pps);
+      gc->on_vision = [&rec, &clock](int trial, const vision::Frame& f, const vision::LocateResult& l) {
+        rec.logVision(trial, clock.nowSeconds(), f, l);  // session time
       };
       if (sim::SimWorld* world = st.world(); world && p->rig.camera.isSimulated()) {
         // The simulated experimenter: a fresh reachable layout before the run and after each task.
@@ -248,7 +258,9 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
     p->streams = std::move(*ss);
     engine.addObserver(p->streams.get());
   }
-  p->monitor = std::make_unique<DeviceMonitor>(st, clock, p->locator.get(), c.monitor);
+  MonitorSettings ms = c.monitor;
+  ms.reads_off_thread = c.speed == Speed::kRealTime;  // a wall clock: reads that block would delay the timeline
+  p->monitor = std::make_unique<DeviceMonitor>(st, clock, p->sight.get(), ms);
 
   RunInfo ri;
   ri.protocol = proto.name;
@@ -286,20 +298,20 @@ Result<RunOutcome> Run::start() {
     Parts& p;
     std::int64_t arm_faults = 0;
     explicit RunHook(Parts& parts) : p(parts) {}
-    void onStarted(double zero) override {
-      p.monitor->start(zero, [this](const DeviceSnapshot& s) {
+    void onStarted() override {
+      p.monitor->start([this](const DeviceSnapshot& s) {
         for (auto* o : p.observers) o->onDevices(s);
       });
     }
     void onAction(const protocol::ActionReport& r) override {
-      p.recorder->logArmState(r, p.monitor->readServos());  // the recorder never reads a device
+      session::Recorder* rec = p.recorder.get();  // the recorder never reads a device: the monitor does
+      p.monitor->afterAction([rec, r](const DeviceMonitor::ServoStates& state) { rec->logArmState(r, state); });
       if (!p.station->hasRobot()) return;
       const std::int64_t now = p.station->arm().faults();
       if (now > arm_faults) p.engine->reportFault("robot", r.error.empty() ? "a servo failed" : r.error);
       arm_faults = now;
     }
     void onEeg(const eeg::EegChunk& c) override { p.monitor->onEeg(c); }
-    void onFinished(double, bool) override { p.monitor->stop(); }
   } hook(*p_);
   if (p_->station->hasRobot()) {
     robot::Arm* arm = &p_->station->arm();
@@ -370,8 +382,8 @@ void Run::reportDisplayed(std::int64_t event_id) {
 }
 
 double Run::sessionNow() const {
-  if (!running_.load()) return -1.0;
-  return p_->clock->nowSeconds() - p_->engine->startClockS();
+  if (!running_.load() || !p_->clock->sessionStarted()) return -1.0;
+  return p_->clock->nowSeconds();  // the run's clock is on session time
 }
 
 std::int64_t Run::faults() const { return p_->engine->faults(); }

@@ -4,7 +4,19 @@
 
 namespace sabci::time {
 
+Nanos Clock::toElapsed(Nanos t) const {
+  const std::int64_t z = zero_.load(std::memory_order_acquire);
+  if (z > 0 && t.count() > Nanos::max().count() - z) return Nanos::max();
+  return Nanos(t.count() + z);
+}
+
+void Clock::startSession() {
+  zero_.store(elapsed().count(), std::memory_order_release);
+  session_started_.store(true, std::memory_order_release);
+}
+
 EventId Clock::schedule(Nanos at, Callback fn) {
+  at = toElapsed(at);
   std::lock_guard lock(mutex_);
   std::uint32_t slot;
   if (!free_slots_.empty()) {
@@ -63,6 +75,17 @@ void Clock::dropCancelledHead() {
 
 std::size_t Clock::runLoop(const Nanos* limit) {
   std::size_t n = 0;
+  const auto self = std::this_thread::get_id();
+  if (runner_.load(std::memory_order_acquire) == self) return 0;  // a nested run: see runningHere()
+  struct Runner {
+    std::atomic<std::thread::id>& r;
+    bool mine = false;
+    ~Runner() {
+      if (mine) r.store(std::thread::id{}, std::memory_order_release);
+    }
+  } runner{runner_};
+  std::thread::id none{};
+  runner.mine = runner_.compare_exchange_strong(none, self, std::memory_order_acq_rel);
   std::unique_lock lock(mutex_);
   for (;;) {
     dropCancelledHead();
@@ -93,10 +116,13 @@ std::size_t Clock::runLoop(const Nanos* limit) {
   }
 }
 
-std::size_t Clock::runUntil(Nanos t) { return runLoop(&t); }
+std::size_t Clock::runUntil(Nanos t) {
+  const Nanos limit = toElapsed(t);
+  return runLoop(&limit);
+}
 std::size_t Clock::runAll() { return runLoop(nullptr); }
 
-Nanos VirtualClock::now() const { return Nanos(now_ns_.load(std::memory_order_acquire)); }
+Nanos VirtualClock::elapsed() const { return Nanos(now_ns_.load(std::memory_order_acquire)); }
 
 bool VirtualClock::advanceTo(Nanos t, std::unique_lock<std::mutex>&) {
   if (t.count() > now_ns_.load(std::memory_order_relaxed)) now_ns_.store(t.count(), std::memory_order_release);
@@ -105,7 +131,7 @@ bool VirtualClock::advanceTo(Nanos t, std::unique_lock<std::mutex>&) {
 
 SystemClock::SystemClock(double rate) : start_(std::chrono::steady_clock::now()), rate_(rate > 0 ? rate : 1.0) {}
 
-Nanos SystemClock::now() const {
+Nanos SystemClock::elapsed() const {
   const auto wall = std::chrono::duration_cast<Nanos>(std::chrono::steady_clock::now() - start_);
   if (rate_ == 1.0) return wall;
   return Nanos(static_cast<std::int64_t>(static_cast<double>(wall.count()) * rate_));

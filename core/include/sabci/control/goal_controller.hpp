@@ -13,14 +13,14 @@
 #include "sabci/robot/pick_place.hpp"
 #include "sabci/vision/camera.hpp"
 #include "sabci/vision/locator.hpp"
+#include "sabci/vision/sight.hpp"
 
 namespace sabci::control {
 
 class GoalController final : public protocol::Controller {
  public:
-  // `locator`: the run's one (the device monitor tracks with it between decisions).
-  GoalController(robot::Arm& arm, vision::Camera& camera, vision::TrackedLocator& locator, time::Clock& clock,
-                 robot::PickPlaceSettings settings = {});
+  // `sight`: the run's camera and its one locator (the device monitor looks with it between decisions).
+  GoalController(robot::Arm& arm, vision::Sight& sight, time::Clock& clock, robot::PickPlaceSettings settings = {});
 
   Bci bci() const override { return Bci::kGoalSelection; }
   void prepare(Done done) override;
@@ -34,8 +34,7 @@ class GoalController final : public protocol::Controller {
 
  private:
   robot::Arm& arm_;
-  vision::Camera& camera_;
-  vision::TrackedLocator& locator_;
+  vision::Sight& sight_;
   time::Clock& clock_;
   kinematics::CgaIk ik_;
   robot::PickPlaceSettings settings_;

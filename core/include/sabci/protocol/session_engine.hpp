@@ -85,8 +85,9 @@ class SessionEngine {
 
   const Protocol& protocol() const { return protocol_; }
   Phase phase() const { return phase_.load(); }
-  // The clock the run is on: session time = clock().nowSeconds() - startClockS(); the GUI
-  // schedules its device polls on it so they run on the engine's thread.
+  // The clock the run is on. run() marks session zero on it (Clock::startSession) as the EEG
+  // starts: from then on its time is session time. The GUI schedules its device polls on it so
+  // they run on the engine's thread.
   time::Clock& clock() { return clock_; }
   int currentTrial() const { return trial_.load(); }
   int trialCount() const { return static_cast<int>(plan_.size()); }
@@ -94,10 +95,9 @@ class SessionEngine {
   double plannedRemainingS() const;
   double plannedTotalS() const;
   bool aborted() const { return aborted_; }
-  double startClockS() const { return t0_.load(); }
   double endS() const {
     return end_s_;
-  }  // where the recording ended (session time)  // session time = clock time - this
+  }  // where the recording ended (session time)
   std::int64_t samplesRead() const { return samples_; }
   const std::vector<TrialDecision>& decisions() const { return decisions_; }
   const std::vector<ActionReport>& actions() const { return actions_; }
@@ -106,7 +106,6 @@ class SessionEngine {
   SessionEvent record(EventType type, std::string value, double duration_s, int trial, double onset_s = -1,
                       Cue cue = {});
   void pump();
-  ActionReport toSession(ActionReport r) const;  // controllers report clock times
   void schedulePump();
   void startTrial(std::size_t k);
   void stimulusEnd(std::size_t k, double onset_s);
@@ -138,11 +137,10 @@ class SessionEngine {
   std::size_t next_trial_ = 0;  // while paused: the trial to start on resume
   bool finished_ = false, aborted_ = false;
   bool in_task_ = false;  // the controller's task (set-up or action) is under way
-  std::atomic<double> t0_{0};  // read by other threads (progress, displayed onsets)
   std::atomic<int> intent_trial_{0};
   std::atomic<std::int64_t> faults_{0};
   int eeg_failures_ = 0;
-  double last_sample_s_ = 0, flowing_since_s_ = -1;  // clock seconds
+  double last_sample_s_ = 0, flowing_since_s_ = -1;  // session seconds
   bool eeg_fault_ = false;    // the EEG's fault is open (it paused the run)
   bool other_fault_ = false;  // another device's fault paused the run: the experimenter resumes
   std::function<bool()> resume_guard_;

@@ -56,9 +56,9 @@ struct ActionReport {
 class SessionObserver {
  public:
   virtual ~SessionObserver() = default;
-  // The session starts: session time 0 is `clock_zero_s` on the run's clock (devices that stamp
-  // clock time, the arm's commands, are converted with it).
-  virtual void onStarted(double /*clock_zero_s*/) {}
+  // The session starts: the run's clock reads 0 (session zero) and every time from here on,
+  // from any part of the run, is session time.
+  virtual void onStarted() {}
   virtual void onEvent(const SessionEvent&) {}
   // The onset at which the stimulus frame was actually shown (after the buffer swap).
   virtual void onDisplayed(std::int64_t /*event_id*/, double /*displayed_s*/) {}

@@ -1,6 +1,6 @@
 #pragma once
 // The arm on a servo bus: joint goals -> ticks within limits, one SYNC_WRITE of goal position
-// and moving speed for all joints, wait-until-reached by polling present positions, gripper,
+// and moving speed for all joints, waits for a goal by polling present positions, gripper,
 // torque, and an emergency stop that halts motion at once from any thread. Nothing leaves for
 // a goal outside the joint limits, the servo range, or the workspace (effector and elbow above
 // the table).
@@ -58,7 +58,7 @@ struct ServoState {
 
 // One command sent (for the robot log).
 struct ArmCommand {
-  double time_s;  // on the arm's clock (the recorder converts it to session time)
+  double time_s;  // the arm's clock: during a run, session time (time/clock.hpp)
   ArmCommandKind kind;
   kinematics::ArmAngles urdf_q{};
   std::vector<std::pair<int, int>> goal_ticks;  // (id, ticks)
@@ -94,11 +94,11 @@ class Arm {
   Status moveTo(const Eigen::Vector3d& target_mm, double speed_dps = 0.0);
   Status home(double speed_dps = 0.0);  // the paper's home [0, 155.5, 284.3] mm
   Status gripper(bool close);
-  Status waitUntilReached(time::Nanos timeout = time::Nanos::zero(), int tolerance_ticks = 0);
-  // The same wait as polls, for tasks run as clock events (robot/arm_task): begin, then one poll
-  // per poll period until it answers true (every servo within tolerance of its goal) or an error
-  // (the emergency stop, the move timeout, `poll_failures` polls in a row without a valid reply,
-  // a servo error), after which the arm has failed safe as waitUntilReached does.
+  // A wait for the goal as polls: begin, then one poll per poll period until it answers true
+  // (every servo within tolerance of its goal) or an error (the emergency stop, the move
+  // timeout, `poll_failures` polls in a row without a valid reply, a servo error), after which
+  // the arm has failed safe. Tasks run as clock events poll (robot/arm_task); a caller that owns
+  // the timeline blocks in robot::waitUntilReached. The arm never runs the clock.
   struct Wait {
     time::Nanos deadline{}, timeout{};
     int tolerance = 0, failed_polls = 0;
@@ -131,6 +131,7 @@ class Arm {
   const std::vector<rig::Servo>& servos() const { return servos_; }
   const kinematics::ArmModel& model() const { return model_; }
   const ArmSettings& settings() const { return settings_; }
+  time::Clock& clock() const { return clock_; }
   // Told of every command sent (robot log, the simulated world, the GUI), in the order the
   // commands left (ArmCommand::seq), from a queue outside the lock that sends bytes: a listener
   // that writes to disk never delays a stop. Called on a thread that sent a command (usually the
@@ -148,7 +149,6 @@ class Arm {
   void tell(ArmCommand c);  // a command that sent no bytes of its own: post, then deliver
   Status moveJointsOnce(const kinematics::ArmAngles& urdf_q, double wrist_rad, double speed_dps);
   Status gripperOnce(bool close);
-  Status waitOnce(time::Nanos timeout, int tolerance);
   Result<bool> pollOnce(Wait& w);
   // Present positions as read, kept for the next move's start (ArmSettings::state_fresh).
   struct Latest {
@@ -182,5 +182,11 @@ class Arm {
   std::uint64_t next_seq_ = 0;
   std::mutex deliver_mutex_;  // one thread tells at a time, so in order
 };
+
+// Blocks until the arm reaches its goal (Arm::beginWait/pollWait), running the arm's clock
+// between polls on the calling thread (sleeping on a SystemClock, jumping on a VirtualClock): for
+// a caller that owns that clock's timeline (CLI commands, the geometry check's job). Refused
+// (kRefused, nothing sent) inside one of the clock's own events, whose run it would stall.
+Status waitUntilReached(Arm& arm, time::Nanos timeout = time::Nanos::zero(), int tolerance_ticks = 0);
 
 }  // namespace sabci::robot

@@ -59,7 +59,7 @@ class Recorder final : public protocol::SessionObserver {
   static Result<std::unique_ptr<Recorder>> create(RecordingSetup setup);
   ~Recorder() override;
 
-  void onStarted(double clock_zero_s) override;
+  void onStarted() override;
   // The rig's other LSL streams, into the XDF from the session's start (before start() only).
   void recordLsl(std::unique_ptr<LslRecording> streams);
   void onEvent(const protocol::SessionEvent& e) override;
@@ -108,7 +108,8 @@ class Recorder final : public protocol::SessionObserver {
   log::SinkId sink_ = -1;
   bool decisions_header_ = false;
   std::mutex mutex_;  // robot commands may come from another thread (emergency stop)
-  std::atomic<double> clock_zero_s_{0};  // the arm stamps clock time; every file has session time
+  // The arm's commands are logged from session zero on (their stamps are session time from then).
+  std::atomic<bool> started_{false};
   struct Held {
     protocol::SessionEvent e;
     double displayed = -1;

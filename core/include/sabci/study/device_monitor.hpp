@@ -1,13 +1,23 @@
 #pragma once
 // The run's device monitor (docs/architecture.md, "Time and threads"): the only reader of devices
-// besides the controllers. It runs as events on the run's clock, so it never races a controller
-// on the bus or the camera: servo states and joint angles read back, the bus counters and the
-// stop latch, (when asked) a camera frame located by the run's one locator, and the EEG's rate
-// and per-channel quality over its last second. The health rules (study/device_health) are
-// applied to every snapshot, which goes to the run's observers (the console draws from them;
-// nothing above core reads a device).
+// besides the controllers: servo states and joint angles read back, the bus counters and the
+// stop latch, (when asked) a camera frame located by the run's one locator (vision::Sight), and
+// the EEG's rate and per-channel quality over its last second. The health rules
+// (study/device_health) are applied to every snapshot, which goes to the run's observers (the
+// console draws from them; nothing above core reads a device).
+//
+// Its polls are events on the run's clock. In a real-time run (MonitorSettings::reads_off_thread)
+// a poll only takes the EEG's figures there and hands the device reads (which can block: up to
+// 3 x 20 ms a read on a dead bus) to the monitor's own reader thread, so they never delay the
+// timeline; the bus and the Sight serialise them with the controller's. A poll due while the
+// reader is still busy is skipped (counted), never queued. At --speed max (a VirtualClock, whose
+// time does not move during a read) everything runs as the event, deterministically.
+#include <condition_variable>
+#include <deque>
 #include <functional>
+#include <mutex>
 #include <optional>
+#include <thread>
 #include <string>
 #include <vector>
 
@@ -19,6 +29,7 @@
 #include "sabci/study/device_health.hpp"
 #include "sabci/time/clock.hpp"
 #include "sabci/vision/locator.hpp"
+#include "sabci/vision/sight.hpp"
 
 namespace sabci::study {
 
@@ -47,28 +58,42 @@ struct MonitorSettings {
   // the wire without reading the servos first). 0: never.
   double arm_period_s = 0.05;
   bool camera = false;  // grab and locate a frame at every poll
+  // The servo and camera reads on the monitor's own thread (real-time runs: study::Run sets it
+  // for a wall clock), not as the clock's events.
+  bool reads_off_thread = false;
   HealthRules rules;
   double mains_hz = 60.0;  // for the EEG's line-noise measure
 };
 
 class DeviceMonitor {
  public:
-  DeviceMonitor(station::Station& station, time::Clock& clock, vision::TrackedLocator* locator, MonitorSettings s);
+  using ServoStates = Result<std::vector<robot::ServoState>>;
+  DeviceMonitor(station::Station& station, time::Clock& clock, vision::Sight* sight, MonitorSettings s);
+  ~DeviceMonitor();  // stop()
+  DeviceMonitor(const DeviceMonitor&) = delete;
+  DeviceMonitor& operator=(const DeviceMonitor&) = delete;
   // The EEG the run read (on the clock's thread): kept for the last second's quality.
   void onEeg(const eeg::EegChunk& chunk);
-  // From `clock_zero_s` (the session start) on, a poll every period; each snapshot to `publish`.
-  void start(double clock_zero_s, std::function<void(const DeviceSnapshot&)> publish);
-  void stop();  // on the clock's thread
-  // The servos' state now (after an action, for the robot log); on the clock's thread.
-  Result<std::vector<robot::ServoState>> readServos();
+  // From now (the session start) on, a poll every period; each snapshot to `publish`, on the
+  // reader thread when reads are off the timeline's, else on the clock's.
+  void start(std::function<void(const DeviceSnapshot&)> publish);
+  // On the clock's thread: no poll after it; a read in flight ends first, and every servo read
+  // asked for by afterAction is made and handed on (the robot log loses nothing).
+  void stop();
+  // The servos' state after an action, for the robot log: read (where the monitor reads), then
+  // given to `then`. Asked on the clock's thread; at most 64 waiting (more: read at once here).
+  void afterAction(std::function<void(const ServoStates&)> then);
+  std::int64_t skippedPolls() const { return skipped_.load(); }
 
  private:
   void poll();
+  void readDevices(DeviceSnapshot& s);  // servos, camera, their verdicts; then publish
+  void readerLoop();
+  void toReader(std::function<void()> work);
   station::Station& station_;
   time::Clock& clock_;
-  vision::TrackedLocator* locator_;
+  vision::Sight* sight_;
   MonitorSettings settings_;
-  double zero_s_ = 0;
   std::function<void(const DeviceSnapshot&)> publish_;
   time::EventId next_ = 0, fresh_next_ = 0;
   void keepArmFresh();
@@ -81,6 +106,14 @@ class DeviceMonitor {
   std::int64_t received_ = 0, received_at_poll_ = 0;
   double last_poll_s_ = -1;
   std::vector<float> ordered_;  // scratch: the ring in time order
+  // The reader (reads_off_thread): one poll and one freshness read at most waiting, the logs' reads in order.
+  std::thread reader_;
+  std::mutex reader_mutex_;
+  std::condition_variable reader_wake_;
+  std::optional<DeviceSnapshot> poll_waiting_;
+  bool fresh_waiting_ = false, reader_busy_ = false, quit_ = false;
+  std::deque<std::function<void()>> logs_waiting_;
+  std::atomic<std::int64_t> skipped_{0};
 };
 
 }  // namespace sabci::study

@@ -4,13 +4,20 @@
 // follows the wall clock (SystemClock: real sessions on real devices).
 //
 // Events scheduled for the same instant run in the order they were scheduled. Callbacks
-// run on the thread that calls runUntil()/runAll() and may schedule or cancel events.
+// run on the thread that calls runUntil()/runAll() and may schedule or cancel events; a
+// callback may not run the clock itself (a nested run returns at once, see runningHere()).
+//
+// Session time is this clock's time: a run marks session zero with startSession() when its
+// EEG starts, and from then on every stamp taken from now() (events, arm commands, action
+// reports, device snapshots, vision frames) is seconds since session zero, with no shift
+// applied anywhere else (docs/architecture.md, "Time").
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <functional>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 #include "sabci/time/event_heap.hpp"
@@ -37,9 +44,15 @@ class Clock {
   Clock(const Clock&) = delete;
   Clock& operator=(const Clock&) = delete;
 
-  // Time since this clock's start (a session starts at 0).
-  virtual Nanos now() const = 0;
+  // Time since this clock's zero: its construction, or the last startSession().
+  Nanos now() const { return elapsed() - Nanos(zero_.load(std::memory_order_acquire)); }
   double nowSeconds() const { return toSeconds(now()); }
+  // Session zero is now: from here now() reads 0 and counts on. A pending event keeps its
+  // moment (its time as now() reads it drops by the shift). A stamp taken before reads as the
+  // old frame's: the run marks it before anything of the session is stamped, and a holder of
+  // older stamps (the arm's latest positions) treats a stamp from the future as stale.
+  void startSession();
+  bool sessionStarted() const { return session_started_.load(std::memory_order_acquire); }
 
   // Thread-safe. An event scheduled in the past runs at the next run call, in order.
   EventId schedule(Nanos at, Callback fn);
@@ -55,12 +68,18 @@ class Clock {
   std::size_t runAll();
   void interrupt();  // thread-safe; also wakes a SystemClock that is waiting
 
+  // True on the thread that is running this clock (inside one of its events): a wait that
+  // would run the clock from there refuses instead (robot::waitUntilReached).
+  bool runningHere() const { return runner_.load(std::memory_order_acquire) == std::this_thread::get_id(); }
+
   std::size_t pending() const;
   bool empty() const { return pending() == 0; }
   std::uint64_t eventsRun() const { return events_run_; }
 
  protected:
-  // Advance to time t (VirtualClock: jump; SystemClock: sleep, releasing the lock).
+  // Time since construction; never moves back. now() is this less the session's zero.
+  virtual Nanos elapsed() const = 0;
+  // Advance to elapsed time t (VirtualClock: jump; SystemClock: sleep, releasing the lock).
   // Returns false if woken before t (a new event or interrupt()); the caller re-evaluates.
   virtual bool advanceTo(Nanos t, std::unique_lock<std::mutex>& lock) = 0;
   std::condition_variable wake_;
@@ -81,7 +100,8 @@ class Clock {
       return a.at != b.at ? a.at < b.at : a.order_slot < b.order_slot;
     }
   };
-  std::size_t runLoop(const Nanos* limit);
+  std::size_t runLoop(const Nanos* limit);  // limit: elapsed time
+  Nanos toElapsed(Nanos t) const;           // now()'s frame to elapsed(), saturating
   void dropCancelledHead();  // lock held
   void release(std::uint32_t slot);
   bool live(const Entry& e) const { return !cancelled_[e.slot()]; }
@@ -96,14 +116,15 @@ class Clock {
   std::uint64_t seq_ = 0;
   std::uint64_t events_run_ = 0;
   bool interrupted_ = false;
+  std::atomic<std::int64_t> zero_{0};  // elapsed() at session zero
+  std::atomic<bool> session_started_{false};
+  std::atomic<std::thread::id> runner_{};
 };
 
 // Discrete-event time: now() only moves when events run.
 class VirtualClock final : public Clock {
- public:
-  Nanos now() const override;
-
  protected:
+  Nanos elapsed() const override;
   bool advanceTo(Nanos t, std::unique_lock<std::mutex>& lock) override;
 
  private:
@@ -116,10 +137,10 @@ class VirtualClock final : public Clock {
 class SystemClock final : public Clock {
  public:
   explicit SystemClock(double rate = 1.0);
-  Nanos now() const override;
   double rate() const { return rate_; }
 
  protected:
+  Nanos elapsed() const override;
   bool advanceTo(Nanos t, std::unique_lock<std::mutex>& lock) override;
 
  private:
