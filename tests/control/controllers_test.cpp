@@ -63,25 +63,30 @@ TEST(ProcessController, StepsTenMillimetresAlongTheAxisAndTwoRestsChangeIt) {
   EXPECT_LT((rig.effector() - kHome).norm(), 5.0);
   auto r = rig.act(pc, 1, MiClass::kRightHand);  // y + 10
   ASSERT_TRUE(r.ok) << r.error;
-  EXPECT_EQ(r.task, "step y+10");
+  EXPECT_EQ(protocol::text(r.task), "step y+10");
+  EXPECT_EQ(r.task.kind, protocol::ActionKind::kStep);  // typed: the axis and the signed step
+  EXPECT_EQ(r.task.axis, Axis::kY);
+  EXPECT_DOUBLE_EQ(r.task.step_mm, 10.0);
   EXPECT_TRUE(pc.effector().isApprox(kHome + Eigen::Vector3d(0, 10, 0)));
   EXPECT_LT((rig.effector() - pc.effector()).norm(), 5.0);  // the servos got there
   EXPECT_LT(r.distance_after_mm, r.distance_before_mm);    // closer to [0, 300, -49]
-  EXPECT_EQ(rig.act(pc, 2, MiClass::kRest).task, "hold");
+  EXPECT_EQ(protocol::text(rig.act(pc, 2, MiClass::kRest).task), "hold");
   EXPECT_EQ(pc.axis(), Axis::kY);
   r = rig.act(pc, 3, MiClass::kRest);
-  EXPECT_EQ(r.task, "axis y->z");
+  EXPECT_EQ(protocol::text(r.task), "axis y->z");
+  EXPECT_EQ(r.task.kind, protocol::ActionKind::kAxisChange);
+  EXPECT_EQ(r.task.to_axis, Axis::kZ);
   EXPECT_EQ(pc.axis(), Axis::kZ);
   r = rig.act(pc, 4, MiClass::kLeftHand);  // z - 10
   EXPECT_TRUE(pc.effector().isApprox(kHome + Eigen::Vector3d(0, 10, -10)));
   // REST, NONE, REST is not two in a row
   rig.act(pc, 5, MiClass::kRest);
-  EXPECT_EQ(rig.act(pc, 6, Decision{}).task, "hold (no decision)");
-  EXPECT_EQ(rig.act(pc, 7, MiClass::kRest).task, "hold");
+  EXPECT_EQ(protocol::text(rig.act(pc, 6, Decision{}).task), "hold (no decision)");
+  EXPECT_EQ(protocol::text(rig.act(pc, 7, MiClass::kRest).task), "hold");
   EXPECT_EQ(pc.axis(), Axis::kZ);
-  EXPECT_EQ(rig.act(pc, 8, MiClass::kRest).task, "axis z->x");
+  EXPECT_EQ(protocol::text(rig.act(pc, 8, MiClass::kRest).task), "axis z->x");
   rig.act(pc, 9, MiClass::kRest);
-  EXPECT_EQ(rig.act(pc, 10, MiClass::kRest).task, "axis x->y");
+  EXPECT_EQ(protocol::text(rig.act(pc, 10, MiClass::kRest).task), "axis x->y");
   EXPECT_EQ(pc.axis(), Axis::kY);
 }
 
@@ -126,7 +131,7 @@ TEST(GoalController, RhimPlacesTheDiskOnTheTargetWithTheGreaterX) {
     ASSERT_TRUE(r.ok) << r.error;
     EXPECT_EQ(located, 1);
     const Eigen::Vector2d expected = decision == MiClass::kRightHand ? items.green : items.red;
-    EXPECT_EQ(r.task, decision == MiClass::kRightHand ? "pick-place right (green)" : "pick-place left (red)");
+    EXPECT_EQ(protocol::text(r.task), decision == MiClass::kRightHand ? "pick-place right (green)" : "pick-place left (red)");
     const auto after = rig.st->world()->items();
     EXPECT_TRUE(after.disk_present);
     EXPECT_LT((after.disk - expected).norm(), 5.0) << decision << ": disk at " << after.disk.transpose();
@@ -143,7 +148,7 @@ TEST(GoalController, RestStaysHomeAndAHiddenMarkerIsRefusedWithTheReason) {
   const std::size_t sent = rig.commands.size();
   auto r = rig.act(gc, 1, MiClass::kRest);
   EXPECT_TRUE(r.ok);
-  EXPECT_EQ(r.task, "stay home");
+  EXPECT_EQ(protocol::text(r.task), "stay home");
   EXPECT_EQ(rig.commands.size(), sent);
   // The disk off the table (e.g. knocked over): located, refused, nothing moves.
   vision::TableItems items;

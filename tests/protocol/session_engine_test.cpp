@@ -72,7 +72,7 @@ struct SlowController final : Controller {
     seen.emplace_back(name(d));
     ActionReport r;
     r.trial = trial;
-    r.task = "task";
+    r.task.kind = ActionKind::kHold;
     r.start_s = clock.nowSeconds();
     pending = clock.scheduleIn(time::fromSeconds(task_s), [this, r, done = std::move(done)]() mutable {
       r.end_s = clock.nowSeconds();

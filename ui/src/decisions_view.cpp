@@ -131,7 +131,7 @@ void DecisionsView::addDecision(const protocol::TrialDecision& d) {
 void DecisionsView::addAction(const protocol::ActionReport& a) {
   for (int r = table_->rowCount() - 1; r >= 0; --r) {
     if (table_->item(r, 0)->text().toInt() != a.trial) continue;
-    QString text = QString::fromStdString(a.task);
+    QString text = QString::fromStdString(protocol::text(a.task));
     if (!a.ok) text += " — " + QString::fromStdString(a.error);
     auto* item = new QTableWidgetItem(text);
     if (!a.ok) item->setForeground(QColor(190, 0, 0));

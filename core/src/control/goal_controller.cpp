@@ -11,7 +11,7 @@ GoalController::GoalController(robot::Arm& arm, vision::Sight& sight, time::Cloc
 
 void GoalController::prepare(Done done) {
   protocol::ActionReport r;
-  r.task = "home";
+  r.task.kind = protocol::ActionKind::kHome;
   r.start_s = clock_.nowSeconds();
   const Eigen::Vector3d home = settings_.home_mm;
   task_.start({{"gripper open", [](robot::Arm& a) { return a.gripper(false); }},
@@ -34,11 +34,12 @@ void GoalController::act(int trial, Decision decision, Done done) {
     done(std::move(rep));
   };
   if (decision != MiClass::kLeftHand && decision != MiClass::kRightHand) {
-    r.task = "stay home";
+    r.task.kind = protocol::ActionKind::kStayHome;
     return finish(r);
   }
   const bool right = decision == MiClass::kRightHand;
-  r.task = right ? "pick-place right" : "pick-place left";
+  r.task.kind = protocol::ActionKind::kPickPlace;
+  r.task.side = right ? protocol::Side::kRight : protocol::Side::kLeft;
 
   auto look = sight_.look();
   if (!look) {
@@ -61,7 +62,7 @@ void GoalController::act(int trial, Decision decision, Done done) {
     r.error = !loc.disk.found ? "vision: disk not found: " + loc.disk.problem : "vision: targets not found";
     return finish(r);
   }
-  r.task += " (" + target_name + ")";
+  r.task.target_colour = target_name;
   r.numbers["disk_x_mm"] = loc.disk.robot_mm.x();
   r.numbers["disk_y_mm"] = loc.disk.robot_mm.y();
   r.numbers["target_x_mm"] = target.robot_mm.x();
@@ -72,7 +73,7 @@ void GoalController::act(int trial, Decision decision, Done done) {
   if (!start) {
     r.ok = false;
     r.error = "refused: the arm's joints cannot be read (" + start.error().message + ")";
-    log::warn("control", "trial ", trial, ": ", r.task, " ", r.error);
+    log::warn("control", "trial ", trial, ": ", text(r.task), " ", r.error);
     return finish(r);
   }
   const Eigen::Vector3d from = arm_.model().effector(*start);
@@ -80,7 +81,7 @@ void GoalController::act(int trial, Decision decision, Done done) {
   if (!plan) {
     r.ok = false;
     r.error = "refused: " + plan.error().message;
-    log::info("control", "trial ", trial, ": ", r.task, " ", r.error);
+    log::info("control", "trial ", trial, ": ", text(r.task), " ", r.error);
     return finish(r);
   }
   r.moved = true;

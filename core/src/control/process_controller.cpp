@@ -7,10 +7,6 @@
 
 namespace sabci::control {
 
-namespace {
-std::string axisName(Axis a) { return std::string(name(a)); }
-}  // namespace
-
 Axis nextAxis(Axis a) {
   switch (a) {
     case Axis::kY:
@@ -30,7 +26,7 @@ ProcessController::ProcessController(robot::Arm& arm, time::Clock& clock, Eigen:
 
 void ProcessController::prepare(Done done) {
   protocol::ActionReport r;
-  r.task = "home";
+  r.task.kind = protocol::ActionKind::kHome;
   r.start_s = clock_.nowSeconds();
   axis_ = Axis::kY;
   rests_ = 0;
@@ -68,7 +64,7 @@ void ProcessController::act(int trial, Decision decision, Done done) {
       auto q = arm_.readJoints();
       if (!q) {
         r.ok = false;
-        r.task = "step refused";
+        r.task.kind = protocol::ActionKind::kStepRefused;
         r.error = "refused: the arm's joints cannot be read (" + q.error().message + ")";
         return finish(r);
       }
@@ -77,12 +73,13 @@ void ProcessController::act(int trial, Decision decision, Done done) {
     }
     Eigen::Vector3d goal = position_;
     goal[static_cast<int>(axis_)] += sign * step_;
-    std::ostringstream task;
-    task << "step " << axisName(axis_) << (sign > 0 ? "+" : "-") << step_;
-    r.task = task.str();
+    r.task.kind = protocol::ActionKind::kStep;
+    r.task.axis = axis_;
+    r.task.step_mm = sign * step_;
+    const std::string label = text(r.task);
     // IK, limits and workspace are checked before any byte leaves
-    task_.start({{r.task, [goal](robot::Arm& a) { return a.moveTo(goal); }}},
-                [this, trial, goal, r, done = std::move(done)](Status s) mutable {
+    task_.start({{label, [goal](robot::Arm& a) { return a.moveTo(goal); }}},
+                [this, trial, goal, r, label, done = std::move(done)](Status s) mutable {
                   if (s) {
                     position_ = goal;
                     r.moved = true;
@@ -90,8 +87,8 @@ void ProcessController::act(int trial, Decision decision, Done done) {
                     r.ok = false;
                     // the step's label is the task's name: the report carries the reason only
                     const std::string& m = s.error().message;
-                    r.error = m.rfind(r.task + ": ", 0) == 0 ? m.substr(r.task.size() + 2) : m;
-                    log::info("control", "trial ", trial, ": ", r.task, " refused: ", r.error);
+                    r.error = m.rfind(label + ": ", 0) == 0 ? m.substr(label.size() + 2) : m;
+                    log::info("control", "trial ", trial, ": ", label, " refused: ", r.error);
                     // after a fault (the arm held part-way) the next step starts from where it really is
                     if (s.error().code != ErrorCode::kRefused && s.error().code != ErrorCode::kUnreachable)
                       pose_known_ = false;
@@ -108,13 +105,15 @@ void ProcessController::act(int trial, Decision decision, Done done) {
       const Axis before = axis_;
       axis_ = nextAxis(axis_);
       rests_ = 0;
-      r.task = std::string("axis ") + axisName(before) + "->" + axisName(axis_);
+      r.task.kind = protocol::ActionKind::kAxisChange;
+      r.task.axis = before;
+      r.task.to_axis = axis_;
     } else {
-      r.task = "hold";
+      r.task.kind = protocol::ActionKind::kHold;
     }
   } else {
     rests_ = 0;
-    r.task = "hold (no decision)";
+    r.task.kind = protocol::ActionKind::kHoldNoDecision;
   }
   finish(r);
 }

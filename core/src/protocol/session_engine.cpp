@@ -290,7 +290,7 @@ void SessionEngine::actionDone(std::size_t k, ActionReport r) {
   const TrialPlan& t = plan_[k];
   actions_.push_back(r);
   for (auto* o : observers_) o->onAction(r);
-  record(EventType::kAction, r.ok ? r.task : r.task + " (" + r.error + ")", r.end_s - r.start_s, t.trial, r.start_s);
+  record(EventType::kAction, r.ok ? text(r.task) : text(r.task) + " (" + r.error + ")", r.end_s - r.start_s, t.trial, r.start_s);
   afterTrial(k);
 }
 

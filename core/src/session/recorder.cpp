@@ -186,8 +186,8 @@ Result<std::unique_ptr<Recorder>> Recorder::create(RecordingSetup setup) {
   std::FILE* lf = r->log_;
   if (lf)
     r->sink_ = log::addSink([lf](const log::Record& rec) {
-      const std::string l = log::format(rec) + "\n";
-      std::fwrite(l.data(), 1, l.size(), lf);
+      const std::string text = log::format(rec) + "\n";
+      std::fwrite(text.data(), 1, text.size(), lf);
       std::fflush(lf);
     });
   log::info("session", "recording ", stem, " in ", ses.string());
@@ -378,9 +378,9 @@ void Recorder::logArmState(const protocol::ActionReport& r, const Result<std::ve
         device_errors += (device_errors.empty() ? "" : ",") + std::to_string(s.id) + ":" + std::to_string(s.error);
     }
   if (!device_errors.empty()) error += (error.empty() ? "" : "; ") + ("servo errors " + device_errors);
-  line(robot_, {num(r.end_s), "action " + r.task, "n/a", "n/a", "n/a", "n/a", cell(ticksText(present)),
+  line(robot_, {num(r.end_s), "action " + protocol::text(r.task), "n/a", "n/a", "n/a", "n/a", cell(ticksText(present)),
                 cell(ticksText(load)), cell(ticksText(temperature)), cell(error)});
-  xdfString(xdf_ids_.robot, "action " + r.task + " present " + cell(ticksText(present)) + (error.empty() ? "" : "; " + error),
+  xdfString(xdf_ids_.robot, "action " + protocol::text(r.task) + " present " + cell(ticksText(present)) + (error.empty() ? "" : "; " + error),
             r.end_s);
 }
 

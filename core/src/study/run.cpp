@@ -46,7 +46,7 @@ class NoRobot final : public protocol::Controller {
     protocol::ActionReport r;
     r.trial = trial;
     r.decision = d;
-    r.task = "none";
+    r.task.kind = protocol::ActionKind::kNone;
     r.start_s = r.end_s = clock_.nowSeconds();
     done(std::move(r));
   }

@@ -39,10 +39,37 @@ struct TrialDecision {
 };
 
 // What the controller did with a decision.
+// What a controller did with a decision: the process-control BCI's steps, holds and axis
+// changes (paper section 3.4), the goal-selection BCI's pick-and-place (section 3.5), and the
+// set-up of either. Typed; text() gives the words the events and the robot log record.
+enum class ActionKind : std::uint8_t {
+  kNone,            // no arm on the rig: the decision is recorded, nothing moves
+  kHome,            // the set-up: to the start position
+  kStep,            // one step of `step_mm` (signed) along `axis`
+  kStepRefused,     // a step that could not be planned (the joints could not be read)
+  kHold,            // one REST: the effector stays
+  kHoldNoDecision,  // no decision (a tie): the effector stays
+  kAxisChange,      // two RESTs in a row: from `axis` to `to_axis`
+  kStayHome,        // goal selection: REST or no decision
+  kPickPlace,       // goal selection: the disk to the `side` target (its colour once located)
+};
+enum class Side : std::uint8_t { kLeft, kRight };
+struct ActionTask {
+  ActionKind kind = ActionKind::kNone;
+  std::optional<Axis> axis, to_axis;
+  double step_mm = 0;
+  Side side = Side::kLeft;
+  std::string target_colour;  // kPickPlace: "red" or "green", empty until located
+  bool operator==(const ActionTask&) const = default;
+};
+// "none", "home", "step y+10", "step refused", "hold", "hold (no decision)", "axis y->z", "stay home",
+// "pick-place right", "pick-place left (red)".
+std::string text(const ActionTask& t);
+
 struct ActionReport {
   int trial = 0;
   Decision decision;
-  std::string task;  // "step y+10", "hold", "axis y->z", "pick-place right", "stay home", ...
+  ActionTask task;
   bool moved = false;
   bool ok = true;
   std::string error;  // refused / failed, with the reason
