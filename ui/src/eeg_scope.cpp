@@ -9,7 +9,7 @@ namespace sabci::ui {
 
 EegScope::EegScope(QWidget* parent) : QWidget(parent) {
   setAttribute(Qt::WA_OpaquePaintEvent);
-  setMinimumSize(480, 300);
+  setMinimumSize(360, 200);
   auto* t = new QTimer(this);
   t->setInterval(33);  // <= 30 redraws per second
   connect(t, &QTimer::timeout, this, &EegScope::repaintIfDirty);

@@ -20,6 +20,9 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QShortcut>
+#include <QScreen>
+#include <algorithm>
+#include <QScrollArea>
 #include <QSplitter>
 #include <QStatusBar>
 #include <QTabWidget>
@@ -102,22 +105,12 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
   runner_->setJobSlot(jobs_);  // one current job: every stop reaches it
   training_->setJobSlot(jobs_);
 
-  // left: set-up, run control, devices, e-stop
-  auto* left = new QWidget;
-  auto* col = new QVBoxLayout(left);
+  // left: set-up, the participant's screen, devices (these scroll on a small screen), then pinned
+  // below them the run controls and the emergency stop, always on screen (1366 x 768 and up).
+  auto* scrolled = new QWidget;
+  auto* col = new QVBoxLayout(scrolled);
   col->setContentsMargins(4, 4, 4, 4);
   col->addWidget(setup_);
-  auto* control = new QGroupBox(tr("Run"));
-  auto* cv = new QVBoxLayout(control);
-  auto* buttons = new QHBoxLayout;
-  for (auto* b : {start_, pause_, abort_}) buttons->addWidget(b);
-  cv->addLayout(buttons);
-  progress_->setRange(0, 1000);
-  progress_->setValue(0);
-  progress_->setFormat(tr("no run"));
-  cv->addWidget(progress_);
-  cv->addWidget(phase_);
-  col->addWidget(control);
   // what the participant sees, as a thumbnail (their window may be on another screen)
   auto* seen = new QGroupBox(tr("Participant's screen"));
   auto* sv0 = new QVBoxLayout(seen);
@@ -136,15 +129,41 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
   dv->addWidget(qbox);
   col->addWidget(dev_box);
   col->addStretch(1);
-  estop_->setMinimumHeight(80);
+  auto* scroll = new QScrollArea;
+  scroll->setWidget(scrolled);
+  scroll->setWidgetResizable(true);
+  scroll->setFrameShape(QFrame::NoFrame);
+  scroll->setHorizontalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+
+  auto* left = new QWidget;
+  auto* lcol = new QVBoxLayout(left);
+  lcol->setContentsMargins(0, 0, 0, 0);
+  lcol->addWidget(scroll, 1);
+  auto* pinned = new QWidget;
+  auto* pcol = new QVBoxLayout(pinned);
+  pcol->setContentsMargins(4, 0, 4, 4);
+  auto* control = new QGroupBox(tr("Run"));
+  auto* cv = new QVBoxLayout(control);
+  auto* buttons = new QHBoxLayout;
+  for (auto* b : {start_, pause_, abort_}) buttons->addWidget(b);
+  cv->addLayout(buttons);
+  progress_->setRange(0, 1000);
+  progress_->setValue(0);
+  progress_->setFormat(tr("no run"));
+  cv->addWidget(progress_);
+  phase_->setWordWrap(true);
+  cv->addWidget(phase_);
+  pcol->addWidget(control);
+  estop_->setMinimumHeight(72);
   estop_->setStyleSheet(
       "QPushButton{background:#c62828;color:white;font-weight:bold;font-size:16pt;border-radius:8px}"
       "QPushButton:pressed{background:#8e0000}");
   estop_->setFocusPolicy(Qt::NoFocus);
-  col->addWidget(estop_);
+  pcol->addWidget(estop_);
   release_->setEnabled(false);
-  col->addWidget(release_);
-  left->setMinimumWidth(440);
+  pcol->addWidget(release_);
+  lcol->addWidget(pinned, 0);
+  left->setMinimumWidth(400);
   left->setMaximumWidth(520);
 
   // the Live view: scope over camera and robot
@@ -172,7 +191,7 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
   lower->addWidget(robot_);
   lower->setStretchFactor(0, 1);
   lower->setStretchFactor(1, 1);
-  robot_->setMinimumWidth(520);
+  robot_->setMinimumWidth(320);
   auto* live_split = new QSplitter(Qt::Vertical);
   live_split->addWidget(scope_box);
   live_split->addWidget(lower);
@@ -193,7 +212,9 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
   split->setStretchFactor(0, 0);
   split->setStretchFactor(1, 1);
   setCentralWidget(split);
-  resize(1600, 1000);
+  // As large as the screen allows, never larger (a laptop's 1366 x 768 included).
+  const QRect avail = screen() ? screen()->availableGeometry() : QRect(0, 0, 1600, 1000);
+  resize(std::min(1920, avail.width()), std::min(1200, avail.height()));
 
   QMenu* file = menuBar()->addMenu(tr("&File"));
   file->addAction(tr("Open &rig…"), setup_, &SessionSetupForm::chooseRig);
@@ -340,6 +361,22 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
 ExperimenterWindow::~ExperimenterWindow() {
   runner_->abort();
   // the runner's destructor joins its worker; the participant window goes with us
+}
+
+void ExperimenterWindow::showEvent(QShowEvent* e) {
+  QMainWindow::showEvent(e);
+  if (fitted_) return;
+  fitted_ = true;
+  const QScreen* s = screen();
+  if (!s) return;
+  // The frame (title bar, borders) is known once shown: the whole of it inside the screen.
+  const QRect avail = s->availableGeometry(), frame = frameGeometry(), inner = geometry();
+  const int dw = frame.width() - inner.width(), dh = frame.height() - inner.height();
+  const int w = std::min(inner.width(), avail.width() - dw), h = std::min(inner.height(), avail.height() - dh);
+  if (w != inner.width() || h != inner.height()) resize(w, h);
+  const QRect now = frameGeometry();
+  move(std::clamp(now.left(), avail.left(), std::max(avail.left(), avail.right() + 1 - now.width())),
+       std::clamp(now.top(), avail.top(), std::max(avail.top(), avail.bottom() + 1 - now.height())));
 }
 
 void ExperimenterWindow::closeEvent(QCloseEvent* e) {

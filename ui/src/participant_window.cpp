@@ -124,7 +124,16 @@ void ParticipantWindow::showOnScreen(int index) {
     setGeometry(screens[index]->geometry());
     showFullScreen();
   } else {
-    QWidget::show();  // one screen: the experimenter's; a preview window, not full screen
+    // One screen, the experimenter's: a preview window, not full screen, in the top right
+    // corner (over the views, never over the set-up, run controls and stop on the left).
+    const QScreen* s = screens.isEmpty() ? nullptr : screens.front();
+    if (s) {
+      const QRect a = s->availableGeometry();
+      const int w = std::max(320, a.width() / 3), h = std::max(200, a.height() / 3);
+      resize(w, h);
+      move(a.right() - w + 1, a.top());
+    }
+    QWidget::show();
   }
 }
 

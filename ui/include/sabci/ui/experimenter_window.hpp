@@ -86,6 +86,7 @@ class ExperimenterWindow : public QMainWindow {
  protected:
   // Closing while a run is going asks first; the run is then aborted with its files closed.
   void closeEvent(QCloseEvent* e) override;
+  void showEvent(QShowEvent* e) override;  // the first show: frame and all inside the screen
 
  private:
   void showDevices();
@@ -113,6 +114,7 @@ class ExperimenterWindow : public QMainWindow {
   QTabWidget* tabs_;
   QWidget* live_;
   QPushButton *start_, *pause_, *abort_, *estop_, *release_;
+  bool fitted_ = false;
   QProgressBar* progress_;
   QLabel* phase_;
   QDoubleSpinBox *scale_, *timebase_;
