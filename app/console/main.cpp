@@ -68,19 +68,38 @@ int main(int argc, char** argv) {
     form->setDataRoot(QDir::tempPath() + "/sabci-rehearsal");
     form->setRate(2.0);
   }
-  if (cli.isSet(protocol_opt)) form->selectProtocol(cli.value(protocol_opt));
-  if (cli.isSet(model_opt)) form->setModelPath(QFileInfo(cli.value(model_opt)).absoluteFilePath());
+  if (cli.isSet(protocol_opt)) {
+    // A protocol's name, or a protocol file (checked when the run starts, as one opened from the menu)
+    const QString p = cli.value(protocol_opt);
+    if (p.endsWith(".yaml") || p.contains('/')) {
+      if (!QFileInfo(p).isFile()) {
+        std::fprintf(stderr, "sabci: --protocol: %s: no such file\n", qPrintable(p));
+        return 1;
+      }
+      form->addProtocolFile(QFileInfo(p).absoluteFilePath());
+    } else if (!form->selectProtocol(p)) {
+      std::fprintf(stderr, "sabci: --protocol: no protocol '%s' (known: %s)\n", qPrintable(p),
+                   qPrintable(form->protocolNames().join(", ")));
+      return 2;
+    }
+  }
+  if (cli.isSet(model_opt)) {
+    if (!QFileInfo(cli.value(model_opt)).isFile()) {
+      std::fprintf(stderr, "sabci: --model: %s: no such file\n", qPrintable(cli.value(model_opt)));
+      return 1;
+    }
+    form->setModelPath(QFileInfo(cli.value(model_opt)).absoluteFilePath());
+  }
   if (cli.isSet(out_opt)) form->setDataRoot(QFileInfo(cli.value(out_opt)).absoluteFilePath());
   if (cli.isSet(participant_opt)) form->setParticipant(cli.value(participant_opt));
   if (cli.isSet(speed_opt)) {
     const QString s = cli.value(speed_opt);
     bool ok = false;
     const double rate = s == "max" ? 0.0 : s.toDouble(&ok);
-    if (s != "max" && (!ok || rate < 1)) {
+    if ((s != "max" && !ok) || !form->setRate(rate)) {
       std::fprintf(stderr, "sabci: --speed: '%s' is not 1, 2, 5, 10 or max\n", qPrintable(s));
       return 2;
     }
-    form->setRate(rate);
   }
   experimenter.show();
   experimenter.loadRig(rig, cli.isSet(quit_opt));

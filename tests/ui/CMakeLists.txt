@@ -21,3 +21,8 @@ add_test(NAME Console.QuitsAfterAndWritesBothScreenshots
          COMMAND ${CMAKE_COMMAND} -DSABCI=$<TARGET_FILE:sabci> -DOUT=${CMAKE_CURRENT_BINARY_DIR}/shot.png
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/console_screenshot.cmake)
 set_tests_properties(Console.QuitsAfterAndWritesBothScreenshots PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+
+# The console's options: one it cannot honour is refused with its reason (issue 29).
+add_test(NAME Console.RefusesAProtocolSpeedOrModelItCannotUse
+         COMMAND ${CMAKE_COMMAND} -DSABCI=$<TARGET_FILE:sabci> -P ${CMAKE_CURRENT_SOURCE_DIR}/console_options.cmake)
+set_tests_properties(Console.RefusesAProtocolSpeedOrModelItCannotUse PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen")

@@ -99,3 +99,16 @@ TEST(SessionSetupForm, ShowsWhatTheProtocolHolds) {
   EXPECT_TRUE(form.protocolSummary().contains("IMAGINE 15"));
   EXPECT_TRUE(form.protocolSummary().contains("goal selection"));
 }
+
+TEST(SessionSetupForm, AProtocolOrSpeedNotOnTheListIsRefusedAndChangesNothing) {
+  ExperimenterWindow w;
+  ASSERT_TRUE(w.loadRig(QString::fromStdString(sabci::paths::defaultRig().string()), true));
+  SessionSetupForm* f = w.setupForm();
+  ASSERT_TRUE(f->selectProtocol("goal-cued"));
+  ASSERT_TRUE(f->setRate(5.0));
+  const QString summary = f->protocolSummary();
+  EXPECT_FALSE(f->selectProtocol("nothere"));
+  EXPECT_FALSE(f->setRate(3.0));  // 1, 2, 5, 10 or as fast as possible
+  EXPECT_EQ(f->protocolSummary(), summary);
+  EXPECT_TRUE(f->setRate(0.0));
+}

@@ -125,10 +125,13 @@ void SessionSetupForm::showProtocol() {
   }
 }
 
-void SessionSetupForm::selectProtocol(const QString& name) {
+bool SessionSetupForm::selectProtocol(const QString& name) {
   const int i = protocol_->findText(name);
-  if (i >= 0) protocol_->setCurrentIndex(i);
+  if (i < 0) return false;
+  protocol_->setCurrentIndex(i);
+  return true;
 }
+
 
 void SessionSetupForm::chooseRig() {
   const QString f = QFileDialog::getOpenFileName(
@@ -162,11 +165,13 @@ QString SessionSetupForm::modelPath() const { return model_->text().trimmed(); }
 void SessionSetupForm::setModelPath(const QString& path) { model_->setText(path); }
 std::uint64_t SessionSetupForm::seed() const { return static_cast<std::uint64_t>(seed_->value()); }
 double SessionSetupForm::rate() const { return speed_->currentData().toDouble(); }
-void SessionSetupForm::setRate(double rate) {
-  int best = 0;
+bool SessionSetupForm::setRate(double rate) {
   for (int i = 0; i < speed_->count(); ++i)
-    if (std::abs(speed_->itemData(i).toDouble() - rate) < std::abs(speed_->itemData(best).toDouble() - rate)) best = i;
-  speed_->setCurrentIndex(best);
+    if (speed_->itemData(i).toDouble() == rate) {
+      speed_->setCurrentIndex(i);
+      return true;
+    }
+  return false;
 }
 QString SessionSetupForm::dataRoot() const { return root_->text().trimmed(); }
 void SessionSetupForm::setDataRoot(const QString& root) { root_->setText(root); }

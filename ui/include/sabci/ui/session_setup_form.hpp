@@ -28,12 +28,12 @@ class SessionSetupForm : public QGroupBox {
   void setModelPath(const QString& path);
   std::uint64_t seed() const;
   double rate() const;  // 0: as fast as possible (simulated time), 1: real time, > 1 faster
-  void setRate(double rate);
+  bool setRate(double rate);  // false (nothing changed) unless one of the choices (0: as fast as possible)
   QString dataRoot() const;
   void setDataRoot(const QString& root);
   void setParticipant(const QString& p);
   void setEditable(bool on);  // off while a run is going
-  void selectProtocol(const QString& name);
+  bool selectProtocol(const QString& name);  // false (nothing changed) for a name not in the list
   // A protocol file from elsewhere (File > Open protocol…), added to the list and chosen.
   void addProtocolFile(const QString& path);
   // What the chosen protocol file holds, or its loading error (file:line: field: problem).
