@@ -10,6 +10,7 @@
 
 #include "arm_setup.hpp"
 #include "cli.hpp"
+#include "sabci/common/format.hpp"
 #include "interrupt_watcher.hpp"
 #include "sabci/robot/arm.hpp"
 #include "sabci/robot/ax18a.hpp"
@@ -134,7 +135,18 @@ Status stoppable(Arm& arm, const std::function<Status()>& motion) {
   return st;
 }
 
+// --speed DEG_S: the AX-18A's range (0 < speed <= 582 °/s, 97 rpm with no load); absent: the arm's default.
+double speedOption(const Args& a) {
+  if (!a.has("speed")) return 0.0;
+  const double v = a.number("speed", 0.0);
+  if (!(v > 0 && v <= robot::ax18a::kMaxSpeedDps))
+    throw UsageError("--speed " + decimal(v) + ": the AX-18A's joint speed is 0 < DEG_S <= " +
+                     decimal(robot::ax18a::kMaxSpeedDps) + " (97 rpm with no load)");
+  return v;
+}
+
 int runMove(const Args& a) {
+  const double speed = speedOption(a);  // checked before any device is opened
   if (a.positional().size() != 3) throw UsageError("expected X Y Z (mm)");
   const Eigen::Vector3d t(parseNumber(a.positional()[0], "X"), parseNumber(a.positional()[1], "Y"),
                           parseNumber(a.positional()[2], "Z"));
@@ -146,21 +158,23 @@ int runMove(const Args& a) {
   j["joints_deg"] = json{{"J0", sol->theta[0] * kDeg}, {"J2", sol->theta[1] * kDeg}, {"J3", sol->theta[2] * kDeg}};
   Status st = s.arm->connect();
   if (st) st = s.arm->setTorque(true);
-  if (st) st = s.arm->moveJoints(sol->urdf_q, 0.0, a.number("speed", 0.0));
+  if (st) st = s.arm->moveJoints(sol->urdf_q, 0.0, speed);
   if (st && !a.has("no-wait")) st = stoppable(*s.arm, [&] { return robot::waitUntilReached(*s.arm); });
   return report(a, st, j);
 }
 
 int runHome(const Args& a) {
+  const double speed = speedOption(a);  // checked before any device is opened
   Session s(a);
   Status st = s.arm->connect();
   if (st) st = s.arm->setTorque(true);
-  if (st) st = s.arm->home(a.number("speed", 0.0));
+  if (st) st = s.arm->home(speed);
   if (st) st = robot::waitUntilReached(*s.arm);
   return report(a, st, json{{"target_mm", json::array({0.0, 155.5, 284.3})}});
 }
 
 int runPickPlace(const Args& a) {
+  const double speed = speedOption(a);  // checked before any device is opened
   const auto from = parseList(a.get("from", ""), "--from", 2), to = parseList(a.get("to", ""), "--to", 2);
   Session s(a);
   const kinematics::CgaIk ik(s.setup.model);
@@ -172,7 +186,7 @@ int runPickPlace(const Args& a) {
   if (st) st = s.arm->setTorque(true);
   if (st) st = s.arm->home();
   if (st) st = robot::waitUntilReached(*s.arm);
-  if (st) st = stoppable(*s.arm, [&] { return executePlan(*s.arm, *plan, a.number("speed", 0.0)); });
+  if (st) st = stoppable(*s.arm, [&] { return executePlan(*s.arm, *plan, speed); });
   return report(a, st, j);
 }
 
@@ -189,11 +203,12 @@ rig::Rig rigWithPort(const Args& a, rig::Rig r) {
 }
 
 int runCheckGeometry(const Args& a) {
+  const double speed = speedOption(a);  // checked before any device is opened
   study::GeometryCheckConfig c;
   c.rig = rigWithPort(a, loadArmSetup(a).rig);
   c.reply_timeout = std::chrono::microseconds(static_cast<long>(a.number("timeout", 20) * 1000));
   if (c.reply_timeout.count() <= 0) throw UsageError("--timeout must be positive");
-  c.speed_dps = a.number("speed", 0.0);
+  c.speed_dps = speed;
   c.clearance_mm = a.number("clearance", 20.0);
   // On a terminal the arm waits at each pose until Enter, so that the tool point can be measured
   // there; --no-wait (or --json, or no terminal) visits them all, then prints the table.

@@ -60,6 +60,22 @@ TEST(CliRobot, ScanMoveAndRefuseOverAPty) {
   EXPECT_EQ(bad_place.status, 3);
 }
 
+TEST(CliRobot, ASpeedOutsideTheAx18asRangeIsAUsageErrorBeforeAnyDeviceIsOpened) {
+  // No servos behind the port: a refusal that opened it would say so instead.
+  const CliRun nan = runCli("robot move 0 300 -49 --speed nan --port /dev/nonexistent");
+  EXPECT_EQ(nan.status, 2) << nan.err;
+  EXPECT_NE(nan.err.find("--speed: 'nan' is not a number"), std::string::npos) << nan.err;
+  for (const char* speed : {"-5", "0", "1000"}) {
+    const CliRun move = runCli(std::string("robot move 0 300 -49 --speed ") + speed + " --port /dev/nonexistent");
+    EXPECT_EQ(move.status, 2) << speed << ": " << move.err;
+    EXPECT_NE(move.err.find("the AX-18A's joint speed is 0 < DEG_S <= 582 (97 rpm with no load)"), std::string::npos)
+        << move.err;
+    EXPECT_EQ(move.err.find("/dev/nonexistent"), std::string::npos) << "the port was opened: " << move.err;
+  }
+  const CliRun home = runCli("robot home --speed 600 --port /dev/nonexistent");
+  EXPECT_EQ(home.status, 2) << home.err;
+}
+
 TEST(CliRobot, AFaultyServoIsARuntimeErrorNamingIt) {
   SimBusProcess sim("--fault 2:silent");
   const CliRun move = runCli("robot move 0 300 -49 --timeout 100 --port " + sim.path);

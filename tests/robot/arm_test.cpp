@@ -428,3 +428,23 @@ TEST(ArmWait, ABlockingWaitInsideOneOfTheClocksEventsIsRefusedAndStaleStampsAreN
   clock.startSession();
   EXPECT_EQ(arm.stateAge(), time::Nanos::max());
 }
+
+TEST(ArmSpeed, BeyondTheAx18asRangeIsRefusedAndASlowMovesWaitFollowsItsSpeed) {
+  time::VirtualClock clock;
+  SimulatedServoBus bus(clock, rigIds());
+  Arm arm(bus, model(), simRig(), clock);
+  ASSERT_TRUE(arm.connect().ok());
+  ASSERT_TRUE(arm.setTorque(true).ok());
+  for (double bad : {-5.0, 583.0, 1000.0, std::nan("")}) {
+    const Status s = arm.home(bad);
+    ASSERT_FALSE(s.ok()) << bad;
+    EXPECT_EQ(s.error().code, ErrorCode::kRefused);
+    EXPECT_NE(s.error().message.find("0 < speed <= 582 °/s"), std::string::npos) << s.error().message;
+  }
+  // 5 °/s over a long way (J2 from its start to home's): far more than the default 10 s
+  const time::Nanos t0 = clock.now();
+  ASSERT_TRUE(arm.moveTo({0, 300, -49}, 5.0).ok());
+  const Status reached = waitUntilReached(arm);
+  ASSERT_TRUE(reached.ok()) << reached.error().message;
+  EXPECT_GT(clock.now() - t0, 10s) << "a move this slow outlasts the default timeout";
+}

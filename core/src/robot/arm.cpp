@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <numbers>
 
+#include "sabci/common/format.hpp"
 #include "sabci/common/log.hpp"
 #include "sabci/kinematics/servo_ticks.hpp"
 #include "sabci/robot/ax18a.hpp"
@@ -20,7 +21,7 @@ std::uint8_t u8(int id) { return static_cast<std::uint8_t>(id); }
 }  // namespace
 
 Arm::Arm(ServoBus& bus, const kinematics::ArmModel& model, const rig::Rig& rig, time::Clock& clock, ArmSettings s)
-    : bus_(bus), model_(model), ik_(model), clock_(clock), settings_(s) {
+    : bus_(bus), model_(model), ik_(model), clock_(clock), settings_(s), move_timeout_(s.move_timeout) {
   std::vector<std::string> joints{model.jointName(kinematics::kJ0), model.jointName(kinematics::kJ2),
                                   model.jointName(kinematics::kJ3)};
   if (!model.wristJoint().empty()) joints.push_back(model.wristJoint());
@@ -232,7 +233,10 @@ Status Arm::gripper(bool close) { return failSafe(gripperOnce(close)); }
 Status Arm::moveJointsOnce(const ArmAngles& q, double wrist, double speed_dps) {
   if (bus_.engaged()) return makeError(ErrorCode::kRefused, "emergency stop engaged");
   if (Status ok = checkGoal(q, wrist); !ok) return ok;
-  if (speed_dps <= 0) speed_dps = settings_.speed_dps;
+  if (!(speed_dps >= 0) || speed_dps > ax18a::kMaxSpeedDps)  // NaN included
+    return makeError(ErrorCode::kRefused, "speed " + decimal(speed_dps) + " °/s: the AX-18A's joint speed is 0 < speed <= " +
+                                              decimal(ax18a::kMaxSpeedDps) + " °/s (97 rpm with no load)");
+  if (speed_dps == 0) speed_dps = settings_.speed_dps;
   struct Goal {
     const rig::Servo* servo;
     int ticks;
@@ -260,6 +264,9 @@ Status Arm::moveJointsOnce(const ArmAngles& q, double wrist, double speed_dps) {
   int longest = 1;
   for (const auto& g : goals) longest = std::max(longest, std::abs(g.ticks - g.from));
   const double units_max = speed_dps / 6.0 / ax18a::kRpmPerSpeedUnit;
+  // How long the move takes at that speed: a wait for it allows three times as long and a second
+  // (a slow move is not cut off by the default timeout; the 10 s floor stays for short ones).
+  const double expected_s = longest * kinematics::kDegPerTick / speed_dps;
   std::vector<p1::SyncEntry> entries;
   for (const auto& g : goals) {
     const int units = std::clamp(static_cast<int>(std::lround(units_max * std::abs(g.ticks - g.from) / longest)), 1,
@@ -281,6 +288,7 @@ Status Arm::moveJointsOnce(const ArmAngles& q, double wrist, double speed_dps) {
     {
       std::lock_guard lock(goals_mutex_);
       goals_ = sent;
+      move_timeout_ = std::max(settings_.move_timeout, time::fromSeconds(3.0 * expected_s + 1.0));
     }
     ArmCommand c{clock_.nowSeconds(), ArmCommandKind::kMove, q, sent};
     c.table2_rad = model_.toTable2(q);
@@ -317,6 +325,7 @@ Status Arm::gripperOnce(bool close) {
     {
       std::lock_guard lock(goals_mutex_);
       goals_ = sent;
+      move_timeout_ = settings_.move_timeout;
     }
     post({clock_.nowSeconds(), close ? ArmCommandKind::kGripperClose : ArmCommandKind::kGripperOpen, {}, sent});
   }
@@ -326,7 +335,10 @@ Status Arm::gripperOnce(bool close) {
 
 Arm::Wait Arm::beginWait(time::Nanos timeout, int tolerance) const {
   Wait w;
-  w.timeout = timeout > time::Nanos::zero() ? timeout : settings_.move_timeout;
+  {
+    std::lock_guard lock(goals_mutex_);
+    w.timeout = timeout > time::Nanos::zero() ? timeout : move_timeout_;
+  }
   w.tolerance = tolerance > 0 ? tolerance : settings_.tolerance_ticks;
   w.deadline = clock_.now() + w.timeout;
   return w;

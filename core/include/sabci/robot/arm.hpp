@@ -28,7 +28,7 @@ struct ArmSettings {
   double speed_dps = 60.0;       // joint speed of the joint that moves furthest
   int tolerance_ticks = 4;       // "reached"
   time::Nanos poll_period = std::chrono::milliseconds(20);
-  time::Nanos move_timeout = std::chrono::seconds(10);
+  time::Nanos move_timeout = std::chrono::seconds(10);  // at least; a slow move's wait allows 3 x its time + 1 s
   // A wait gives up (and fails safe) after this many polls in a row without a valid reply
   // (each poll already retried by the bus); one lost reply does not end a move.
   int poll_failures = 3;
@@ -173,6 +173,7 @@ class Arm {
   std::mutex send_mutex_;                    // a goal sent and told, or the stop: one at a time
   mutable std::mutex goals_mutex_;           // a stop's hold may come from another thread
   std::vector<std::pair<int, int>> goals_;  // last commanded (id, ticks)
+  time::Nanos move_timeout_ = std::chrono::seconds(10);  // the last move's: its time at its speed, x3 + 1 s
   std::atomic<std::int64_t> faults_{0};
   mutable std::mutex latest_mutex_;  // a stop's hold reads positions from another thread
   std::map<int, Latest> latest_;

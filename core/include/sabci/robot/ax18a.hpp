@@ -46,6 +46,7 @@ constexpr int kTableSize = 50;
 
 constexpr double kRpmPerSpeedUnit = 0.111;  // moving speed: 0.111 rpm per unit, 0 = no control
 constexpr double kNoLoadRpm = 97.0;         // at 12 V
+constexpr double kMaxSpeedDps = kNoLoadRpm * 6.0;  // 582 °/s: no joint speed beyond it is honoured
 constexpr int kMaxWord = 1023;
 // Present load: bits 0-9 magnitude (0.1 % of max torque per unit), bit 10 direction (1 = CW).
 constexpr int kLoadDirectionBit = 1 << 10;
