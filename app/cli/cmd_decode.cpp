@@ -10,6 +10,7 @@
 
 #include "cli.hpp"
 #include "interrupt_watcher.hpp"
+#include "sabci/eeg/recording.hpp"
 #include "sabci/study/training.hpp"
 #include "sabci/common/paths.hpp"
 #include "sabci/decode/classifier.hpp"
@@ -123,6 +124,11 @@ int runTrain(const Args& a) {
     throw UsageError("--paper-procedure is an option of --pipeline paper");
   study::TrainingConfig config;
   config.inputs = a.positional();
+  if (const auto runs = a.get("runs")) {
+    auto r = eeg::parseRunSelection(*runs);
+    if (!r) throw UsageError("--runs: " + r.error().message);
+    config.runs = *r;
+  }
   config.events = a.get("events", kDefaultEventMap);
   const auto w = parseList(a.get("window", "0.5,3.5"), "--window", 2);
   config.window_start_s = w[0];
@@ -165,7 +171,9 @@ int runTrain(const Args& a) {
       return kRuntime;
     }
   }
-  json summary{{"pipeline", pipeline},      {"n_trials", e.size()},
+  std::vector<std::string> used;
+  for (const auto& f : outcome->epochs->files) used.push_back(eeg::runLabel(f));
+  json summary{{"pipeline", pipeline},      {"n_trials", e.size()}, {"runs", used},
                      {"classes", e.classes},      {"cv_accuracy", cv.mean_accuracy},
                      {"cv_sd", cv.sd_accuracy},   {"cv_folds", folds},
                      {"cv_auc", std::isfinite(cv.mean_auc) ? json(cv.mean_auc) : json(nullptr)},
@@ -192,6 +200,10 @@ int runTrain(const Args& a) {
     if (std::isfinite(cv.mean_auc)) std::printf(", ROC-AUC %.3f ± %.3f", cv.mean_auc, cv.sd_auc);
     std::printf("; the paper's training accuracy (per recorded run, %zu runs) %.3f ± %.3f\n", trained.runs.size(),
                 trained.run_mean, trained.run_sd);
+    std::string list;
+    for (const auto& r : used) list += (list.empty() ? "" : ", ") + r;
+    std::printf("trained on %zu run%s: %s\n", used.size(), used.size() == 1 ? "" : "s", list.c_str());
+    if (const auto out = a.get("out")) std::printf("model written to %s\n", out->c_str());
   }
   return kOk;
 }
@@ -220,9 +232,10 @@ Command decodeTrain() {
   c.name = "train";
   c.summary = "train and cross-validate a decoder (paper, csp, fbcsp, riemann, ts-lr, ts-en, acm, mdm)";
   c.usage =
-      "INPUT... --pipeline NAME [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--paper-procedure] [--filter zero-phase|causal] [--out model.json] "
+      "INPUT... --pipeline NAME [--runs training] [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--paper-procedure] [--filter zero-phase|causal] [--out model.json] "
       "[--json]";
   c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann | ts-lr | ts-en | acm | mdm (default paper); a,b,...: the best by CV accuracy; best: every pipeline but acm (paper with the Table III procedure), as the console's \"best of all\""},
+               {"runs", "LIST", "of a session folder: the runs to train on, tasks or task_run-N, comma-separated, or all (default training)"},
                {"events", "MAP", "event label -> class"},
                {"window", "T0,T1", "seconds after the cue (default 0.5,3.5)"},
                {"cv", "K", "folds (default 5)", Check::kCount},

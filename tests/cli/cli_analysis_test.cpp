@@ -197,3 +197,26 @@ TEST(P300Cli, TargetsVersusNonTargetsOnTheBci2000Speller) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("no channel Xx9"), std::string::npos) << bad.err;
 }
+
+TEST_F(FatigueStudy, TrainReadsASessionsTrainingRunsByDefaultAndNamesThem) {
+  const std::string ses1 = kRoot + "/sub-02/ses-1", ses2 = kRoot + "/sub-02/ses-2";
+  const std::string quick = " --pipeline csp --cv 3 --repeats 1";
+  const CliRun t = runCli("train " + ses1 + quick + " --json");
+  ASSERT_EQ(t.status, 0) << t.err;
+  const json j = json::parse(t.out);
+  EXPECT_EQ(j["runs"], json({"training_run-1", "training_run-2"})) << "not the process-cued run of the same session";
+  const CliRun human = runCli("train " + ses1 + quick);
+  EXPECT_NE(human.out.find("trained on 2 runs: training_run-1, training_run-2"), std::string::npos) << human.out;
+  const CliRun cued = runCli("train " + ses1 + quick + " --runs processcued --json");
+  ASSERT_EQ(cued.status, 0) << cued.err;
+  EXPECT_EQ(json::parse(cued.out)["runs"], json({"processcued_run-1"}));
+  const CliRun all = runCli("train " + ses1 + quick + " --runs all --json");
+  ASSERT_EQ(all.status, 0) << all.err;
+  EXPECT_EQ(json::parse(all.out)["runs"].size(), 8u);  // 2 training, 1 cued, 5 uncued
+  const CliRun none = runCli("train " + ses2 + quick);  // session 2 has no training run
+  EXPECT_EQ(none.status, 2) << none.err;
+  EXPECT_NE(none.err.find("no recording of the runs training"), std::string::npos) << none.err;
+  const CliRun bad = runCli("train " + ses1 + quick + " --runs 'train ing'");
+  EXPECT_EQ(bad.status, 2) << bad.err;
+  EXPECT_NE(bad.err.find("--runs: 'train ing' is not a task"), std::string::npos) << bad.err;
+}

@@ -230,7 +230,8 @@ void TrainingView::load() {
   setBusy(true, tr("Loading and computing the r² maps…"));
   progress_->setRange(0, 0);  // busy
   worker_ = std::thread([this, in] {
-    auto l = decode::loadEpochs(in, decode::kDefaultEventMap, 0.5, 3.5);
+    // a session folder: its training runs, as sabci-cli train (study::TrainingConfig::runs)
+    auto l = decode::loadEpochs(in, decode::kDefaultEventMap, 0.5, 3.5, {}, study::TrainingConfig{}.runs);
     std::shared_ptr<decode::LoadedEpochs> e;
     std::vector<decode::R2Map> maps;
     QString error;

@@ -75,8 +75,9 @@ Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recs, const Event
 }
 
 Result<LoadedEpochs> loadEpochs(const std::vector<std::string>& inputs, const std::string& event_map, double t0_s,
-                                double t1_s, const std::vector<std::string>& only_classes) {
-  auto files = eeg::expandInputs(inputs);
+                                double t1_s, const std::vector<std::string>& only_classes,
+                                const eeg::RunSelection& runs) {
+  auto files = eeg::expandInputs(inputs, runs);
   if (!files) return files.error();
   LoadedEpochs out;
   std::vector<eeg::Recording> recs;

@@ -3,6 +3,7 @@
 #include "sabci/eeg/xdf_file.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <biosig.h>
 
 #include <unistd.h>
@@ -291,7 +292,65 @@ Result<Recording> loadRecording(const std::filesystem::path& file) {
   return r;
 }
 
-Result<std::vector<std::filesystem::path>> expandInputs(const std::vector<std::string>& inputs) {
+namespace {
+// The value of BIDS entity `key` ("task", "run") in a file name, or empty.
+std::string entity(const std::string& name, const std::string& key) {
+  const std::string tag = key + "-";
+  for (std::size_t at = 0; (at = name.find(tag, at)) != std::string::npos; at += tag.size()) {
+    if (at != 0 && name[at - 1] != '_') continue;
+    const std::size_t from = at + tag.size(), to = name.find('_', from);
+    return name.substr(from, to == std::string::npos ? std::string::npos : to - from);
+  }
+  return {};
+}
+bool label(const std::string& s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](unsigned char c) { return std::isalnum(c); });
+}
+}  // namespace
+
+std::string runLabel(const std::filesystem::path& file) {
+  const std::string name = file.filename().string(), task = entity(name, "task"), run = entity(name, "run");
+  if (task.empty()) return name;
+  return run.empty() ? task : task + "_run-" + run;
+}
+
+bool RunSelection::takes(const std::filesystem::path& file) const {
+  if (all()) return true;
+  const std::string name = file.filename().string(), task = entity(name, "task"), run = entity(name, "run");
+  for (const auto& r : runs) {
+    const std::size_t cut = r.find("_run-");
+    if (cut == std::string::npos ? r == task : (r.substr(0, cut) == task && r.substr(cut + 5) == run)) return true;
+  }
+  return false;
+}
+
+std::string RunSelection::text() const {
+  if (all()) return "all";
+  std::string t;
+  for (const auto& r : runs) t += (t.empty() ? "" : ", ") + r;
+  return t;
+}
+
+Result<RunSelection> parseRunSelection(const std::string& text) {
+  RunSelection s;
+  if (text == "all") return s;
+  std::size_t from = 0;
+  while (from <= text.size()) {
+    const std::size_t to = std::min(text.find(',', from), text.size());
+    std::string r = text.substr(from, to - from);
+    if (r.rfind("task-", 0) == 0) r = r.substr(5);
+    const std::size_t cut = r.find("_run-");
+    const bool ok = cut == std::string::npos ? label(r) : label(r.substr(0, cut)) && label(r.substr(cut + 5));
+    if (!ok)
+      return makeError(ErrorCode::kBadInput, "'" + r + "' is not a task (training) or a task and run (goalcued_run-1)");
+    s.runs.push_back(r);
+    from = to + 1;
+  }
+  return s;
+}
+
+Result<std::vector<std::filesystem::path>> expandInputs(const std::vector<std::string>& inputs,
+                                                        const RunSelection& select) {
   std::vector<std::filesystem::path> out;
   for (const auto& in : inputs) {
     if (!std::filesystem::is_directory(in)) {
@@ -299,11 +358,17 @@ Result<std::vector<std::filesystem::path>> expandInputs(const std::vector<std::s
       continue;
     }
     std::vector<std::filesystem::path> found;
+    bool any = false;
     for (const auto& e : std::filesystem::recursive_directory_iterator(in)) {
       const std::string name = e.path().filename().string();
-      if (e.is_regular_file() && (name.ends_with("_eeg.bdf") || name.ends_with("_eeg.edf"))) found.push_back(e.path());
+      if (!e.is_regular_file() || !(name.ends_with("_eeg.bdf") || name.ends_with("_eeg.edf"))) continue;
+      any = true;
+      if (select.takes(e.path())) found.push_back(e.path());
     }
-    if (found.empty()) return makeError(ErrorCode::kBadInput, in + ": a folder with no *_eeg.bdf or *_eeg.edf recording");
+    if (!any) return makeError(ErrorCode::kBadInput, in + ": a folder with no *_eeg.bdf or *_eeg.edf recording");
+    if (found.empty())
+      return makeError(ErrorCode::kBadInput, in + ": no recording of the runs " + select.text() +
+                                                 " (--runs all, or --runs TASK[_run-N],... for others)");
     std::sort(found.begin(), found.end());
     out.insert(out.end(), found.begin(), found.end());
   }

@@ -43,7 +43,7 @@ Result<std::unique_ptr<Training>> Training::open(const TrainingConfig& c) {
   if (c.epochs) {
     t->epochs_ = c.epochs;
   } else {
-    auto l = decode::loadEpochs(c.inputs, c.events, c.window_start_s, c.window_end_s);
+    auto l = decode::loadEpochs(c.inputs, c.events, c.window_start_s, c.window_end_s, {}, c.runs);
     if (!l) return l.error();
     t->epochs_ = std::make_shared<const decode::LoadedEpochs>(std::move(*l));
   }
@@ -74,7 +74,10 @@ Result<TrainingOutcome> Training::start() {
   out.candidates = config_.candidates;
   const decode::EpochSet& e = epochs_->epochs;
   // what every model file says of where it came from, whichever front end trained it
+  std::vector<std::string> runs;
+  for (const auto& f : epochs_->files) runs.push_back(eeg::runLabel(f));
   nlohmann::json provenance{{"inputs", epochs_->files},
+                            {"runs", runs},
                             {"events", config_.events},
                             {"window_s", {config_.window_start_s, config_.window_end_s}}};
   const int per = config_.folds * config_.repeats;

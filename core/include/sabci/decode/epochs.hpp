@@ -58,7 +58,9 @@ struct LoadedEpochs {
 inline constexpr const char* kDefaultEventMap =
     "T1=LHIM,T2=RHIM,T0=REST,769=LHIM,770=RHIM,LHIM=LHIM,RHIM=RHIM,REST=REST,"
     "stimulus:LHIM=LHIM,stimulus:RHIM=RHIM,stimulus:REST=REST";  // the last: sabci's XDF markers
+// `runs`: which runs of a folder input (eeg::RunSelection; every run by default).
 Result<LoadedEpochs> loadEpochs(const std::vector<std::string>& inputs, const std::string& event_map, double t0_s,
-                                double t1_s, const std::vector<std::string>& only_classes = {});
+                                double t1_s, const std::vector<std::string>& only_classes = {},
+                                const eeg::RunSelection& runs = {});
 
 }  // namespace sabci::decode

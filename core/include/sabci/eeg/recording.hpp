@@ -28,9 +28,24 @@ struct Recording {
 
 Result<Recording> loadRecording(const std::filesystem::path& file);
 
+// Which runs of a folder to take: BIDS task labels ("training") or task and run
+// ("goalcued_run-1"); empty: every run. A file given by name is always taken.
+struct RunSelection {
+  std::vector<std::string> runs;
+  bool all() const { return runs.empty(); }
+  bool takes(const std::filesystem::path& file) const;  // by its `_task-T_run-N_` entities
+  std::string text() const;                             // "training", "goalcued, training_run-2", "all"
+};
+// Parses "--runs" (a comma-separated list, or "all"); a bad label is an error.
+Result<RunSelection> parseRunSelection(const std::string& text);
+// "task_run-N" of a BIDS recording's name ("training_run-1"), or its file name.
+std::string runLabel(const std::filesystem::path& file);
+
 // Recording files from command-line inputs: a file as given; a folder (a recorded session, a
-// BIDS dataset) -> every *_eeg.bdf / *_eeg.edf in it, sorted. A folder with none is an error.
-Result<std::vector<std::filesystem::path>> expandInputs(const std::vector<std::string>& inputs);
+// BIDS dataset) -> every *_eeg.bdf / *_eeg.edf in it that `select` takes, sorted. A folder with
+// none is an error (naming the selection).
+Result<std::vector<std::filesystem::path>> expandInputs(const std::vector<std::string>& inputs,
+                                                        const RunSelection& select = {});
 
 // BCI2000 .dat state vector (the format's own header; libbiosig gives the samples).
 struct Bci2000Header {

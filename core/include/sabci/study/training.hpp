@@ -17,6 +17,7 @@
 #include "sabci/common/result.hpp"
 #include "sabci/decode/classifier.hpp"
 #include "sabci/decode/epochs.hpp"
+#include "sabci/eeg/recording.hpp"
 #include "sabci/study/job.hpp"
 
 namespace sabci::study {
@@ -36,6 +37,9 @@ Result<std::vector<TrainingCandidate>> trainingCandidates(const std::string& cho
 
 struct TrainingConfig {
   std::vector<std::string> inputs;  // recordings or session folders
+  // Of a folder, the training runs (the paper's five runs of 30 stimuli before the BCI runs);
+  // `--runs` chooses others (a run given as a file is always taken).
+  eeg::RunSelection runs{{"training"}};
   std::string events = decode::kDefaultEventMap;
   double window_start_s = 0.5, window_end_s = 3.5;  // after the cue
   // Loaded already by the front end (the console's r² maps); else loaded from `inputs`.
