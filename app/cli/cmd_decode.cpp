@@ -1,5 +1,8 @@
 // sabci-cli r2 / train (CLI.md, "EEG, training, sessions").
+#include <unistd.h>
+
 #include <cmath>
+#include <optional>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -110,6 +113,22 @@ int runR2(const Args& a) {
   return kOk;
 }
 
+// On a terminal, the training's progress on one line of stderr: the fold, of how many.
+class TrainingLine final : public study::TrainingObserver {
+ public:
+  ~TrainingLine() override {
+    if (shown_) std::fputc('\n', stderr);
+  }
+  void onProgress(const study::JobProgress& p) override {
+    std::fprintf(stderr, "\rtrain: %s (%d of %d folds in all)   ", p.step.c_str(), p.done, p.total);
+    std::fflush(stderr);
+    shown_ = true;
+  }
+
+ private:
+  bool shown_ = false;
+};
+
 int runTrain(const Args& a) {
   // one pipeline, or candidates of which the best is kept (the paper: "the classifier with the
   // highest performance obtained at the last training session"): study::Training, as the console
@@ -143,6 +162,11 @@ int runTrain(const Args& a) {
   if (!job) throw UsageError(job.error().message);
   Result<study::TrainingOutcome> outcome = makeError(ErrorCode::kAborted, "not run");
   {
+    std::optional<TrainingLine> line;
+    if (!a.json() && !a.has("quiet") && ::isatty(2)) {
+      line.emplace();
+      (*job)->addObserver(&*line);
+    }
     InterruptWatcher watcher(**job, "train");
     outcome = (*job)->start();
   }
@@ -235,6 +259,7 @@ Command decodeTrain() {
       "INPUT... --pipeline NAME [--runs training] [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--paper-procedure] [--filter zero-phase|causal] [--out model.json] "
       "[--json]";
   c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann | ts-lr | ts-en | acm | mdm (default paper); a,b,...: the best by CV accuracy; best: every pipeline but acm (paper with the Table III procedure), as the console's \"best of all\""},
+               {"quiet", "", "no progress line (on a terminal one is shown)"},
                {"runs", "LIST", "of a session folder: the runs to train on, tasks or task_run-N, comma-separated, or all (default training)"},
                {"events", "MAP", "event label -> class"},
                {"window", "T0,T1", "seconds after the cue (default 0.5,3.5)"},

@@ -117,6 +117,27 @@ class PromptIntents final : public study::RunObserver {
   std::thread thread_;
 };
 
+// On a terminal, a real-time run's progress on one line of stderr: each stimulus, what is left.
+class ProgressLine final : public study::RunObserver {
+ public:
+  explicit ProgressLine(study::Run& run) : run_(run) {}
+  ~ProgressLine() override {
+    if (shown_) std::fputc('\n', stderr);
+  }
+  void onEvent(const protocol::SessionEvent& e) override {
+    if (e.type != EventType::kStimulus) return;
+    const study::Progress p = run_.progress();
+    const int left = static_cast<int>(p.remaining_s + 0.5);
+    std::fprintf(stderr, "\rrun: stimulus %d of %d, %d:%02d left   ", e.trial, p.trials, left / 60, left % 60);
+    std::fflush(stderr);
+    shown_ = true;
+  }
+
+ private:
+  study::Run& run_;
+  bool shown_ = false;
+};
+
 int runRun(const Args& a) {
   study::RunConfig c;
   c.protocol_file = paths::resolve(*a.get("protocol"));
@@ -160,6 +181,11 @@ int runRun(const Args& a) {
   {
     PromptIntents prompt(the_run);
     the_run.addObserver(&prompt);
+    std::optional<ProgressLine> progress;
+    if (c.speed == study::Speed::kRealTime && !a.json() && !a.has("quiet") && ::isatty(2)) {
+      progress.emplace(the_run);
+      the_run.addObserver(&*progress);
+    }
     InterruptWatcher watcher(the_run, "run");
     out = the_run.start();
   }
@@ -191,8 +217,8 @@ int runRun(const Args& a) {
                      .dump(2)
               << "\n";
   } else {
-    std::printf("%s run %d: %d stimuli, %.1f s of session in %.2f s\n", o.protocol.c_str(), o.run, o.trials,
-                o.virtual_s, o.wall_s);
+    std::printf("%s run %d: %s%d stimuli, %.1f s of session in %.2f s\n", o.protocol.c_str(), o.run,
+                o.aborted ? "aborted, of " : "", o.trials, o.virtual_s, o.wall_s);
     if (o.performance.defined())
       std::printf("performance: %.1f %% (%d of %d; %s)\n", o.performance.percent(), o.performance.hits,
                   o.performance.stimuli, o.performance.measure.c_str());
@@ -237,7 +263,7 @@ Command sessionRun() {
   c.summary = "run one protocol (a run of a session) and record it";
   c.usage =
       "--protocol P.yaml [--rig R.yaml] --participant ID --session N [--run K] [--model M.json] [--speed max|1] "
-      "[--seed S] [--sim-profile NAME] [--lsl-markers] [--lsl-eeg] --out ROOT [--json]";
+      "[--seed S] [--sim-profile NAME] [--lsl-markers] [--lsl-eeg] --out ROOT [--quiet] [--json]";
   c.options = {{"protocol", "P.yaml", "protocol file (or the name of one in protocols/)"},
                {"rig", "R.yaml", "rig file (default: resources/rigs/sim.yaml)"},
                {"participant", "ID", "participant label, letters and digits (BIDS sub-<ID>)"},
@@ -250,6 +276,7 @@ Command sessionRun() {
                {"lsl-markers", "", "publish the events (sabci-markers) and decisions (sabci-decisions) on LSL"},
                {"lsl-eeg", "", "also publish the EEG the session reads as the LSL stream sabci-eeg"},
                {"out", "ROOT", "BIDS dataset folder to record into"},
+               {"quiet", "", "no progress line (a real-time run on a terminal shows one)"},
                {"json", "", "JSON output"}};
   c.run = [](const Args& a) {
     for (const char* required : {"protocol", "participant", "out"})

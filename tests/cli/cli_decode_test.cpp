@@ -185,3 +185,20 @@ TEST(CliDecode, ARunRefusesAModelWhoseMarginAfterOutlastsTheStimulus) {
   EXPECT_NE(c.status, 0);
   std::filesystem::remove_all(dir);
 }
+
+// On a terminal (script(1) gives one) train shows its folds as it goes; --quiet, --json and no
+// terminal keep stderr to the result.
+TEST(CliDecode, TrainShowsItsFoldsOnATerminal) {
+  const std::string train = std::string(SABCI_CLI) + " train " + kGraz +
+                            " --pipeline csp --events 769=LHIM,770=RHIM --cv 3 --repeats 2";
+  const CliRun r = runShell("script -qec '" + train + "' /dev/null", "");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("train: csp: fold "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(6 of 6 folds in all)"), std::string::npos) << r.out;  // 3 folds x 2 repeats
+  const CliRun quiet = runShell("script -qec '" + train + " --quiet' /dev/null", "");
+  ASSERT_EQ(quiet.status, 0) << quiet.out;
+  EXPECT_EQ(quiet.out.find("folds in all"), std::string::npos) << quiet.out;
+  const CliRun plain = runCli("train " + kGraz + " --pipeline csp --events 769=LHIM,770=RHIM --cv 3 --repeats 2");
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_EQ(plain.err.find("folds in all"), std::string::npos) << plain.err;
+}

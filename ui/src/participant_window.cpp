@@ -129,7 +129,7 @@ void ParticipantWindow::showOnScreen(int index) {
     const QScreen* s = screens.isEmpty() ? nullptr : screens.front();
     if (s) {
       const QRect a = s->availableGeometry();
-      const int w = std::max(320, a.width() / 3), h = std::max(200, a.height() / 3);
+      const int w = std::min(a.width(), std::max(640, a.width() / 2)), h = std::min(a.height(), std::max(400, a.height() / 2));
       resize(w, h);
       move(a.right() - w + 1, a.top());
     }
