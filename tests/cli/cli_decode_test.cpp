@@ -172,7 +172,7 @@ TEST(CliDecode, ARunRefusesAModelWhoseMarginAfterOutlastsTheStimulus) {
   const CliRun r = runCli("run --protocol goal-cued --participant 01 --session 1 --speed max --model " + dir +
                           "/zero-phase.json --out " + dir + "/out");
   EXPECT_EQ(r.status, 2);
-  EXPECT_NE(r.err.find("window 0.500000-3.800000 s and 0.500000 s after it does not lie within protocol goal-cued's trial"),
+  EXPECT_NE(r.err.find("window 0.5-3.8 s and 0.5 s after it does not lie within protocol goal-cued's trial"),
             std::string::npos)
       << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/out/sub-01")) << "nothing recorded";

@@ -1,5 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
+#include "sabci/common/format.hpp"
 #include "sabci/common/log.hpp"
 #include "sabci/common/result.hpp"
 
@@ -34,4 +38,17 @@ TEST(Log, SinksReceiveRecords) {
   EXPECT_EQ(got[0].message, "moved 3 mm");
   EXPECT_EQ(got[1].module, "vision");
   EXPECT_NE(log::format(got[1]).find("WARN  vision: marker cyan missing"), std::string::npos);
+}
+
+TEST(Format, NumbersAsPeopleWriteThem) {
+  EXPECT_EQ(sabci::decimal(256.0), "256");
+  EXPECT_EQ(sabci::decimal(582.0), "582");
+  EXPECT_EQ(sabci::decimal(0.5), "0.5");
+  EXPECT_EQ(sabci::decimal(-12.25), "-12.25");
+  EXPECT_EQ(sabci::decimal(1.0 / 3.0), "0.333");
+  EXPECT_EQ(sabci::decimal(1.0 / 3.0, 1), "0.3");
+  EXPECT_EQ(sabci::decimal(-0.0001), "0");  // no "-0"
+  EXPECT_EQ(sabci::decimal(1e-9, 3), "0");
+  EXPECT_EQ(sabci::decimal(std::nan("")), "NaN");
+  EXPECT_EQ(sabci::decimal(std::numeric_limits<double>::infinity()), "inf");
 }

@@ -28,7 +28,12 @@ TEST(OnlineDecoder, RefusesModelsItCannotRun) {
   EXPECT_TRUE(OnlineDecoder::fromModel(bad, {"C3", "Cz"}, 250).ok());
   const auto missing = OnlineDecoder::fromModel(bad, {"O1", "O2"}, 250);
   ASSERT_FALSE(missing.ok());
-  EXPECT_NE(missing.error().message.find("no channel C3"), std::string::npos);
+  // every channel it needs and the stream lacks is named, not only the first (C3 and its Laplacian's Cz)
+  EXPECT_NE(missing.error().message.find("no channels C3, Cz the model needs"), std::string::npos)
+      << missing.error().message;
+  const auto one = OnlineDecoder::fromModel(bad, {"C3", "O1"}, 250);
+  ASSERT_FALSE(one.ok());
+  EXPECT_NE(one.error().message.find("no channel Cz the model needs"), std::string::npos) << one.error().message;
   const auto rate = OnlineDecoder::fromModel(bad, {"C3", "C4", "Cz"}, 500);
   ASSERT_FALSE(rate.ok());
   EXPECT_NE(rate.error().message.find("trained at 250"), std::string::npos);

@@ -1,5 +1,7 @@
 #include "sabci/decode/online_decoder.hpp"
 
+#include "sabci/common/format.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <malloc.h>
@@ -36,8 +38,8 @@ Result<OnlineDecoder> OnlineDecoder::fromModel(Model m, const std::vector<std::s
   if (!(fs > 0 && fs <= 1e6)) return makeError(ErrorCode::kBadInput, "the stream's sampling rate must be positive");
   const EpochSet& l = m.layout;
   if (std::abs(fs - l.fs) > 1e-6 * l.fs)
-    return makeError(ErrorCode::kBadInput, "the model was trained at " + std::to_string(l.fs) + " Hz; the stream runs at " +
-                                               std::to_string(fs) + " Hz");
+    return makeError(ErrorCode::kBadInput, "the model was trained at " + decimal(l.fs) + " Hz; the stream runs at " +
+                                               decimal(fs) + " Hz");
   keepFreedMemory();
   OnlineDecoder d;
   // the participant's classes drive a controller
@@ -52,11 +54,17 @@ Result<OnlineDecoder> OnlineDecoder::fromModel(Model m, const std::vector<std::s
     for (const auto c : m.classifier->pipeline(i).channelsUsed(l)) used[c] = true;
   std::vector<std::string> labels;
   for (const auto& c : chans) labels.push_back(eeg::montage::normalise(c));
+  std::vector<std::string> missing;  // every one, not only the first: the experimenter fixes them all at once
   for (std::size_t c = 0; c < l.channels.size(); ++c) {
     const auto it = std::find(labels.begin(), labels.end(), eeg::montage::normalise(l.channels[c]));
-    if (it == labels.end() && used[c])
-      return makeError(ErrorCode::kBadInput, "the stream has no channel " + l.channels[c].substr(0, 40) + " the model needs");
+    if (it == labels.end() && used[c] && missing.size() < 64) missing.push_back(l.channels[c].substr(0, 40));
     d.source_.push_back(it == labels.end() ? -1 : static_cast<long>(it - labels.begin()));
+  }
+  if (!missing.empty()) {
+    std::string list;
+    for (const auto& c : missing) list += (list.empty() ? "" : ", ") + c;
+    return makeError(ErrorCode::kBadInput, "the stream has no channel" + std::string(missing.size() > 1 ? "s " : " ") +
+                                               list + " the model needs");
   }
   d.stream_channels_ = chans.size();
   d.channels_ = l.channels.size();

@@ -1,5 +1,7 @@
 #include "sabci/study/run.hpp"
 
+#include "sabci/common/format.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <fstream>
@@ -112,11 +114,11 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
     const auto& l = model->layout;
     if (l.window_end_s + l.margin_after_s > proto.stimulus_s + 1e-9 || l.window_start_s < -proto.cross_s - proto.beep_s)
       return makeError(ErrorCode::kBadInput,
-                       c.model_file.string() + ": the model's window " + std::to_string(l.window_start_s) + "-" +
-                           std::to_string(l.window_end_s) + " s" +
-                           (l.margin_after_s > 0 ? " and " + std::to_string(l.margin_after_s) + " s after it" : "") +
+                       c.model_file.string() + ": the model's window " + decimal(l.window_start_s) + "-" +
+                           decimal(l.window_end_s) + " s" +
+                           (l.margin_after_s > 0 ? " and " + decimal(l.margin_after_s) + " s after it" : "") +
                            " does not lie within protocol " + proto.name + "'s trial (stimulus " +
-                           std::to_string(proto.stimulus_s) + " s)");
+                           decimal(proto.stimulus_s) + " s)");
   }
   if (proto.classify && !model)
     return makeError(ErrorCode::kBadInput, "protocol " + proto.name + " classifies every stimulus: give --model");
