@@ -82,31 +82,22 @@ void DeviceMonitor::readerLoop() {
   std::unique_lock lock(reader_mutex_);
   for (;;) {
     reader_wake_.wait(lock, [this] { return quit_ || poll_waiting_ || fresh_waiting_ || !logs_waiting_.empty(); });
+    std::function<void()> work;
     if (!logs_waiting_.empty()) {  // the robot log's reads first, and all of them before quitting
-      auto work = std::move(logs_waiting_.front());
+      work = std::move(logs_waiting_.front());
       logs_waiting_.pop_front();
-      reader_busy_ = true;
-      lock.unlock();
-      toReader(work);
-      lock.lock();
-      reader_busy_ = false;
-      continue;
-    }
-    if (quit_) return;
-    if (fresh_waiting_) {
+    } else if (quit_) {
+      return;
+    } else if (fresh_waiting_) {
       fresh_waiting_ = false;
-      reader_busy_ = true;
-      lock.unlock();
-      toReader([this] { (void)station_.arm().refreshPositions(); });
-      lock.lock();
-      reader_busy_ = false;
-      continue;
+      work = [this] { (void)station_.arm().refreshPositions(); };
+    } else {
+      work = [this, s = std::move(*poll_waiting_)]() mutable { readDevices(s); };
+      poll_waiting_.reset();
     }
-    DeviceSnapshot s = std::move(*poll_waiting_);
-    poll_waiting_.reset();
     reader_busy_ = true;
     lock.unlock();
-    toReader([this, &s] { readDevices(s); });
+    toReader(work);
     lock.lock();
     reader_busy_ = false;
   }
