@@ -1,5 +1,9 @@
 #include "cli.hpp"
 
+#include <unistd.h>
+
+#include <cstdio>
+
 #include <CLI/CLI.hpp>
 #include <charconv>
 #include <cmath>
@@ -208,6 +212,18 @@ int Command::dispatch(const std::vector<std::string>& argv, const std::string& p
     std::cerr << at->path << ": " << e.what() << "\n";
     return kUsage;
   }
+}
+
+bool StatusLine::wanted(const Args& a) { return !a.json() && !a.has("quiet") && ::isatty(STDERR_FILENO); }
+
+StatusLine::~StatusLine() {
+  if (shown_) std::fputc('\n', stderr);
+}
+
+void StatusLine::show(const std::string& text) {
+  std::fprintf(stderr, "\r%s   ", text.c_str());
+  std::fflush(stderr);
+  shown_ = true;
 }
 
 }  // namespace sabci::cli

@@ -57,6 +57,21 @@ struct Command {
 };
 
 double parseNumber(const std::string& text, const std::string& what);  // throws UsageError
+
+// A long command's progress on one line of stderr, rewritten in place; ended by a newline when it
+// goes. Only on a terminal and without --json or --quiet (wanted()).
+class StatusLine {
+ public:
+  static bool wanted(const Args& a);
+  StatusLine() = default;
+  StatusLine(const StatusLine&) = delete;
+  StatusLine& operator=(const StatusLine&) = delete;
+  ~StatusLine();
+  void show(const std::string& text);
+
+ private:
+  bool shown_ = false;
+};
 // train's and evaluate's --filter: zero-phase (default) or causal (decode::PipelineOptions).
 bool zeroPhaseFilter(const Args& a);
 inline const Option kFilterOption{"filter", "zero-phase|causal",

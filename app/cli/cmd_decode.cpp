@@ -116,17 +116,12 @@ int runR2(const Args& a) {
 // On a terminal, the training's progress on one line of stderr: the fold, of how many.
 class TrainingLine final : public study::TrainingObserver {
  public:
-  ~TrainingLine() override {
-    if (shown_) std::fputc('\n', stderr);
-  }
   void onProgress(const study::JobProgress& p) override {
-    std::fprintf(stderr, "\rtrain: %s (%d of %d folds in all)   ", p.step.c_str(), p.done, p.total);
-    std::fflush(stderr);
-    shown_ = true;
+    line_.show("train: " + p.step + " (" + std::to_string(p.done) + " of " + std::to_string(p.total) + " folds in all)");
   }
 
  private:
-  bool shown_ = false;
+  StatusLine line_;
 };
 
 int runTrain(const Args& a) {
@@ -163,7 +158,7 @@ int runTrain(const Args& a) {
   Result<study::TrainingOutcome> outcome = makeError(ErrorCode::kAborted, "not run");
   {
     std::optional<TrainingLine> line;
-    if (!a.json() && !a.has("quiet") && ::isatty(2)) {
+    if (StatusLine::wanted(a)) {
       line.emplace();
       (*job)->addObserver(&*line);
     }

@@ -121,21 +121,18 @@ class PromptIntents final : public study::RunObserver {
 class ProgressLine final : public study::RunObserver {
  public:
   explicit ProgressLine(study::Run& run) : run_(run) {}
-  ~ProgressLine() override {
-    if (shown_) std::fputc('\n', stderr);
-  }
   void onEvent(const protocol::SessionEvent& e) override {
     if (e.type != EventType::kStimulus) return;
     const study::Progress p = run_.progress();
     const int left = static_cast<int>(p.remaining_s + 0.5);
-    std::fprintf(stderr, "\rrun: stimulus %d of %d, %d:%02d left   ", e.trial, p.trials, left / 60, left % 60);
-    std::fflush(stderr);
-    shown_ = true;
+    char text[96];
+    std::snprintf(text, sizeof text, "run: stimulus %d of %d, %d:%02d left", e.trial, p.trials, left / 60, left % 60);
+    line_.show(text);
   }
 
  private:
   study::Run& run_;
-  bool shown_ = false;
+  StatusLine line_;
 };
 
 int runRun(const Args& a) {
@@ -182,7 +179,7 @@ int runRun(const Args& a) {
     PromptIntents prompt(the_run);
     the_run.addObserver(&prompt);
     std::optional<ProgressLine> progress;
-    if (c.speed == study::Speed::kRealTime && !a.json() && !a.has("quiet") && ::isatty(2)) {
+    if (c.speed == study::Speed::kRealTime && StatusLine::wanted(a)) {
       progress.emplace(the_run);
       the_run.addObserver(&*progress);
     }
