@@ -48,10 +48,14 @@ target_include_directories(sabci_cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # npm's bids-validator 1.15, installed by scripts/setup-deps into .tools/ (issue 20)
 find_program(SABCI_BIDS_VALIDATOR bids-validator PATHS ${PROJECT_SOURCE_DIR}/.tools/bids-validator/node_modules/.bin
              NO_DEFAULT_PATH)
+# Debian's chromium renders the HTML report (issue 29); scripts/setup-deps installs it
+find_program(SABCI_CHROMIUM chromium REQUIRED)
 target_compile_definitions(sabci_cli_tests PRIVATE SABCI_CLI="$<TARGET_FILE:sabci-cli>"
                                                    SABCI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                   SABCI_BINARY_DIR="${CMAKE_CURRENT_BINARY_DIR}"
                                                    SABCI_SHARED_EEG="${SABCI_SHARED_EEG_DIR}"
-                                                   SABCI_BIDS_VALIDATOR="${SABCI_BIDS_VALIDATOR}")
+                                                   SABCI_BIDS_VALIDATOR="${SABCI_BIDS_VALIDATOR}"
+                                                   SABCI_CHROMIUM="${SABCI_CHROMIUM}")
 add_dependencies(sabci_cli_tests sabci-cli)
 gtest_discover_tests(sabci_cli_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-WholeStudy.*:FatigueStudy.*")
 # Each simulated study is recorded once (SetUpTestSuite) and checked by several tests: one process each.

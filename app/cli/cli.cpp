@@ -2,16 +2,14 @@
 
 #include <unistd.h>
 
-#include <cstdio>
-
 #include <CLI/CLI.hpp>
+#include <cctype>
 #include <charconv>
 #include <cmath>
-#include <memory>
-
-#include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include "sabci/common/load_error.hpp"
@@ -61,6 +59,21 @@ std::vector<double> parseList(const std::string& text, const std::string& what, 
   return out;
 }
 
+int exitFor(const Error& e) {
+  switch (e.code) {
+    case ErrorCode::kBadInput:
+    case ErrorCode::kNotFound: return kUsage;
+    case ErrorCode::kRefused:
+    case ErrorCode::kUnreachable: return kRefused;
+    default: return kRuntime;
+  }
+}
+
+int fail(const Args& a, int status, const std::string& message) {
+  std::cerr << a.path() << ": " << message << "\n";
+  return status;
+}
+
 namespace {
 
 // CLI11's help, with sabci's usage line ("usage: sabci-cli ik X Y Z [--urdf F] [--json]").
@@ -95,6 +108,28 @@ const CLI::Validator kCountCheck(
       return ec == std::errc() && end == v.data() + v.size() ? "" : "'" + v + "' is not an integer >= 0";
     },
     "");  // no description: the help shows the value's own name
+// An integer >= 1.
+const CLI::Validator kOrdinalCheck(
+    [](std::string& v) -> std::string {
+      unsigned long long n = 0;
+      const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
+      return ec == std::errc() && end == v.data() + v.size() && n >= 1 ? "" : "'" + v + "' is not a whole number from 1";
+    },
+    "");
+// A file or folder that is there. An input may name an XDF file's stream ("rec.xdf#EEG") and, for
+// evaluate, the recordings of one session joined by '+': each part must be there.
+std::string missingInput(const std::string& v) {
+  std::stringstream parts(v);
+  for (std::string part; std::getline(parts, part, '+');) {
+    std::error_code ec;
+    if (std::filesystem::exists(part, ec)) continue;
+    const auto hash = part.rfind('#');
+    if (hash != std::string::npos && std::filesystem::exists(part.substr(0, hash), ec)) continue;
+    return part + ": no such file or folder";
+  }
+  return v.empty() ? "an empty name is no file or folder" : "";
+}
+const CLI::Validator kInputCheck([](std::string& v) { return missingInput(v); }, "");
 // A finite real number.
 const CLI::Validator kNumberCheck(
     [](std::string& v) -> std::string {
@@ -142,6 +177,8 @@ void Tree::build(const Command& c, CLI::App& app, const std::string& path) {
       opt->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
       if (o.check == Check::kNumber) opt->check(kNumberCheck);
       if (o.check == Check::kCount) opt->check(kCountCheck);
+      if (o.check == Check::kOrdinal) opt->check(kOrdinalCheck);
+      if (o.check == Check::kInput) opt->check(kInputCheck);
     }
     p->options[o.name] = opt;
   }
@@ -201,9 +238,13 @@ int Command::dispatch(const std::vector<std::string>& argv, const std::string& p
     for (const auto& [name, opt] : at->options)
       if (opt->count() > 0) args.values_[name] = at->values.count(name) ? at->values.at(name) : "";
     args.positional_ = at->positional;
+    args.path_ = at->path;
     const int n = static_cast<int>(args.positional_.size());
     if (n < c.minPositional || (c.maxPositional >= 0 && n > c.maxPositional))
       throw UsageError("wrong number of arguments\nusage: " + at->path + " " + c.usage);
+    if (c.positionalInputs)
+      for (const auto& p : args.positional_)
+        if (const std::string missing = missingInput(p); !missing.empty()) throw UsageError(missing);
     return c.run(args);
   } catch (const UsageError& e) {
     std::cerr << at->path << ": " << e.what() << "\n";
@@ -211,6 +252,9 @@ int Command::dispatch(const std::vector<std::string>& argv, const std::string& p
   } catch (const LoadError& e) {
     std::cerr << at->path << ": " << e.what() << "\n";
     return kUsage;
+  } catch (const std::exception& e) {  // a device or I/O failure thrown on the way
+    std::cerr << at->path << ": " << e.what() << "\n";
+    return kRuntime;
   }
 }
 

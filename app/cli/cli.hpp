@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "sabci/common/result.hpp"
+
 namespace sabci::cli {
 
 // Exit statuses (CLI.md).
@@ -17,7 +19,9 @@ struct UsageError : std::runtime_error {
 };
 
 // What an option's value must be; CLI11 checks it while parsing (a usage error, exit 2).
-enum class Check { kText, kNumber, kCount };  // kCount: an integer >= 0
+// kCount: an integer >= 0; kOrdinal: an integer >= 1 (a session, a fold count); kInput: a file or
+// folder that exists (an input the command reads: missing is a usage error, exit 2, CLI.md).
+enum class Check { kText, kNumber, kCount, kOrdinal, kInput };
 
 struct Option {
   std::string name;        // without "--"
@@ -34,9 +38,11 @@ class Args {
   double number(const std::string& name, double fallback) const;
   const std::vector<std::string>& positional() const { return positional_; }
   bool json() const { return has("json"); }
+  const std::string& path() const { return path_; }  // "sabci-cli eeg info": every message's prefix
 
  private:
   friend struct Command;
+  std::string path_;
   std::map<std::string, std::string> values_;
   std::vector<std::string> positional_;
 };
@@ -50,6 +56,7 @@ struct Command {
   std::function<int(const Args&)> run;
   int minPositional = 0;
   int maxPositional = 0;  // -1: any
+  bool positionalInputs = false;  // the positionals are files or folders to read: each must exist
 
   // Dispatch: argv[0] is this command's name. Returns the exit status.
   int dispatch(const std::vector<std::string>& argv, const std::string& path) const;
@@ -57,6 +64,14 @@ struct Command {
 };
 
 double parseNumber(const std::string& text, const std::string& what);  // throws UsageError
+
+// One rule for every command's failures (CLI.md): the message on stderr after the command's path
+// ("sabci-cli train: ..."), and the exit status from what went wrong: bad or missing input (a file
+// the user named, a value) 2, refused for safety or unreachable 3, anything else (a device, writing
+// an output) 1.
+int exitFor(const Error& e);
+int fail(const Args& a, int status, const std::string& message);
+inline int fail(const Args& a, const Error& e) { return fail(a, exitFor(e), e.message); }
 
 // A long command's progress on one line of stderr, rewritten in place; ended by a newline when it
 // goes. Only on a terminal and without --json or --quiet (wanted()).

@@ -8,6 +8,7 @@
 #include "cli.hpp"
 #include "sabci/analysis/p300.hpp"
 #include "sabci/analysis/report.hpp"
+#include "sabci/common/vocabulary.hpp"
 #include "sabci/decode/epochs.hpp"
 
 namespace sabci::cli {
@@ -45,18 +46,12 @@ int runP300(const Args& a) {
   if (!inputs) throw UsageError(inputs.error().message);
 
   auto rows = analysis::p300Rows(*inputs, *map, s);
-  if (!rows) {
-    std::cerr << "p300: " << rows.error().message << "\n";
-    return rows.error().code == ErrorCode::kBadInput ? kUsage : kRuntime;
-  }
-  if (rows->empty()) {
-    std::cerr << "p300: no recording holds the mapped events (" << a.get("events", "IMAGINE=IMAGINE") << ")\n";
-    return kUsage;
-  }
+  if (!rows) return fail(a, rows.error());
+  if (rows->empty()) return fail(a, kUsage, "no recording holds the mapped events (" + a.get("events", "IMAGINE=IMAGINE") + ")");
   if (const auto csv = a.get("csv")) {
     std::ofstream out(*csv);
-    if (!out) throw std::runtime_error("cannot write " + *csv);
-    analysis::writeP300Csv(out, *rows);
+    if (out) analysis::writeP300Csv(out, *rows);
+    if (!out) return fail(a, kRuntime, "cannot write " + *csv);
   }
   // ANOVA per subject and class (the paper: per subject; sessions are the replicates).
   // Per subject, task and class (a subject's uncued runs of one BCI, as in the paper).
@@ -64,16 +59,22 @@ int runP300(const Args& a) {
   for (const auto& r : *rows) groups.insert({r.subject, r.task, r.cls});
   json subjects = json::object(), first;
   std::string anova_error;
+  struct Group {
+    std::string subject, task, cls;
+    Result<analysis::FatigueStats> stats;
+  };
+  std::vector<Group> stats;
   for (const auto& [subject, task, cls] : groups) {
     const std::string key = task.empty() ? cls : task + ":" + cls;
     auto st = analysis::fatigueStats(*rows, subject, cls, task);
     if (!st) {
       subjects[subject][key] = {{"error", st.error().message}};
       if (anova_error.empty()) anova_error = st.error().message;
-      continue;
+    } else {
+      subjects[subject][key] = anovaJson(*st);
+      if (first.is_null()) first = anovaJson(*st);
     }
-    subjects[subject][key] = anovaJson(*st);
-    if (first.is_null()) first = anovaJson(*st);
+    stats.push_back({subject, task, cls, std::move(st)});
   }
   if (a.json()) {
     json per = json::array();
@@ -94,15 +95,34 @@ int runP300(const Args& a) {
     std::cout << j.dump(2) << "\n";
     return kOk;
   }
-  std::printf("%-8s %-7s %-5s %-8s %-9s %12s %10s %6s\n", "subject", "session", "trial", "channel", "class",
-              "amplitude_uv", "latency_ms", "epochs");
+  // A table people read: each row with its task; then the ANOVAs, one block per subject, task and
+  // class, as a paper reports them (F(df, df) and p), never raw JSON (--json gives that).
+  std::printf("%-8s %-16s %-7s %-5s %-8s %-9s %12s %10s %6s\n", "subject", "task", "session", "trial", "channel",
+              "class", "amplitude_uv", "latency_ms", "epochs");
   for (const auto& r : *rows)
-    std::printf("%-8s %-7d %-5d %-8s %-9s %12.2f %10.0f %6d\n", r.subject.c_str(), r.session, r.trial,
-                r.channel.c_str(), r.cls.c_str(), r.amplitude_uv, r.latency_ms, r.epochs);
-  if (!first.is_null())
-    std::printf("%s\n", first.dump(2).c_str());
-  else
-    std::fprintf(stderr, "p300: no ANOVA: %s\n", anova_error.c_str());
+    std::printf("%-8s %-16s %-7d %-5d %-8s %-9s %12.2f %10.0f %6d\n", r.subject.c_str(),
+                taskText(r.task).c_str(), r.session, r.trial, r.channel.c_str(), r.cls.c_str(),
+                r.amplitude_uv, r.latency_ms, r.epochs);
+  for (const auto& g : stats) {
+    std::printf("\nANOVA, subject %s, %s, %s:", g.subject.c_str(), taskText(g.task).c_str(), g.cls.c_str());
+    if (!g.stats) {
+      std::printf(" none (%s)\n", g.stats.error().message.c_str());
+      continue;
+    }
+    const analysis::FatigueStats& st = *g.stats;
+    std::printf(" trials as factor, %zu sessions as replicates\n", st.sessions.size());
+    std::printf("  %-10s %-22s %-22s\n", "one-way", "latency", "amplitude");
+    for (const auto& [ch, c] : st.one_way) {
+      char lat[64], amp[64];
+      std::snprintf(lat, sizeof lat, "F(%d,%d) = %.2f, p = %.3f", c.df_trial, c.df_error, c.latency_f, c.latency_p);
+      std::snprintf(amp, sizeof amp, "F(%d,%d) = %.2f, p = %.3f", c.df_trial, c.df_error, c.amplitude_f, c.amplitude_p);
+      std::printf("  %-10s %-22s %-22s\n", ch.c_str(), lat, amp);
+    }
+    for (const auto& [measure, factors] : st.two_way)
+      for (const auto& [factor, f] : factors)
+        std::printf("  two-way, %s: %-12s F(%d,%d) = %.2f, p = %.3f\n", measure.c_str(), factor.c_str(), f.df,
+                    st.df_error_two_way, f.f, f.p);
+  }
   return kOk;
 }
 
@@ -110,10 +130,7 @@ int runReport(const Args& a) {
   const auto out = a.get("out");
   if (!out) throw UsageError("--out DIR is required");
   auto r = analysis::writeReport(a.positional()[0], *out);
-  if (!r) {
-    std::cerr << "report: " << r.error().message << "\n";
-    return r.error().code == ErrorCode::kBadInput || r.error().code == ErrorCode::kNotFound ? kUsage : kRuntime;
-  }
+  if (!r) return fail(a, r.error());
   std::printf("%s (%d runs, %zu P300 rows)\n", r->index.c_str(), r->runs, r->p300_rows);
   return kOk;
 }
@@ -131,6 +148,7 @@ Command analysisP300() {
                {"json", "", "JSON output"}};
   c.minPositional = 1;
   c.maxPositional = -1;
+  c.positionalInputs = true;
   c.run = runP300;
   return c;
 }
@@ -142,6 +160,7 @@ Command analysisReport() {
   c.usage = "ROOT --out DIR";
   c.options = {{"out", "DIR", "folder for index.html, its figures (SVG) and the CSV behind each"}};
   c.minPositional = c.maxPositional = 1;
+  c.positionalInputs = true;
   c.run = runReport;
   return c;
 }

@@ -56,10 +56,7 @@ int runR2(const Args& a) {
     for (Eigen::Index f = 0; f < m.r2.cols(); ++f) csv << "," << m.r2(static_cast<Eigen::Index>(c), f);
     csv << "\n";
   }
-  if (!csv) {
-    std::cerr << "r2: cannot write " << *out << "\n";
-    return kRuntime;
-  }
+  if (!csv) return fail(a, kRuntime, "cannot write " + *out);
   if (const auto png = a.get("png")) {
     // channels x frequencies, the jet colour map of BCI2000's offline analysis, with the channel
     // names, a frequency axis and a colour bar
@@ -102,8 +99,7 @@ int runR2(const Args& a) {
     cv::putText(img, label, {bx + 16, top + 8}, font, 0.35, ink, 1, cv::LINE_AA);
     cv::putText(img, "0", {bx + 16, top + bh}, font, 0.35, ink, 1, cv::LINE_AA);
     if (!cv::imwrite(*png, img)) {
-      std::cerr << "r2: cannot write " << *png << "\n";
-      return kRuntime;
+      return fail(a, kRuntime, "cannot write " + *png);
     }
   }
   Eigen::Index bc = 0, bf = 0;
@@ -165,10 +161,7 @@ int runTrain(const Args& a) {
     InterruptWatcher watcher(**job, "train");
     outcome = (*job)->start();
   }
-  if (!outcome) {
-    std::cerr << "train: " << outcome.error().message << "\n";
-    return kRuntime;
-  }
+  if (!outcome) return fail(a, outcome.error());
   const auto& e = outcome->epochs->epochs;
   const std::vector<TrainedModel>& all = outcome->trained;
   std::vector<std::string> names;
@@ -185,10 +178,7 @@ int runTrain(const Args& a) {
   if (const auto out = a.get("out")) {
     std::ofstream f(*out);
     f << model.dump(2) << "\n";
-    if (!f) {
-      std::cerr << "train: cannot write " << *out << "\n";
-      return kRuntime;
-    }
+    if (!f) return fail(a, kRuntime, "cannot write " + *out);
   }
   std::vector<std::string> used;
   for (const auto& f : outcome->epochs->files) used.push_back(eeg::runLabel(f));
@@ -242,6 +232,7 @@ Command decodeR2() {
                {"no-laplacian", "", "no spatial filter"}};
   c.minPositional = 1;
   c.maxPositional = -1;
+  c.positionalInputs = true;
   c.run = runR2;
   return c;
 }
@@ -259,7 +250,7 @@ Command decodeTrain() {
                {"events", "MAP", "event label -> class"},
                {"window", "T0,T1", "seconds after the cue (default 0.5,3.5)"},
                {"cv", "K", "folds (default 5)", Check::kCount},
-               {"repeats", "N", "repeats of the k-fold split (default 10)", Check::kCount},
+               {"repeats", "N", "repeats of the k-fold split (default 10)", Check::kOrdinal},
                {"seed", "S", "seed of the splits (default 0)", Check::kCount},
                {"paper-sub-epochs", "", "the paper's 64 sub-epochs ending every 62.5 ms in the epoch"},
                {"paper-procedure", "", "paper: Table III's selection (3-5 features, 2/4/6 Hz bands in 7-29 Hz, Laplacian after)"},
@@ -268,6 +259,7 @@ Command decodeTrain() {
                {"json", "", "JSON output"}};
   c.minPositional = 1;
   c.maxPositional = -1;
+  c.positionalInputs = true;
   c.run = runTrain;
   return c;
 }

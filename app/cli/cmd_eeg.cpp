@@ -1,9 +1,13 @@
 // sabci-cli eeg info (CLI.md, "EEG, training, sessions").
 #include <cstdio>
+#include <filesystem>
+#include <map>
+#include <optional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
+#include "sabci/common/format.hpp"
 #include "sabci/eeg/recording.hpp"
 
 namespace sabci::cli {
@@ -11,16 +15,80 @@ namespace {
 
 using nlohmann::json;
 
+json eventsJson(const std::map<std::string, int>& counts) {
+  json events = json::object();
+  for (const auto& [label, n] : counts) events[label] = n;
+  return events;
+}
+
+void printOne(const eeg::Recording& r) {
+  std::printf("%s: %s, %zu channels at %s Hz, %lld samples (%.1f s)\n", r.file.filename().c_str(), r.format.c_str(),
+              r.info.channelCount(), decimal(r.info.sampling_rate_hz).c_str(), static_cast<long long>(r.samples),
+              r.durationS());
+  std::string labels;
+  for (const auto& l : r.info.labels) labels += (labels.empty() ? "" : " ") + l;
+  std::printf("channels: %s\n", labels.c_str());
+  for (const auto& [label, n] : r.eventCounts()) std::printf("  %-20s %d\n", label.c_str(), n);
+}
+
+// A recorded session folder (CLI.md: INPUT is a recording or a session folder): every run's
+// recording, and the keys of one recording summed over them (the channels and rate of the first;
+// a run whose channels or rate differ is named).
+int runFolder(const Args& a, const std::string& input) {
+  auto files = eeg::expandInputs({input});
+  if (!files) return fail(a, files.error());
+  json runs = json::array();
+  std::map<std::string, int> events;
+  std::int64_t samples = 0;
+  double duration = 0;
+  std::optional<eeg::StreamInfo> first;
+  std::vector<std::string> differing;
+  for (const auto& f : *files) {
+    auto rec = eeg::loadRecording(f);
+    if (!rec) return fail(a, rec.error());
+    const eeg::Recording& r = *rec;
+    if (!first) first = r.info;
+    if (r.info.labels != first->labels || r.info.sampling_rate_hz != first->sampling_rate_hz)
+      differing.push_back(eeg::runLabel(f));
+    for (const auto& [label, n] : r.eventCounts()) events[label] += n;
+    samples += r.samples;
+    duration += r.durationS();
+    runs.push_back({{"file", r.file.string()},
+                    {"run", eeg::runLabel(f)},
+                    {"format", r.format},
+                    {"channels", r.info.labels},
+                    {"sampling_rate_hz", r.info.sampling_rate_hz},
+                    {"n_samples", r.samples},
+                    {"duration_s", r.durationS()},
+                    {"events", eventsJson(r.eventCounts())}});
+    if (!a.json()) printOne(r);
+  }
+  if (a.json()) {
+    std::cout << json{{"file", input},
+                      {"format", "session folder"},
+                      {"channels", first->labels},
+                      {"sampling_rate_hz", first->sampling_rate_hz},
+                      {"n_samples", samples},
+                      {"duration_s", duration},
+                      {"events", eventsJson(events)},
+                      {"runs", runs},
+                      {"runs_differing", differing}}
+                     .dump(2)
+              << "\n";
+    return kOk;
+  }
+  std::printf("%s: %zu runs, %lld samples (%.1f s) in all%s\n", input.c_str(), files->size(),
+              static_cast<long long>(samples), duration,
+              differing.empty() ? "" : ("; channels or rate differ in " + std::to_string(differing.size()) + " runs").c_str());
+  return kOk;
+}
+
 int runInfo(const Args& a) {
   const std::string input = a.positional()[0];
+  if (std::filesystem::is_directory(input)) return runFolder(a, input);
   auto rec = eeg::loadRecording(input);
-  if (!rec) {
-    std::cerr << "eeg info: " << rec.error().message << "\n";
-    return rec.error().code == ErrorCode::kBadInput ? kUsage : kRuntime;
-  }
+  if (!rec) return fail(a, rec.error());
   const eeg::Recording& r = rec.value();
-  json events = json::object();
-  for (const auto& [label, n] : r.eventCounts()) events[label] = n;
   if (a.json()) {
     std::cout << json{{"file", r.file.string()},
                       {"format", r.format},
@@ -28,17 +96,12 @@ int runInfo(const Args& a) {
                       {"sampling_rate_hz", r.info.sampling_rate_hz},
                       {"n_samples", r.samples},
                       {"duration_s", r.durationS()},
-                      {"events", events}}
+                      {"events", eventsJson(r.eventCounts())}}
                      .dump(2)
               << "\n";
     return kOk;
   }
-  std::printf("%s: %s, %zu channels at %g Hz, %lld samples (%.1f s)\n", r.file.filename().c_str(), r.format.c_str(),
-              r.info.channelCount(), r.info.sampling_rate_hz, static_cast<long long>(r.samples), r.durationS());
-  std::string labels;
-  for (const auto& l : r.info.labels) labels += (labels.empty() ? "" : " ") + l;
-  std::printf("channels: %s\n", labels.c_str());
-  for (const auto& [label, n] : r.eventCounts()) std::printf("  %-20s %d\n", label.c_str(), n);
+  printOne(r);
   return kOk;
 }
 
@@ -48,9 +111,10 @@ Command eegCommands() {
   Command info;
   info.name = "info";
   info.summary = "channels, rate, duration and event counts of a recording";
-  info.usage = "INPUT [--json]   (EDF, EDF+, BDF, GDF, BCI2000 .dat)";
+  info.usage = "INPUT [--json]   (EDF, EDF+, BDF, GDF, BCI2000 .dat, XDF, or a recorded session folder)";
   info.options = {{"json", "", "JSON output"}};
   info.minPositional = info.maxPositional = 1;
+  info.positionalInputs = true;
   info.run = runInfo;
   Command c;
   c.name = "eeg";

@@ -84,18 +84,19 @@ int runEvaluate(const Args& a) {
   }
   decode::PipelineOptions options;
   options.zero_phase = zeroPhaseFilter(a);
+  std::optional<StatusLine> line;  // the folds, as train shows them (a terminal, no --json or --quiet)
+  if (StatusLine::wanted(a)) line.emplace();
   const auto ev = decode::evaluateWithinSession(
       sessions, pipelines, folds, repeats, static_cast<std::uint64_t>(a.number("seed", 0)),
       [&](int done, int total) {
-        if (!a.json()) std::fprintf(stderr, "\r%d/%d folds", done, total);
+        if (line) line->show("evaluate: " + std::to_string(done) + " of " + std::to_string(total) + " folds");
       },
       options);
-  if (!a.json()) std::fprintf(stderr, "\n");
+  line.reset();
   std::size_t classes = 0;
   for (const auto& s : sessions) classes = std::max(classes, s.epochs.classes.size());
   if (const auto png = a.get("png"); png && !plot(ev, 1.0 / static_cast<double>(std::max<std::size_t>(classes, 1)), *png)) {
-    std::cerr << "evaluate: cannot write " << *png << "\n";
-    return kRuntime;
+    return fail(a, kRuntime, "cannot write " + *png);
   }
   if (a.json()) {
     json out = json::object(), per = json::object();
@@ -138,13 +139,14 @@ Command decodeEvaluate() {
                {"pipelines", "a,b,...", "the pipelines to compare"},
                {"window", "T0,T1", "seconds after the cue (default 0.5,3.5)"},
                {"cv", "K", "folds per session (default 5, MOABB's)", Check::kCount},
-               {"repeats", "N", "repeats of the k-fold split (default 1)", Check::kCount},
+               {"repeats", "N", "repeats of the k-fold split (default 1)", Check::kOrdinal},
                {"seed", "S", "seed of the splits (default 0: scikit-learn's random_state 0, 1, ... per repeat)", Check::kCount},
                kFilterOption,
                {"json", "", "JSON output"},
                {"png", "OUT.png", "a bar plot of the scores"}};
   c.minPositional = 1;
   c.maxPositional = -1;
+  c.positionalInputs = true;
   c.run = runEvaluate;
   return c;
 }

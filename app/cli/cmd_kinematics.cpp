@@ -73,9 +73,9 @@ json ikJson(const ArmSetup& s, const Eigen::Vector3d& target, const Result<IkSol
   return j;
 }
 
-void printIkText(const Eigen::Vector3d& target, const Result<IkSolution>& r) {
+void printIkText(const Args& a, const Eigen::Vector3d& target, const Result<IkSolution>& r) {
   if (!r.ok()) {
-    std::cerr << "unreachable: " << r.error().message << "\n";
+    fail(a, kRefused, "unreachable: " + r.error().message);
     return;
   }
   const auto& s = r.value();
@@ -106,15 +106,14 @@ int runIk(const Args& a) {
       double x, y, z;
       std::string extra;
       if (!(ls >> x >> y >> z) || (ls >> extra)) {
-        std::cerr << "stdin:" << n << ": target: expected three numbers \"X Y Z\"\n";
-        status = kUsage;
+        status = fail(a, kUsage, "stdin:" + std::to_string(n) + ": target: expected three numbers \"X Y Z\"");
         continue;
       }
       const Eigen::Vector3d t(x, y, z);
       const auto r = solveOne(t);
       if (!r.ok() && status == kOk) status = kRefused;
       if (a.json()) std::cout << ikJson(setup, t, r).dump() << "\n";
-      else printIkText(t, r);
+      else printIkText(a, t, r);
     }
     return status;
   }
@@ -123,8 +122,8 @@ int runIk(const Args& a) {
                           parseNumber(a.positional()[2], "Z"));
   const auto r = solveOne(t);
   if (a.json()) std::cout << ikJson(setup, t, r).dump(2) << "\n";
-  else printIkText(t, r);
-  if (!r.ok() && a.json()) std::cerr << "unreachable: " << r.error().message << "\n";
+  else printIkText(a, t, r);
+  if (!r.ok() && a.json()) fail(a, kRefused, "unreachable: " + r.error().message);
   return r.ok() ? kOk : kRefused;
 }
 
@@ -155,10 +154,7 @@ int runWorkspace(const Args& a) {
   if (const auto svg = a.get("svg")) {
     std::ofstream out(*svg);
     out << workspaceSvg(g, "Reachable part of the table square (" + setup.model.name() + ")");
-    if (!out) {
-      std::cerr << "cannot write " << *svg << "\n";
-      return kRuntime;
-    }
+    if (!out) return fail(a, kRuntime, "cannot write " + *svg);
   }
   if (a.json()) {
     std::cout << json{{"z_mm", g.z_mm}, {"step_mm", g.step_mm}, {"nx", g.nx}, {"ny", g.ny},
@@ -182,8 +178,8 @@ Command kinematicsWorkspace() {
   c.options = {{"z", "MM", "height of the square (default -49, the table)", Check::kNumber},
                {"step", "MM", "grid step (default 5)", Check::kNumber},
                {"svg", "OUT.svg", "write a top-view figure"},
-               {"urdf", "F", "arm model (default: the rig's URDF)"},
-               {"rig", "R.yaml", "rig file (default: resources/rigs/sim.yaml)"},
+               {"urdf", "F", "arm model (default: the rig's URDF)", Check::kInput},
+               {"rig", "R.yaml", "rig file (default: resources/rigs/sim.yaml)", Check::kInput},
                {"json", "", "JSON output"}};
   c.run = runWorkspace;
   return c;
@@ -194,8 +190,8 @@ Command kinematicsIk() {
   c.name = "ik";
   c.summary = "inverse kinematics (CGA, paper section 2.2) of a target in the robot frame";
   c.usage = "X Y Z [--urdf F] [--json] | --batch [--json] < lines of \"X Y Z\"";
-  c.options = {{"urdf", "F", "arm model (default: the rig's URDF)"},
-               {"rig", "R.yaml", "rig file for the servo map (default: resources/rigs/sim.yaml)"},
+  c.options = {{"urdf", "F", "arm model (default: the rig's URDF)", Check::kInput},
+               {"rig", "R.yaml", "rig file for the servo map (default: resources/rigs/sim.yaml)", Check::kInput},
                {"elbow", "up|down", "force one elbow configuration (default: up, else down)"},
                {"batch", "", "read one target per line from standard input"},
                {"json", "", "JSON output (one object per line with --batch)"}};
@@ -210,8 +206,8 @@ Command kinematicsFk() {
   c.name = "fk";
   c.summary = "forward kinematics from the paper's Table II angles (degrees)";
   c.usage = "J0 J2 J3 [--urdf F] [--json]";
-  c.options = {{"urdf", "F", "arm model (default: the rig's URDF)"},
-               {"rig", "R.yaml", "rig file (default: resources/rigs/sim.yaml)"},
+  c.options = {{"urdf", "F", "arm model (default: the rig's URDF)", Check::kInput},
+               {"rig", "R.yaml", "rig file (default: resources/rigs/sim.yaml)", Check::kInput},
                {"json", "", "JSON output"}};
   c.minPositional = 3;
   c.maxPositional = 3;

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
+#include "sabci/common/format.hpp"
 #include "sabci/lsl/inlet.hpp"
 
 namespace sabci::cli {
@@ -30,7 +31,7 @@ int runList(const Args& a) {
     std::cout << rows.dump(2) << "\n";
     return kOk;
   }
-  if (found.empty()) std::cerr << "lsl list: no streams (scope " << config.scope << ", " << timeout << " s)\n";
+  if (found.empty()) fail(a, kOk, "no streams (scope " + config.scope + ", " + decimal(timeout) + " s)");
   for (const auto& s : found)
     std::printf("%-24s %-10s %3d ch %8g Hz  %-8s %s@%s\n", s.name.c_str(), s.type.c_str(), s.channel_count,
                 s.nominal_srate, lsl::formatName(s.format), s.source_id.c_str(), s.hostname.c_str());
@@ -43,14 +44,10 @@ int runPull(const Args& a) {
   if (seconds <= 0) throw UsageError("--seconds must be positive");
   const lsl::Config config = lsl::loadConfig();
   const auto found = lsl::resolve(lsl::queryFor(name), a.number("timeout", 3.0), config, 1);
-  if (found.empty()) {
-    std::cerr << "lsl pull: no stream " << name << " (scope " << config.scope << ")\n";
-    return kRuntime;
-  }
+  if (found.empty()) return fail(a, kRuntime, "no stream " + name + " (scope " + config.scope + ")");
   auto in = lsl::Inlet::open(found.front(), config);
   if (!in) {
-    std::cerr << "lsl pull: " << in.error().message << "\n";
-    return kRuntime;
+    return fail(a, in.error());
   }
   auto corr = (*in)->timeCorrection();
   std::vector<lsl::Sample> got;

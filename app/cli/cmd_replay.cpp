@@ -29,10 +29,7 @@ int runDecode(const Args& a) {
   json epochs = json::array();
   for (const auto& f : *files) {
     auto rec = eeg::loadRecording(f);
-    if (!rec) {
-      std::cerr << "decode: " << rec.error().message << "\n";
-      return rec.error().code == ErrorCode::kBadInput ? kUsage : kRuntime;
-    }
+    if (!rec) return fail(a, rec.error());
     auto decoder = decode::OnlineDecoder::fromModel(*model, rec->info.labels, rec->info.sampling_rate_hz);
     if (!decoder) throw UsageError(*model_file + ": " + decoder.error().message);
     auto out = decode::replay(*rec, std::move(*decoder), *map, epoch_s);
@@ -65,12 +62,13 @@ Command decodeReplay() {
   c.name = "decode";
   c.summary = "replay recordings through the online decoder (the code a live session runs)";
   c.usage = "INPUT... --model M.json [--events MAP] [--epoch S] [--json]";
-  c.options = {{"model", "M.json", "the model (sabci-cli train --out)"},
+  c.options = {{"model", "M.json", "the model (sabci-cli train --out)", Check::kInput},
                {"events", "MAP", "event label -> cue (default: sabci's cues and the usual codes)"},
                {"epoch", "S", "epoch length where an event has no duration (default 4, the paper's)", Check::kNumber},
                {"json", "", "JSON output"}};
   c.minPositional = 1;
   c.maxPositional = -1;
+  c.positionalInputs = true;
   c.run = runDecode;
   return c;
 }

@@ -35,12 +35,6 @@ std::vector<std::uint8_t> servoIds(const rig::Rig& r) {
   return ids;
 }
 
-int exitFor(const Error& e) {
-  return e.code == ErrorCode::kRefused || e.code == ErrorCode::kUnreachable ? kRefused
-         : e.code == ErrorCode::kBadInput                                    ? kUsage
-                                                                             : kRuntime;
-}
-
 // --port DEV (a serial device), --port sim (in-process simulated servos), else the rig's robot.
 std::unique_ptr<ServoBus> openBus(const Args& a, const rig::Rig& r, time::Clock& clock) {
   std::string port = a.get("port", r.robot.kind == rig::DeviceKind::kDynamixel ? r.robot.arg : "sim");
@@ -58,8 +52,8 @@ const std::vector<Option> kBusOptions = {
     {"port", "DEV", "serial device of the servo bus, or 'sim' (default: the rig's robot)"},
     {"baud", "B", "baud rate (default 1000000)", Check::kCount},
     {"timeout", "MS", "reply timeout per attempt (default 20 ms; 2 retries)", Check::kNumber},
-    {"rig", "R.yaml", "rig file: servo IDs and directions (default: resources/rigs/sim.yaml)"},
-    {"urdf", "F", "arm model (default: the rig's URDF)"},
+    {"rig", "R.yaml", "rig file: servo IDs and directions (default: resources/rigs/sim.yaml)", Check::kInput},
+    {"urdf", "F", "arm model (default: the rig's URDF)", Check::kInput},
     {"json", "", "JSON output"}};
 
 int report(const Args& a, const Status& s, json j) {
@@ -67,8 +61,7 @@ int report(const Args& a, const Status& s, json j) {
   if (!s.ok()) j["error"] = s.error().message;
   if (a.json()) std::cout << j.dump(2) << "\n";
   if (!s.ok()) {
-    std::cerr << "robot: " << s.error().message << "\n";
-    return exitFor(s.error());
+    return fail(a, s.error());
   }
   if (!a.json()) std::cout << "ok\n";
   return kOk;
@@ -287,8 +280,7 @@ int runSimBus(const Args& a) {
   }
   auto server = PtyServoServer::open(chain);
   if (!server) {
-    std::cerr << "robot sim-bus: " << server.error().message << "\n";
-    return kRuntime;
+    return fail(a, server.error());
   }
   std::cout << server.value()->path() << std::endl;  // first line: the pty path
   std::cerr << "serving " << chain.ids().size() << " simulated AX-18A servos on " << server.value()->path()
@@ -323,7 +315,7 @@ Command robotCommands() {
   c.summary = "the AX-18A arm on a Dynamixel Protocol 1.0 bus (real, or simulated)";
   c.subcommands = {
       leaf("scan", "find the servos on the bus", "--port DEV [--baud 1000000] [--json]",
-           {{"max-id", "N", "highest ID to ping (default 20)", Check::kCount}}, runScan),
+           {{"max-id", "N", "highest ID to ping (default 20)", Check::kOrdinal}}, runScan),
       leaf("move", "move the effector to X Y Z mm (CGA IK, then one SYNC_WRITE)",
            "X Y Z --port DEV [--speed S] [--json]",
            {{"speed", "DEG_S", "speed of the joint that moves furthest (default 60 °/s)", Check::kNumber},

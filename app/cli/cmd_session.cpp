@@ -1,4 +1,5 @@
 // sabci-cli run | recover (CLI.md, "EEG, training, sessions").
+#include <algorithm>
 #include <poll.h>
 #include <unistd.h>
 
@@ -23,18 +24,6 @@ namespace sabci::cli {
 namespace {
 
 using nlohmann::json;
-
-int exitFor(const Error& e) {
-  switch (e.code) {
-    case ErrorCode::kBadInput:
-      return kUsage;
-    case ErrorCode::kRefused:
-    case ErrorCode::kUnreachable:
-      return kRefused;
-    default:
-      return kRuntime;
-  }
-}
 
 // Uncued goal-selection runs with a real participant: the experimenter types the class the
 // participant says they intended, after each decision and before the robot acts. The question
@@ -135,21 +124,41 @@ class ProgressLine final : public study::RunObserver {
   StatusLine line_;
 };
 
+// The names of the YAML files in `dir` ("goal-cued, goal-uncued, ..."): what --protocol and
+// --sim-profile know by name.
+std::string yamlNames(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec))
+    if (e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
+  std::sort(names.begin(), names.end());
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
 int runRun(const Args& a) {
   study::RunConfig c;
-  c.protocol_file = paths::resolve(*a.get("protocol"));
+  const std::string protocol = a.get("protocol", "");
+  if (protocol.empty()) throw UsageError("--protocol P.yaml (or a protocol's name) is required");
+  c.protocol_file = paths::resolve(protocol);
   if (!std::filesystem::exists(c.protocol_file)) {
     // A protocol by name: protocols/NAME.yaml
-    const auto named = paths::protocolsDir() / (*a.get("protocol") + ".yaml");
-    if (std::filesystem::exists(named)) c.protocol_file = named;
+    const auto named = paths::protocolsDir() / (protocol + ".yaml");
+    if (!std::filesystem::exists(named))
+      throw UsageError("--protocol: " + protocol + ": neither a file nor a protocol's name (known: " +
+                       yamlNames(paths::protocolsDir()) + ")");
+    c.protocol_file = named;
   }
+  if (const auto profile = a.get("sim-profile"); profile && !std::filesystem::exists(paths::resourcesDir() / "participants" / (*profile + ".yaml")))
+    throw UsageError("--sim-profile: no simulated participant '" + *profile + "' (known: " +
+                     yamlNames(paths::resourcesDir() / "participants") + ")");
   c.rig_file = a.get("rig") ? paths::resolve(*a.get("rig")) : paths::defaultRig();
   if (a.get("model")) c.model_file = *a.get("model");
   c.root = *a.get("out");
   c.participant = *a.get("participant");
+  // both whole numbers from 1, checked while parsing (Check::kOrdinal); no --run: the next free one
   const double session = a.number("session", 1), run = a.number("run", 0);
-  if (session < 1 || session != static_cast<int>(session)) throw UsageError("--session: a whole number from 1");
-  if (run < 0 || run != static_cast<int>(run)) throw UsageError("--run: a whole number from 1");
   c.session = static_cast<int>(session);
   c.run = static_cast<int>(run);
   const std::string speed = a.get("speed", "max");
@@ -169,10 +178,7 @@ int runRun(const Args& a) {
 
   c.answers_intents = true;
   auto opened = study::Run::open(c);
-  if (!opened) {
-    std::cerr << "run: " << opened.error().message << "\n";
-    return exitFor(opened.error());
-  }
+  if (!opened) return fail(a, opened.error());
   study::Run& the_run = **opened;
   Result<study::RunOutcome> out = makeError(ErrorCode::kAborted, "not run");
   {
@@ -186,10 +192,7 @@ int runRun(const Args& a) {
     InterruptWatcher watcher(the_run, "run");
     out = the_run.start();
   }
-  if (!out) {
-    std::cerr << "run: " << out.error().message << "\n";
-    return exitFor(out.error());
-  }
+  if (!out) return fail(a, out.error());
   const study::RunOutcome& o = *out;
   json perf = o.performance.defined() ? json(o.performance.percent()) : json(nullptr);
   if (a.json()) {
@@ -229,8 +232,7 @@ int runRun(const Args& a) {
 int runRecover(const Args& a) {
   auto r = session::recoverSession(a.positional()[0]);
   if (!r) {
-    std::cerr << "recover: " << r.error().message << "\n";
-    return exitFor(r.error());
+    return fail(a, r.error());
   }
   json rows = json::array();
   for (const auto& run : *r) {
@@ -262,11 +264,11 @@ Command sessionRun() {
       "--protocol P.yaml [--rig R.yaml] --participant ID --session N [--run K] [--model M.json] [--speed max|1] "
       "[--seed S] [--sim-profile NAME] [--lsl-markers] [--lsl-eeg] --out ROOT [--quiet] [--json]";
   c.options = {{"protocol", "P.yaml", "protocol file (or the name of one in protocols/)"},
-               {"rig", "R.yaml", "rig file (default: resources/rigs/sim.yaml)"},
+               {"rig", "R.yaml", "rig file (default: resources/rigs/sim.yaml)", Check::kInput},
                {"participant", "ID", "participant label, letters and digits (BIDS sub-<ID>)"},
-               {"session", "N", "session number (BIDS ses-<N>, default 1)", Check::kCount},
-               {"run", "K", "run number (default: the next free one)", Check::kCount},
-               {"model", "M.json", "classifier model (sabci-cli train --out), for classified protocols"},
+               {"session", "N", "session number (BIDS ses-<N>, default 1)", Check::kOrdinal},
+               {"run", "K", "run number (default: the next free one)", Check::kOrdinal},
+               {"model", "M.json", "classifier model (sabci-cli train --out), for classified protocols", Check::kInput},
                {"speed", "max|1", "max: simulated time as fast as the CPU allows; 1: real time (default max)"},
                {"seed", "S", "seed of the stimulus order and the simulation (default 1)", Check::kCount},
                {"sim-profile", "NAME", "simulated participant: resources/participants/NAME.yaml"},
@@ -290,6 +292,7 @@ Command sessionRecover() {
   c.usage = "SESSION_DIR [--json]";
   c.options = {{"json", "", "JSON output"}};
   c.minPositional = c.maxPositional = 1;
+  c.positionalInputs = true;
   c.run = runRecover;
   return c;
 }

@@ -4,6 +4,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <opencv2/core/utils/logger.hpp>
+
 #include "cli.hpp"
 #include "sabci/common/paths.hpp"
 #include "sabci/vision/rig_vision.hpp"
@@ -20,10 +22,11 @@ json xy(const Eigen::Vector2d& v) { return json::array({v.x(), v.y()}); }
 
 int runLocate(const Args& a) {
   const std::string file = a.positional()[0];
+  // OpenCV's own warning about a file it cannot decode stays out of the message (ours names it)
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
   const cv::Mat img = cv::imread(file, cv::IMREAD_COLOR);
   if (img.empty()) {
-    std::cerr << "locate: " << file << ": not a readable image\n";
-    return kUsage;
+    return fail(a, kUsage, file + ": not a readable image");
   }
   const Locator locator(settingsFromRig(rigOf(a)));
   const LocateResult r = locator.locate(img, a.has("top-view"));
@@ -49,8 +52,7 @@ int runLocate(const Args& a) {
       j["right_target"] = r.right_target;
     }
     if (const auto out = a.get("top-view"); out && !cv::imwrite(*out, r.top_view)) {
-      std::cerr << "locate: cannot write " << *out << "\n";
-      return kRuntime;
+      return fail(a, kRuntime, "cannot write " + *out);
     }
   }
   if (a.json()) {
@@ -63,8 +65,7 @@ int runLocate(const Args& a) {
     if (!r.left_target.empty()) std::printf("left target: %s, right target: %s\n", r.left_target.c_str(), r.right_target.c_str());
   }
   if (!r.ok) {
-    std::cerr << "locate: " << r.error << "\n";
-    return kVisionFailed;
+    return fail(a, kVisionFailed, r.error);
   }
   return kOk;
 }
@@ -90,8 +91,7 @@ int runRender(const Args& a) {
   ph.seed = static_cast<std::uint64_t>(a.number("seed", 1));
   const cv::Mat img = renderScene(*cam, items, ph);
   if (!cv::imwrite(*out, img)) {
-    std::cerr << "render-scene: cannot write " << *out << "\n";
-    return kRuntime;
+    return fail(a, kRuntime, "cannot write " + *out);
   }
   return kOk;
 }
@@ -103,10 +103,11 @@ Command visionLocate() {
   c.name = "locate";
   c.summary = "find the markers, the disk and the targets in a camera image (robot frame, mm)";
   c.usage = "IMAGE [--rig F] [--json] [--top-view OUT.png]";
-  c.options = {{"rig", "R.yaml", "rig: camera calibration and colour thresholds (default: resources/rigs/sim.yaml)"},
+  c.options = {{"rig", "R.yaml", "rig: camera calibration and colour thresholds (default: resources/rigs/sim.yaml)", Check::kInput},
                {"top-view", "OUT.png", "write the 400 x 400 px top view (1 px = 1 mm)"},
                {"json", "", "JSON output"}};
   c.minPositional = c.maxPositional = 1;
+  c.positionalInputs = true;
   c.run = runLocate;
   return c;
 }

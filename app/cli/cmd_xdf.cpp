@@ -44,10 +44,7 @@ json streamJson(const eeg::XdfStream& s) {
 
 int runInfo(const Args& a) {
   auto x = eeg::readXdf(a.positional()[0]);
-  if (!x) {
-    std::cerr << "xdf info: " << x.error().message << "\n";
-    return x.error().code == ErrorCode::kBadInput ? kUsage : kRuntime;
-  }
+  if (!x) return fail(a, x.error());
   if (a.json()) {
     json streams = json::array();
     for (const auto& s : x->streams) streams.push_back(streamJson(s));
@@ -83,6 +80,7 @@ Command xdfCommands() {
   info.usage = "FILE.xdf [--json]";
   info.options = {{"json", "", "JSON output"}};
   info.minPositional = info.maxPositional = 1;
+  info.positionalInputs = true;
   info.run = runInfo;
   Command c;
   c.name = "xdf";

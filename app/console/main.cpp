@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
     if (p.endsWith(".yaml") || p.contains('/')) {
       if (!QFileInfo(p).isFile()) {
         std::fprintf(stderr, "sabci: --protocol: %s: no such file\n", qPrintable(p));
-        return 1;
+        return 2;  // a missing input file is a usage error, as in sabci-cli (CLI.md)
       }
       form->addProtocolFile(QFileInfo(p).absoluteFilePath());
     } else if (!form->selectProtocol(p)) {
@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
   if (cli.isSet(model_opt)) {
     if (!QFileInfo(cli.value(model_opt)).isFile()) {
       std::fprintf(stderr, "sabci: --model: %s: no such file\n", qPrintable(cli.value(model_opt)));
-      return 1;
+      return 2;
     }
     form->setModelPath(QFileInfo(cli.value(model_opt)).absoluteFilePath());
   }

@@ -1,11 +1,15 @@
 // sabci-cli p300 and report on a simulated three-session study of a participant with a fatigue
-// trend (process-control, uncued runs), and p300 on the shared BCI2000 speller recording.
+// trend (02: process-control, uncued runs) and a participant who used both BCIs (03: goal
+// selection and process control, two sessions), and p300 on the shared BCI2000 speller recording.
+// The report is also rendered in a real browser (Debian's chromium, headless).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "cli_test_util.hpp"
@@ -39,17 +43,39 @@ class FatigueStudy : public ::testing::Test {
       cued_.push_back(run("process-cued", session, "--model " + kRoot + "/model.json"));
       for (int k = 0; k < 5; ++k) uncued_.push_back(run("process-uncued", session, "--model " + kRoot + "/model.json"));
     }
+    // 03 used both BCIs, in both sessions, with 02's model (placed where used)
+    for (int session = 1; session <= 2; ++session)
+      for (const char* protocol : {"goal-uncued", "goal-uncued", "process-uncued", "process-uncued"}) {
+        const CliRun r = runCli("run --protocol " + kProtocols + protocol + ".yaml --participant 03 --session " +
+                                std::to_string(session) + " --out " + kRoot + " --seed " + std::to_string(session) +
+                                " --model " + kRoot + "/model.json --json");
+        EXPECT_EQ(r.status, 0) << r.err;
+        if (r.status == 0) both_[protocol].push_back(json::parse(r.out));
+      }
   }
   static void TearDownTestSuite() { fs::remove_all(kRoot); }
   static std::vector<json> cued_, uncued_;
+  static std::map<std::string, std::vector<json>> both_;  // 03's runs by protocol
 };
 std::vector<json> FatigueStudy::cued_, FatigueStudy::uncued_;
+std::map<std::string, std::vector<json>> FatigueStudy::both_;
+
+std::vector<std::vector<std::string>> csvRows(const std::string& file) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream in(file);
+  for (std::string line; std::getline(in, line);) {
+    rows.emplace_back();
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) rows.back().push_back(cell);
+  }
+  return rows;
+}
 
 }  // namespace
 
 TEST_F(FatigueStudy, P300ShowsTheTrendWithSignificantTrialEffects) {
   const std::string csv = kRoot + "/p300.csv";
-  const CliRun r = runCli("p300 " + kRoot + " --json --csv " + csv);
+  const CliRun r = runCli("p300 " + kRoot + "/sub-02 --json --csv " + csv);
   ASSERT_EQ(r.status, 0) << r.err;
   const json j = json::parse(r.out);
   ASSERT_EQ(j["per_trial"].size(), 45u);  // 3 sessions x 5 runs x O1, O2, Pz
@@ -105,9 +131,9 @@ TEST_F(FatigueStudy, ReportRecomputesEveryRunsPerformanceAndHasEveryFigure) {
     EXPECT_NE(found, std::string::npos) << part << " missing or out of order";
     if (found != std::string::npos) at = found;
   }
-  EXPECT_NE(index.find("No goal selection users in this study"), std::string::npos);  // Figure 14 for this study
   for (const char* f : {"fig12_p300_02_processuncued.svg", "fig12_p300_02_processuncued.csv",
-                        "fig13_performance_02_uncued.svg", "fig13_performance_02_training.svg",
+                        "fig13_performance_02_process-control_uncued.svg",
+                        "fig13_performance_02_process-control_training.svg",
                         "fig15_amplitude_02_processuncued.svg", "fig15_amplitude_02_processuncued_Pz.svg",
                         "fig16_latency_02_processuncued.svg", "fig16_latency_02_processuncued_Pz.svg",
                         "table4_anova2.csv", "table5_anova1.csv", "comparison_channels.csv", "comparison_bci.csv",
@@ -120,14 +146,32 @@ TEST_F(FatigueStudy, ReportRecomputesEveryRunsPerformanceAndHasEveryFigure) {
     std::ifstream t3(out + "/table3_features.csv");
     std::string head, row;
     std::getline(t3, head);
-    EXPECT_EQ(head, "subject,session,pair,channel,band_lo_hz,band_hi_hz,cv_accuracy,training_accuracy,training_sd,training_runs");
+    EXPECT_EQ(head, "subject,session,pair,channel,band_lo_hz,band_hi_hz,cv_accuracy,training_accuracy,training_sd,"
+                    "training_runs,pair_accuracy,pair_sd");
     int rows = 0;
-    while (std::getline(t3, row)) {
+    std::map<std::string, std::string> pair_accuracy;  // each pair's own figure
+    for (const auto& c : csvRows(out + "/table3_features.csv")) {
+      if (c[0] == "subject" || c[0] == "03") continue;  // 03's row: 02's model where 03 used it
       ++rows;
-      EXPECT_EQ(row.substr(0, 5), "02,1,") << row;
-      EXPECT_EQ(row.substr(row.rfind(',')), ",2") << row;  // two training runs
+      ASSERT_EQ(c.size(), 12u);
+      EXPECT_EQ(c[0] + "," + c[1], "02,1");
+      EXPECT_EQ(c[9], "2");  // two training runs
+      pair_accuracy[c[2]] = c[10];
+      EXPECT_GE(std::stod(c[10]), 0.0);
+      EXPECT_LE(std::stod(c[10]), 1.0);
     }
     EXPECT_GE(rows, 3);  // three pairs, a feature or more each
+    EXPECT_EQ(pair_accuracy.size(), 3u);
+    // the pairs' figures are the model's per-pair training accuracy, not the general one repeated
+    const json model = json::parse(slurp(kRoot + "/model.json"));
+    const auto& runs = model["training_accuracy"]["runs"];
+    ASSERT_EQ(runs.size(), 2u);
+    for (const auto& r : runs) ASSERT_EQ(r["pair_accuracy"].size(), 3u);
+    const double first_pair = (runs[0]["pair_accuracy"][0].get<double>() + runs[1]["pair_accuracy"][0].get<double>()) / 2;
+    const auto& pair0 = model["pairs"][0]["classes"];
+    const std::string name0 = pair0[0].get<std::string>() + " vs " + pair0[1].get<std::string>();
+    ASSERT_TRUE(pair_accuracy.count(name0)) << name0;
+    EXPECT_NEAR(std::stod(pair_accuracy[name0]), first_pair, 1e-6);
   }
   // the training bar is that accuracy, with its SD over the runs
   bool training_bar = false;
@@ -135,7 +179,7 @@ TEST_F(FatigueStudy, ReportRecomputesEveryRunsPerformanceAndHasEveryFigure) {
     std::ifstream ps(out + "/performance_sessions.csv");
     std::string row;
     while (std::getline(ps, row))
-      if (row.rfind("02,1,training,", 0) == 0) training_bar = row.substr(row.rfind(',')) == ",2";
+      if (row.rfind("02,1,training,", 0) == 0) training_bar = row.substr(row.rfind(",2,")) == ",2,process-control";
   }
   EXPECT_TRUE(training_bar);
   // the comparison channel is the one with the lowest one-way latency p of Table V
@@ -157,13 +201,15 @@ TEST_F(FatigueStudy, ReportRecomputesEveryRunsPerformanceAndHasEveryFigure) {
   }
   // the report's per-run performance, recomputed from the files, equals what each run reported
   std::map<std::string, double> reported;
-  for (const auto* list : {&cued_, &uncued_})
+  std::vector<json> of03;
+  for (const auto& [protocol, runs] : both_) of03.insert(of03.end(), runs.begin(), runs.end());
+  for (const auto* list : {&cued_, &uncued_, &of03})
     for (const auto& j : *list)
       reported[fs::path(j["files"]["eeg"].get<std::string>()).filename().string()] = j["performance"].get<double>();
   std::ifstream in(out + "/performance_runs.csv");
   std::string line;
   std::getline(in, line);
-  EXPECT_EQ(line, "subject,session,task,run,kind,performance_percent,hits,stimuli");
+  EXPECT_EQ(line, "subject,session,task,run,kind,performance_percent,hits,stimuli,bci");
   int compared = 0;
   while (std::getline(in, line)) {
     std::vector<std::string> c;
@@ -175,11 +221,154 @@ TEST_F(FatigueStudy, ReportRecomputesEveryRunsPerformanceAndHasEveryFigure) {
     EXPECT_NEAR(std::stod(c[5]), reported[file], 1e-3) << file;
     ++compared;
   }
-  EXPECT_EQ(compared, 18);
+  EXPECT_EQ(compared, 18 + 8);  // 02's and 03's
   // Figures 12-13 summary: mean and SD per session and kind
   const std::string sessions = slurp(out + "/performance_sessions.csv");
   EXPECT_NE(sessions.find("02,3,uncued,"), std::string::npos) << sessions;
   EXPECT_NE(sessions.find("02,1,training,"), std::string::npos) << sessions;
+}
+
+// A participant who used both BCIs (issue 29): filed under each, each figure and table with that
+// BCI's runs only, every P300 row and table with its task.
+TEST_F(FatigueStudy, ReportFilesAParticipantWhoUsedBothBcisUnderEach) {
+  const std::string out = kRoot + "/report-both";
+  const CliRun r = runCli("report " + kRoot + " --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string index = slurp(out + "/index.html");
+  const auto fig13 = index.find("Figure 13:"), fig14 = index.find("Figure 14:"), fig15 = index.find("Figure 15:");
+  ASSERT_TRUE(fig13 < fig14 && fig14 < fig15);
+  EXPECT_NE(index.substr(fig13, fig14 - fig13).find("03, process control: uncued runs"), std::string::npos);
+  EXPECT_NE(index.substr(fig14, fig15 - fig14).find("03, goal selection: uncued runs"), std::string::npos);
+  EXPECT_EQ(index.find("No goal selection users"), std::string::npos);
+  EXPECT_EQ(index.find("No process control users"), std::string::npos);
+  for (const char* f : {"fig13_performance_03_process-control_uncued.svg", "fig14_performance_03_goal-selection_uncued.svg",
+                        "fig12_p300_03_goaluncued.svg", "fig12_p300_03_processuncued.svg"})
+    EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  // per session, the mean of that BCI's uncued runs only (each run's own reported performance)
+  auto meanOf = [&](const std::string& protocol, int session) {
+    double sum = 0;
+    int n = 0;
+    for (const auto& j : both_[protocol])
+      if (j["files"]["eeg"].get<std::string>().find("_ses-" + std::to_string(session) + "_") != std::string::npos)
+        sum += j["performance"].get<double>(), ++n;
+    return n ? sum / n : -1;
+  };
+  int checked = 0;
+  for (const auto& c : csvRows(out + "/performance_sessions.csv")) {
+    if (c[0] != "03" || c[2] != "uncued") continue;
+    ASSERT_EQ(c.size(), 7u);
+    const std::string protocol = c[6] == "goal-selection" ? "goal-uncued" : "process-uncued";
+    EXPECT_EQ(c[6] == "goal-selection" || c[6] == "process-control", true) << c[6];
+    EXPECT_NEAR(std::stod(c[3]), meanOf(protocol, std::stoi(c[1])), 1e-3) << c[6] << " session " << c[1];
+    EXPECT_EQ(c[5], "2");  // two runs of that BCI, not four
+    ++checked;
+  }
+  EXPECT_EQ(checked, 4);  // 2 sessions x 2 BCIs
+  // the comparison: 03 under each BCI with that BCI's uncued runs and P300 task
+  int compared = 0;
+  for (const auto& c : csvRows(out + "/comparison_bci.csv")) {
+    if (c.size() < 8 || c[1] != "03") continue;
+    const bool goal = c[0] == "goal selection";
+    EXPECT_EQ(c[7], goal ? "goaluncued" : "processuncued");
+    const std::string protocol = goal ? "goal-uncued" : "process-uncued";
+    EXPECT_NEAR(std::stod(c[3]), (meanOf(protocol, 1) + meanOf(protocol, 2)) / 2, 1e-3);
+    ++compared;
+  }
+  EXPECT_EQ(compared, 2);
+  // P300: a row per task, never one trial joining both
+  std::set<std::string> tasks;
+  for (const auto& c : csvRows(out + "/p300.csv"))
+    if (c[0] == "03") tasks.insert(c.back());
+  EXPECT_EQ(tasks, (std::set<std::string>{"goaluncued", "processuncued"}));
+  EXPECT_NE(index.find("<td>03</td><td>goal selection, uncued</td>"), std::string::npos);  // Tables IV-V' task column
+  // the text of p300: the task in its own column, the ANOVA as a table, no JSON
+  const CliRun p = runCli("p300 " + kRoot + "/sub-03");
+  ASSERT_EQ(p.status, 0) << p.err;
+  EXPECT_NE(p.out.find("goal selection, uncued"), std::string::npos) << p.out;
+  EXPECT_NE(p.out.find("process control, uncued"), std::string::npos) << p.out;
+  EXPECT_NE(p.out.find("ANOVA, subject 03, goal selection, uncued, IMAGINE"), std::string::npos) << p.out;
+  EXPECT_EQ(p.out.find('{'), std::string::npos) << "no raw JSON without --json";
+}
+
+// The report in a real browser (issue 29, item 9): Debian's chromium, headless, loads index.html
+// with a check appended that lists every missing figure, figure or table wider than the page and
+// text cut off; every SVG, inlined in a page of its own, has each text inside its figure. The
+// screenshot (report-1366.png beside the test's build folder) is for people to look at.
+TEST_F(FatigueStudy, ReportRendersInARealBrowser) {
+  const std::string out = kRoot + "/report-browser";
+  ASSERT_EQ(runCli("report " + kRoot + " --out " + out).status, 0);
+  const std::string check = R"(<script>
+window.addEventListener('load', () => {
+  const W = document.documentElement.clientWidth, problems = [];
+  for (const img of document.images) {
+    if (!img.complete || img.naturalWidth === 0) problems.push('missing figure ' + img.getAttribute('src'));
+    if (img.getBoundingClientRect().right > W + 0.5) problems.push('figure wider than the page: ' + img.getAttribute('src'));
+  }
+  for (const t of document.querySelectorAll('table'))
+    if (t.getBoundingClientRect().right > W + 0.5) problems.push('table wider than the page: ' + t.textContent.slice(0, 60));
+  for (const el of document.querySelectorAll('td,th,p,h1,h2,h3,summary'))
+    if (el.scrollWidth > el.clientWidth + 1 && getComputedStyle(el).overflow !== 'visible')
+      problems.push('text cut off: ' + el.textContent.slice(0, 60));
+  for (const svg of document.querySelectorAll('svg')) {
+    const box = svg.getBoundingClientRect();
+    for (const t of svg.querySelectorAll('text')) {
+      const r = t.getBoundingClientRect();
+      if (t.textContent.trim() && (r.left < box.left - 1 || r.right > box.right + 1 || r.top < box.top - 1 || r.bottom > box.bottom + 1))
+        problems.push('text outside its figure ' + svg.dataset.file + ': ' + t.textContent);
+    }
+  }
+  const pre = document.createElement('pre');
+  pre.id = 'sabci-check';
+  pre.textContent = JSON.stringify({images: document.images.length, svgs: document.querySelectorAll('svg').length, problems});
+  document.body.appendChild(pre);
+});
+</script>)";
+  auto render = [&](const std::string& page, const std::string& shot) {
+    const std::string profile = kRoot + "/chromium-profile";
+    const std::string cmd = "timeout 120 " SABCI_CHROMIUM " --headless --no-sandbox --disable-gpu --hide-scrollbars "
+                            "--user-data-dir=" + profile + " --window-size=1366,768 --virtual-time-budget=10000 " +
+                            (shot.empty() ? std::string("--dump-dom ") : "--screenshot=" + shot + " ") + "file://" + page;
+    return runShell(cmd);
+  };
+  auto result = [](const CliRun& r) {
+    const auto at = r.out.find("<pre id=\"sabci-check\">");
+    if (at == std::string::npos) return json();
+    const auto from = at + std::string("<pre id=\"sabci-check\">").size();
+    std::string text = r.out.substr(from, r.out.find("</pre>", from) - from);
+    for (const auto& [esc, ch] : {std::pair{"&quot;", "\""}, std::pair{"&lt;", "<"}, std::pair{"&gt;", ">"}, std::pair{"&amp;", "&"}})
+      for (auto p = text.find(esc); p != std::string::npos; p = text.find(esc, p)) text.replace(p, std::string(esc).size(), ch);
+    return json::parse(text, nullptr, false);
+  };
+  // the page as the user sees it
+  std::string index = slurp(out + "/index.html");
+  const std::string checked = out + "/index-checked.html";
+  std::ofstream(checked) << index.insert(index.rfind("</body>"), check);
+  const CliRun dom = render(checked, "");
+  ASSERT_EQ(dom.status, 0) << dom.err;
+  const json page = result(dom);
+  ASSERT_TRUE(page.is_object()) << "no check result in the DOM: " << dom.out.substr(0, 400);
+  EXPECT_GE(page["images"].get<int>(), 20);
+  EXPECT_EQ(page["problems"], json::array()) << page.dump(2);
+  // every figure's texts inside it
+  std::string svgs = "<!doctype html><html><body>";
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(out))
+    if (e.path().extension() == ".svg") {
+      std::string svg = slurp(e.path());
+      svg.insert(4, " data-file=\"" + e.path().filename().string() + "\"");
+      svgs += "<div>" + svg + "</div>";
+      ++n;
+    }
+  const std::string figures = out + "/figures-checked.html";
+  std::ofstream(figures) << svgs << check << "</body></html>";
+  const json figs = result(render(figures, ""));
+  ASSERT_TRUE(figs.is_object());
+  EXPECT_EQ(figs["svgs"].get<int>(), n);
+  EXPECT_EQ(figs["problems"], json::array()) << figs.dump(2);
+  // a screenshot to look at
+  const std::string shot = std::string(SABCI_BINARY_DIR) + "/report-1366.png";
+  EXPECT_EQ(render(out + "/index.html", shot).status, 0);
+  EXPECT_GT(fs::file_size(shot), 10000u);
 }
 
 TEST(P300Cli, TargetsVersusNonTargetsOnTheBci2000Speller) {

@@ -19,6 +19,7 @@
 #include <QVBoxLayout>
 #include <QValueAxis>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "sabci/analysis/report.hpp"
@@ -57,11 +58,12 @@ QChartView* chartView(const QString& title) {
 
 ResultsView::ResultsView(QWidget* parent)
     : QWidget(parent),
-      run_(new QLabel(tr("No run finished yet."))),
+      run_(new QLabel(tr("No run finished yet in this console session."))),
       analysis_(new QLabel),
       analyse_(new QPushButton(tr("Analyse study"))),
       open_(new QPushButton(tr("Open HTML report"))),
       channel_(new QComboBox),
+      use_(new QComboBox),
       performance_(chartView(tr("Performance per session (Figures 13-14)"))),
       amplitude_(chartView(tr("P300 amplitude over trials (Figure 15)"))),
       latency_(chartView(tr("P300 latency over trials (Figure 16)"))) {
@@ -72,6 +74,9 @@ ResultsView::ResultsView(QWidget* parent)
   auto* bar = new QHBoxLayout;
   bar->addWidget(analyse_);
   bar->addWidget(open_);
+  bar->addWidget(new QLabel(tr("Participant, BCI")));
+  bar->addWidget(use_);
+  use_->setToolTip(tr("A participant who used both BCIs has each apart: that BCI's runs and uncued task only"));
   bar->addWidget(new QLabel(tr("P300 channel")));
   bar->addWidget(channel_);
   analysis_->setWordWrap(true);
@@ -86,6 +91,10 @@ ResultsView::ResultsView(QWidget* parent)
   connect(analyse_, &QPushButton::clicked, this, &ResultsView::analyse);
   connect(open_, &QPushButton::clicked, this, [this] { QDesktopServices::openUrl(QUrl::fromLocalFile(index_)); });
   connect(channel_, &QComboBox::currentTextChanged, this, [this] { showP300(); });
+  connect(use_, &QComboBox::currentIndexChanged, this, [this] {
+    showPerformance();
+    showP300();
+  });
 }
 
 ResultsView::~ResultsView() {
@@ -108,6 +117,7 @@ void ResultsView::showRun(const study::RunOutcome& o) {
     text += tr("no performance (%1)").arg(QString::fromStdString(p.measure.empty() ? "not classified" : p.measure));
   text += tr("<br>Recorded in %1").arg(QString::fromStdString(o.files.eeg.parent_path().parent_path().string()));
   run_->setText(text);
+  run_shown_ = true;
 }
 
 QString ResultsView::runText() const { return run_->text(); }
@@ -139,6 +149,9 @@ void ResultsView::analyse() {
           index_ = index;
           open_->setEnabled(true);
           analysis_->setText(tr("%1 runs analysed; report in %2").arg(runs).arg(out));
+          if (!run_shown_)
+            run_->setText(tr("No run finished in this console session; the analysis below covers every run recorded in %1.")
+                              .arg(root_));
           showReport(out);
           emit analysed(true);
         },
@@ -146,15 +159,68 @@ void ResultsView::analyse() {
   });
 }
 
+// "01, goal selection" of a row's subject and BCI name (performance_sessions.csv's bci column)
+static QString useLabel(const QString& subject, const QString& bci) {
+  const auto b = parseBci(bci.toStdString());
+  const std::string_view t = b ? text(*b) : std::string_view("?");
+  return subject + ", " + QString::fromUtf8(t.data(), static_cast<qsizetype>(t.size()));
+}
+
+QStringList ResultsView::uses() const {
+  QStringList out;
+  for (int i = 0; i < use_->count(); ++i) out << use_->itemText(i);
+  return out;
+}
+
+bool ResultsView::selectUse(const QString& label) {
+  const int i = use_->findText(label);
+  if (i < 0) return false;
+  use_->setCurrentIndex(i);
+  return true;
+}
+
 void ResultsView::showReport(const QString& dir) {
   report_dir_ = dir;
-  // Figures 13-14: mean per session and kind; the SD in the bar's label
-  const auto rows = readCsv(dir + "/performance_sessions.csv");
+  const QString keep_use = use_->currentText();
+  std::set<std::pair<QString, QString>> uses;  // (subject, bci)
+  for (const auto& r : readCsv(dir + "/performance_sessions.csv"))
+    if (r.count("bci")) uses.insert({r.at("subject"), r.at("bci")});
+  use_->blockSignals(true);
+  use_->clear();
+  for (const auto& [subject, bci] : uses) use_->addItem(useLabel(subject, bci), QStringList{subject, bci});
+  if (use_->findText(keep_use) >= 0) use_->setCurrentText(keep_use);
+  use_->blockSignals(false);
+  showPerformance();
+  // P300 channels
+  const QString keep = channel_->currentText();
+  std::set<QString> channels;
+  for (const auto& r : readCsv(dir + "/p300.csv")) channels.insert(r.at("channel"));
+  channel_->blockSignals(true);
+  channel_->clear();
+  for (const auto& c : channels) channel_->addItem(c);
+  // the channel the report compares at (the first participant's lowest one-way latency p)
+  const auto chosen = readCsv(dir + "/comparison_channels.csv");
+  const QString best = chosen.empty() || !chosen.front().count("channel") ? QString() : chosen.front().at("channel");
+  channel_->setCurrentText(channels.count(keep)   ? keep
+                           : channels.count(best) ? best
+                           : channels.count("Pz") ? "Pz"
+                                                  : (channels.empty() ? "" : *channels.begin()));
+  channel_->blockSignals(false);
+  showP300();
+}
+
+void ResultsView::showPerformance() {
+  // Figures 13-14 of the chosen participant and BCI: mean per session and kind; the SD in the tooltip
+  const QStringList who = use_->currentData().toStringList();
+  std::vector<std::map<QString, QString>> rows;
+  for (const auto& r : readCsv(report_dir_ + "/performance_sessions.csv"))
+    if (who.size() == 2 && r.count("bci") && r.at("subject") == who[0] && r.at("bci") == who[1]) rows.push_back(r);
   std::set<int> sessions;
   for (const auto& r : rows) sessions.insert(r.at("session").toInt());
   QStringList categories;
   for (int s : sessions) categories << tr("session %1").arg(s);
   auto* chart = performance_->chart();
+  chart->setTitle(tr("Performance per session, %1 (Figures 13-14)").arg(use_->currentText()));
   chart->removeAllSeries();
   for (auto* a : chart->axes()) chart->removeAxis(a);
   auto* series = new QBarSeries;
@@ -193,26 +259,26 @@ void ResultsView::showReport(const QString& dir) {
               .arg(r.at("sd_percent").toDouble(), 0, 'f', 1)
               .arg(r.at("runs"));
   performance_->setToolTip(sd.join("\n"));
-  // P300 channels
-  const QString keep = channel_->currentText();
-  std::set<QString> channels;
-  for (const auto& r : readCsv(dir + "/p300.csv")) channels.insert(r.at("channel"));
-  channel_->blockSignals(true);
-  channel_->clear();
-  for (const auto& c : channels) channel_->addItem(c);
-  // the channel the report compares at (the first participant's lowest one-way latency p)
-  const auto chosen = readCsv(dir + "/comparison_channels.csv");
-  const QString best = chosen.empty() || !chosen.front().count("channel") ? QString() : chosen.front().at("channel");
-  channel_->setCurrentText(channels.count(keep)   ? keep
-                           : channels.count(best) ? best
-                           : channels.count("Pz") ? "Pz"
-                                                  : (channels.empty() ? "" : *channels.begin()));
-  channel_->blockSignals(false);
-  showP300();
+}
+
+std::map<QString, int> ResultsView::p300Lines() const {
+  std::map<QString, int> out;
+  for (auto* s : amplitude_->chart()->series())
+    if (auto* line = qobject_cast<QLineSeries*>(s)) out[line->name()] = static_cast<int>(line->count());
+  return out;
 }
 
 void ResultsView::showP300() {
-  const auto rows = readCsv(report_dir_ + "/p300.csv");
+  // the chosen participant's uncued task(s) of the chosen BCI: one line per session (and task)
+  const QStringList who = use_->currentData().toStringList();
+  const auto bci = who.size() == 2 ? parseBci(who[1].toStdString()) : std::nullopt;
+  std::vector<std::map<QString, QString>> rows;
+  std::set<QString> tasks;
+  for (const auto& r : readCsv(report_dir_ + "/p300.csv"))
+    if (bci && r.count("task") && r.at("subject") == who[0] && taskBci(r.at("task").toStdString()) == *bci) {
+      rows.push_back(r);
+      tasks.insert(r.at("task"));
+    }
   const QString ch = channel_->currentText();
   for (auto [view, column, unit] :
        {std::tuple{amplitude_, "amplitude_uv", "amplitude (µV)"}, std::tuple{latency_, "latency_ms", "latency (ms)"}}) {
@@ -224,7 +290,10 @@ void ResultsView::showP300() {
     int max_trial = 1;
     for (const auto& r : rows) {
       if (r.at("channel") != ch) continue;
-      const QString key = tr("sub-%1 session %2").arg(r.at("subject"), r.at("session"));
+      const QString key = tasks.size() > 1 ? tr("%1, session %2")
+                                                 .arg(QString::fromStdString(taskText(r.at("task").toStdString())),
+                                                      r.at("session"))
+                                           : tr("session %1").arg(r.at("session"));
       auto*& s = by_session[key];
       if (!s) {
         s = new QLineSeries;
@@ -253,10 +322,10 @@ void ResultsView::showP300() {
       s->attachAxis(x);
       s->attachAxis(y);
     }
-    chart->setTitle(QString("%1 at %2")
+    chart->setTitle(QString("%1, %2 at %3")
                         .arg(column == std::string("amplitude_uv") ? tr("Figure 15: P300 amplitude")
                                                                    : tr("Figure 16: P300 latency"),
-                             ch.isEmpty() ? tr("(no uncued runs yet)") : ch));
+                             rows.empty() ? tr("no uncued runs") : use_->currentText(), ch.isEmpty() ? "-" : ch));
   }
 }
 

@@ -51,84 +51,107 @@ std::string bciText(protocol::Bci b) {
 
 std::string pSpan(double p) { return std::string(p < 0.05 ? "<b class=\"sig\">" : "<span>") + "p=" + num(p) + (p < 0.05 ? "</b>" : "</span>"); }
 
-// Table III: per participant and training session, each pair's features and the classifiers'
-// accuracy (the paper: re-run on each recorded training run, mean over runs; and the CV figure).
+// Table III: per participant and training session, each pairwise classifier's features and
+// accuracy (the paper, l.261: each pair tested on the recorded training runs, over the trials of its
+// two classes), and the general classifier's (the 2-of-3 vote over every trial; mean ± SD over the
+// runs, as the paper reports it; beside it the cross-validated accuracy).
 void table3(std::ostream& page, const Study& st, const fs::path& out) {
   std::ofstream csv(out / "table3_features.csv");
-  csv << "subject,session,pair,channel,band_lo_hz,band_hi_hz,cv_accuracy,training_accuracy,training_sd,training_runs\n";
+  csv << "subject,session,pair,channel,band_lo_hz,band_hi_hz,cv_accuracy,training_accuracy,training_sd,training_runs,"
+         "pair_accuracy,pair_sd\n";
   page << "<h2>Table III: features (channel, band in Hz) and mean accuracy of the classifiers per training "
-          "session</h2>\n<p>Accuracy as the paper reports it: the classifier re-run on each recorded training run, "
-          "mean &plusmn; SD over the runs; beside it the cross-validated accuracy.</p>\n"
-          "<table><tr><th>participant</th><th>session</th><th>pair</th><th>features</th><th>training accuracy</th>"
+          "session</h2>\n<p>Each pairwise classifier tested on the recorded training runs over the trials of its two "
+          "classes, and the general classifier (2-of-3 vote) over every trial: mean &plusmn; SD over the runs, as the "
+          "paper reports it; the general classifier's cross-validated accuracy beside it.</p>\n"
+          "<table><tr><th>participant</th><th>session</th><th>classifier</th><th>features</th><th>training accuracy</th>"
           "<th>CV accuracy</th><th>pipeline</th></tr>\n";
   if (st.models.empty()) page << "<tr><td colspan=\"7\">no run used a model</td></tr>\n";
+  auto acc = [](double m, double sd, int runs) {
+    return std::isfinite(m) ? pct(m) + " &plusmn; " + num(100 * sd, 3) + " (" + std::to_string(runs) + " runs)"
+                            : std::string("n/a");
+  };
   for (const auto& sm : st.models) {
     const auto& m = sm.model;
     const auto& clf = *m.classifier;
-    for (std::size_t i = 0; i < clf.pairs().size(); ++i) {
+    const std::size_t np = clf.pairs().size();
+    const std::string session = std::to_string(sm.session) + (sm.from_training_runs ? "" : " (used; not trained here)");
+    const int rows = static_cast<int>(np) + 1;
+    for (std::size_t i = 0; i < np; ++i) {
       const auto& names = m.layout.classes;
-      const std::string pname = names[static_cast<std::size_t>(clf.pairs()[i].first)] + "-" +
+      const std::string pname = names[static_cast<std::size_t>(clf.pairs()[i].first)] + " vs " +
                                 names[static_cast<std::size_t>(clf.pairs()[i].second)];
+      const auto [pm, psd] = decode::meanSdOfPair(m.training_runs, i);
       std::string feats;
       for (const auto& f : clf.pipeline(i).features()) {
         const std::string& ch = m.layout.channels[f.channel];
         feats += (feats.empty() ? "" : ", ") + ch + " (" + num(f.lo_hz) + "-" + num(f.hi_hz) + ")";
         csv << sm.subject << ',' << sm.session << ',' << pname << ',' << ch << ',' << f.lo_hz << ',' << f.hi_hz << ','
             << num(sm.cv_mean, 6) << ',' << num(sm.train_mean, 6) << ',' << num(sm.train_sd, 6) << ',' << sm.train_runs
-            << '\n';
+            << ',' << num(pm, 6) << ',' << num(psd, 6) << '\n';
       }
       if (feats.empty()) feats = "(" + m.pipeline() + ": spatial filters, no band features)";
-      page << "<tr><td>" << html(sm.subject) << "</td><td>" << sm.session
-           << (sm.from_training_runs ? "" : " (used; not trained here)") << "</td><td>" << html(pname)
-           << "</td><td style=\"text-align:left\">" << html(feats) << "</td><td>"
-           << (sm.train_runs ? pct(sm.train_mean) + " &plusmn; " + num(100 * sm.train_sd, 3) + " (" +
-                                   std::to_string(sm.train_runs) + " runs)"
-                             : "n/a")
-           << "</td><td>" << pct(sm.cv_mean) << "</td><td>" << html(m.pipeline()) << "</td></tr>\n";
+      page << "<tr>";
+      if (i == 0)
+        page << "<td rowspan=\"" << rows << "\">" << html(sm.subject) << "</td><td rowspan=\"" << rows << "\">"
+             << session << "</td>";
+      page << "<td>" << html(pname) << "</td><td style=\"text-align:left\">" << html(feats) << "</td><td>"
+           << (sm.train_runs ? acc(pm, psd, sm.train_runs) : std::string("n/a")) << "</td><td>-</td>";
+      if (i == 0) page << "<td rowspan=\"" << rows << "\">" << html(m.pipeline()) << "</td>";
+      page << "</tr>\n";
     }
+    page << "<tr><td><b>general (2 of 3)</b></td><td style=\"text-align:left\">the three above</td><td><b>"
+         << (sm.train_runs ? acc(sm.train_mean, sm.train_sd, sm.train_runs) : std::string("n/a")) << "</b></td><td>"
+         << pct(sm.cv_mean) << "</td></tr>\n";
   }
   page << "</table>\n";
 }
 
 // Figures 13-14: performance per session (mean ± SD over runs) for training, cued and uncued
-// runs; Figure 13 the process-control users, Figure 14 the goal-selection users. The training
+// runs; Figure 13 the process-control users, Figure 14 the goal-selection users, each participant
+// under every BCI they used with only that BCI's runs (training runs under each). The training
 // bar is Table III's accuracy at the training session.
-void performanceFigures(std::ostream& page, const Study& st, const fs::path& out) {
+void performanceFigures(std::ostream& page, const Study& st, const std::vector<report::Use>& uses, const fs::path& out) {
   {
     std::ofstream csv(out / "performance_runs.csv");
-    csv << "subject,session,task,run,kind,performance_percent,hits,stimuli\n";
+    csv << "subject,session,task,run,kind,performance_percent,hits,stimuli,bci\n";
     for (const auto& r : st.runs)
       csv << r.subject << ',' << r.session << ',' << r.task << ',' << r.run << ',' << report::kindName(r.kind) << ','
           << (r.performance.defined() ? num(r.performance.percent(), 6) : "") << ',' << r.performance.hits << ','
-          << r.performance.stimuli << '\n';
+          << r.performance.stimuli << ',' << name(r.protocol.bci) << '\n';
   }
   std::ofstream summary(out / "performance_sessions.csv");
-  summary << "subject,session,kind,mean_percent,sd_percent,runs\n";
+  summary << "subject,session,kind,mean_percent,sd_percent,runs,bci\n";
   std::ostringstream table;
   table << "<h3>Mean performance per session (the numbers of Figures 13-14)</h3>\n<table><tr><th>participant</th>"
            "<th>BCI</th><th>session</th><th>training</th><th>cued</th><th>uncued</th></tr>\n";
-  for (const auto* fig : {"13", "14"}) {
-    const protocol::Bci bci = std::string(fig) == "13" ? protocol::Bci::kProcessControl : protocol::Bci::kGoalSelection;
-    page << "<h2>Figure " << fig << ": performance of the " << bciText(bci)
-         << " users during training, cued and uncued manipulation runs (mean &plusmn; SD over runs)</h2>\n";
+  for (const auto bci : {protocol::Bci::kProcessControl, protocol::Bci::kGoalSelection, protocol::Bci::kAny}) {
+    const bool training_only = bci == protocol::Bci::kAny;
+    const std::string fig = bci == protocol::Bci::kProcessControl ? "13" : bci == protocol::Bci::kGoalSelection ? "14" : "";
     bool any = false;
-    for (const Subject& s : st.subjects) {
-      const bool here = s.bci == bci || (bci == protocol::Bci::kProcessControl && s.bci == protocol::Bci::kAny);
-      if (!here) continue;
-      any = true;
-      page << "<p>" << html(s.id) << (s.bci == protocol::Bci::kAny ? " (training runs only)" : "") << "</p>\n";
+    for (const auto& u : uses) any |= u.bci == bci;
+    if (training_only && !any) continue;  // no heading for participants nobody is
+    if (training_only)
+      page << "<h2>Participants with training runs only: classifier accuracy per session</h2>\n";
+    else
+      page << "<h2>Figure " << fig << ": performance of the " << text(bci)
+           << " users during training, cued and uncued manipulation runs (mean &plusmn; SD over runs)</h2>\n";
+    for (const auto& u : uses) {
+      if (u.bci != bci) continue;
+      const Subject& s = *u.subject;
       std::vector<std::string> categories;
-      for (int k : s.sessions) categories.push_back("session " + std::to_string(k));
+      for (int k : u.sessions) categories.push_back("session " + std::to_string(k));
       std::map<int, std::map<std::string, std::string>> cells;
+      const std::string who = training_only ? s.id : u.label();
       for (const RunKind kind : {RunKind::kTraining, RunKind::kCued, RunKind::kUncued}) {
+        if (training_only && kind != RunKind::kTraining) continue;
         const std::string kname = report::kindName(kind);
         PlotSeries series;
         series.name = kname;
         std::size_t i = 0;
-        for (int k : s.sessions) {
+        for (int k : u.sessions) {
           std::vector<double> v;
           for (const auto& r : st.runs)
-            if (r.subject == s.id && r.session == k && r.kind == kind && r.performance.defined())
+            if (u.covers(r) && r.session == k && r.kind == kind && r.performance.defined())
               v.push_back(r.performance.percent());
           double m = NAN, sd = NAN;
           int n = static_cast<int>(v.size());
@@ -147,7 +170,8 @@ void performanceFigures(std::ostream& page, const Study& st, const fs::path& out
             std::tie(m, sd) = decode::meanSd(v);
           }
           if (std::isfinite(m)) {
-            summary << s.id << ',' << k << ',' << kname << ',' << num(m, 6) << ',' << num(sd, 6) << ',' << n << '\n';
+            summary << s.id << ',' << k << ',' << kname << ',' << num(m, 6) << ',' << num(sd, 6) << ',' << n << ','
+                    << name(bci) << '\n';
             cells[k][kname] = num(m, 3) + " &plusmn; " + num(sd, 3);
           }
           series.x.push_back(static_cast<double>(i++));
@@ -155,24 +179,25 @@ void performanceFigures(std::ostream& page, const Study& st, const fs::path& out
           series.err.push_back(sd);
         }
         PlotAxes axes;
-        axes.title = s.id + ": " + kname + (kind == RunKind::kTraining ? " (classifier accuracy)" : " runs");
+        axes.title = who + ": " + kname + (kind == RunKind::kTraining ? " (classifier accuracy)" : " runs");
         axes.x_label = "session";
         axes.y_label = "performance (%)";
         axes.y_from_zero = true;
         axes.y_max = 100;
         axes.x_categories = categories;
-        const std::string file = "fig" + std::string(fig) + "_performance_" + s.id + "_" + kname + ".svg";
+        const std::string file = "fig" + (training_only ? std::string("13") : fig) + "_performance_" + s.id + "_" +
+                                 std::string(name(bci)) + "_" + kname + ".svg";
         save(out / file, barChartSvg(axes, {series}));
         page << "<img src=\"" << file << "\" alt=\"" << html(axes.title) << "\">\n";
       }
-      for (int k : s.sessions) {
+      for (int k : u.sessions) {
         auto& c = cells[k];
         auto get = [&](const char* key) { return c.count(key) ? c[key] : std::string("-"); };
-        table << "<tr><td>" << html(s.id) << "</td><td>" << bciText(s.bci) << "</td><td>" << k << "</td><td>"
+        table << "<tr><td>" << html(s.id) << "</td><td>" << bciText(bci) << "</td><td>" << k << "</td><td>"
               << get("training") << "</td><td>" << get("cued") << "</td><td>" << get("uncued") << "</td></tr>\n";
       }
     }
-    if (!any) page << "<p>No " << bciText(bci) << " users in this study.</p>\n";
+    if (!any) page << "<p>No " << text(bci) << " users in this study.</p>\n";
   }
   table << "</table>\n";
   page << table.str();
@@ -193,7 +218,7 @@ void waveform(std::ostream& page, const Subject& s, const TaskP300& t, const fs:
   std::vector<PlotSeries> lines;
   for (const auto& [ch, g] : t.grand) lines.push_back({ch, t.t_ms, g, {}});
   PlotAxes axes;
-  axes.title = s.id + ", " + t.task + ": P300 waveform (grand average of the uncued runs)";
+  axes.title = s.id + ", " + taskText(t.task) + ": P300 waveform (grand average of the uncued runs)";
   axes.x_label = "time after the stimulus (ms)";
   axes.y_label = "µV (1-10 Hz)";
   const std::string file = "fig12_p300_" + tag + ".svg";
@@ -215,8 +240,9 @@ std::string trendSvg(const Subject& s, const TaskP300& t, const std::string& cha
     if (!line.x.empty()) lines.push_back(line);
   }
   PlotAxes axes;
-  axes.title = s.id + ": P300 " + (latency ? "latency" : "amplitude") + " at " + channel;
+  axes.title = s.id + ", " + taskText(t.task) + ": P300 " + (latency ? "latency" : "amplitude") + " at " + channel;
   axes.x_label = "trial (run)";
+  axes.x_integer = true;
   axes.y_label = latency ? "latency (ms)" : "amplitude (µV)";
   return lineChartSvg(axes, lines);
 }
@@ -229,7 +255,7 @@ void trends(std::ostream& page, const Study& st, const fs::path& out) {
   for (const Subject& s : st.subjects)
     for (const auto& t : s.p300) {
       const double p = t.stats && t.stats->one_way.count(t.best_channel) ? t.stats->one_way.at(t.best_channel).latency_p : NAN;
-      chosen << s.id << ',' << t.task << ',' << bciText(s.bci) << ',' << t.best_channel << ',' << num(p, 8) << '\n';
+      chosen << s.id << ',' << t.task << ',' << bciText(t.bci) << ',' << t.best_channel << ',' << num(p, 8) << '\n';
     }
   for (const bool latency : {false, true}) {
     const char* fig = latency ? "16" : "15";
@@ -242,7 +268,7 @@ void trends(std::ostream& page, const Study& st, const fs::path& out) {
         if (t.best_channel.empty()) continue;
         const std::string file = "fig" + std::string(fig) + "_" + what + "_" + s.id + "_" + t.task + ".svg";
         save(out / file, trendSvg(s, t, t.best_channel, latency));
-        page << "<img src=\"" << file << "\" alt=\"" << html(s.id) << " " << what << "\">\n";
+        page << "<img src=\"" << file << "\" alt=\"" << html(s.id) << ", " << html(taskText(t.task)) << ": " << what << "\">\n";
       }
     page << "<details><summary>every channel</summary>\n";
     for (const Subject& s : st.subjects)
@@ -250,7 +276,8 @@ void trends(std::ostream& page, const Study& st, const fs::path& out) {
         for (const auto& [ch, g] : t.grand) {
           const std::string file = "fig" + std::string(fig) + "_" + what + "_" + s.id + "_" + t.task + "_" + ch + ".svg";
           save(out / file, trendSvg(s, t, ch, latency));
-          page << "<img src=\"" << file << "\" alt=\"" << html(s.id) << " " << what << " " << ch << "\">\n";
+          page << "<img src=\"" << file << "\" alt=\"" << html(s.id) << ", " << html(taskText(t.task)) << ": " << what
+               << " at " << ch << "\">\n";
         }
     page << "</details>\n";
   }
@@ -268,19 +295,19 @@ void anovaTables(std::ostream& page, const Study& st, const fs::path& out) {
       if (t.stats)
         for (const auto& [ch, c] : t.stats->one_way) channels.insert(ch);
   page << "<h2>Table IV: two-way ANOVA results for P300 latency and amplitude (trial x channel, sessions as "
-          "replicates)</h2>\n<table><tr><th rowspan=\"2\">participant</th><th colspan=\"3\">latency</th><th "
+          "replicates)</h2>\n<table><tr><th rowspan=\"2\">participant</th><th rowspan=\"2\">task</th><th colspan=\"3\">latency</th><th "
           "colspan=\"3\">amplitude</th></tr><tr><th>trial</th><th>channel</th><th>interaction</th><th>trial</th>"
           "<th>channel</th><th>interaction</th></tr>\n";
   std::ostringstream t5;
   t5 << "<h2>Table V: one-way ANOVA results for P300 latency and amplitude per channel (factor: trial)</h2>\n"
-        "<table><tr><th rowspan=\"2\">participant</th><th colspan=\""
+        "<table><tr><th rowspan=\"2\">participant</th><th rowspan=\"2\">task</th><th colspan=\""
      << channels.size() << "\">latency</th><th colspan=\"" << channels.size() << "\">amplitude</th></tr><tr>";
   for (int k = 0; k < 2; ++k)
     for (const auto& ch : channels) t5 << "<th>" << ch << "</th>";
   t5 << "</tr>\n";
   for (const Subject& s : st.subjects)
     for (const auto& t : s.p300) {
-      const std::string who = html(s.id) + (s.p300.size() > 1 ? " (" + html(t.task) + ")" : "");
+      const std::string who = html(s.id) + "</td><td>" + html(taskText(t.task));
       if (!t.stats) {
         page << "<tr><td>" << who << "</td><td colspan=\"6\">" << html(t.stats_error) << "</td></tr>\n";
         t5 << "<tr><td>" << who << "</td><td colspan=\"" << 2 * channels.size() << "\">" << html(t.stats_error)
@@ -316,33 +343,36 @@ void anovaTables(std::ostream& page, const Study& st, const fs::path& out) {
 }
 
 // The paper's comparison (Discussion): within each BCI, the users by uncued performance with
-// their P300 amplitude and latency at the chosen channel; and the two BCIs side by side.
-void comparison(std::ostream& page, const Study& st, const fs::path& out) {
+// their P300 amplitude and latency at the chosen channel; and the two BCIs side by side. A
+// participant who used both appears under each, with that BCI's runs only.
+void comparison(std::ostream& page, const Study& st, const std::vector<report::Use>& uses, const fs::path& out) {
   std::ofstream csv(out / "comparison_bci.csv");
-  csv << "bci,subject,cued_percent,uncued_percent,channel,amplitude_uv,latency_ms\n";
-  page << "<h2>Process-control and goal-selection users compared</h2>\n<p>Per participant: mean performance of the "
-          "manipulation runs and the mean P300 amplitude and latency of the uncued runs at the channel of Figures "
-          "15-16.</p>\n<table><tr><th>BCI</th><th>participant</th><th>cued</th><th>uncued</th><th>channel</th>"
-          "<th>amplitude (µV)</th><th>latency (ms)</th></tr>\n";
+  csv << "bci,subject,cued_percent,uncued_percent,channel,amplitude_uv,latency_ms,task\n";
+  page << "<h2>Process-control and goal-selection users compared</h2>\n<p>Per participant and BCI: mean performance "
+          "of that BCI's manipulation runs and the mean P300 amplitude and latency of its uncued runs at the channel of "
+          "Figures 15-16.</p>\n<table><tr><th>BCI</th><th>participant</th><th>cued</th><th>uncued</th><th>P300 task</th>"
+          "<th>channel</th><th>amplitude (µV)</th><th>latency (ms)</th></tr>\n";
   std::map<std::string, std::vector<double>> by_bci_perf, by_bci_amp, by_bci_lat;
   for (const auto bci : {protocol::Bci::kProcessControl, protocol::Bci::kGoalSelection})
-    for (const Subject& s : st.subjects) {
-      if (s.bci != bci) continue;
+    for (const auto& u : uses) {
+      if (u.bci != bci) continue;
+      const Subject& s = *u.subject;
       std::vector<double> cued, uncued;
       for (const auto& r : st.runs)
-        if (r.subject == s.id && r.performance.defined() && r.kind != RunKind::kTraining)
+        if (u.covers(r) && r.performance.defined() && r.kind != RunKind::kTraining)
           (r.kind == RunKind::kCued ? cued : uncued).push_back(r.performance.percent());
       std::vector<double> amp, lat;
-      std::string channel = s.p300.empty() ? "" : s.p300.front().best_channel;
-      if (!s.p300.empty())
-        for (const auto& r : s.p300.front().rows)
+      const TaskP300* t = u.p300.empty() ? nullptr : u.p300.front();
+      const std::string channel = t ? t->best_channel : "";
+      if (t)
+        for (const auto& r : t->rows)
           if (r.channel == channel) amp.push_back(r.amplitude_uv), lat.push_back(r.latency_ms);
       const std::string b = bciText(bci);
       csv << b << ',' << s.id << ',' << num(mean(cued), 6) << ',' << num(mean(uncued), 6) << ',' << channel << ','
-          << num(mean(amp), 6) << ',' << num(mean(lat), 6) << '\n';
+          << num(mean(amp), 6) << ',' << num(mean(lat), 6) << ',' << (t ? t->task : "") << '\n';
       page << "<tr><td>" << b << "</td><td>" << html(s.id) << "</td><td>" << num(mean(cued), 3) << " %</td><td>"
-           << num(mean(uncued), 3) << " %</td><td>" << channel << "</td><td>" << num(mean(amp), 3) << "</td><td>"
-           << num(mean(lat), 3) << "</td></tr>\n";
+           << num(mean(uncued), 3) << " %</td><td>" << (t ? html(taskText(t->task)) : "-") << "</td><td>" << channel
+           << "</td><td>" << num(mean(amp), 3) << "</td><td>" << num(mean(lat), 3) << "</td></tr>\n";
       by_bci_perf[b].push_back(mean(uncued));
       by_bci_amp[b].push_back(mean(amp));
       by_bci_lat[b].push_back(mean(lat));
@@ -356,7 +386,7 @@ void comparison(std::ostream& page, const Study& st, const fs::path& out) {
         std::tuple{"P300 amplitude", &by_bci_amp, "amplitude (µV)", "comparison_amplitude.svg"},
         std::tuple{"P300 latency", &by_bci_lat, "latency (ms)", "comparison_latency.svg"}}) {
     PlotSeries s;
-    s.name = title;
+    s.name = "mean ± SD";
     std::size_t i = 0;
     for (const auto& c : cats) {
       std::vector<double> v;
@@ -406,7 +436,8 @@ Result<ReportSummary> writeReport(const fs::path& root, const fs::path& out) {
       waveform(page, s, t, out);
     }
   if (!any_p300) page << "<p>No uncued runs: no P300 analysis.</p>\n";
-  performanceFigures(page, st, out);
+  const std::vector<report::Use> uses = st.uses();
+  performanceFigures(page, st, uses, out);
   std::vector<P300Row> all_rows;
   for (const Subject& s : st.subjects)
     for (const auto& t : s.p300) all_rows.insert(all_rows.end(), t.rows.begin(), t.rows.end());
@@ -414,19 +445,29 @@ Result<ReportSummary> writeReport(const fs::path& root, const fs::path& out) {
     trends(page, st, out);
     anovaTables(page, st, out);
   }
-  comparison(page, st, out);
+  comparison(page, st, uses, out);
   {
     std::ofstream p300_csv(out / "p300.csv");
     writeP300Csv(p300_csv, all_rows);
   }
 
+  // every run with its task; a training run with the accuracy its session's classifier has on it
   page << "<h2>Runs</h2>\n<table><tr><th>participant</th><th>session</th><th>task</th><th>run</th><th>performance</th>"
           "<th>measure</th></tr>\n";
-  for (const auto& r : st.runs)
-    page << "<tr><td>" << html(r.subject) << "</td><td>" << r.session << "</td><td>" << html(r.task) << "</td><td>"
-         << r.run << "</td><td>" << (r.performance.defined() ? num(r.performance.percent(), 3) + " %" : "n/a")
-         << "</td><td style=\"text-align:left\">" << html(r.performance.defined() ? r.performance.measure : "")
+  for (const auto& r : st.runs) {
+    std::string perf = "-", measure;
+    if (r.performance.defined()) {
+      perf = num(r.performance.percent(), 3) + " %";
+      measure = r.performance.measure;
+    } else if (r.kind == RunKind::kTraining) {
+      const double a = st.trainingAccuracy(r);
+      perf = std::isfinite(a) ? pct(a) : "-";
+      measure = std::isfinite(a) ? "the session's classifier on this run (Table III)" : "no classifier trained on this run";
+    }
+    page << "<tr><td>" << html(r.subject) << "</td><td>" << r.session << "</td><td>" << html(taskText(r.task))
+         << "</td><td>" << r.run << "</td><td>" << perf << "</td><td style=\"text-align:left\">" << html(measure)
          << "</td></tr>\n";
+  }
   page << "</table>\n</body></html>\n";
   save(out / "index.html", page.str());
   return ReportSummary{out / "index.html", static_cast<int>(st.runs.size()), all_rows.size()};

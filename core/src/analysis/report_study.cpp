@@ -26,6 +26,39 @@ const SessionModel* Study::model(const std::string& subject, int session) const 
   return nullptr;
 }
 
+bool Use::covers(const StudyRun& r) const {
+  return r.subject == subject->id && (r.kind == RunKind::kTraining || r.protocol.bci == bci);
+}
+
+std::string Use::label() const { return subject->id + ", " + std::string(text(bci)); }
+
+std::vector<Use> Study::uses() const {
+  std::vector<Use> out;
+  for (const Subject& s : subjects) {
+    std::vector<protocol::Bci> bcis(s.bcis.begin(), s.bcis.end());
+    if (bcis.empty()) bcis.push_back(protocol::Bci::kAny);
+    for (const auto bci : bcis) {
+      Use u;
+      u.subject = &s;
+      u.bci = bci;
+      for (const auto& r : runs)
+        if (u.covers(r)) u.sessions.insert(r.session);
+      for (const auto& t : s.p300)
+        if (t.bci == bci) u.p300.push_back(&t);
+      out.push_back(std::move(u));
+    }
+  }
+  return out;
+}
+
+double Study::trainingAccuracy(const StudyRun& r) const {
+  const std::string name = r.eeg.filename().string();
+  for (const auto& m : models)
+    for (const auto& t : m.model.training_runs)
+      if (m.subject == r.subject && fs::path(t.file).filename() == name) return t.accuracy;
+  return NAN;
+}
+
 namespace {
 
 Result<std::vector<StudyRun>> findRuns(const fs::path& root) {
@@ -106,6 +139,8 @@ std::vector<SessionModel> sessionModels(const std::vector<StudyRun>& runs) {
 Result<TaskP300> taskP300(const std::vector<StudyRun>& runs, const std::string& subject, const std::string& task) {
   TaskP300 t;
   t.task = task;
+  for (const auto& r : runs)
+    if (r.subject == subject && r.task == task) t.bci = r.protocol.bci;
   P300Settings ps;
   std::map<std::string, int> n;
   for (const auto& r : runs) {
@@ -158,7 +193,7 @@ Result<Study> collectStudy(const fs::path& root) {
     for (const auto& r : st.runs) {
       if (r.subject != id) continue;
       s.sessions.insert(r.session);
-      if (r.protocol.bci != protocol::Bci::kAny && s.bci == protocol::Bci::kAny) s.bci = r.protocol.bci;
+      if (r.protocol.bci != protocol::Bci::kAny) s.bcis.insert(r.protocol.bci);
       if (r.kind == RunKind::kUncued) uncued.insert(r.task);
     }
     for (const auto& task : uncued) {

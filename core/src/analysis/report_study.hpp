@@ -48,6 +48,7 @@ struct SessionModel {
 
 struct TaskP300 {
   std::string task;
+  protocol::Bci bci = protocol::Bci::kAny;  // the BCI of the task's runs
   std::vector<P300Row> rows;                          // one per run and channel
   std::map<std::string, std::vector<double>> grand;   // channel -> grand-average waveform (µV)
   std::vector<double> t_ms;
@@ -60,9 +61,22 @@ struct TaskP300 {
 
 struct Subject {
   std::string id;
-  protocol::Bci bci = protocol::Bci::kAny;  // the BCI of its manipulation runs (kAny: training only)
+  std::set<protocol::Bci> bcis;  // the BCIs of its manipulation runs (a participant may use both; none: training only)
   std::set<int> sessions;
   std::vector<TaskP300> p300;  // one per uncued task
+};
+
+// One participant's use of one BCI, the unit of Figures 13-14 and of the comparison: the
+// sessions with a run of that BCI (and the participant's training sessions), its uncued tasks'
+// P300. A participant with training runs only has one use with bci kAny.
+struct Use {
+  const Subject* subject = nullptr;
+  protocol::Bci bci = protocol::Bci::kAny;
+  std::set<int> sessions;
+  std::vector<const TaskP300*> p300;
+  // `r` counts for this use: a training run of the participant, or a run of this BCI
+  bool covers(const StudyRun& r) const;
+  std::string label() const;  // "01, goal selection"
 };
 
 struct Study {
@@ -70,6 +84,9 @@ struct Study {
   std::vector<Subject> subjects;
   std::vector<SessionModel> models;  // by subject, then session
   const SessionModel* model(const std::string& subject, int session) const;
+  std::vector<Use> uses() const;  // by participant, then BCI (process control first)
+  // The training accuracy the model trained on `r` recorded for it (NaN: no model names the run).
+  double trainingAccuracy(const StudyRun& r) const;
 };
 
 // Reads every run under `root`; a protocol copy or decisions file that does not load is an error

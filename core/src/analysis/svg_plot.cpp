@@ -8,7 +8,8 @@ namespace sabci::analysis {
 
 namespace {
 
-constexpr double kW = 560, kH = 340, kLeft = 64, kRight = 130, kTop = 36, kBottom = 52;
+// The plot area is fixed; margins follow the texts around it (Layout).
+constexpr double kPlotW = 366, kPlotH = 252, kLeft = 64, kBottom = 52, kTitlePx = 14, kFontPx = 12;
 const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b", "#17becf"};
 
 std::string esc(const std::string& s) {
@@ -33,10 +34,47 @@ std::string fmt(double v) {
   return s.str();
 }
 
+// Where everything goes: the legend column as wide as its longest name, the title in as many
+// lines (at most two, then a smaller font) as the figure's width needs.
+struct Layout {
+  double right = 130, top = 36, w = 0, h = 0, title_px = kTitlePx;
+  std::vector<std::string> title_lines;
+  Layout(const PlotAxes& a, const std::vector<PlotSeries>& series) {
+    double longest = 0;
+    for (const auto& s : series) longest = std::max(longest, textWidthPx(s.name, kFontPx));
+    right = std::max(130.0, 12 + 14 + 6 + longest + 10);
+    w = kLeft + kPlotW + right;
+    const double room = w - 16;
+    for (title_px = kTitlePx; title_px >= 10; title_px -= 1) {
+      title_lines = wrap(a.title, room, title_px);
+      if (title_lines.size() <= 2) break;
+    }
+    top = 14 + (title_px + 4) * static_cast<double>(title_lines.size()) + 8;
+    h = top + kPlotH + kBottom;
+  }
+  static std::vector<std::string> wrap(const std::string& text, double room, double font_px) {
+    std::vector<std::string> lines;
+    std::istringstream words(text);
+    std::string word, line;
+    while (words >> word) {
+      const std::string longer = line.empty() ? word : line + " " + word;
+      if (!line.empty() && textWidthPx(longer, font_px) > room) {
+        lines.push_back(line);
+        line = word;
+      } else {
+        line = longer;
+      }
+    }
+    if (!line.empty() || lines.empty()) lines.push_back(line);
+    return lines;
+  }
+};
+
 struct Frame {
+  const Layout& l;
   double x0, x1, y0, y1;
-  double px(double x) const { return kLeft + (x - x0) / (x1 - x0) * (kW - kLeft - kRight); }
-  double py(double y) const { return kH - kBottom - (y - y0) / (y1 - y0) * (kH - kTop - kBottom); }
+  double px(double x) const { return kLeft + (x - x0) / (x1 - x0) * kPlotW; }
+  double py(double y) const { return l.top + kPlotH - (y - y0) / (y1 - y0) * kPlotH; }
 };
 
 void yRange(const PlotAxes& a, const std::vector<PlotSeries>& series, double& lo, double& hi) {
@@ -59,55 +97,67 @@ void yRange(const PlotAxes& a, const std::vector<PlotSeries>& series, double& lo
 }
 
 void frameSvg(std::ostringstream& o, const PlotAxes& a, const Frame& f, bool categorical) {
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kW << "\" height=\"" << kH << "\" viewBox=\"0 0 " << kW
-    << " " << kH
-    << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  o << "<text x=\"" << kW / 2 - kRight / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">" << esc(a.title)
-    << "</text>\n";
+  const Layout& l = f.l;
+  const double bottom = l.top + kPlotH, right = kLeft + kPlotW;
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << l.w << "\" height=\"" << l.h << "\" viewBox=\"0 0 " << l.w
+    << " " << l.h
+    << "\" font-family=\"sans-serif\" font-size=\"" << kFontPx << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  for (std::size_t i = 0; i < l.title_lines.size(); ++i)
+    o << "<text class=\"title\" x=\"" << l.w / 2 << "\" y=\"" << 14 + (l.title_px + 4) * static_cast<double>(i + 1) - 4
+      << "\" text-anchor=\"middle\" font-size=\"" << l.title_px << "\">" << esc(l.title_lines[i]) << "</text>\n";
   const double ystep = niceStep(f.y1 - f.y0, 5);
   for (double y = std::ceil(f.y0 / ystep) * ystep; y <= f.y1 + 1e-9; y += ystep) {
-    o << "<line x1=\"" << kLeft << "\" x2=\"" << kW - kRight << "\" y1=\"" << f.py(y) << "\" y2=\"" << f.py(y)
+    o << "<line x1=\"" << kLeft << "\" x2=\"" << right << "\" y1=\"" << f.py(y) << "\" y2=\"" << f.py(y)
       << "\" stroke=\"#ddd\"/>\n<text x=\"" << kLeft - 6 << "\" y=\"" << f.py(y) + 4 << "\" text-anchor=\"end\">"
       << fmt(y) << "</text>\n";
   }
   if (categorical) {
     for (std::size_t i = 0; i < a.x_categories.size(); ++i)
-      o << "<text x=\"" << f.px(static_cast<double>(i)) << "\" y=\"" << kH - kBottom + 18
+      o << "<text x=\"" << f.px(static_cast<double>(i)) << "\" y=\"" << bottom + 18
         << "\" text-anchor=\"middle\">" << esc(a.x_categories[i]) << "</text>\n";
   } else {
-    const double xstep = niceStep(f.x1 - f.x0, 6);
+    // whole numbers where x counts something: a step of at least 1, ticks on integers only
+    const double xstep = a.x_integer ? std::max(1.0, std::round(niceStep(f.x1 - f.x0, 6))) : niceStep(f.x1 - f.x0, 6);
     for (double x = std::ceil(f.x0 / xstep) * xstep; x <= f.x1 + 1e-9; x += xstep)
-      o << "<line x1=\"" << f.px(x) << "\" x2=\"" << f.px(x) << "\" y1=\"" << kH - kBottom << "\" y2=\""
-        << kH - kBottom + 5 << "\" stroke=\"black\"/>\n<text x=\"" << f.px(x) << "\" y=\"" << kH - kBottom + 18
+      o << "<line x1=\"" << f.px(x) << "\" x2=\"" << f.px(x) << "\" y1=\"" << bottom << "\" y2=\""
+        << bottom + 5 << "\" stroke=\"black\"/>\n<text x=\"" << f.px(x) << "\" y=\"" << bottom + 18
         << "\" text-anchor=\"middle\">" << fmt(x) << "</text>\n";
     if (f.y0 < 0 && f.y1 > 0)
-      o << "<line x1=\"" << kLeft << "\" x2=\"" << kW - kRight << "\" y1=\"" << f.py(0) << "\" y2=\"" << f.py(0)
+      o << "<line x1=\"" << kLeft << "\" x2=\"" << right << "\" y1=\"" << f.py(0) << "\" y2=\"" << f.py(0)
         << "\" stroke=\"#999\"/>\n";
   }
-  o << "<rect x=\"" << kLeft << "\" y=\"" << kTop << "\" width=\"" << kW - kLeft - kRight << "\" height=\""
-    << kH - kTop - kBottom << "\" fill=\"none\" stroke=\"black\"/>\n";
-  o << "<text x=\"" << (kLeft + kW - kRight) / 2 << "\" y=\"" << kH - 12 << "\" text-anchor=\"middle\">"
-    << esc(a.x_label) << "</text>\n";
-  o << "<text transform=\"translate(16," << (kTop + kH - kBottom) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
+  o << "<rect x=\"" << kLeft << "\" y=\"" << l.top << "\" width=\"" << kPlotW << "\" height=\"" << kPlotH
+    << "\" fill=\"none\" stroke=\"black\"/>\n";
+  o << "<text x=\"" << kLeft + kPlotW / 2 << "\" y=\"" << l.h - 12 << "\" text-anchor=\"middle\">" << esc(a.x_label)
+    << "</text>\n";
+  o << "<text transform=\"translate(16," << l.top + kPlotH / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
     << esc(a.y_label) << "</text>\n";
 }
 
-void legend(std::ostringstream& o, const std::vector<PlotSeries>& series) {
+void legend(std::ostringstream& o, const Layout& l, const std::vector<PlotSeries>& series) {
+  const double x = kLeft + kPlotW;
   for (std::size_t k = 0; k < series.size(); ++k) {
-    const double y = kTop + 14 + 18.0 * static_cast<double>(k);
-    o << "<rect x=\"" << kW - kRight + 12 << "\" y=\"" << y - 9 << "\" width=\"14\" height=\"10\" fill=\""
-      << kColours[k % 7] << "\"/>\n<text x=\"" << kW - kRight + 32 << "\" y=\"" << y << "\">" << esc(series[k].name)
+    const double y = l.top + 14 + 18.0 * static_cast<double>(k);
+    o << "<rect x=\"" << x + 12 << "\" y=\"" << y - 9 << "\" width=\"14\" height=\"10\" fill=\""
+      << kColours[k % 7] << "\"/>\n<text x=\"" << x + 32 << "\" y=\"" << y << "\">" << esc(series[k].name)
       << "</text>\n";
   }
 }
 
 }  // namespace
 
+double textWidthPx(const std::string& text, double font_px) {
+  std::size_t chars = 0;
+  for (unsigned char c : text) chars += (c & 0xC0) != 0x80;  // UTF-8: count code points
+  return 0.62 * font_px * static_cast<double>(chars);
+}
+
 std::string lineChartSvg(const PlotAxes& a, const std::vector<PlotSeries>& series) {
-  Frame f{INFINITY, -INFINITY, 0, 1};
+  const Layout l(a, series);
+  Frame f{l, INFINITY, -INFINITY, 0, 1};
   for (const auto& s : series)
     for (double x : s.x) f.x0 = std::min(f.x0, x), f.x1 = std::max(f.x1, x);
-  if (!std::isfinite(f.x0) || f.x1 <= f.x0) f.x0 = 0, f.x1 = 1;
+  if (!std::isfinite(f.x0) || f.x1 <= f.x0) f.x0 = std::isfinite(f.x0) ? f.x0 - 1 : 0, f.x1 = f.x0 + 2;
   yRange(a, series, f.y0, f.y1);
   std::ostringstream o;
   frameSvg(o, a, f, false);
@@ -123,14 +173,15 @@ std::string lineChartSvg(const PlotAxes& a, const std::vector<PlotSeries>& serie
           o << "<circle cx=\"" << f.px(s.x[i]) << "\" cy=\"" << f.py(s.y[i]) << "\" r=\"3\" fill=\"" << kColours[k % 7]
             << "\"/>\n";
   }
-  legend(o, series);
+  legend(o, l, series);
   o << "</svg>\n";
   return o.str();
 }
 
 std::string barChartSvg(const PlotAxes& a, const std::vector<PlotSeries>& series) {
   const std::size_t n = a.x_categories.size();
-  Frame f{-0.5, static_cast<double>(n) - 0.5, 0, 1};
+  const Layout l(a, series);
+  Frame f{l, -0.5, static_cast<double>(n) - 0.5, 0, 1};
   yRange(a, series, f.y0, f.y1);
   std::ostringstream o;
   frameSvg(o, a, f, true);
@@ -151,7 +202,7 @@ std::string barChartSvg(const PlotAxes& a, const std::vector<PlotSeries>& series
       }
     }
   }
-  legend(o, series);
+  legend(o, l, series);
   o << "</svg>\n";
   return o.str();
 }

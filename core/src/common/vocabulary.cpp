@@ -47,6 +47,20 @@ std::string_view text(Bci b) {
   return "?";
 }
 
+Bci taskBci(std::string_view task) {
+  if (task.starts_with("goal")) return Bci::kGoalSelection;
+  if (task.starts_with("process")) return Bci::kProcessControl;
+  return Bci::kAny;
+}
+
+std::string taskText(std::string_view task) {
+  const Bci b = taskBci(task);
+  if (b == Bci::kAny) return std::string(task);
+  const std::string_view rest = task.substr(b == Bci::kGoalSelection ? 4 : 7);
+  if (rest != "cued" && rest != "uncued") return std::string(task);
+  return std::string(text(b)) + ", " + std::string(rest);
+}
+
 std::string_view name(Axis a) {
   switch (a) {
     case Axis::kX:

@@ -207,20 +207,44 @@ CvResult crossValidate(const EpochSet& e, const std::string& pipeline, int folds
 
 std::vector<RunAccuracy> runAccuracy(const PairwiseClassifier& clf, const EpochSet& e) {
   std::vector<RunAccuracy> out;
+  const std::size_t np = clf.pairs().size();
   std::vector<int> correct;
+  std::vector<std::vector<int>> pair_right, pair_trials;  // per run, per pair
   for (std::size_t t = 0; t < e.size(); ++t) {
     const std::string& f = t < e.source.size() ? e.source[t] : std::string();
     auto it = std::find_if(out.begin(), out.end(), [&](const RunAccuracy& r) { return r.file == f; });
     if (it == out.end()) {
-      out.push_back({f, 0, 0});
+      out.push_back({f, 0, 0, {}});
       correct.push_back(0);
+      pair_right.emplace_back(np, 0);
+      pair_trials.emplace_back(np, 0);
       it = out.end() - 1;
     }
+    const auto run = static_cast<std::size_t>(it - out.begin());
     ++it->trials;
-    correct[static_cast<std::size_t>(it - out.begin())] += clf.predict(e, t) == e.label[t];
+    correct[run] += clf.predict(e, t) == e.label[t];
+    const auto votes = clf.votes(e, t);
+    for (std::size_t p = 0; p < votes.size() && p < np; ++p) {
+      const auto [a, b, winner] = votes[p];
+      if (e.label[t] != a && e.label[t] != b) continue;  // a pair is tested on its own classes
+      ++pair_trials[run][p];
+      pair_right[run][p] += winner == e.label[t];
+    }
   }
-  for (std::size_t i = 0; i < out.size(); ++i) out[i].accuracy = static_cast<double>(correct[i]) / out[i].trials;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    out[i].accuracy = static_cast<double>(correct[i]) / out[i].trials;
+    for (std::size_t p = 0; p < np; ++p)
+      out[i].pair_accuracy.push_back(pair_trials[i][p] ? static_cast<double>(pair_right[i][p]) / pair_trials[i][p]
+                                                       : std::numeric_limits<double>::quiet_NaN());
+  }
   return out;
+}
+
+std::pair<double, double> meanSdOfPair(const std::vector<RunAccuracy>& runs, std::size_t pair) {
+  std::vector<double> acc;
+  for (const auto& r : runs)
+    if (pair < r.pair_accuracy.size() && std::isfinite(r.pair_accuracy[pair])) acc.push_back(r.pair_accuracy[pair]);
+  return meanSd(acc);
 }
 
 std::size_t chooseBest(const std::vector<TrainedModel>& c) {

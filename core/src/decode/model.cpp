@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 
 #include "model_fields.hpp"
+#include "sabci/common/format.hpp"
 #include "sabci/common/load_error.hpp"
 
 namespace sabci::decode {
@@ -37,7 +39,7 @@ Result<Model> modelFromJson(const nlohmann::json& j) {
     l.window_start_s = finite(w[0], "window_s", -kMaxEpoch_s, kMaxEpoch_s);
     l.window_end_s = finite(w[1], "window_s", -kMaxEpoch_s, kMaxEpoch_s);
     if (!(l.window_end_s > l.window_start_s) || l.window_end_s - l.window_start_s > kMaxEpoch_s)
-      fail("window_s", "expected [start, end] s with start < end, at most " + std::to_string(kMaxEpoch_s) + " s apart");
+      fail("window_s", "expected [start, end] s with start < end, at most " + decimal(kMaxEpoch_s) + " s apart");
     if (l.windowSamples() < 1) fail("window_s", "shorter than one sample");
     l.margin_s = m.version >= 2 ? finite(at(j, "margin_s", ""), "margin_s", 0, 30) : 2.0;
     l.margin_after_s = m.version >= 3 ? finite(at(j, "margin_after_s", ""), "margin_after_s", 0, 30) : 0.0;
@@ -99,7 +101,15 @@ Result<Model> modelFromJson(const nlohmann::json& j) {
         const std::string rf = item("training_accuracy.runs", i);
         m.training_runs.push_back({text(at(runs[i], "file", rf), rf + ".file"),
                                    integer(at(runs[i], "trials", rf), rf + ".trials", 1, 1 << 30),
-                                   finite(at(runs[i], "accuracy", rf), rf + ".accuracy", 0, 1)});
+                                   finite(at(runs[i], "accuracy", rf), rf + ".accuracy", 0, 1),
+                                   {}});
+        if (runs[i].contains("pair_accuracy")) {
+          const auto& pa = array(runs[i].at("pair_accuracy"), rf + ".pair_accuracy", 0, 64);
+          for (std::size_t p = 0; p < pa.size(); ++p)
+            m.training_runs.back().pair_accuracy.push_back(
+                pa[p].is_null() ? std::numeric_limits<double>::quiet_NaN()
+                                : finite(pa[p], item(rf + ".pair_accuracy", p), 0, 1));
+        }
       }
     }
     return m;
@@ -135,7 +145,15 @@ Result<Model> loadModel(const std::filesystem::path& file) {
 
 nlohmann::json trainingAccuracyJson(const std::vector<RunAccuracy>& runs) {
   nlohmann::json list = nlohmann::json::array();
-  for (const auto& r : runs) list.push_back({{"file", r.file}, {"trials", r.trials}, {"accuracy", r.accuracy}});
+  for (const auto& r : runs) {
+    nlohmann::json one = {{"file", r.file}, {"trials", r.trials}, {"accuracy", r.accuracy}};
+    if (!r.pair_accuracy.empty()) {
+      nlohmann::json pairs = nlohmann::json::array();  // null: the run has none of the pair's classes
+      for (double a : r.pair_accuracy) pairs.push_back(std::isfinite(a) ? nlohmann::json(a) : nlohmann::json(nullptr));
+      one["pair_accuracy"] = pairs;
+    }
+    list.push_back(std::move(one));
+  }
   const auto [mean, sd] = meanSdOfRuns(runs);
   return {{"mean", mean}, {"sd", sd}, {"runs", list}};
 }

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "sabci/common/format.hpp"
+
 namespace sabci::decode::fields {
 
 struct ModelError {
@@ -27,7 +29,7 @@ inline double finite(const nlohmann::json& j, const std::string& field, double l
   if (!j.is_number()) fail(field, "expected a number");
   const double v = j.get<double>();
   if (!std::isfinite(v) || v < lo || v > hi)
-    fail(field, "must be a finite number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    fail(field, "must be a finite number in [" + decimal(lo, 6) + ", " + decimal(hi, 6) + "]");
   return v;
 }
 inline int integer(const nlohmann::json& j, const std::string& field, int lo, int hi) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sabci/common/format.hpp"
 #include "sabci/common/log.hpp"
 #include "sabci/eeg/montage.hpp"
 #include "sabci/lsl/limits.hpp"
@@ -13,7 +14,7 @@ Result<std::unique_ptr<LslSource>> LslSource::open(const std::string& spec, doub
                                                    const lsl::Config& config) {
   const auto found = lsl::resolve(lsl::queryFor(spec), timeout_s, config, 1);
   if (found.empty())
-    return makeError(ErrorCode::kNotFound, "LSL: no stream " + spec + " found within " + std::to_string(timeout_s) +
+    return makeError(ErrorCode::kTimeout, "LSL: no stream " + spec + " found within " + decimal(timeout_s) +
                                                " s (scope " + config.scope + ")");
   std::unique_ptr<LslSource> s(new LslSource());
   s->config_ = config;

@@ -310,7 +310,7 @@ Result<Recording> recordingFromXdf(const XdfFile& x, const std::string& want) {
   r.data = eeg->values;
   for (std::size_t i = 0; i < r.data.size(); ++i) r.data[i] *= scale[i % nc];
 
-  // Events: every string stream, each sample at the EEG sample nearest its (synchronised) stamp.
+  // Events: each marker sample at the EEG sample nearest its (synchronised) stamp.
   std::vector<double> t(eeg->stamps.size());
   for (std::size_t i = 0; i < t.size(); ++i) t[i] = eeg->synced(eeg->stamps[i]);
   const double fs = r.info.sampling_rate_hz, half = 0.5 / fs;
@@ -318,8 +318,13 @@ Result<Recording> recordingFromXdf(const XdfFile& x, const std::string& want) {
   std::vector<std::size_t> order(t.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return t[a] < t[b]; });
+  // Events come from the marker streams (LSL's type "Markers": sabci's markers and decisions,
+  // LabRecorder's stimulus streams); a file with no stream of that type gives its string streams.
+  // sabci's robot and vision logs are string streams too, but not events.
+  const bool typed = std::any_of(x.streams.begin(), x.streams.end(),
+                                 [&](const XdfStream& s) { return !s.numeric() && lower(s.info.type) == "markers"; });
   for (const auto& s : x.streams) {
-    if (s.numeric()) continue;
+    if (s.numeric() || (typed && lower(s.info.type) != "markers")) continue;
     const auto sc = static_cast<std::size_t>(s.info.channel_count);
     for (std::size_t k = 0; k < s.stamps.size(); ++k) {
       const double at = s.synced(s.stamps[k]);

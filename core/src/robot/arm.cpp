@@ -372,7 +372,7 @@ Result<bool> Arm::pollOnce(Wait& w) {
   if (all) return true;
   if (clock_.now() >= w.deadline)
     return makeError(ErrorCode::kTimeout,
-                     "goal not reached in " + std::to_string(time::toSeconds(w.timeout)) + " s: " + w.lagging);
+                     "goal not reached in " + decimal(time::toSeconds(w.timeout), 1) + " s: " + w.lagging);
   return false;
 }
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "sabci/common/format.hpp"
 #include "sabci/common/log.hpp"
 
 namespace sabci::session {
@@ -30,8 +31,8 @@ Result<std::unique_ptr<LslRecording>> LslRecording::open(const std::vector<std::
   for (const auto& spec : specs) {
     const auto found = lsl::resolve(lsl::queryFor(spec), timeout_s, config, 1);
     if (found.empty())
-      return makeError(ErrorCode::kNotFound, "record: no LSL stream " + spec + " found within " +
-                                                 std::to_string(timeout_s) + " s (scope " + config.scope + ")");
+      return makeError(ErrorCode::kTimeout, "record: no LSL stream " + spec + " found within " +
+                                                 decimal(timeout_s) + " s (scope " + config.scope + ")");
     Stream s;
     s.spec = spec;
     auto full = lsl::fetchFullInfo(found.front());

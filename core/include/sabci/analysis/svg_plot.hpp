@@ -1,6 +1,8 @@
 #pragma once
 // Small SVG charts for reports written without Qt (the headless build): lines over x, and bars
-// with ±1 SD error bars, with axes, ticks, a legend and a title.
+// with ±1 SD error bars, with axes, ticks, a legend and a title. Every text fits its figure: a
+// long title wraps (two lines, then shrinks), the legend column widens to its longest name and
+// the figure with it (the plot area stays 366 x 252 px).
 #include <string>
 #include <vector>
 
@@ -16,7 +18,11 @@ struct PlotAxes {
   bool y_from_zero = false;
   double y_max = 0;                       // 0: from the data
   std::vector<std::string> x_categories;  // bars: one label per x = 0, 1, ...
+  bool x_integer = false;                 // x counts something (trials, runs): whole-number ticks only
 };
+
+// The width in px a text of `n` characters takes at `font_px` (sans-serif; an upper estimate).
+double textWidthPx(const std::string& text, double font_px);
 
 std::string lineChartSvg(const PlotAxes& axes, const std::vector<PlotSeries>& series);
 // One bar per point of each series, grouped by x (categories), with error bars.

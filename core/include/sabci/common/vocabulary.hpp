@@ -27,6 +27,11 @@ inline constexpr std::array<Bci, 3> kBcis{Bci::kAny, Bci::kProcessControl, Bci::
 std::string_view name(Bci b);                     // "any", "process-control", "goal-selection"
 std::optional<Bci> parseBci(std::string_view s);  // exactly those names
 std::string_view text(Bci b);                     // as people say it: "process control", "goal selection", "training"
+// A run's BIDS task label as people say it: "goaluncued" -> "goal selection, uncued",
+// "processcued" -> "process control, cued", "training"; any other label as it is.
+std::string taskText(std::string_view task);
+// The BCI a task label names ("goal..." goal selection, "process..." process control), else kAny.
+Bci taskBci(std::string_view task);
 
 // The process-control BCI's axes (paper section 3.4): the effector moves along one at a time.
 enum class Axis : std::uint8_t { kX, kY, kZ };

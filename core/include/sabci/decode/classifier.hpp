@@ -93,13 +93,20 @@ inline constexpr int kModelVersion = 3;
 // completed with the time, sabci's version and the trial count.
 // The paper's training accuracy (section 3.3): the classifier fitted on every trial re-run on
 // each recorded run's trials; mean and SD over the runs.
+// The paper's training accuracy of one recorded run (section 2.4, l.261: "the three classifiers
+// were tested online on the recorded signals ... as a percentage of correctly classified
+// stimuli"): the general (2-of-3 vote) classifier over every trial, and each pairwise classifier
+// over the trials of its own two classes (in pairs() order; NaN where the run has none of them).
 struct RunAccuracy {
   std::string file;
   int trials = 0;
   double accuracy = 0;
+  std::vector<double> pair_accuracy;
 };
 std::vector<RunAccuracy> runAccuracy(const PairwiseClassifier& clf, const EpochSet& e);
 std::pair<double, double> meanSdOfRuns(const std::vector<RunAccuracy>& runs);  // mean and SD over the runs
+// Pair `pair`'s accuracy, mean and SD over the runs that have it (NaN when none).
+std::pair<double, double> meanSdOfPair(const std::vector<RunAccuracy>& runs, std::size_t pair);
 
 struct TrainedModel {
   nlohmann::json model;

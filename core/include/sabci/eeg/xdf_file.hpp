@@ -7,7 +7,8 @@
 // is omitted get the previous stamp + 1 / nominal rate, as the specification says.
 //
 // To play an XDF back as an eeg::Recording (what `train`, `r2`, `decode`, `p300` and a rig's
-// `eeg: file:X.xdf` read), one numeric stream is the EEG and every string stream gives events.
+// `eeg: file:X.xdf` read), one numeric stream is the EEG and the marker streams (type
+// Markers; without one, every string stream) give events.
 // Time stamps are first put on the recorder's clock with each stream's clock offsets (a line
 // fitted to them by least squares, as pyxdf and MNE do; none: offset 0), and each event is then
 // placed at the EEG sample nearest its stamp, so a gap or jitter in the EEG stream does not
@@ -61,7 +62,8 @@ Result<XdfFile> readXdf(const std::filesystem::path& file);
 
 // The recording in an XDF: the numeric stream named `stream` or, failing a name, the first of
 // that type ("" = the first of type EEG, else the regular numeric stream with most channels),
-// with the samples of every string stream as events (the first channel's text is the label).
+// with the samples of the marker streams (type Markers; none: every string stream) as events (the
+// first channel's text is the label).
 // Values in µV: a channel unit of volts or millivolts is scaled.
 Result<Recording> recordingFromXdf(const XdfFile& x, const std::string& stream = "");
 // "FILE.xdf" or "FILE.xdf#STREAM": the file part and the stream part of a recording reference.
