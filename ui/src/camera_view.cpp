@@ -7,6 +7,8 @@
 #include <QPushButton>
 #include <QVBoxLayout>
 
+#include "labels.hpp"
+
 namespace sabci::ui {
 
 namespace {
@@ -38,6 +40,9 @@ void CameraImage::paintEvent(QPaintEvent*) {
   const QRectF target((width() - img.width() * s) / 2, (height() - img.height() * s) / 2, img.width() * s,
                       img.height() * s);
   p.drawImage(target, img);
+  image_rect_ = target;
+  labels_.clear();
+  texts_.clear();
   auto at = [&](double u, double v) { return QPointF(target.left() + u * s, target.top() + v * s); };
   const auto& L = snap_.located;
   struct Item {
@@ -48,6 +53,12 @@ void CameraImage::paintEvent(QPaintEvent*) {
   QFont f = font();
   f.setBold(true);
   p.setFont(f);
+  Labels labels(p, target);
+  const QColor plate(0, 0, 0, 170);  // dark plates: legible on the white table and on a dark scene
+  auto label = [&](const QPointF& c, double radius, const QString& text, const QColor& ink) {
+    labels_.push_back(labels.draw(c, radius, text, ink, plate));
+    texts_.push_back(text);
+  };
   if (kind_ == Kind::kRaw) {
     for (const auto& [colour, m] : L.markers) {
       QPolygonF poly;
@@ -58,9 +69,8 @@ void CameraImage::paintEvent(QPaintEvent*) {
       p.setPen(QPen(Qt::black, 2));
       p.drawLine(c + QPointF(-5, 0), c + QPointF(5, 0));
       p.drawLine(c + QPointF(0, -5), c + QPointF(0, 5));
-      p.setPen(Qt::white);
-      p.drawText(c + QPointF(8, -8), QString::fromStdString(vision::colourName(colour)));
     }
+    std::vector<std::pair<QPointF, QString>> item_labels;
     if (L.ok) {
       // items back into the image through the inverse homography (table mm -> image px)
       const Eigen::Matrix3d Hi = L.homography.inverse();
@@ -72,23 +82,18 @@ void CameraImage::paintEvent(QPaintEvent*) {
         p.drawEllipse(c, 9, 9);
         p.drawLine(c + QPointF(-4, 0), c + QPointF(4, 0));
         p.drawLine(c + QPointF(0, -4), c + QPointF(0, 4));
-        p.setPen(Qt::white);
-        p.drawText(c + QPointF(11, 4), it.name);
+        item_labels.push_back({c, it.name});
       }
     }
+    // the items first (they matter more), then the markers, each clear of the others
+    for (const auto& [c, name] : item_labels) label(c, 10, name, itemColour(name).lighter(170));
+    for (const auto& [colour, m] : L.markers)
+      label(at(m.centroid_px.x(), m.centroid_px.y()), 8, QString::fromStdString(vision::colourName(colour)), Qt::white);
   } else {
-    // robot-frame grid every 50 mm: x = u - 200, y = 400 - v
-    p.setPen(QPen(QColor(255, 255, 255, 90), 1));
-    QFont g = font();
-    g.setPointSizeF(std::max(6.0, g.pointSizeF() - 2));
-    for (int x = -200; x <= 200; x += 50) {
-      p.drawLine(at(x + 200, 0), at(x + 200, 400));
-      p.drawText(at(x + 202, 396), QString::number(x));
-    }
-    for (int y = 0; y <= 400; y += 50) {
-      p.drawLine(at(0, 400 - y), at(400, 400 - y));
-      if (y > 0) p.drawText(at(2, 400 - y - 2), QString::number(y));
-    }
+    // robot-frame grid every 50 mm: x = u - 200, y = 400 - v; its numbers on plates (the table is white)
+    p.setPen(QPen(QColor(120, 120, 120, 140), 1));
+    for (int x = -200; x <= 200; x += 50) p.drawLine(at(x + 200, 0), at(x + 200, 400));
+    for (int y = 0; y <= 400; y += 50) p.drawLine(at(0, 400 - y), at(400, 400 - y));
     p.setPen(QPen(QColor(255, 220, 0), 2));
     p.drawEllipse(at(200, 400), 5, 5);  // the robot's base
     for (const auto& it : items) {
@@ -96,13 +101,24 @@ void CameraImage::paintEvent(QPaintEvent*) {
       const QPointF c = at(it.d->table_mm.x(), it.d->table_mm.y());
       p.setPen(QPen(Qt::white, 2));
       p.drawEllipse(c, 20 * s, 20 * s);
-      QString label = it.name;
-      if (it.name.toStdString() == L.left_target) label += " (left)";
-      if (it.name.toStdString() == L.right_target) label += " (right)";
-      p.setPen(itemColour(it.name).lighter(150));
-      p.drawText(
-          c + QPointF(22 * s, 0),
-          QString("%1 [%2, %3]").arg(label).arg(it.d->robot_mm.x(), 0, 'f', 0).arg(it.d->robot_mm.y(), 0, 'f', 0));
+      p.setPen(QPen(Qt::black, 1));
+      p.drawEllipse(c, 20 * s + 1.5, 20 * s + 1.5);
+    }
+    for (const auto& it : items) {
+      if (!it.d->found) continue;
+      QString text = it.name;
+      if (it.name.toStdString() == L.left_target) text += tr(" (left)");
+      if (it.name.toStdString() == L.right_target) text += tr(" (right)");
+      if (coordinates_)
+        text += QString(" [%1, %2]").arg(it.d->robot_mm.x(), 0, 'f', 0).arg(it.d->robot_mm.y(), 0, 'f', 0);
+      label(at(it.d->table_mm.x(), it.d->table_mm.y()), 20 * s, text, itemColour(it.name).lighter(170));
+    }
+    if (coordinates_) {
+      QFont g = font();
+      g.setPointSizeF(std::max(6.0, g.pointSizeF() - 2));
+      p.setFont(g);
+      for (int x = -200; x <= 200; x += 100) label(at(x + 200, 392), 0, QString::number(x), Qt::white);
+      for (int y = 100; y <= 300; y += 100) label(at(8, 400 - y), 0, QString::number(y), Qt::white);
     }
   }
 }

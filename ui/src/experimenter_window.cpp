@@ -562,12 +562,14 @@ void ExperimenterWindow::onStarted(const RunStarted& info) {
   scope_->setStream(info.eeg.labels, info.eeg.sampling_rate_hz);
   const bool process = info.bci == Bci::kProcessControl;
   participant_->setPanes(info.participant_view, info.camera_sees_robot);
+  participant_->setCoordinates(info.participant_coordinates);
   for (ArmDrawing* d : {robot_->drawing(), participant_->arm()}) {
     if (info.model) d->setModel(info.model);  // training runs open no arm: keep the rig's
     d->setTarget(info.target_mm);
     d->setHome(info.home_mm);
   }
   robot_->drawing()->setAxis(process ? "y" : "");
+  robot_->drawing()->setAxisPanel(process);  // goal selection has no axis: no empty box
   participant_->setAxis(process ? "y" : "");
   showParticipantThumbnail();
   camera_->setEnabled(info.has_robot);

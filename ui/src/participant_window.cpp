@@ -66,6 +66,7 @@ ParticipantWindow::ParticipantWindow(QWidget* parent)
   col->setContentsMargins(0, 0, 0, 0);
   col->setSpacing(6);
   arm_->setAxisPanel(false);  // the axis has its own pane
+  setCoordinates(false);      // the scene, not numbers, unless the protocol asks
   arm_->setMinimumSize(240, 160);
   robot_camera_->setMinimumSize(200, 150);
   warped_->setMinimumSize(200, 200);
@@ -78,6 +79,12 @@ ParticipantWindow::ParticipantWindow(QWidget* parent)
   beep_->setSource(QUrl("qrc:/sabci/sounds/beep.wav"));
   beep_->setVolume(0.8f);
   reset();
+}
+
+void ParticipantWindow::setCoordinates(bool on) {
+  arm_->setCoordinates(on);
+  robot_camera_->setCoordinates(on);
+  warped_->setCoordinates(on);
 }
 
 void ParticipantWindow::setPanes(const std::vector<protocol::ParticipantPane>& panes, bool robot_from_camera) {

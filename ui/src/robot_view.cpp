@@ -7,11 +7,12 @@
 #include <QVBoxLayout>
 #include <cmath>
 
+#include "labels.hpp"
 #include "sabci/robot/protocol1.hpp"
 
 namespace sabci::ui {
 
-ArmDrawing::ArmDrawing(QWidget* parent) : QWidget(parent) { setMinimumSize(420, 230); }
+ArmDrawing::ArmDrawing(QWidget* parent) : QWidget(parent) { setMinimumSize(300, 200); }  // fits a 1366 x 768 laptop's view column
 
 void ArmDrawing::setModel(std::shared_ptr<const kinematics::ArmModel> m) {
   model_ = std::move(m);
@@ -35,6 +36,9 @@ void ArmDrawing::paintEvent(QPaintEvent*) {
   QPainter p(this);
   p.setRenderHint(QPainter::Antialiasing);
   p.fillRect(rect(), Qt::white);
+  labels_.clear();
+  texts_.clear();
+  boxes_.clear();
   const int axis_w = axis_panel_ ? 110 : 0;
   const double w = (width() - axis_w) / 2.0, h = height();
   // the current axis, large
@@ -74,6 +78,7 @@ void ArmDrawing::paintEvent(QPaintEvent*) {
   // view k: 0 top (x right, y up), 1 side (y right, z up)
   for (int k = 0; k < 2; ++k) {
     const QRectF box(k * w + 8, 22, w - 16, h - 30);
+    boxes_.push_back(box);
     p.setPen(QColor(200, 200, 200));
     p.drawRect(box);
     p.setPen(Qt::black);
@@ -113,7 +118,6 @@ void ArmDrawing::paintEvent(QPaintEvent*) {
       p.setBrush(QColor(col.red(), col.green(), col.blue(), 90));
       p.drawEllipse(c, 20 * s, k == 0 ? 20 * s : 3);
       p.setBrush(Qt::NoBrush);
-      p.drawText(c + QPointF(8, -6), name);
     }
     // the effector's trace, home and target
     p.setPen(QPen(QColor(120, 160, 230), 1));
@@ -138,37 +142,68 @@ void ArmDrawing::paintEvent(QPaintEvent*) {
     p.setBrush(stopped_ ? QColor(220, 0, 0) : QColor(20, 110, 220));
     p.drawEllipse(map(e), 6, 6);
     p.setBrush(Qt::NoBrush);
+    // the items' names, clear of each other, of the effector's position and of the box's edge, on light plates
+    Labels labels(p, box.adjusted(2, 2, -2, -2));
+    // the effector's position: one decimal where it fits the box, else whole millimetres
+    QString e_text = QString("E = [%1, %2, %3] mm").arg(e.x(), 0, 'f', 1).arg(e.y(), 0, 'f', 1).arg(e.z(), 0, 'f', 1);
+    if (QFontMetricsF(p.font()).horizontalAdvance(e_text) > box.width() - 8)
+      e_text = QString("E [%1, %2, %3] mm").arg(e.x(), 0, 'f', 0).arg(e.y(), 0, 'f', 0).arg(e.z(), 0, 'f', 0);
+    const QFontMetricsF fm(p.font());
+    const QRectF e_rect(box.left() + 4, box.bottom() - 4 - fm.ascent(), fm.horizontalAdvance(e_text), fm.height());
+    if (coordinates_) labels.reserve(e_rect);
+    for (const auto& [name, xy] : items_) {
+      const QPointF c = map({xy.x(), xy.y(), -49.0});
+      const QColor col = name == "red" ? QColor(170, 20, 20) : name == "green" ? QColor(20, 120, 40) : QColor(20, 40, 160);
+      labels_.push_back(labels.draw(c, k == 0 ? 20 * s : 4, name, col, QColor(255, 255, 255, 210)));
+      texts_.push_back(name);
+    }
     p.restore();
-    p.setPen(Qt::black);
-    p.drawText(QPointF(box.left() + 4, box.bottom() - 4),
-               QString("E = [%1, %2, %3] mm").arg(e.x(), 0, 'f', 1).arg(e.y(), 0, 'f', 1).arg(e.z(), 0, 'f', 1));
+    if (coordinates_) {
+      p.setPen(Qt::black);
+      labels_.push_back(e_rect);
+      texts_.push_back(e_text);
+      p.drawText(QPointF(box.left() + 4, box.bottom() - 4), e_text);
+    }
   }
 }
 
 RobotView::RobotView(QWidget* parent)
-    : QWidget(parent), drawing_(new ArmDrawing), servos_(new QTableWidget(0, 10)), counters_(new QLabel) {
+    : QWidget(parent), drawing_(new ArmDrawing), servos_(new QTableWidget(9, 0)), counters_(new QLabel) {
   auto* v = new QVBoxLayout(this);
   v->setContentsMargins(0, 0, 0, 0);
   v->addWidget(drawing_, 3);
-  servos_->setHorizontalHeaderLabels({tr("ID"), tr("joint"), tr("position"), tr("goal"), tr("load %"), tr("temp °C"),
-                                      tr("voltage V"), tr("torque"), tr("moving"), tr("errors")});
-  servos_->verticalHeader()->hide();
+  // one column per servo, one row per figure: five servos fit a laptop's view column (ten figures
+  // side by side did not)
+  servos_->setVerticalHeaderLabels({tr("joint"), tr("position"), tr("goal"), tr("load %"), tr("temp °C"), tr("voltage V"),
+                                    tr("torque"), tr("moving"), tr("errors")});
+  const QStringList full{tr("joint"), tr("present position (0-1023)"), tr("goal position (0-1023)"),
+                         tr("present load, % of the maximum"), tr("temperature, °C"), tr("voltage, V"),
+                         tr("torque enabled"), tr("moving"), tr("error bits of the last status packet")};
+  for (int r = 0; r < full.size(); ++r) servos_->verticalHeaderItem(r)->setToolTip(full[r]);
   servos_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  servos_->horizontalHeader()->setSectionResizeMode(QHeaderView::ResizeToContents);
-  servos_->setMaximumHeight(150);
-  servos_->verticalHeader()->setDefaultSectionSize(20);
-  v->addWidget(servos_, 1);
+  servos_->horizontalHeader()->setSectionResizeMode(QHeaderView::Stretch);
+  servos_->horizontalHeader()->setMinimumSectionSize(36);
+  servos_->verticalHeader()->setDefaultSectionSize(18);
+  servos_->verticalHeader()->setSectionResizeMode(QHeaderView::Fixed);
+  servos_->setVerticalScrollBarPolicy(Qt::ScrollBarAlwaysOff);
+  servos_->horizontalHeader()->setFixedHeight(servos_->fontMetrics().height() + 8);
+  servos_->setFixedHeight(servos_->horizontalHeader()->height() + 9 * 18 + 2 * servos_->frameWidth() + 2);
+  v->addWidget(servos_);
   counters_->setWordWrap(true);
   v->addWidget(counters_);
 }
 
 void RobotView::showServos(const std::vector<robot::ServoState>& states, const robot::BusCounters& c, bool stop) {
-  servos_->setRowCount(static_cast<int>(states.size()));
-  for (int r = 0; r < static_cast<int>(states.size()); ++r) {
-    const auto& s = states[static_cast<std::size_t>(r)];
+  if (servos_->columnCount() != static_cast<int>(states.size())) {
+    servos_->setColumnCount(static_cast<int>(states.size()));
+    QStringList ids;
+    for (const auto& s : states) ids << tr("ID %1").arg(s.id);
+    servos_->setHorizontalHeaderLabels(ids);
+  }
+  for (int col = 0; col < static_cast<int>(states.size()); ++col) {
+    const auto& s = states[static_cast<std::size_t>(col)];
     const QString errors = QString::fromStdString(robot::protocol1::describeErrors(s.error));
-    const QStringList cells{QString::number(s.id),
-                            QString::fromStdString(s.joint),
+    const QStringList cells{QString::fromStdString(s.joint),
                             QString::number(s.position),
                             QString::number(s.goal),
                             QString::number(s.load / 10.0, 'f', 1),
@@ -177,14 +212,18 @@ void RobotView::showServos(const std::vector<robot::ServoState>& states, const r
                             s.torque ? tr("on") : tr("off"),
                             s.moving ? tr("yes") : tr("no"),
                             errors.isEmpty() ? tr("none") : errors};
-    for (int col = 0; col < cells.size(); ++col) {
-      QTableWidgetItem* item = servos_->item(r, col);
+    for (int row = 0; row < cells.size(); ++row) {
+      QTableWidgetItem* item = servos_->item(row, col);
       if (!item) {
         item = new QTableWidgetItem;
-        servos_->setItem(r, col, item);
+        item->setTextAlignment(Qt::AlignCenter);
+        servos_->setItem(row, col, item);
       }
-      if (item->text() != cells[col]) item->setText(cells[col]);
-      if (col == 9) item->setForeground(errors.isEmpty() ? QColor(0, 0, 0) : QColor(200, 0, 0));
+      if (item->text() != cells[row]) {
+        item->setText(cells[row]);
+        item->setToolTip(cells[row]);
+      }
+      if (row == 8) item->setForeground(errors.isEmpty() ? QColor(0, 0, 0) : QColor(200, 0, 0));
     }
   }
   drawing_->setStopped(stop);
@@ -198,6 +237,6 @@ void RobotView::showServos(const std::vector<robot::ServoState>& states, const r
                          .arg(stop ? tr(" — EMERGENCY STOP engaged") : QString()));
 }
 
-int RobotView::servoRows() const { return servos_->rowCount(); }
+int RobotView::servoRows() const { return servos_->columnCount(); }
 
 }  // namespace sabci::ui

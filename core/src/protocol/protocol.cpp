@@ -41,7 +41,8 @@ Protocol parseProtocol(const std::string& text, const std::string& name) {
   const YamlFile f = YamlFile::parse(text, name);
   const YAML::Node& r = f.root();
   f.allowOnly(r, {"name", "bci", "baseline_s", "runs_per_session", "stimuli", "pre_stimulus", "stimulus_s",
-                  "inter_stimulus_s", "classify", "ask_intent", "home_mm", "target_mm", "participant_view"},
+                  "inter_stimulus_s", "classify", "ask_intent", "home_mm", "target_mm", "participant_view",
+                  "participant_coordinates"},
               "");
   Protocol p;
   p.file = name;
@@ -123,6 +124,7 @@ Protocol parseProtocol(const std::string& text, const std::string& name) {
   p.home_mm = point("home_mm");
   p.target_mm = point("target_mm");
 
+  p.participant_coordinates = f.get<bool>(r, "participant_coordinates", "participant_coordinates", false);
   p.participant_view = defaultParticipantView(p.bci);
   if (const YAML::Node v = r["participant_view"]) {
     if (!v.IsSequence() || v.size() == 0) f.fail(v, "participant_view", "expected a list of panes, the stimulus first");

@@ -279,6 +279,7 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
   ri.target_mm = proto.target_mm;
   if (proto.home_mm) ri.home_mm = *proto.home_mm;
   ri.participant_view = proto.participant_view;
+  ri.participant_coordinates = proto.participant_coordinates;
   ri.camera_sees_robot = p->rig.camera_sees_robot;
   auto r = std::unique_ptr<Run>(new Run(std::move(p)));
   r->info_ = std::move(ri);

@@ -42,6 +42,9 @@ struct Protocol {
   // `participant_view`: the panes of the participant's screen, the stimulus first; the
   // paper's layout for the BCI kind when the file does not say.
   std::vector<ParticipantPane> participant_view;
+  // `participant_coordinates`: the participant's robot and camera panes print positions in mm
+  // (the effector's, the items'); off by default: the paper's participants saw the scene, not numbers.
+  bool participant_coordinates = false;
 
   int stimulusCount() const;
   bool cued() const;  // stimuli name the class (arrows / black screen), not "Imagine"

@@ -63,6 +63,7 @@ struct RunInfo {
   // The participant's screen (protocol `participant_view`), and whether its robot pane is the
   // live camera (rig `vision.sees_robot`) rather than the arm drawn from the URDF.
   std::vector<protocol::ParticipantPane> participant_view{protocol::ParticipantPane::kStimulus};
+  bool participant_coordinates = false;  // protocol `participant_coordinates`
   bool camera_sees_robot = false;
 };
 

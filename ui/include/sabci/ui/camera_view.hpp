@@ -4,7 +4,9 @@
 // the disk and targets labelled; fps, markers found and the homography's residual. The
 // colour-calibration dialog opens on the frame shown.
 #include <QImage>
+#include <QRectF>
 #include <QWidget>
+#include <vector>
 
 #include "sabci/ui/session_runner.hpp"
 
@@ -23,6 +25,15 @@ class CameraImage : public QWidget {
     update();
   }
   const CameraSnapshot& snapshot() const { return snap_; }
+  // Positions in mm beside the items and on the grid (the experimenter's); off for the participant.
+  void setCoordinates(bool on) {
+    coordinates_ = on;
+    update();
+  }
+  // The last paint's labels and the image's place in the widget (labels stay inside it).
+  const std::vector<QRectF>& labelRects() const { return labels_; }
+  const std::vector<QString>& labelTexts() const { return texts_; }
+  QRectF imageRect() const { return image_rect_; }
 
  protected:
   void paintEvent(QPaintEvent*) override;
@@ -30,6 +41,10 @@ class CameraImage : public QWidget {
  private:
   Kind kind_;
   CameraSnapshot snap_;
+  bool coordinates_ = true;
+  std::vector<QRectF> labels_;
+  std::vector<QString> texts_;
+  QRectF image_rect_;
 };
 
 class CameraView : public QWidget {

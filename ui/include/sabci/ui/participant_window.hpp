@@ -53,6 +53,8 @@ class ParticipantWindow : public QWidget {
   // The panes beside the stimulus (protocol `participant_view`); `robot_from_camera`: the
   // robot pane shows the live camera image instead of the drawn arm.
   void setPanes(const std::vector<protocol::ParticipantPane>& panes, bool robot_from_camera);
+  // Positions in mm on the robot and camera panes (protocol `participant_coordinates`; off by default).
+  void setCoordinates(bool on);
   const std::vector<protocol::ParticipantPane>& panes() const { return panes_; }
   bool robotFromCamera() const { return robot_from_camera_; }
   AxisView* axisView() const { return axis_; }

@@ -50,6 +50,16 @@ class ArmDrawing : public QWidget {
     axis_panel_ = on;
     update();
   }
+  // The effector's position in mm under each view (the experimenter's); off for the participant.
+  void setCoordinates(bool on) {
+    coordinates_ = on;
+    update();
+  }
+  bool axisPanel() const { return axis_panel_; }
+  // The last paint's labels (each view's own box keeps its labels inside it).
+  const std::vector<QRectF>& labelRects() const { return labels_; }
+  const std::vector<QString>& labelTexts() const { return texts_; }
+  const std::vector<QRectF>& viewBoxes() const { return boxes_; }
   const kinematics::ArmAngles& joints() const { return q_; }
   bool hasModel() const { return model_ != nullptr; }
   QString axis() const { return axis_; }
@@ -68,6 +78,9 @@ class ArmDrawing : public QWidget {
   std::deque<Eigen::Vector3d> trace_;
   bool stopped_ = false;
   bool axis_panel_ = true;
+  bool coordinates_ = true;
+  std::vector<QRectF> labels_, boxes_;
+  std::vector<QString> texts_;
 };
 
 class RobotView : public QWidget {
@@ -76,7 +89,7 @@ class RobotView : public QWidget {
   explicit RobotView(QWidget* parent = nullptr);
   ArmDrawing* drawing() const { return drawing_; }
   void showServos(const std::vector<robot::ServoState>& s, const robot::BusCounters& c, bool stop_engaged);
-  int servoRows() const;
+  int servoRows() const;  // the servos shown (a column each)
 
  private:
   ArmDrawing* drawing_;

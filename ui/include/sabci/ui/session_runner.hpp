@@ -46,6 +46,7 @@ struct RunStarted {
   Eigen::Vector3d home_mm = robot::Arm::homeMm();
   std::vector<protocol::ParticipantPane> participant_view{protocol::ParticipantPane::kStimulus};
   bool camera_sees_robot = false;
+  bool participant_coordinates = false;  // the protocol lets the participant's panes print mm
 };
 
 struct CameraSnapshot {
