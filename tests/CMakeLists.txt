@@ -64,6 +64,19 @@ add_test(NAME FatigueStudy COMMAND sabci_cli_tests --gtest_filter=FatigueStudy.*
 # the longest tests first, so that a fresh tree's first ctest (no timings yet) packs the cores
 set_tests_properties(WholeStudy FatigueStudy PROPERTIES COST 1000)
 
+# The arm's URDF as other tools read it (issue 30): well-formed XML for a parser other than
+# urdfdom's TinyXML (Python's expat, as ROS tools, PyBullet and MuJoCo's importer), and urdfdom's own
+# check_urdf (liburdfdom-tools) finds the chain to the tool point.
+find_program(SABCI_CHECK_URDF check_urdf REQUIRED)
+find_program(SABCI_PYTHON3 python3 REQUIRED)
+add_test(NAME Urdf.IsWellFormedXmlForAnotherParser
+         COMMAND ${SABCI_PYTHON3} -c "import sys, xml.etree.ElementTree as E; r = E.parse(sys.argv[1]).getroot(); assert r.tag == 'robot', r.tag; print(len(r.findall('joint')), 'joints')"
+                 ${PROJECT_SOURCE_DIR}/resources/robot/ax18a_arm.urdf)
+add_test(NAME Urdf.CheckUrdfParsesTheChainToTheToolPoint
+         COMMAND ${SABCI_CHECK_URDF} ${PROJECT_SOURCE_DIR}/resources/robot/ax18a_arm.urdf)
+set_tests_properties(Urdf.CheckUrdfParsesTheChainToTheToolPoint PROPERTIES
+                     PASS_REGULAR_EXPRESSION "Successfully Parsed XML.*wrist[^\n]*\n[^\n]*gripper_finger[^\n]*\n[^\n]*tool_point")
+
 if(SABCI_BUILD_GUI)
   add_subdirectory(ui)
 endif()

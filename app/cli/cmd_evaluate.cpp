@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -56,8 +57,8 @@ bool plot(const std::vector<decode::PipelineEvaluation>& ev, double chance, cons
 }
 
 int runEvaluate(const Args& a) {
-  const auto events = a.get("events");
-  if (!events) throw UsageError("--events MAP is required");
+  // sabci's own recordings and the usual cue codes need no map (as train); others name theirs
+  const std::optional<std::string> events = a.get("events", decode::kDefaultEventMap);
   const auto list = a.get("pipelines");
   if (!list) throw UsageError("--pipelines a,b,... is required");
   std::vector<std::string> pipelines;
@@ -134,8 +135,8 @@ Command decodeEvaluate() {
   Command c;
   c.name = "evaluate";
   c.summary = "compare pipelines as MOABB does: within-session k-fold CV, accuracy and ROC-AUC";
-  c.usage = "INPUT... --events MAP --pipelines a,b,... [--window T0,T1] [--cv 5 --repeats 1 --seed 0] [--filter zero-phase|causal] [--json] [--png OUT.png]";
-  c.options = {{"events", "MAP", "event label -> class"},
+  c.usage = "INPUT... [--events MAP] --pipelines a,b,... [--window T0,T1] [--cv 5 --repeats 1 --seed 0] [--filter zero-phase|causal] [--json] [--png OUT.png]";
+  c.options = {{"events", "MAP", "event label -> class (default: sabci's cues and the usual codes, as train)"},
                {"pipelines", "a,b,...", "the pipelines to compare"},
                {"window", "T0,T1", "seconds after the cue (default 0.5,3.5)"},
                {"cv", "K", "folds per session (default 5, MOABB's)", Check::kCount},

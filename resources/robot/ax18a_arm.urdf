@@ -9,10 +9,11 @@
      L_a, L_b, L_2..L_4 from it.
 
      Where each number comes from (issue 19, item 4):
-       J1 = [0, 0, 36] mm         the paper, section 2.2: "x1 = [0, 0, 0.036]".
-       table 49 mm below J0       the paper, section 2.5: "the robot base is 49 mm above the table".
-       home [0, 155.5, 284.3] mm  the paper (section 2.5); not a length: sabci reaches it by IK.
-       target [0, 300, -49] mm    the paper (section 2.5); must be reachable: it is.
+       J1 = [0, 0, 36] mm         the paper, section 2.2 "Our CGA model": "x1 = [0, 0, 0.036]".
+       table 49 mm below J0       the paper, section 3.4 "Process-control BCI": "the robot base is
+                                  49 mm above the table".
+       home [0, 155.5, 284.3] mm  the paper (section 3.4); not a length: sabci reaches it by IK.
+       target [0, 300, -49] mm    the paper (section 3.4); must be reachable: it is.
        J2 12 mm ahead of, 40 mm above J1 (L_a = 12 mm, L_b = 76 mm from J0)
                                   NOT in the paper (Figure 3 names L_a and L_b, gives no values):
                                   an estimate of an AX-18A shoulder bracket's offsets.
@@ -25,8 +26,8 @@
                                   (an estimate, as the lengths).
        J5 0-1 rad                 the gripper's opening (an estimate).
      To use a real arm: measure the offsets and link lengths between the servo axes (mm, with
-     callipers), write them here (the joints' origin xyz), and run `sabci-cli robot check-geometry
-     --port DEV`: it moves to home, the target and the table corners it reaches and prints where
+     callipers), write them here (the joints' origin xyz), and run sabci-cli's robot check-geometry
+     on the arm's serial port: it moves to home, the target and the table corners it reaches and prints where
      the effector should be; measure where it is (HACKING.md, "Measuring the arm"). -->
 <robot name="ax18a_arm">
   <material name="dark"><color rgba="0.15 0.15 0.17 1"/></material>

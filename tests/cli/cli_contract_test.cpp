@@ -35,7 +35,7 @@ std::vector<Case> cases() {
   return {
       {"missing file", "ik", "1 2 3 --urdf " + nope + "/a.urdf", 2, "--urdf: " + nope + "/a.urdf: no such file or folder"},
       {"bad value", "ik", "1 x 3", 2, "Y: 'x' is not a number"},
-      {"usage", "ik", "1 2", 2, "wrong number of arguments"},
+      {"usage", "ik", "1 2", 2, "expected X Y Z (mm), or --batch"},
       {"missing file", "fk", "0 0 0 --urdf " + nope + "/a.urdf", 2, "no such file or folder"},
       {"bad value", "fk", "0 a 0", 2, "J2: 'a' is not a number"},
       {"usage", "fk", "0", 2, "wrong number of arguments"},

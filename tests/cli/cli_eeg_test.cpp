@@ -19,7 +19,7 @@ TEST(CliEeg, InfoJsonOfARealRecording) {
 }
 
 TEST(CliEeg, MissingOrBadInput) {
-  EXPECT_EQ(runCli("eeg info /nonexistent.edf").status, 1);
+  EXPECT_EQ(runCli("eeg info /nonexistent.edf").status, 2);  // a missing input: usage (CLI.md)
   EXPECT_EQ(runCli(std::string("eeg info ") + SABCI_SOURCE_DIR + "/README.md").status, 2);
   EXPECT_EQ(runCli("eeg info").status, 2);
 }

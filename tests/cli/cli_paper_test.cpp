@@ -45,25 +45,32 @@ TEST(PaperComparison, MarksExactlyTheDisagreements) {
   write(dir / "table5_anova1.csv",
         "subject,task,channel,measure,F,p,df,df_error\nS4,goaluncued,Pz,amplitude,1,0.5,4,10\n");
   write(dir / "comparison_channels.csv", "subject,task,bci,channel,latency_p\nS1,processuncued,process control,Pz,0.01\n");
-  // S1 session 1 at Pz: amplitude falling (as the paper), latency falling (the paper: rising)
+  // S1 session 1 at the paper's channel O1 (l.309): amplitude lower at the last trial than at the
+  // first (as the paper) though its least-squares slope rises (+0.8); latency falling (the paper:
+  // rising). Pz, sabci's own lowest-p channel, is not the one compared.
   std::string p300 = "subject,session,trial,channel,amplitude_uv,latency_ms,class,epochs,task\n";
-  for (int t = 1; t <= 5; ++t)
-    p300 += "S1,1," + std::to_string(t) + ",Pz," + std::to_string(10 - t) + "," + std::to_string(400 - 10 * t) +
-            ",IMAGINE,20,processuncued\n";
+  const int amplitude[] = {10, 2, 2, 12, 9};
+  for (int t = 1; t <= 5; ++t) {
+    p300 += "S1,1," + std::to_string(t) + ",O1," + std::to_string(amplitude[t - 1]) + "," +
+            std::to_string(400 - 10 * t) + ",IMAGINE,20,processuncued\n";
+    p300 += "S1,1," + std::to_string(t) + ",Pz,1," + std::to_string(300 + 10 * t) + ",IMAGINE,20,processuncued\n";
+  }
   write(dir / "p300.csv", p300);
   const fs::path md = dir / "cmp.md";
   ASSERT_EQ(shell(std::string(SABCI_SOURCE_DIR) + "/scripts/paper-comparison " + dir.string() + " > " + md.string()), 0);
   const std::string text = slurp(md);
   EXPECT_EQ(lineStarting(text, "| S1 | training"), "| S1 | training | 65 | 66 | 64 | - | 63 | - |");
   EXPECT_EQ(lineStarting(text, "| S1 | cued"), "| S1 | cued | 18 | **40** | 25 | - | 29 | - |");
-  const std::string t4 = lineStarting(text, "| S1 | 0.0147");
-  EXPECT_NE(t4.find("0.0147 / 0.01 |"), std::string::npos) << t4;
-  EXPECT_NE(t4.find("0.0676 / **0.01**"), std::string::npos) << t4;
-  const std::string t5 = lineStarting(text, "| S4 | 0.2311");
-  EXPECT_NE(t5.find("0.0019 / **0.5**"), std::string::npos) << t5;
-  const std::string tr = lineStarting(text, "| S1 | Pz");
-  EXPECT_NE(tr.find("| - / - (-1)"), std::string::npos) << tr;     // amplitude s1: falling in both
-  EXPECT_NE(tr.find("| + / **-** (-10)"), std::string::npos) << tr;  // latency s1: the other sign
+  // F and p of each, the paper's first
+  const std::string t4 = lineStarting(text, "| S1 | F 3.69, p 0.0147");
+  EXPECT_NE(t4.find("F 3.69, p 0.0147 / F 4, p 0.01 |"), std::string::npos) << t4;
+  EXPECT_NE(t4.find("F 2.45, p 0.0676 / **F 4, p 0.01**"), std::string::npos) << t4;
+  const std::string t5 = lineStarting(text, "| S4 | F 1.68, p 0.2311");
+  EXPECT_NE(t5.find("F 9.5, p 0.0019 / **F 1, p 0.5**"), std::string::npos) << t5;
+  const std::string tr = lineStarting(text, "| S1 | O1");
+  EXPECT_NE(tr.find("| - / - (slope 0.8)"), std::string::npos) << tr;      // amplitude s1: last below first, as the paper
+  EXPECT_NE(tr.find("| + / **-** (slope -10)"), std::string::npos) << tr;  // latency s1: the other sign
+  EXPECT_EQ(tr.substr(tr.size() - 6), "| Pz |") << tr;                      // sabci's own choice, shown
   // a missing file is refused by name
   fs::remove(dir / "p300.csv");
   EXPECT_EQ(shell(std::string(SABCI_SOURCE_DIR) + "/scripts/paper-comparison " + dir.string() + " > /dev/null 2>&1"), 2);
@@ -80,8 +87,20 @@ TEST(ReproducePaper, S1OverTwoSessionsEndToEnd) {
   int bdf = 0;
   for (const auto& e : fs::recursive_directory_iterator(out)) bdf += e.path().extension() == ".bdf";
   EXPECT_EQ(bdf, 26);
-  EXPECT_TRUE(fs::exists(out / "models" / "S1-ses-1.json"));
-  EXPECT_TRUE(fs::exists(out / "models" / "S1-ses-2.json"));
+  const fs::path models = out / "derivatives" / "sabci-models";
+  EXPECT_TRUE(fs::exists(models / "sub-S1_ses-1_model.json"));
+  EXPECT_TRUE(fs::exists(models / "sub-S1_ses-2_model.json"));
+  // one classifier per participant (the paper, l.261, l.322): the last training session's, in
+  // every BCI run of both sessions
+  const std::string last = slurp(models / "sub-S1_ses-2_model.json");
+  int bci_runs = 0;
+  for (const auto& e : fs::recursive_directory_iterator(out)) {
+    const std::string name = e.path().filename().string();
+    if (!name.ends_with("_model.json") || e.path().string().find("/sourcedata/") == std::string::npos) continue;
+    ++bci_runs;
+    EXPECT_EQ(slurp(e.path()), last) << e.path();
+  }
+  EXPECT_EQ(bci_runs, 16);
   EXPECT_TRUE(fs::exists(out / "report" / "index.html"));
   const std::string md = slurp(out / "paper-comparison.md");
   for (const char* part : {"## Performance per session", "## Table IV", "## Table V", "## Figures 15-16"})
@@ -103,8 +122,13 @@ TEST(ReproducePaper, S1OverTwoSessionsEndToEnd) {
     EXPECT_LE(pct, 100.0) << training;
   }
   // the two-way ANOVA had sessions as replicates: a p for S1's latency trial effect
-  const std::string t4 = lineStarting(md, "| S1 | 0.0147");
+  const std::string t4 = lineStarting(md, "| S1 | F 3.69, p 0.0147");
   EXPECT_EQ(t4.find("0.0147 / - "), std::string::npos) << t4;
+  EXPECT_TRUE(t4.find("0.0147 / F ") != std::string::npos || t4.find("0.0147 / **F ") != std::string::npos)
+      << t4;  // sabci's F beside the paper's (bold where they disagree)
+  // the trends at the paper's channel (O1 for S1), first trial against the last, the slope beside
+  const std::string trend = lineStarting(md, "| S1 | O1 |");
+  EXPECT_NE(trend.find("(slope "), std::string::npos) << md;
   fs::remove_all(out);
   fs::remove(out.string() + ".err");
 }

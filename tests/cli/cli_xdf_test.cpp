@@ -123,7 +123,7 @@ TEST(CliXdf, InfoListsEveryStreamWithItsRateDurationAndClockOffsets) {
   const CliRun bad = runCli("xdf info " + kEdf + "S001R04.edf");
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("S001R04.edf: byte 0"), std::string::npos) << bad.err;
-  EXPECT_EQ(runCli("xdf info " + (dir / "none.xdf").string()).status, 1);
+  EXPECT_EQ(runCli("xdf info " + (dir / "none.xdf").string()).status, 2);  // a missing input: usage (CLI.md)
   EXPECT_EQ(runCli("xdf info").status, 2);
   fs::remove_all(dir);
 }

@@ -103,8 +103,8 @@ TEST(OnlineDecoder, EveryModelFieldIsCheckedAndNamed) {
   EXPECT_EQ(error("/pairs", nlohmann::json::array()), "model: pairs: expected a list of 1..1 entries");
   EXPECT_EQ(error("/pairs/0/features/0/channel", 7), "model: pairs[0].features[0].channel: expected a string");
   EXPECT_EQ(error("/pairs/0/features/0/channel", "O1"), "model: pairs[0].features[0].channel: 'O1' is not one of the model's channels");
-  EXPECT_EQ(error("/window_s", {3.5, 0.5}), "model: window_s: expected [start, end] s with start < end, at most 60.000000 s apart");
-  EXPECT_EQ(error("/margin_s", -1), "model: margin_s: must be a finite number in [0.000000, 30.000000]");
+  EXPECT_EQ(error("/window_s", {3.5, 0.5}), "model: window_s: expected [start, end] s with start < end, at most 60 s apart");
+  EXPECT_EQ(error("/margin_s", -1), "model: margin_s: must be a finite number in [0, 30]");
   EXPECT_EQ(error("/channels", {"C3", "C3", "Cz"}), "model: channels: 'C3' twice");
   EXPECT_EQ(error("/pipeline", "deep"), "model: pipeline: 'deep' is not one of paper, csp, fbcsp, riemann, ts-lr, ts-en, acm, mdm");
   EXPECT_EQ(error("/model_version", 4), "model: model_version: must be in [1, 3]");

@@ -195,11 +195,11 @@ TEST(ParticipantProfile, SessionsOverrideTheSkillAndTheFatigueTrend) {
     }
     return "";
   };
-  EXPECT_EQ(error("name: x\nsessions:\n  - {erd_depth: 2}\n"), ":3: sessions[0].erd_depth: must be between 0.000000 and 1.000000");
+  EXPECT_EQ(error("name: x\nsessions:\n  - {erd_depth: 2}\n"), ":3: sessions[0].erd_depth: must be between 0 and 1");
   EXPECT_EQ(error("name: x\nsessions:\n  - {consistency: 0.5}\n  - {mood: 1}\n").substr(0, 24), ":4: sessions[1].mood: un");
   EXPECT_EQ(error("name: x\nsessions: 3\n"), ":2: sessions: expected a list of at most 100 sessions");
   EXPECT_EQ(error("name: x\nmotor_imagery: {online_consistency: 1.5}\n"),
-            ":2: motor_imagery.online_consistency: must be between 0.000000 and 1.000000");
+            ":2: motor_imagery.online_consistency: must be between 0 and 1");
   std::filesystem::remove_all(dir);
 }
 

@@ -64,7 +64,8 @@ const std::string kHead = "name: x\nbci: any\n";
 TEST(Protocol, BadFilesAreRefusedWithFileLineField) {
   EXPECT_EQ(errorOf(kHead + "stimuli: {classes: {LHIM: 2}}\nstimulus_len: 4\n"),
             "bad.yaml:4: stimulus_len: unknown field (known: name, bci, baseline_s, runs_per_session, stimuli, "
-            "pre_stimulus, stimulus_s, inter_stimulus_s, classify, ask_intent, home_mm, target_mm, participant_view)");
+            "pre_stimulus, stimulus_s, inter_stimulus_s, classify, ask_intent, home_mm, target_mm, participant_view, "
+            "participant_coordinates)");
   EXPECT_EQ(errorOf(kHead + "baseline_s: -3\nstimuli: {classes: {LHIM: 2}}\n"), "bad.yaml:3: baseline_s: must not be negative");
   EXPECT_EQ(errorOf(kHead + "stimuli:\n  total: 30\n  classes: {LHIM: 10, RHIM: 10, REST: 5}\n"),
             "bad.yaml:4: stimuli.total: is 30 but the classes add up to 25");

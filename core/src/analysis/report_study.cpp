@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <regex>
+#include <tuple>
 
 #include "sabci/common/load_error.hpp"
 #include "sabci/eeg/recording.hpp"
@@ -93,23 +94,40 @@ Result<std::vector<StudyRun>> findRuns(const fs::path& root) {
   return runs;
 }
 
-// The models the runs used, each placed at its training session (Table III).
-std::vector<SessionModel> sessionModels(const std::vector<StudyRun>& runs) {
+// The models the runs used and those kept with the study (ROOT/derivatives/sabci-models/, a
+// session's classifier that no run used when one classifier was chosen per participant), each
+// placed at its training session (Table III).
+std::vector<SessionModel> sessionModels(const fs::path& root, const std::vector<StudyRun>& runs) {
   static const std::regex ses_re(R"(sub-([A-Za-z0-9]+)_ses-([0-9]+)_)");
+  // (file, the participant and session it is placed at when it names no training run of theirs)
+  std::vector<std::tuple<fs::path, std::string, int>> files;
+  for (const auto& r : runs)
+    if (fs::exists(r.layout.model_copy)) files.emplace_back(r.layout.model_copy, r.subject, r.session);
+  std::error_code ec;
+  const fs::path kept = root / "derivatives" / "sabci-models";
+  if (fs::is_directory(kept, ec)) {
+    std::vector<fs::path> found;
+    for (const auto& e : fs::recursive_directory_iterator(kept, ec))
+      if (e.is_regular_file() && e.path().extension() == ".json") found.push_back(e.path());
+    std::sort(found.begin(), found.end());
+    for (const auto& f : found) files.emplace_back(f, "", 0);
+  }
   std::vector<SessionModel> out;
-  for (const auto& r : runs) {
-    if (!fs::exists(r.layout.model_copy)) continue;
-    auto m = decode::loadModel(r.layout.model_copy);
+  for (const auto& [file, used_by, used_in] : files) {
+    auto m = decode::loadModel(file);
     if (!m) continue;
     SessionModel s;
-    s.subject = r.subject;
-    s.session = r.session;
+    s.subject = used_by;
+    s.session = used_in;
     int trained_in = 0;
     for (const auto& t : m->training_runs) {
       std::smatch g;
       const std::string f = fs::path(t.file).filename().string();
-      if (std::regex_search(f, g, ses_re) && g[1] == r.subject) trained_in = std::max(trained_in, std::stoi(g[2]));
+      if (!std::regex_search(f, g, ses_re)) continue;
+      if (s.subject.empty()) s.subject = g[1];  // a kept model: its training runs name the participant
+      if (g[1] == s.subject) trained_in = std::max(trained_in, std::stoi(g[2]));
     }
+    if (s.subject.empty()) continue;  // a kept model that names no run of this study
     if (trained_in > 0) {
       s.session = trained_in;
       s.from_training_runs = true;
@@ -183,7 +201,7 @@ Result<Study> collectStudy(const fs::path& root) {
   if (runs->empty()) return makeError(ErrorCode::kNotFound, root.string() + ": no sabci run recordings in it");
   Study st;
   st.runs = std::move(*runs);
-  st.models = sessionModels(st.runs);
+  st.models = sessionModels(root, st.runs);
   std::set<std::string> ids;
   for (const auto& r : st.runs) ids.insert(r.subject);
   for (const auto& id : ids) {

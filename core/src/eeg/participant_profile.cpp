@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "common/yaml_file.hpp"
+#include "sabci/common/format.hpp"
 #include "sabci/common/paths.hpp"
 
 namespace sabci::eeg {
@@ -30,7 +31,7 @@ ParticipantProfile loadProfile(const std::filesystem::path& file) {
     const std::string field = prefix + "." + key;
     const double v = f.get<double>(map, key, field, fallback);
     if (!(v >= lo && v <= hi))
-      f.fail(map[key] ? map[key] : map, field, "must be between " + std::to_string(lo) + " and " + std::to_string(hi));
+      f.fail(map[key] ? map[key] : map, field, "must be between " + decimal(lo) + " and " + decimal(hi));
     return v;
   };
   if (const YAML::Node m = r["motor_imagery"]) {

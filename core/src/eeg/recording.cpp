@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "common/parse_number.hpp"
+#include "sabci/common/log.hpp"
 #include "sabci/eeg/montage.hpp"
 
 namespace sabci::eeg {
@@ -157,27 +158,48 @@ Result<std::vector<std::uint32_t>> readBci2000State(const std::filesystem::path&
 
 namespace {
 
-// libbiosig prints its warnings on stdout; sabci-cli's --json promises stdout holds only JSON.
-// Send them to stderr while the library runs (loading is not done from several threads at once).
-class StdoutToStderr {
+// libbiosig prints its warnings on stdout and stderr ("Warning GDF v1: SampleRate in Eventtable is
+// not set ..."); sabci-cli's --json promises stdout holds only JSON, and a user should read sabci's
+// messages, not a library's. While the library runs both go to a scratch file whose lines are
+// then logged (info, module eeg, "libbiosig: ..."): the console's log shows them.
+// What matters is handled and said by sabci (an unset event-table rate: the signal's rate is used).
+// Loading is not done from several threads at once.
+class LibraryOutput {
  public:
-  StdoutToStderr() {
+  LibraryOutput() {
     std::fflush(stdout);
-    saved_ = ::dup(STDOUT_FILENO);
-    ::dup2(STDERR_FILENO, STDOUT_FILENO);
+    std::fflush(stderr);
+    scratch_ = std::tmpfile();
+    if (!scratch_) return;
+    saved_out_ = ::dup(STDOUT_FILENO);
+    saved_err_ = ::dup(STDERR_FILENO);
+    ::dup2(::fileno(scratch_), STDOUT_FILENO);
+    ::dup2(::fileno(scratch_), STDERR_FILENO);
   }
-  ~StdoutToStderr() {
+  ~LibraryOutput() {
+    if (!scratch_) return;
     std::fflush(stdout);
-    if (saved_ >= 0) {
-      ::dup2(saved_, STDOUT_FILENO);
-      ::close(saved_);
+    std::fflush(stderr);
+    ::dup2(saved_out_, STDOUT_FILENO);
+    ::dup2(saved_err_, STDERR_FILENO);
+    ::close(saved_out_);
+    ::close(saved_err_);
+    std::rewind(scratch_);
+    char line[512];
+    int lines = 0;
+    while (std::fgets(line, sizeof line, scratch_) && lines++ < 50) {  // bounded: a library may babble
+      std::string text(line);
+      while (!text.empty() && (text.back() == '\n' || text.back() == '\r')) text.pop_back();
+      if (!text.empty()) log::info("eeg", "libbiosig: ", text);
     }
+    std::fclose(scratch_);
   }
-  StdoutToStderr(const StdoutToStderr&) = delete;
-  StdoutToStderr& operator=(const StdoutToStderr&) = delete;
+  LibraryOutput(const LibraryOutput&) = delete;
+  LibraryOutput& operator=(const LibraryOutput&) = delete;
 
  private:
-  int saved_;
+  std::FILE* scratch_ = nullptr;
+  int saved_out_ = -1, saved_err_ = -1;
 };
 
 std::string formatName(HDRTYPE* h) {
@@ -235,7 +257,7 @@ Result<Recording> loadRecording(const std::filesystem::path& file) {
     bci2000_bytes = std::move(*bytes);
     bci2000 = std::move(*h);
   }
-  StdoutToStderr quiet;
+  LibraryOutput quiet;
   HDRTYPE* h = sopen(file.c_str(), "r", nullptr);
   if (h == nullptr || serror2(h)) {
     const char* err = h ? biosig_get_errormsg(h) : nullptr;
