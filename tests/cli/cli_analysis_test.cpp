@@ -125,7 +125,7 @@ TEST_F(FatigueStudy, ReportRecomputesEveryRunsPerformanceAndHasEveryFigure) {
   const std::string index = slurp(out + "/index.html");
   // numbered as in the paper, in its order
   std::size_t at = 0;
-  for (const char* part : {"Table III:", "Figure 12:", "Figure 13:", "Figure 14:", "Figure 15:", "Figure 16:",
+  for (const char* part : {"Figure 9:", "Table III:", "Figure 12:", "Figure 13:", "Figure 14:", "Figure 15:", "Figure 16:",
                            "Table IV:", "Table V:", "goal-selection users compared"}) {
     const std::size_t found = index.find(part, at);
     EXPECT_NE(found, std::string::npos) << part << " missing or out of order";
@@ -137,8 +137,24 @@ TEST_F(FatigueStudy, ReportRecomputesEveryRunsPerformanceAndHasEveryFigure) {
                         "fig15_amplitude_02_processuncued.svg", "fig15_amplitude_02_processuncued_Pz.svg",
                         "fig16_latency_02_processuncued.svg", "fig16_latency_02_processuncued_Pz.svg",
                         "table4_anova2.csv", "table5_anova1.csv", "comparison_channels.csv", "comparison_bci.csv",
-                        "performance_sessions.csv", "table3_features.csv", "p300.csv"})
+                        "performance_sessions.csv", "table3_features.csv", "p300.csv", "fig9_r2_02_ses-1.svg",
+                        "fig9_r2_02_ses-1.csv"})
     EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  // Figure 9: the r² map of RHIM against rest over session 1's two training runs, 19 channels x
+  // 1-70 Hz, as `sabci-cli r2` computes it from the same runs
+  {
+    const auto map = csvRows(out + "/fig9_r2_02_ses-1.csv");
+    ASSERT_EQ(map.size(), 20u);      // the header and 19 channels
+    EXPECT_EQ(map[0].size(), 71u);   // channel, 1..70 Hz
+    const std::string r2csv = kRoot + "/r2-ses1.csv";
+    const CliRun r2 = runCli("r2 " + kRoot + "/sub-02/ses-1/eeg/sub-02_ses-1_task-training_run-1_eeg.bdf " + kRoot +
+                             "/sub-02/ses-1/eeg/sub-02_ses-1_task-training_run-2_eeg.bdf --classes RHIM,REST --out " + r2csv);
+    ASSERT_EQ(r2.status, 0) << r2.err;
+    const auto cli = csvRows(r2csv);
+    ASSERT_EQ(cli.size(), map.size());
+    for (std::size_t r = 1; r < map.size(); ++r)
+      for (std::size_t c = 1; c < map[r].size(); ++c) EXPECT_NEAR(std::stod(map[r][c]), std::stod(cli[r][c]), 1e-9);
+  }
   EXPECT_NE(slurp(out + "/fig12_p300_02_processuncued.svg").find("<svg"), std::string::npos);
   // Table III: the model trained on session 1's training runs, at session 1, with the paper's
   // training accuracy over the two recorded runs (an SD, not a CV figure with SD 0)

@@ -132,3 +132,23 @@ TEST(ReproducePaper, S1OverTwoSessionsEndToEnd) {
   fs::remove_all(out);
   fs::remove(out.string() + ".err");
 }
+
+// docs/paper.md's side-by-side tables are exactly what scripts/paper-comparison makes of the
+// reproduction's CSVs stored beside them (scripts/reproduce-paper --docs writes both), and every
+// figure it shows is there.
+TEST(PaperDoc, TheTablesAreTheComparisonOfTheStoredReproduction) {
+  const fs::path src = SABCI_SOURCE_DIR;
+  const std::string doc = slurp(src / "docs" / "paper.md");
+  const std::string begin = "<!-- paper-comparison: begin -->\n", end = "<!-- paper-comparison: end -->";
+  const auto b = doc.find(begin), e = doc.find(end);
+  ASSERT_TRUE(b != std::string::npos && e != std::string::npos && b < e) << "docs/paper.md has no generated block";
+  const std::string block = doc.substr(b + begin.size(), e - b - begin.size());
+  const CliRun made = runShell((src / "scripts" / "paper-comparison").string() + " " +
+                               (src / "docs" / "figures" / "paper" / "data").string() + " | sed -n '/^## /,$p'");
+  ASSERT_EQ(made.status, 0) << made.err;
+  EXPECT_EQ(block, made.out);
+  for (std::size_t at = doc.find("](figures/"); at != std::string::npos; at = doc.find("](figures/", at + 1)) {
+    const std::string link = doc.substr(at + 2, doc.find(')', at) - at - 2);
+    EXPECT_TRUE(fs::exists(src / "docs" / link)) << link;
+  }
+}

@@ -1,5 +1,6 @@
 #include "sabci/analysis/report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -9,6 +10,8 @@
 
 #include "report_study.hpp"
 #include "sabci/decode/classifier.hpp"
+#include "sabci/decode/epochs.hpp"
+#include "sabci/decode/r2_map.hpp"
 #include "sabci/analysis/svg_plot.hpp"
 
 namespace sabci::analysis {
@@ -50,6 +53,61 @@ std::string bciText(protocol::Bci b) {
 }
 
 std::string pSpan(double p) { return std::string(p < 0.05 ? "<b class=\"sig\">" : "<span>") + "p=" + num(p) + (p < 0.05 ? "</b>" : "</span>"); }
+
+// Figure 9: the r² map of RHIM against rest (the paper's representative map, l.257: 19 channels,
+// 1-70 Hz, from a session's training runs), for every training session: the first of each
+// participant shown, the others folded.
+void r2Figures(std::ostream& page, const Study& st, const fs::path& out) {
+  page << "<h2>Figure 9: r&sup2; maps, RHIM against rest, of each training session (Laplacian, 1-70 Hz, "
+          "0.5-3.5 s after the cue)</h2>\n";
+  std::map<std::string, std::map<int, std::vector<std::string>>> training;  // subject -> session -> runs
+  for (const auto& r : st.runs)
+    if (r.kind == RunKind::kTraining) training[r.subject][r.session].push_back(r.eeg.string());
+  if (training.empty()) page << "<p>No training runs.</p>\n";
+  for (const auto& [subject, sessions] : training) {
+    std::vector<std::string> images;
+    for (const auto& [session, files] : sessions) {
+      auto loaded = decode::loadEpochs(files, decode::kDefaultEventMap, 0.5, 3.5, {"RHIM", "REST"});
+      const std::string tag = subject + "_ses-" + std::to_string(session);
+      if (!loaded || loaded->epochs.classes.size() != 2) {
+        page << "<p>" << html(tag) << ": no r&sup2; map (" << (loaded ? "not both classes" : html(loaded.error().message))
+             << ")</p>\n";
+        continue;
+      }
+      const auto& e = loaded->epochs;
+      const auto& cls = e.classes;
+      const int rhim = static_cast<int>(std::find(cls.begin(), cls.end(), "RHIM") - cls.begin());
+      const decode::R2Map m = decode::r2Map(e, rhim, 1 - rhim);
+      std::ofstream csv(out / ("fig9_r2_" + tag + ".csv"));
+      csv << "channel";
+      for (double f : m.freqs_hz) csv << ',' << f;
+      csv << '\n';
+      std::vector<double> values;
+      for (std::size_t c = 0; c < m.channels.size(); ++c) {
+        csv << m.channels[c];
+        for (Eigen::Index f = 0; f < m.r2.cols(); ++f) {
+          const double v = m.r2(static_cast<Eigen::Index>(c), f);
+          csv << ',' << v;
+          values.push_back(v);
+        }
+        csv << '\n';
+      }
+      PlotAxes axes;
+      axes.title = subject + ", session " + std::to_string(session) + ": r² RHIM vs rest (" +
+                   std::to_string(files.size()) + " training runs, " + std::to_string(e.size()) + " trials)";
+      axes.x_label = "frequency (Hz)";
+      axes.y_label = "channel";
+      const std::string file = "fig9_r2_" + tag + ".svg";
+      save(out / file, heatmapSvg(axes, m.channels, m.freqs_hz, values, "r²"));
+      images.push_back("<img src=\"" + file + "\" alt=\"" + html(axes.title) + "\">\n");
+    }
+    for (std::size_t i = 0; i < images.size(); ++i) {
+      if (i == 1) page << "<details><summary>" << html(subject) << ": the other sessions</summary>\n";
+      page << images[i];
+    }
+    if (images.size() > 1) page << "</details>\n";
+  }
+}
 
 // Table III: per participant and training session, each pairwise classifier's features and
 // accuracy (the paper, l.261: each pair tested on the recorded training runs, over the trials of its
@@ -427,6 +485,7 @@ Result<ReportSummary> writeReport(const fs::path& root, const fs::path& out) {
        << st.subjects.size()
        << " participant(s). Figures and tables are numbered as in the paper; every figure and table has its CSV "
           "next to it.</p>\n";
+  r2Figures(page, st, out);
   table3(page, st, out);
   page << "<h2>Figure 12: P300 waveform at O1, O2 and Pz</h2>\n";
   bool any_p300 = false;

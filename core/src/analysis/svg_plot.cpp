@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 namespace sabci::analysis {
@@ -203,6 +204,78 @@ std::string barChartSvg(const PlotAxes& a, const std::vector<PlotSeries>& series
     }
   }
   legend(o, l, series);
+  o << "</svg>\n";
+  return o.str();
+}
+
+std::string heatmapSvg(const PlotAxes& a, const std::vector<std::string>& rows, const std::vector<double>& columns,
+                       const std::vector<double>& values, const std::string& value_label) {
+  const std::size_t nr = rows.size(), nc = columns.size();
+  double top = 0;
+  for (double v : values)
+    if (std::isfinite(v)) top = std::max(top, v);
+  if (top <= 0) top = 1;
+  // the legend column holds the colour bar and its label
+  const Layout l(a, {PlotSeries{value_label, {}, {}, {}}});
+  std::ostringstream o;
+  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << l.w << "\" height=\"" << l.h << "\" viewBox=\"0 0 " << l.w
+    << " " << l.h << "\" font-family=\"sans-serif\" font-size=\"" << kFontPx
+    << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  for (std::size_t i = 0; i < l.title_lines.size(); ++i)
+    o << "<text class=\"title\" x=\"" << l.w / 2 << "\" y=\"" << 14 + (l.title_px + 4) * static_cast<double>(i + 1) - 4
+      << "\" text-anchor=\"middle\" font-size=\"" << l.title_px << "\">" << esc(l.title_lines[i]) << "</text>\n";
+  auto jet = [](double x) {  // 0..1 -> blue, cyan, yellow, red
+    x = std::clamp(x, 0.0, 1.0);
+    const double r = std::clamp(1.5 - std::abs(4 * x - 3), 0.0, 1.0), g = std::clamp(1.5 - std::abs(4 * x - 2), 0.0, 1.0),
+                 b = std::clamp(1.5 - std::abs(4 * x - 1), 0.0, 1.0);
+    char c[8];
+    std::snprintf(c, sizeof c, "#%02x%02x%02x", static_cast<int>(r * 255), static_cast<int>(g * 255), static_cast<int>(b * 255));
+    return std::string(c);
+  };
+  const double cw = nc ? kPlotW / static_cast<double>(nc) : kPlotW, ch = nr ? kPlotH / static_cast<double>(nr) : kPlotH;
+  for (std::size_t r = 0; r < nr; ++r)
+    for (std::size_t c = 0; c < nc; ++c) {
+      const double v = r * nc + c < values.size() ? values[r * nc + c] : NAN;
+      o << "<rect x=\"" << kLeft + cw * static_cast<double>(c) << "\" y=\"" << l.top + ch * static_cast<double>(r)
+        << "\" width=\"" << cw + 0.3 << "\" height=\"" << ch + 0.3 << "\" fill=\"" << (std::isfinite(v) ? jet(v / top) : "#ffffff")
+        << "\"/>\n";
+    }
+  // row labels (every row when they fit, else every other), column ticks at nice values
+  const int every = ch >= 11 ? 1 : 2;
+  for (std::size_t r = 0; r < nr; r += static_cast<std::size_t>(every))
+    o << "<text x=\"" << kLeft - 4 << "\" y=\"" << l.top + ch * (static_cast<double>(r) + 0.5) + 4
+      << "\" text-anchor=\"end\" font-size=\"" << std::min(kFontPx, std::max(8.0, ch * every - 1)) << "\">" << esc(rows[r])
+      << "</text>\n";
+  if (nc > 0) {
+    const double c0 = columns.front(), c1 = columns.back();
+    const double step = std::max(1.0, std::round(niceStep(c1 - c0, 7)));
+    for (double x = std::ceil(c0 / step) * step; x <= c1 + 1e-9; x += step) {
+      // the cell of the column nearest x
+      std::size_t k = 0;
+      for (std::size_t c = 1; c < nc; ++c)
+        if (std::abs(columns[c] - x) < std::abs(columns[k] - x)) k = c;
+      const double px = kLeft + cw * (static_cast<double>(k) + 0.5);
+      o << "<line x1=\"" << px << "\" x2=\"" << px << "\" y1=\"" << l.top + kPlotH << "\" y2=\"" << l.top + kPlotH + 5
+        << "\" stroke=\"black\"/>\n<text x=\"" << px << "\" y=\"" << l.top + kPlotH + 18 << "\" text-anchor=\"middle\">"
+        << fmt(x) << "</text>\n";
+    }
+  }
+  o << "<rect x=\"" << kLeft << "\" y=\"" << l.top << "\" width=\"" << kPlotW << "\" height=\"" << kPlotH
+    << "\" fill=\"none\" stroke=\"black\"/>\n";
+  o << "<text x=\"" << kLeft + kPlotW / 2 << "\" y=\"" << l.h - 12 << "\" text-anchor=\"middle\">" << esc(a.x_label)
+    << "</text>\n";
+  o << "<text transform=\"translate(14," << l.top + kPlotH / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
+    << esc(a.y_label) << "</text>\n";
+  // the colour bar: 0 at the bottom, the largest value at the top
+  const double bx = kLeft + kPlotW + 14, bw = 14;
+  for (int k = 0; k < 50; ++k) {
+    const double y = l.top + kPlotH * (1 - (k + 1) / 50.0);
+    o << "<rect x=\"" << bx << "\" y=\"" << y << "\" width=\"" << bw << "\" height=\"" << kPlotH / 50 + 0.3 << "\" fill=\""
+      << jet((k + 0.5) / 50.0) << "\"/>\n";
+  }
+  o << "<text x=\"" << bx + bw + 4 << "\" y=\"" << l.top + 10 << "\">" << fmt(top) << "</text>\n<text x=\"" << bx + bw + 4
+    << "\" y=\"" << l.top + kPlotH << "\">0</text>\n<text x=\"" << bx << "\" y=\"" << l.top + kPlotH + 18 << "\">"
+    << esc(value_label) << "</text>\n";
   o << "</svg>\n";
   return o.str();
 }

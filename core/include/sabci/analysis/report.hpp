@@ -1,8 +1,12 @@
 #pragma once
 // `sabci-cli report ROOT --out DIR`: a study's HTML report with figures of the paper's kind and
-// the CSV behind every figure and table, numbered as in the paper:
-//   Table III   per training session and pair, the features and the classifiers' accuracy (the
-//               paper's per-run training accuracy, mean ± SD; and the CV accuracy)
+// the CSV behind every figure and table, numbered as in the paper, per participant and BCI (a
+// participant may use both; report_study.hpp's Use):
+//   Table III   per training session, each pairwise classifier's features and training accuracy,
+//               and the general classifier's (the paper's per-run training accuracy, mean ± SD;
+//               and the CV accuracy); of the models the runs used and those kept in
+//               ROOT/derivatives/sabci-models (every session's, when one classifier is chosen per
+//               participant)
 //   Fig 12      the P300 waveform at each channel (grand average of the uncued runs)
 //   Figs 13-14  performance per session (mean ± SD over runs) in training, cued and uncued runs:
 //               13 the process-control users, 14 the goal-selection users; and the table of means

@@ -27,5 +27,10 @@ double textWidthPx(const std::string& text, double font_px);
 std::string lineChartSvg(const PlotAxes& axes, const std::vector<PlotSeries>& series);
 // One bar per point of each series, grouped by x (categories), with error bars.
 std::string barChartSvg(const PlotAxes& axes, const std::vector<PlotSeries>& series);
+// A map of values (rows x columns, row-major), e.g. an r² map: one cell per row label and column
+// value, the jet colour map from 0 to the largest value with its colour bar (BCI2000's offline
+// analysis draws r² so, as the paper's Figure 9).
+std::string heatmapSvg(const PlotAxes& axes, const std::vector<std::string>& rows, const std::vector<double>& columns,
+                       const std::vector<double>& values, const std::string& value_label);
 
 }  // namespace sabci::analysis
