@@ -125,11 +125,17 @@ int runTrain(const Args& a) {
   // highest performance obtained at the last training session"): study::Training, as the console
   PipelineOptions base;
   base.zero_phase = zeroPhaseFilter(a);
-  if (a.has("paper-sub-epochs")) base.sub_epochs.anchor = SubEpochs::Anchor::kEnding;
+  // --paper-setup: the paper's decoder as one named configuration (docs/paper.md): its Table III
+  // procedure and its sub-epochs as its OpenViBE design runs them online (l.261: a 2 s window
+  // classified every 0.0625 s over the 4 s stimulus, 64 votes), over the whole stimulus
+  const bool setup = a.has("paper-setup");
+  if (setup && a.get("pipeline", "paper") != "paper") throw UsageError("--paper-setup is a configuration of --pipeline paper");
+  const bool procedure = setup || a.has("paper-procedure");
+  if (setup || a.has("paper-sub-epochs")) base.sub_epochs.anchor = SubEpochs::Anchor::kEnding;
   const std::string choice = a.get("pipeline", "paper");
-  auto candidates = study::trainingCandidates(choice, base, a.has("paper-procedure"));
+  auto candidates = study::trainingCandidates(choice, base, procedure);
   if (!candidates) throw UsageError("--pipeline: " + candidates.error().message);
-  if (a.has("paper-procedure") &&
+  if (procedure &&
       std::none_of(candidates->begin(), candidates->end(), [](const auto& c) { return c.pipeline == "paper"; }))
     throw UsageError("--paper-procedure is an option of --pipeline paper");
   study::TrainingConfig config;
@@ -140,7 +146,7 @@ int runTrain(const Args& a) {
     config.runs = *r;
   }
   config.events = a.get("events", kDefaultEventMap);
-  const auto w = parseList(a.get("window", "0.5,3.5"), "--window", 2);
+  const auto w = parseList(a.get("window", setup ? "0,4" : "0.5,3.5"), "--window", 2);
   config.window_start_s = w[0];
   config.window_end_s = w[1];
   config.candidates = *candidates;
@@ -242,7 +248,7 @@ Command decodeTrain() {
   c.name = "train";
   c.summary = "train and cross-validate a decoder (paper, csp, fbcsp, riemann, ts-lr, ts-en, acm, mdm)";
   c.usage =
-      "INPUT... --pipeline NAME [--runs training] [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--paper-procedure] [--filter zero-phase|causal] [--out model.json] "
+      "INPUT... --pipeline NAME [--runs training] [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--paper-procedure | --paper-setup] [--filter zero-phase|causal] [--out model.json] "
       "[--json]";
   c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann | ts-lr | ts-en | acm | mdm (default paper); a,b,...: the best by CV accuracy; best: every pipeline but acm (paper with the Table III procedure), as the console's \"best of all\""},
                {"quiet", "", "no progress line (on a terminal one is shown)"},
@@ -253,6 +259,7 @@ Command decodeTrain() {
                {"repeats", "N", "repeats of the k-fold split (default 10)", Check::kOrdinal},
                {"seed", "S", "seed of the splits (default 0)", Check::kCount},
                {"paper-sub-epochs", "", "the paper's 64 sub-epochs ending every 62.5 ms in the epoch"},
+               {"paper-setup", "", "paper: the paper's decoder set-up (Table III procedure, 64 sub-epochs ending every 62.5 ms over the 0-4 s stimulus)"},
                {"paper-procedure", "", "paper: Table III's selection (3-5 features, 2/4/6 Hz bands in 7-29 Hz, Laplacian after)"},
                kFilterOption,
                {"out", "model.json", "write the model trained on all trials"},

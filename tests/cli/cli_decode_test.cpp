@@ -202,3 +202,51 @@ TEST(CliDecode, TrainShowsItsFoldsOnATerminal) {
   ASSERT_EQ(plain.status, 0) << plain.err;
   EXPECT_EQ(plain.err.find("folds in all"), std::string::npos) << plain.err;
 }
+
+// --paper-setup (issue 30): the paper's decoder as one configuration, its sub-epochs as its
+// OpenViBE design runs them online (l.261: a 2 s window every 0.0625 s over the 4 s stimulus): the
+// model says so, a run with it votes 64 sub-epochs a pair, and the run's XDF replays to the same
+// decisions and votes (online = offline).
+TEST(CliDecode, ThePaperSetupVotes64SubEpochsOnlineAsOffline) {
+  const std::string dir = "/tmp/sabci_cli_setup_" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  for (int k = 0; k < 2; ++k)
+    ASSERT_EQ(runCli("run --protocol training --participant 01 --out " + dir + " --seed " + std::to_string(k + 1)).status, 0);
+  const std::string model = dir + "/setup.json";
+  const CliRun t = runCli("train " + dir + "/sub-01/ses-1 --paper-setup --cv 2 --repeats 1 --out " + model + " --json");
+  ASSERT_EQ(t.status, 0) << t.err;
+  const json m = json::parse(slurp(model));
+  EXPECT_EQ(m["window_s"], json({0.0, 4.0}));
+  const std::string text = m.dump();
+  EXPECT_NE(text.find("\"anchor\":\"ending\""), std::string::npos) << "the sub-epochs end every 0.0625 s";
+  EXPECT_EQ(runCli("train " + dir + "/sub-01/ses-1 --pipeline csp --paper-setup").status, 2);  // paper's only
+  const CliRun run = runCli("run --protocol goal-uncued --participant 01 --model " + model + " --out " + dir + " --json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const json files = json::parse(run.out)["files"];
+  const CliRun d = runCli("decode " + files["xdf"].get<std::string>() + " --model " + model + " --json");
+  ASSERT_EQ(d.status, 0) << d.err;
+  const json epochs = json::parse(d.out)["epochs"];
+  ASSERT_EQ(epochs.size(), 15u);
+  std::ifstream in(files["decisions"].get<std::string>());
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::stringstream s(line);
+    for (std::string c; std::getline(s, c, '\t');) header.push_back(c);
+  }
+  for (std::size_t i = 0; std::getline(in, line); ++i) {
+    std::stringstream s(line);
+    std::map<std::string, std::string> r;
+    std::size_t k = 0;
+    for (std::string c; std::getline(s, c, '\t'); ++k) r[header.at(k)] = c;
+    ASSERT_LT(i, epochs.size());
+    EXPECT_EQ(epochs[i]["decision"], r["decision"]) << i;
+    for (const auto& p : epochs[i]["pairs"]) {
+      const std::string a = p["classes"][0], b = p["classes"][1];
+      EXPECT_EQ(p["votes"][a].get<int>() + p["votes"][b].get<int>(), 64) << i << " " << a << " vs " << b;
+      EXPECT_EQ(std::to_string(p["votes"][b].get<int>()), r[a + "_vs_" + b + "_votes_" + b]) << i;
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
