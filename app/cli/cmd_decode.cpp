@@ -125,7 +125,8 @@ int runTrain(const Args& a) {
   // highest performance obtained at the last training session"): study::Training, as the console
   PipelineOptions base;
   base.zero_phase = zeroPhaseFilter(a);
-  // --paper-setup: the paper's decoder as one named configuration (docs/paper.md): its Table III
+  // --paper-setup: the paper's decoder as one named configuration (docs/paper.md): its
+  // acquisition chain (l.254: 1-100 Hz, 60 Hz notch, on the continuous signal), its Table III
   // procedure and its sub-epochs as its OpenViBE design runs them online (l.261: a 2 s window
   // classified every 0.0625 s over the 4 s stimulus, 64 votes), over the whole stimulus
   const bool setup = a.has("paper-setup");
@@ -148,6 +149,7 @@ int runTrain(const Args& a) {
   config.events = a.get("events", kDefaultEventMap);
   const auto w = parseList(a.get("window", setup ? "0,4" : "0.5,3.5"), "--window", 2);
   config.window_start_s = w[0];
+  config.acquisition.on = setup || a.has("acquisition");
   config.window_end_s = w[1];
   config.candidates = *candidates;
   config.folds = static_cast<int>(a.number("cv", 5));
@@ -259,7 +261,8 @@ Command decodeTrain() {
                {"repeats", "N", "repeats of the k-fold split (default 10)", Check::kOrdinal},
                {"seed", "S", "seed of the splits (default 0)", Check::kCount},
                {"paper-sub-epochs", "", "the paper's 64 sub-epochs ending every 62.5 ms in the epoch"},
-               {"paper-setup", "", "paper: the paper's decoder set-up (Table III procedure, 64 sub-epochs ending every 62.5 ms over the 0-4 s stimulus)"},
+               {"paper-setup", "", "paper: the paper's decoder set-up (its 1-100 Hz + 60 Hz notch acquisition chain, Table III procedure, 64 sub-epochs ending every 62.5 ms over the 0-4 s stimulus)"},
+               {"acquisition", "", "the paper's acquisition chain (1-100 Hz 4th-order Butterworth, 60 Hz notch) on the continuous signal before the epochs are cut; online too"},
                {"paper-procedure", "", "paper: Table III's selection (3-5 features, 2/4/6 Hz bands in 7-29 Hz, Laplacian after)"},
                kFilterOption,
                {"out", "model.json", "write the model trained on all trials"},

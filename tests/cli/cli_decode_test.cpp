@@ -203,10 +203,11 @@ TEST(CliDecode, TrainShowsItsFoldsOnATerminal) {
   EXPECT_EQ(plain.err.find("folds in all"), std::string::npos) << plain.err;
 }
 
-// --paper-setup (issue 30): the paper's decoder as one configuration, its sub-epochs as its
-// OpenViBE design runs them online (l.261: a 2 s window every 0.0625 s over the 4 s stimulus): the
-// model says so, a run with it votes 64 sub-epochs a pair, and the run's XDF replays to the same
-// decisions and votes (online = offline).
+// --paper-setup (issue 30): the paper's decoder as one configuration, its acquisition chain
+// (l.254) on the continuous signal and its sub-epochs as its OpenViBE design runs them online
+// (l.261: a 2 s window every 0.0625 s over the 4 s stimulus): the model says so, a run with it
+// votes 64 sub-epochs a pair, and the run's XDF replays to the same decisions and votes (online =
+// offline, the chain run on the replayed stream from its first sample as the run ran it).
 TEST(CliDecode, ThePaperSetupVotes64SubEpochsOnlineAsOffline) {
   const std::string dir = "/tmp/sabci_cli_setup_" + std::to_string(::getpid());
   std::filesystem::remove_all(dir);
@@ -219,6 +220,8 @@ TEST(CliDecode, ThePaperSetupVotes64SubEpochsOnlineAsOffline) {
   EXPECT_EQ(m["window_s"], json({0.0, 4.0}));
   const std::string text = m.dump();
   EXPECT_NE(text.find("\"anchor\":\"ending\""), std::string::npos) << "the sub-epochs end every 0.0625 s";
+  ASSERT_TRUE(m.contains("acquisition")) << "the paper's 1-100 Hz + 60 Hz notch chain, online too";
+  EXPECT_EQ(m["acquisition"]["notch_hz"], 60.0);
   EXPECT_EQ(runCli("train " + dir + "/sub-01/ses-1 --pipeline csp --paper-setup").status, 2);  // paper's only
   const CliRun run = runCli("run --protocol goal-uncued --participant 01 --model " + model + " --out " + dir + " --json");
   ASSERT_EQ(run.status, 0) << run.err;

@@ -40,11 +40,12 @@ double relativeDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / std::max(1e-300, b.cwiseAbs().maxCoeff());
 }
 
-void streamAndCompare(const Case& c, const std::string& pipeline, std::size_t chunk, const PipelineOptions& o = {}) {
+void streamAndCompare(const Case& c, const std::string& pipeline, std::size_t chunk, const PipelineOptions& o = {},
+                      const AcquisitionChain& acquisition = {}) {
   SCOPED_TRACE(std::string(c.file) + " " + pipeline + " chunk " + std::to_string(chunk));
   auto rec = eeg::loadRecording(std::string(SABCI_SHARED_EEG) + "/" + c.file);
   ASSERT_TRUE(rec.ok()) << rec.error().message;
-  auto e = makeEpochs({*rec}, c.map, 0.5, 3.5);  // 2 s before the window, 0.5 s after
+  auto e = makeEpochs({*rec}, c.map, 0.5, 3.5, kMarginBefore_s, {}, kMarginAfter_s, acquisition);  // 2 s before, 0.5 s after
   ASSERT_TRUE(e.ok()) << e.error().message;
   PairwiseClassifier offline(pipeline, o);
   std::vector<std::size_t> all(e->size());
@@ -118,6 +119,35 @@ TEST(OnlineIsOffline, EveryPipelineRunsLive) {
   PipelineOptions causal;
   causal.zero_phase = false;
   for (const char* p : {"ts-lr", "csp"}) streamAndCompare(kGraz, p, 97, causal);
+}
+
+// The paper's acquisition chain (l.254) runs on the continuous signal: offline over the whole
+// recording before the epochs are cut, online over the stream as it arrives, from the same first
+// sample: the features are the same (and not those without the chain), in every chunking.
+TEST(OnlineIsOffline, TheAcquisitionChainRunsOnTheStreamAsOnTheRecording) {
+  AcquisitionChain chain;
+  chain.on = true;
+  for (const std::size_t chunk : {1u, 97u}) streamAndCompare(kGraz, "paper", chunk, {}, chain);
+  streamAndCompare(kMmidb, "paper", 33, {}, chain);  // 160 Hz: the band's top capped below Nyquist
+  streamAndCompare(kGraz, "csp", 61, {}, chain);
+  // it changes what the pipeline sees, and the model says so
+  auto rec = eeg::loadRecording(std::string(SABCI_SHARED_EEG) + "/" + kGraz.file);
+  ASSERT_TRUE(rec.ok());
+  auto raw = makeEpochs({*rec}, kGraz.map, 0.5, 3.5);
+  auto acquired = makeEpochs({*rec}, kGraz.map, 0.5, 3.5, kMarginBefore_s, {}, kMarginAfter_s, chain);
+  ASSERT_TRUE(raw.ok() && acquired.ok());
+  EXPECT_GT((raw->data[0] - acquired->data[0]).cwiseAbs().maxCoeff(), 1.0);  // µV: the DC and the slow drift go
+  PairwiseClassifier clf("paper");
+  std::vector<std::size_t> all(acquired->size());
+  std::iota(all.begin(), all.end(), std::size_t{0});
+  clf.fit(*acquired, all);
+  const auto j = clf.toJson(*acquired);
+  ASSERT_TRUE(j.contains("acquisition"));
+  EXPECT_EQ(j["acquisition"]["band_hz"], nlohmann::json({1.0, 100.0}));
+  EXPECT_EQ(j["acquisition"]["notch_hz"], 60.0);
+  auto bad = j;
+  bad["acquisition"]["order"] = 2;
+  EXPECT_FALSE(modelFromJson(bad).ok());  // only the paper's chain
 }
 
 // A zero-phase model's epoch reaches past the window by its margin after, a causal model's not:

@@ -70,7 +70,7 @@ nlohmann::json PairwiseClassifier::toJson(const EpochSet& e) const {
                     e.classes[static_cast<std::size_t>(pairs_[i].second)]};
     pairs.push_back(p);
   }
-  return {{"model_version", kModelVersion},
+  nlohmann::json j = {{"model_version", kModelVersion},
           {"pipeline", name_},
           {"classes", e.classes},
           {"channels", e.channels},
@@ -81,6 +81,11 @@ nlohmann::json PairwiseClassifier::toJson(const EpochSet& e) const {
           {"pairs", pairs},
           {"vote",
            e.classes.size() == 3 ? "two of three pairwise classifiers agree, else NONE" : "the single pair decides"}};
+  // the signal went through the paper's acquisition chain before it was cut (epochs.hpp): the
+  // online decoder runs it on the stream
+  if (e.acquisition.on)
+    j["acquisition"] = {{"band_hz", {1.0, 100.0}}, {"order", 4}, {"notch_hz", e.acquisition.mains_hz}};
+  return j;
 }
 
 PairwiseClassifier::PairFeatures PairwiseClassifier::pairFeatures() const {

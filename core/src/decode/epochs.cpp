@@ -4,6 +4,9 @@
 #include <cmath>
 #include <set>
 #include <sstream>
+#include <stdexcept>
+
+#include "sabci/dsp/iir.hpp"
 
 namespace sabci::decode {
 
@@ -29,7 +32,8 @@ std::vector<int> EpochSet::countPerClass() const {
 }
 
 Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recs, const EventMap& map, double t0, double t1,
-                            double margin, const std::vector<std::string>& only, double margin_after) {
+                            double margin, const std::vector<std::string>& only, double margin_after,
+                            const AcquisitionChain& acquisition) {
   if (recs.empty()) return makeError(ErrorCode::kBadInput, "no recordings");
   if (!(t1 > t0)) return makeError(ErrorCode::kBadInput, "window: the end must come after the start");
   if (!(margin >= 0 && margin_after >= 0)) return makeError(ErrorCode::kBadInput, "window: negative margin");
@@ -40,6 +44,7 @@ Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recs, const Event
   e.window_end_s = t1;
   e.margin_s = margin;
   e.margin_after_s = margin_after;
+  e.acquisition = acquisition;
   std::set<std::string> names;
   for (const auto& [label, cls] : map)
     if (only.empty() || std::find(only.begin(), only.end(), cls) != only.end()) names.insert(cls);
@@ -52,6 +57,22 @@ Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recs, const Event
       return makeError(ErrorCode::kBadInput,
                        r.file.string() + ": channels or sampling rate differ from the first file");
     const auto nc = static_cast<Eigen::Index>(e.channels.size());
+    // the acquisition chain over the whole recording, from its first sample, in doubles as the
+    // online decoder runs it on the stream (the same samples, the same arithmetic)
+    std::vector<double> acquired;
+    if (acquisition.on) {
+      acquired.assign(r.data.begin(), r.data.end());
+      try {
+        dsp::SosFilter chain(dsp::acquisitionChain(e.fs, acquisition.mains_hz), e.channels.size());
+        chain.process(acquired.data(), static_cast<std::size_t>(r.samples));
+      } catch (const std::invalid_argument& err) {
+        return makeError(ErrorCode::kBadInput, r.file.string() + ": the acquisition chain: " + err.what());
+      }
+    }
+    auto sample = [&](std::int64_t s, Eigen::Index c) {
+      return acquisition.on ? acquired[static_cast<std::size_t>(s) * static_cast<std::size_t>(nc) + static_cast<std::size_t>(c)]
+                            : static_cast<double>(r.at(s, static_cast<std::size_t>(c)));
+    };
     for (const auto& ev : r.events) {
       const auto it = map.find(ev.label);
       if (it == map.end()) continue;
@@ -61,7 +82,7 @@ Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recs, const Event
       if (start < 0 || start + length > r.samples) continue;
       Eigen::MatrixXd m(nc, length);
       for (std::int64_t s = 0; s < length; ++s)
-        for (Eigen::Index c = 0; c < nc; ++c) m(c, s) = r.at(start + s, static_cast<std::size_t>(c));
+        for (Eigen::Index c = 0; c < nc; ++c) m(c, s) = sample(start + s, c);
       e.data.push_back(std::move(m));
       e.label.push_back(static_cast<int>(cls - e.classes.begin()));
       e.source.push_back(r.file.string());
@@ -76,7 +97,8 @@ Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recs, const Event
 
 Result<LoadedEpochs> loadEpochs(const std::vector<std::string>& inputs, const std::string& event_map, double t0_s,
                                 double t1_s, const std::vector<std::string>& only_classes,
-                                const eeg::RunSelection& runs) {
+                                const eeg::RunSelection& runs,
+                                const AcquisitionChain& acquisition) {
   auto files = eeg::expandInputs(inputs, runs);
   if (!files) return files.error();
   LoadedEpochs out;
@@ -89,7 +111,7 @@ Result<LoadedEpochs> loadEpochs(const std::vector<std::string>& inputs, const st
   }
   auto map = parseEventMap(event_map);
   if (!map) return makeError(map.error().code, "events: " + map.error().message);
-  auto e = makeEpochs(recs, *map, t0_s, t1_s, kMarginBefore_s, only_classes);
+  auto e = makeEpochs(recs, *map, t0_s, t1_s, kMarginBefore_s, only_classes, kMarginAfter_s, acquisition);
   if (!e) return e.error();
   out.epochs = std::move(e.value());
   return out;

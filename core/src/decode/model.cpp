@@ -43,6 +43,15 @@ Result<Model> modelFromJson(const nlohmann::json& j) {
     if (l.windowSamples() < 1) fail("window_s", "shorter than one sample");
     l.margin_s = m.version >= 2 ? finite(at(j, "margin_s", ""), "margin_s", 0, 30) : 2.0;
     l.margin_after_s = m.version >= 3 ? finite(at(j, "margin_after_s", ""), "margin_after_s", 0, 30) : 0.0;
+    if (j.contains("acquisition")) {  // the paper's chain only: its band and order are fixed
+      const auto& a = j.at("acquisition");
+      const auto& band = array(at(a, "band_hz", "acquisition"), "acquisition.band_hz", 2, 2);
+      if (finite(band[0], "acquisition.band_hz", 0, 1e6) != 1.0 || finite(band[1], "acquisition.band_hz", 0, 1e6) != 100.0)
+        fail("acquisition.band_hz", "only the paper's [1, 100] Hz");
+      if (integer(at(a, "order", "acquisition"), "acquisition.order", 1, 16) != 4) fail("acquisition.order", "only the paper's 4");
+      l.acquisition.on = true;
+      l.acquisition.mains_hz = finite(at(a, "notch_hz", "acquisition"), "acquisition.notch_hz", 0, 1000);
+    }
 
     const std::size_t n = l.classes.size(), want = n * (n - 1) / 2;
     const auto& pairs = array(at(j, "pairs", ""), "pairs", want, want);

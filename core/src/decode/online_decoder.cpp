@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <malloc.h>
 
 #include "sabci/eeg/montage.hpp"
@@ -77,6 +78,13 @@ Result<OnlineDecoder> OnlineDecoder::fromModel(Model m, const std::vector<std::s
     return makeError(ErrorCode::kBadInput, "model: the epoch (" + std::to_string(d.length_) + " samples of " +
                                                std::to_string(d.channels_) + " channels) is too long to hold");
   d.ring_.assign(static_cast<std::size_t>(d.capacity_) * d.channels_, 0.0);
+  if (l.acquisition.on) {
+    try {
+      d.acquisition_.emplace(dsp::acquisitionChain(fs, l.acquisition.mains_hz), d.channels_);
+    } catch (const std::invalid_argument& e) {
+      return makeError(ErrorCode::kBadInput, std::string("model: acquisition: ") + e.what());
+    }
+  }
   d.trial_ = l;
   d.trial_.data.assign(1, Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(d.channels_), d.length_));
   d.trial_.label.assign(1, 0);
@@ -103,6 +111,7 @@ void OnlineDecoder::process(const float* data, std::size_t samples) {
     double* row = &ring_[static_cast<std::size_t>(n_ % capacity_) * channels_];
     const float* in = data + s * stream_channels_;
     for (std::size_t c = 0; c < channels_; ++c) row[c] = source_[c] < 0 ? 0.0 : static_cast<double>(in[source_[c]]);
+    if (acquisition_) acquisition_->process(row, 1);  // one frame: the same arithmetic as offline's whole run
     ++n_;
     if (first_ >= 0 && n_ == first_ + length_) classify();
   }

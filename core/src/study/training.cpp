@@ -43,7 +43,7 @@ Result<std::unique_ptr<Training>> Training::open(const TrainingConfig& c) {
   if (c.epochs) {
     t->epochs_ = c.epochs;
   } else {
-    auto l = decode::loadEpochs(c.inputs, c.events, c.window_start_s, c.window_end_s, {}, c.runs);
+    auto l = decode::loadEpochs(c.inputs, c.events, c.window_start_s, c.window_end_s, {}, c.runs, c.acquisition);
     if (!l) return l.error();
     t->epochs_ = std::make_shared<const decode::LoadedEpochs>(std::move(*l));
   }
@@ -79,7 +79,8 @@ Result<TrainingOutcome> Training::start() {
   nlohmann::json provenance{{"inputs", epochs_->files},
                             {"runs", runs},
                             {"events", config_.events},
-                            {"window_s", {config_.window_start_s, config_.window_end_s}}};
+                            {"window_s", {config_.window_start_s, config_.window_end_s}},
+                            {"acquisition_chain", config_.acquisition.on}};
   const int per = config_.folds * config_.repeats;
   try {
     for (std::size_t i = 0; i < config_.candidates.size(); ++i) {

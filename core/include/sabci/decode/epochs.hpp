@@ -16,6 +16,17 @@ namespace sabci::decode {
 using EventMap = std::map<std::string, std::string>;
 Result<EventMap> parseEventMap(const std::string& text);
 
+// The paper's acquisition chain (l.254: "band-pass filtered with a fourth order 1-100 Hz
+// Butterworth, and a 60 Hz Notch"; dsp::acquisitionChain), run causally over the continuous
+// signal from its first sample: offline over each recording before its epochs are cut
+// (makeEpochs), online over the stream as it arrives (OnlineDecoder), so both see the same
+// samples. Off by default: sabci's pipelines read the recorded signal (docs/decoding.md);
+// `train --acquisition` (and --paper-setup) turn it on, and the model says so.
+struct AcquisitionChain {
+  bool on = false;
+  double mains_hz = 60;  // the notch; 0: none
+};
+
 struct EpochSet {
   std::vector<std::string> channels;
   double fs = 0;
@@ -28,6 +39,7 @@ struct EpochSet {
   std::vector<Eigen::MatrixXd> data;            // per trial: channels x (margin + window) samples, µV
   std::vector<int> label;                       // index into classes
   std::vector<std::string> source;              // file of each trial
+  AcquisitionChain acquisition;                 // what the data went through before it was cut
   std::size_t windowOffset() const { return static_cast<std::size_t>(margin_s * fs + 0.5); }
   std::size_t windowSamples() const { return static_cast<std::size_t>((window_end_s - window_start_s) * fs + 0.5); }
   // An epoch as cut around a cue: it starts samplesBeforeCue() before the cue's sample and holds
@@ -46,7 +58,8 @@ inline constexpr double kMarginBefore_s = 2.0, kMarginAfter_s = 0.5;
 // close to a recording's start or end skipped).
 Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recordings, const EventMap& map, double t0_s,
                             double t1_s, double margin_s = kMarginBefore_s,
-                            const std::vector<std::string>& only_classes = {}, double margin_after_s = kMarginAfter_s);
+                            const std::vector<std::string>& only_classes = {}, double margin_after_s = kMarginAfter_s,
+                            const AcquisitionChain& acquisition = {});
 
 // The recordings `inputs` name (files; session folders give their runs) cut into epochs: what
 // `sabci-cli train`/`r2` and the console's training view load. Errors name the file.
@@ -61,6 +74,7 @@ inline constexpr const char* kDefaultEventMap =
 // `runs`: which runs of a folder input (eeg::RunSelection; every run by default).
 Result<LoadedEpochs> loadEpochs(const std::vector<std::string>& inputs, const std::string& event_map, double t0_s,
                                 double t1_s, const std::vector<std::string>& only_classes = {},
-                                const eeg::RunSelection& runs = {});
+                                const eeg::RunSelection& runs = {},
+                                const AcquisitionChain& acquisition = {});
 
 }  // namespace sabci::decode

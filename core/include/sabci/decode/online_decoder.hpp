@@ -10,12 +10,14 @@
 // (docs/decoding.md, "one signal chain").
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "sabci/common/result.hpp"
 #include "sabci/common/vocabulary.hpp"
 #include "sabci/decode/model.hpp"
+#include "sabci/dsp/iir.hpp"
 
 namespace sabci::decode {
 
@@ -55,6 +57,8 @@ class OnlineDecoder {
   std::vector<long> source_;      // per model channel: its stream channel, or -1 (unread: zeros)
   std::size_t stream_channels_ = 0, channels_ = 0;
   std::vector<double> ring_;  // capacity_ samples x channels_
+  // the model's acquisition chain on the stream, from its first sample (epochs.hpp), when it has one
+  std::optional<dsp::SosFilter> acquisition_;
   std::int64_t capacity_ = 0, n_ = 0;
   std::int64_t before_ = 0, length_ = 0;  // an epoch: cue - before_, length_ samples
   std::int64_t first_ = -1, last_first_ = -1;  // the open epoch's first sample

@@ -42,6 +42,7 @@ struct TrainingConfig {
   eeg::RunSelection runs{{"training"}};
   std::string events = decode::kDefaultEventMap;
   double window_start_s = 0.5, window_end_s = 3.5;  // after the cue
+  decode::AcquisitionChain acquisition;  // the paper's chain before the epochs are cut (off by default)
   // Loaded already by the front end (the console's r² maps); else loaded from `inputs`.
   std::shared_ptr<const decode::LoadedEpochs> epochs;
   std::vector<TrainingCandidate> candidates;
