@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "cli/cli_test_util.hpp"
+#include "sabci/analysis/performance.hpp"
 
 using nlohmann::json;
 
@@ -107,22 +108,7 @@ TEST(CliDecode, ARecordedRunsDecisionsComeOutAgainFromItsRecording) {
   const CliRun run = runCli("run --protocol goal-uncued --participant 01 --model " + model + " --out " + dir + " --json");
   ASSERT_EQ(run.status, 0) << run.err;
   const json files = json::parse(run.out)["files"];
-  std::ifstream in(files["decisions"].get<std::string>());
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  {
-    std::stringstream s(line);
-    for (std::string c; std::getline(s, c, '\t');) header.push_back(c);
-  }
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream s(line);
-    std::map<std::string, std::string> r;
-    std::size_t k = 0;
-    for (std::string c; std::getline(s, c, '\t'); ++k) r[header.at(k)] = c;
-    rows.push_back(r);
-  }
+  auto rows = sabci::analysis::readTsv(files["decisions"].get<std::string>());
   ASSERT_GE(rows.size(), 10u);
   for (const char* source : {"xdf", "eeg"}) {
     SCOPED_TRACE(source);
@@ -230,20 +216,10 @@ TEST(CliDecode, ThePaperSetupVotes64SubEpochsOnlineAsOffline) {
   ASSERT_EQ(d.status, 0) << d.err;
   const json epochs = json::parse(d.out)["epochs"];
   ASSERT_EQ(epochs.size(), 15u);
-  std::ifstream in(files["decisions"].get<std::string>());
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  {
-    std::stringstream s(line);
-    for (std::string c; std::getline(s, c, '\t');) header.push_back(c);
-  }
-  for (std::size_t i = 0; std::getline(in, line); ++i) {
-    std::stringstream s(line);
-    std::map<std::string, std::string> r;
-    std::size_t k = 0;
-    for (std::string c; std::getline(s, c, '\t'); ++k) r[header.at(k)] = c;
-    ASSERT_LT(i, epochs.size());
+  auto rows = sabci::analysis::readTsv(files["decisions"].get<std::string>());
+  ASSERT_EQ(rows.size(), epochs.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    auto& r = rows[i];
     EXPECT_EQ(epochs[i]["decision"], r["decision"]) << i;
     for (const auto& p : epochs[i]["pairs"]) {
       const std::string a = p["classes"][0], b = p["classes"][1];

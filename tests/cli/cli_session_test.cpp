@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "cli_test_util.hpp"
+#include "sabci/analysis/performance.hpp"
 #include "sabci/eeg/recording.hpp"
 #include "sabci/eeg/xdf_file.hpp"
 #include <xdf.h>
@@ -28,28 +29,7 @@ using nlohmann::json;
 namespace {
 
 using Row = std::map<std::string, std::string>;
-
-std::vector<Row> readTsv(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  std::vector<std::string> header;
-  std::vector<Row> rows;
-  auto split = [](const std::string& l) {
-    std::vector<std::string> cells;
-    std::stringstream s(l);
-    std::string c;
-    while (std::getline(s, c, '\t')) cells.push_back(c);
-    return cells;
-  };
-  if (std::getline(in, line)) header = split(line);
-  while (std::getline(in, line)) {
-    const auto cells = split(line);
-    Row r;
-    for (std::size_t i = 0; i < header.size() && i < cells.size(); ++i) r[header[i]] = cells[i];
-    rows.push_back(r);
-  }
-  return rows;
-}
+using sabci::analysis::readTsv;  // the runs' files as core's performance reads them
 
 std::vector<Row> ofType(const std::vector<Row>& rows, const std::string& type) {
   std::vector<Row> out;

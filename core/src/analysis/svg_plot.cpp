@@ -97,15 +97,30 @@ void yRange(const PlotAxes& a, const std::vector<PlotSeries>& series, double& lo
   if (a.y_max <= 0) hi += pad;
 }
 
-void frameSvg(std::ostringstream& o, const PlotAxes& a, const Frame& f, bool categorical) {
-  const Layout& l = f.l;
-  const double bottom = l.top + kPlotH, right = kLeft + kPlotW;
+// The figure's opening: the svg element at the layout's size, a white page, the title's lines.
+void openSvg(std::ostringstream& o, const Layout& l) {
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << l.w << "\" height=\"" << l.h << "\" viewBox=\"0 0 " << l.w
     << " " << l.h
     << "\" font-family=\"sans-serif\" font-size=\"" << kFontPx << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
   for (std::size_t i = 0; i < l.title_lines.size(); ++i)
     o << "<text class=\"title\" x=\"" << l.w / 2 << "\" y=\"" << 14 + (l.title_px + 4) * static_cast<double>(i + 1) - 4
       << "\" text-anchor=\"middle\" font-size=\"" << l.title_px << "\">" << esc(l.title_lines[i]) << "</text>\n";
+}
+
+// The plot area's border and the axes' labels (the y label rotated, `y_label_x` from the left).
+void plotBorder(std::ostringstream& o, const PlotAxes& a, const Layout& l, double y_label_x) {
+  o << "<rect x=\"" << kLeft << "\" y=\"" << l.top << "\" width=\"" << kPlotW << "\" height=\"" << kPlotH
+    << "\" fill=\"none\" stroke=\"black\"/>\n";
+  o << "<text x=\"" << kLeft + kPlotW / 2 << "\" y=\"" << l.h - 12 << "\" text-anchor=\"middle\">" << esc(a.x_label)
+    << "</text>\n";
+  o << "<text transform=\"translate(" << y_label_x << "," << l.top + kPlotH / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
+    << esc(a.y_label) << "</text>\n";
+}
+
+void frameSvg(std::ostringstream& o, const PlotAxes& a, const Frame& f, bool categorical) {
+  const Layout& l = f.l;
+  const double bottom = l.top + kPlotH, right = kLeft + kPlotW;
+  openSvg(o, l);
   const double ystep = niceStep(f.y1 - f.y0, 5);
   for (double y = std::ceil(f.y0 / ystep) * ystep; y <= f.y1 + 1e-9; y += ystep) {
     o << "<line x1=\"" << kLeft << "\" x2=\"" << right << "\" y1=\"" << f.py(y) << "\" y2=\"" << f.py(y)
@@ -127,12 +142,7 @@ void frameSvg(std::ostringstream& o, const PlotAxes& a, const Frame& f, bool cat
       o << "<line x1=\"" << kLeft << "\" x2=\"" << right << "\" y1=\"" << f.py(0) << "\" y2=\"" << f.py(0)
         << "\" stroke=\"#999\"/>\n";
   }
-  o << "<rect x=\"" << kLeft << "\" y=\"" << l.top << "\" width=\"" << kPlotW << "\" height=\"" << kPlotH
-    << "\" fill=\"none\" stroke=\"black\"/>\n";
-  o << "<text x=\"" << kLeft + kPlotW / 2 << "\" y=\"" << l.h - 12 << "\" text-anchor=\"middle\">" << esc(a.x_label)
-    << "</text>\n";
-  o << "<text transform=\"translate(16," << l.top + kPlotH / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
-    << esc(a.y_label) << "</text>\n";
+  plotBorder(o, a, l, 16);
 }
 
 void legend(std::ostringstream& o, const Layout& l, const std::vector<PlotSeries>& series) {
@@ -218,12 +228,7 @@ std::string heatmapSvg(const PlotAxes& a, const std::vector<std::string>& rows, 
   // the legend column holds the colour bar and its label
   const Layout l(a, {PlotSeries{value_label, {}, {}, {}}});
   std::ostringstream o;
-  o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << l.w << "\" height=\"" << l.h << "\" viewBox=\"0 0 " << l.w
-    << " " << l.h << "\" font-family=\"sans-serif\" font-size=\"" << kFontPx
-    << "\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  for (std::size_t i = 0; i < l.title_lines.size(); ++i)
-    o << "<text class=\"title\" x=\"" << l.w / 2 << "\" y=\"" << 14 + (l.title_px + 4) * static_cast<double>(i + 1) - 4
-      << "\" text-anchor=\"middle\" font-size=\"" << l.title_px << "\">" << esc(l.title_lines[i]) << "</text>\n";
+  openSvg(o, l);
   auto jet = [](double x) {  // 0..1 -> blue, cyan, yellow, red
     x = std::clamp(x, 0.0, 1.0);
     const double r = std::clamp(1.5 - std::abs(4 * x - 3), 0.0, 1.0), g = std::clamp(1.5 - std::abs(4 * x - 2), 0.0, 1.0),
@@ -260,12 +265,7 @@ std::string heatmapSvg(const PlotAxes& a, const std::vector<std::string>& rows, 
         << fmt(x) << "</text>\n";
     }
   }
-  o << "<rect x=\"" << kLeft << "\" y=\"" << l.top << "\" width=\"" << kPlotW << "\" height=\"" << kPlotH
-    << "\" fill=\"none\" stroke=\"black\"/>\n";
-  o << "<text x=\"" << kLeft + kPlotW / 2 << "\" y=\"" << l.h - 12 << "\" text-anchor=\"middle\">" << esc(a.x_label)
-    << "</text>\n";
-  o << "<text transform=\"translate(14," << l.top + kPlotH / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
-    << esc(a.y_label) << "</text>\n";
+  plotBorder(o, a, l, 14);
   // the colour bar: 0 at the bottom, the largest value at the top
   const double bx = kLeft + kPlotW + 14, bw = 14;
   for (int k = 0; k < 50; ++k) {
