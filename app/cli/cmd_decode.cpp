@@ -133,6 +133,13 @@ int runTrain(const Args& a) {
   if (setup && a.get("pipeline", "paper") != "paper") throw UsageError("--paper-setup is a configuration of --pipeline paper");
   const bool procedure = setup || a.has("paper-procedure");
   if (setup || a.has("paper-sub-epochs")) base.sub_epochs.anchor = SubEpochs::Anchor::kEnding;
+  // Table III's features: per pair, or one set per session as the table lists them (the paper
+  // set-up's reading, docs/paper.md)
+  const std::string feature_set = a.get("feature-set", setup ? "per-session" : "per-pair");
+  if (feature_set != "per-pair" && feature_set != "per-session")
+    throw UsageError("--feature-set: expected per-pair or per-session, not '" + feature_set.substr(0, 40) + "'");
+  if (a.has("feature-set") && !procedure) throw UsageError("--feature-set is an option of --paper-procedure or --paper-setup");
+  if (feature_set == "per-session") base.paper_feature_set = PipelineOptions::FeatureSet::kPerSession;
   const std::string choice = a.get("pipeline", "paper");
   auto candidates = study::trainingCandidates(choice, base, procedure);
   if (!candidates) throw UsageError("--pipeline: " + candidates.error().message);
@@ -250,7 +257,7 @@ Command decodeTrain() {
   c.name = "train";
   c.summary = "train and cross-validate a decoder (paper, csp, fbcsp, riemann, ts-lr, ts-en, acm, mdm)";
   c.usage =
-      "INPUT... --pipeline NAME [--runs training] [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--paper-procedure | --paper-setup] [--filter zero-phase|causal] [--out model.json] "
+      "INPUT... --pipeline NAME [--runs training] [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--paper-procedure | --paper-setup] [--feature-set per-pair|per-session] [--filter zero-phase|causal] [--out model.json] "
       "[--json]";
   c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann | ts-lr | ts-en | acm | mdm (default paper); a,b,...: the best by CV accuracy; best: every pipeline but acm (paper with the Table III procedure), as the console's \"best of all\""},
                {"quiet", "", "no progress line (on a terminal one is shown)"},
@@ -261,9 +268,10 @@ Command decodeTrain() {
                {"repeats", "N", "repeats of the k-fold split (default 10)", Check::kOrdinal},
                {"seed", "S", "seed of the splits (default 0)", Check::kCount},
                {"paper-sub-epochs", "", "the paper's 64 sub-epochs ending every 62.5 ms in the epoch"},
-               {"paper-setup", "", "paper: the paper's decoder set-up (its 1-100 Hz + 60 Hz notch acquisition chain, Table III procedure, 64 sub-epochs ending every 62.5 ms over the 0-4 s stimulus)"},
+               {"paper-setup", "", "paper: the paper's decoder set-up (its 1-100 Hz + 60 Hz notch acquisition chain, Table III procedure with one feature set per session, 64 sub-epochs ending every 62.5 ms over the 0-4 s stimulus)"},
                {"acquisition", "", "the paper's acquisition chain (1-100 Hz 4th-order Butterworth, 60 Hz notch) on the continuous signal before the epochs are cut; online too"},
                {"paper-procedure", "", "paper: Table III's selection (3-5 features, 2/4/6 Hz bands in 7-29 Hz, Laplacian after)"},
+               {"feature-set", "per-pair|per-session", "with --paper-procedure: 3-5 features for each pair from its own r² map (default), or one set of 3-5 per session for the three pairs, as Table III lists them (the default of --paper-setup)"},
                kFilterOption,
                {"out", "model.json", "write the model trained on all trials"},
                {"json", "", "JSON output"}};

@@ -209,6 +209,17 @@ TEST(CliDecode, ThePaperSetupVotes64SubEpochsOnlineAsOffline) {
   ASSERT_TRUE(m.contains("acquisition")) << "the paper's 1-100 Hz + 60 Hz notch chain, online too";
   EXPECT_EQ(m["acquisition"]["notch_hz"], 60.0);
   EXPECT_EQ(runCli("train " + dir + "/sub-01/ses-1 --pipeline csp --paper-setup").status, 2);  // paper's only
+  // Table III read as one set per session: the three pairs share it; --feature-set per-pair undoes it
+  ASSERT_EQ(m["pairs"].size(), 3u);
+  for (const auto& p : m["pairs"]) EXPECT_EQ(p["features"], m["pairs"][0]["features"]);
+  EXPECT_EQ(m["provenance"]["procedure"], "paper (Table III procedure, one feature set per session)");
+  const CliRun own = runCli("train " + dir + "/sub-01/ses-1 --paper-setup --feature-set per-pair --cv 2 --repeats 1 --json");
+  ASSERT_EQ(own.status, 0) << own.err;
+  EXPECT_EQ(json::parse(own.out)["model"]["provenance"]["procedure"], "paper (Table III procedure)");
+  const CliRun bad = runCli("train " + dir + "/sub-01/ses-1 --paper-setup --feature-set per-trial");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--feature-set: expected per-pair or per-session"), std::string::npos) << bad.err;
+  EXPECT_EQ(runCli("train " + dir + "/sub-01/ses-1 --pipeline paper --feature-set per-session").status, 2);  // Table III's only
   const CliRun run = runCli("run --protocol goal-uncued --participant 01 --model " + model + " --out " + dir + " --json");
   ASSERT_EQ(run.status, 0) << run.err;
   const json files = json::parse(run.out)["files"];

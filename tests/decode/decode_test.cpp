@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 #include <optional>
 #include <random>
+#include <set>
 
 #include "sabci/decode/classifier.hpp"
 #include "sabci/decode/lda.hpp"
@@ -203,4 +204,65 @@ TEST(Decode, PaperSelectionFollowsTableIIIRules) {
   EXPECT_LE(f.size(), 5u);
   // after the third, cells below half the first (0.6) are left: the 0.1 at C4 8 Hz is not taken
   for (std::size_t i = 3; i < f.size(); ++i) EXPECT_GE(f[i].r2, 0.3);
+}
+
+// Table III's two readings on a simulated session whose ERD is lateralised (C4 for LHIM, C3 for
+// RHIM): per pair, each classifier has its own set from its own map; per session, the three share
+// one set of 3-5 that holds the best feature of each of the three maps (computed here from the maps
+// independently) and so reaches both hemispheres.
+TEST(Decode, TableIIIPerSessionIsOneSetFromTheThreeMaps) {
+  const EventMap map{{"LHIM", "LHIM"}, {"RHIM", "RHIM"}, {"REST", "REST"}};
+  const auto e = makeEpochs({simulatedRecording("skilled", 12, 3)}, map, 0.5, 3.5, 2.0);
+  ASSERT_TRUE(e.ok());
+  std::vector<std::size_t> all(e->size());
+  for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
+  PipelineOptions o;
+  o.paper_procedure = true;
+  PairwiseClassifier per_pair("paper", o);
+  per_pair.fit(*e, all);
+  o.paper_feature_set = PipelineOptions::FeatureSet::kPerSession;
+  PairwiseClassifier per_session("paper", o);
+  per_session.fit(*e, all);
+
+  R2Options raw;
+  raw.laplacian = false;  // the paper's maps, the Laplacian after selection
+  const auto shared = per_session.pairFeatures();
+  ASSERT_EQ(shared.size(), 3u);
+  const std::vector<Feature>& set = shared[0].second;
+  ASSERT_GE(set.size(), 3u);
+  ASSERT_LE(set.size(), 5u);
+  auto holds = [&set](const Feature& f) {
+    return std::any_of(set.begin(), set.end(), [&f](const Feature& g) {
+      return g.channel == f.channel && g.lo_hz == f.lo_hz && g.hi_hz == f.hi_hz;
+    });
+  };
+  std::set<std::string> channels;
+  for (const auto& [pair, features] : shared) {
+    ASSERT_EQ(features.size(), set.size());  // the same set for each pair
+    for (std::size_t k = 0; k < features.size(); ++k) {
+      EXPECT_EQ(features[k].channel, set[k].channel);
+      EXPECT_DOUBLE_EQ(features[k].lo_hz, set[k].lo_hz);
+      EXPECT_DOUBLE_EQ(features[k].hi_hz, set[k].hi_hz);
+      EXPECT_GE(features[k].lo_hz, 7.0);
+      EXPECT_LE(features[k].hi_hz, 29.0);
+      channels.insert(e->channels[features[k].channel]);
+    }
+    // each map's best feature is in the set (the first of its own Table III selection)
+    const auto own = selectPaperFeatures(r2Map(*e, pair.first, pair.second, raw));
+    ASSERT_FALSE(own.empty());
+    EXPECT_TRUE(holds(own[0])) << e->classes[static_cast<std::size_t>(pair.first)] << " vs "
+                               << e->classes[static_cast<std::size_t>(pair.second)];
+  }
+  EXPECT_TRUE(channels.count("C3") && channels.count("C4")) << "one set for the three pairs reaches both sides";
+  // per pair: the pairs' sets differ (LHIM vs REST on C4, REST vs RHIM on C3)
+  std::set<std::vector<std::size_t>> distinct;
+  for (const auto& [pair, features] : per_pair.pairFeatures()) {
+    std::vector<std::size_t> ch;
+    for (const auto& f : features) ch.push_back(f.channel);
+    distinct.insert(ch);
+  }
+  EXPECT_GT(distinct.size(), 1u);
+  const auto j = per_session.toJson(*e);
+  ASSERT_TRUE(j.contains("pairs"));
+  for (const auto& p : j["pairs"]) EXPECT_EQ(p["features"].size(), set.size());
 }

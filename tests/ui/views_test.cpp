@@ -231,6 +231,20 @@ TEST(TrainingView, TrainsTheClickedFeaturesAndSavesAModelTheDecoderLoads) {
     ASSERT_EQ(console.size(), cli.size());
     for (std::size_t i = 0; i < cli.size(); ++i) EXPECT_EQ(console[i].label(), cli[i].label());
   }
+  // Table III read as one feature set per session: the CLI's --paper-procedure --feature-set per-session
+  v.setPipeline("paper-table3-session");
+  ASSERT_EQ(v.pipeline(), "paper-table3-session");
+  {
+    decode::PipelineOptions o;
+    o.paper_feature_set = decode::PipelineOptions::FeatureSet::kPerSession;
+    const auto cli = study::trainingCandidates("paper", o, true).value();
+    const auto console = v.candidates();
+    ASSERT_EQ(console.size(), 1u);
+    EXPECT_EQ(console[0].label(), cli[0].label());
+    EXPECT_EQ(console[0].label(), "paper (Table III procedure, one feature set per session)");
+    EXPECT_TRUE(console[0].options.chosen_features.empty()) << "Table III chooses, not the clicked cells";
+  }
+  v.setPipeline("best");
   QSignalSpy again(&v, &TrainingView::trained);
   v.train();
   ASSERT_TRUE(again.wait(240000) || again.count() == 1);

@@ -162,6 +162,7 @@ TrainingView::TrainingView(QWidget* parent)
   auto* actions = new QHBoxLayout;
   pipeline_->addItem(tr("paper: chosen features"), "paper");
   pipeline_->addItem(tr("paper: Table III procedure"), "paper-table3");
+  pipeline_->addItem(tr("paper: Table III, one feature set per session"), "paper-table3-session");
   for (const auto& n : decode::pipelineNames())
     if (n != "paper") pipeline_->addItem(QString::fromStdString(n), QString::fromStdString(n));
   pipeline_->addItem(tr("best of all pipelines"), "best");
@@ -314,9 +315,12 @@ std::vector<study::TrainingCandidate> TrainingView::candidates() const {
   for (std::size_t i = 0; i < pairs_.size() && i < maps_.size(); ++i)
     if (!maps_[i]->features().empty()) o.chosen_features[pairs_[i]] = maps_[i]->features();
   const QString choice = pipeline();
-  // the console's choices in the CLI's words: paper-table3 = --pipeline paper --paper-procedure
-  const bool table3 = choice == "paper-table3";
+  // the console's choices in the CLI's words: paper-table3 = --pipeline paper --paper-procedure,
+  // paper-table3-session = the same with --feature-set per-session
+  const bool per_session = choice == "paper-table3-session";
+  const bool table3 = choice == "paper-table3" || per_session;
   if (table3) o.chosen_features.clear();
+  if (per_session) o.paper_feature_set = decode::PipelineOptions::FeatureSet::kPerSession;
   auto c = study::trainingCandidates(table3 ? std::string("paper") : choice.toStdString(), o, table3);
   return c ? *c : std::vector<study::TrainingCandidate>{};
 }

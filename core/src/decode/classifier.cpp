@@ -16,9 +16,10 @@ void PairwiseClassifier::fit(const EpochSet& e, const std::vector<std::size_t>& 
   pairs_.clear();
   pipelines_.clear();
   const int n = static_cast<int>(e.classes.size());
+  const PipelineOptions options = optionsForPairs(name_, e, train, options_);
   for (int a = 0; a < n; ++a)
     for (int b = a + 1; b < n; ++b) {
-      auto p = makePipeline(name_, options_);
+      auto p = makePipeline(name_, options);
       if (!p) throw std::invalid_argument("unknown pipeline " + name_);
       p->fit(e, train, a, b);
       pairs_.emplace_back(a, b);

@@ -316,6 +316,45 @@ std::string pipelineNamesText() {
   return list;
 }
 
+std::vector<Feature> sharedPaperFeatures(const EpochSet& e, const std::vector<std::size_t>& train) {
+  // each map's own ranked Table III selection
+  std::vector<std::vector<Feature>> ranked;
+  const int n = static_cast<int>(e.classes.size());
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) ranked.push_back(selectPaperFeatures(r2Map(e, a, b, paperMapOptions(), train)));
+  const PaperSelection rules;
+  std::vector<Feature> out;
+  auto overlaps = [&out](const Feature& f) {
+    return std::any_of(out.begin(), out.end(), [&f](const Feature& g) {
+      return g.channel == f.channel && f.lo_hz < g.hi_hz && g.lo_hz < f.hi_hz;
+    });
+  };
+  // the best of every map in turn (in a round, the higher r² first), no band overlapping an
+  // earlier one on its channel, up to the rules' maximum
+  for (std::size_t round = 0; out.size() < static_cast<std::size_t>(rules.max_features); ++round) {
+    std::vector<Feature> turn;
+    for (const auto& r : ranked)
+      if (round < r.size()) turn.push_back(r[round]);
+    if (turn.empty()) break;
+    std::stable_sort(turn.begin(), turn.end(), [](const Feature& x, const Feature& y) { return x.r2 > y.r2; });
+    for (const auto& f : turn)
+      if (out.size() < static_cast<std::size_t>(rules.max_features) && !overlaps(f)) out.push_back(f);
+  }
+  return out;
+}
+
+PipelineOptions optionsForPairs(const std::string& pipeline, const EpochSet& e, const std::vector<std::size_t>& train,
+                                PipelineOptions o) {
+  if (pipeline != "paper" || !o.paper_procedure || o.paper_feature_set != PipelineOptions::FeatureSet::kPerSession ||
+      !o.chosen_features.empty())
+    return o;
+  const auto shared = sharedPaperFeatures(e, train);
+  const int n = static_cast<int>(e.classes.size());
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) o.chosen_features[{a, b}] = shared;
+  return o;
+}
+
 std::unique_ptr<PairPipeline> makePipeline(const std::string& name, const PipelineOptions& o) {
   if (name == "paper") return std::make_unique<PaperPipeline>(o);
   const Phase phase = o.zero_phase ? Phase::kZeroPhase : Phase::kCausal;

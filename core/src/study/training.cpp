@@ -7,7 +7,10 @@
 namespace sabci::study {
 
 std::string TrainingCandidate::label() const {
-  return pipeline == "paper" && options.paper_procedure ? "paper (Table III procedure)" : pipeline;
+  if (pipeline != "paper" || !options.paper_procedure) return pipeline;
+  return options.paper_feature_set == decode::PipelineOptions::FeatureSet::kPerSession
+             ? "paper (Table III procedure, one feature set per session)"
+             : "paper (Table III procedure)";
 }
 
 Result<std::vector<TrainingCandidate>> trainingCandidates(const std::string& choice, const decode::PipelineOptions& base,
@@ -101,8 +104,10 @@ Result<TrainingOutcome> Training::start() {
         std::lock_guard lock(mutex_);
         progress_.step = c.label() + ": cross-validating";
       }
+      nlohmann::json p = provenance;
+      p["procedure"] = c.label();
       out.trained.push_back(decode::trainModel(e, c.pipeline, config_.folds, config_.repeats, config_.seed, c.options,
-                                               provenance, fold));
+                                               std::move(p), fold));
     }
   } catch (const Aborted&) {
     std::lock_guard lock(mutex_);

@@ -65,6 +65,13 @@ struct PipelineOptions {
   // paper: the paper's Table III procedure (selectPaperFeatures on r² maps without the Laplacian,
   // which is applied to the selected channels only) instead of the top 4 cells of Laplacian maps
   bool paper_procedure = false;
+  // paper with the Table III procedure: whose r² maps a feature set comes from. kPerPair: each
+  // pairwise classifier selects its own 3-5 features from its pair's map (9-15 per session).
+  // kPerSession: one set of 3-5 per session, as Table III lists them (l.593-625: "the selected
+  // features for the general classifiers", l.318), chosen from the session's three maps (l.257:
+  // "three r² maps (one per stimulus combination)") and used by all three pairwise classifiers
+  // (sharedPaperFeatures; docs/paper.md, the readings).
+  enum class FeatureSet { kPerPair, kPerSession } paper_feature_set = FeatureSet::kPerPair;
   // csp, fbcsp, riemann, ts-lr, ts-en, acm, mdm: the band-pass runs forward and backward over
   // the whole epoch, margins included (zero phase, scipy's sosfiltfilt); false: forward from the
   // epoch's first sample only. `paper` always filters causally, as the paper's online filters do.
@@ -108,6 +115,19 @@ class PairPipeline {
   // The layout's channels the pipeline reads (a live stream must carry them); default: all.
   virtual std::vector<std::size_t> channelsUsed(const EpochSet& layout) const;
 };
+
+// The options `pipeline` fits every pair of e's classes with, given the training trials: for paper
+// with the Table III procedure and FeatureSet::kPerSession and no hand-chosen features, the one
+// session set (sharedPaperFeatures) as every pair's chosen_features; otherwise `o` as it is.
+PipelineOptions optionsForPairs(const std::string& pipeline, const EpochSet& e, const std::vector<std::size_t>& train,
+                                PipelineOptions o);
+// One Table III set for all pairs of e's classes over `train` (the paper's maps: raw channels, the
+// Laplacian after selection): each pair's map ranked by selectPaperFeatures, then the best of every
+// map in turn (within a round the higher r² first), skipping a band that overlaps an earlier one on
+// its channel, up to 5. So the minimum of 3 is one feature from each of the three maps, as an
+// experimenter reading the three maps by eye would start; the 4th and 5th are the maps' seconds.
+// (The cell-wise maximum of the maps would let two maps that share a channel take every pick.)
+std::vector<Feature> sharedPaperFeatures(const EpochSet& e, const std::vector<std::size_t>& train);
 
 std::unique_ptr<PairPipeline> makePipeline(const std::string& name, const PipelineOptions& o = {});
 const std::vector<std::string>& pipelineNames();
