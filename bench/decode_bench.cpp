@@ -1,7 +1,9 @@
 // The online decoder on 19 channels at 1000 Hz (issue 18, item 7): for the paper's shape (three
 // pairwise LDAs of four Laplacian band powers, every sub-epoch) and for every pipeline trained on
 // a simulated participant's three classes: the epoch cut from the stream and classified. Goal:
-// at least 500x faster than real time, the decision within 5 ms of the epoch's last sample.
+// at least 500x faster than real time, the decision within 5 ms of the epoch's last sample. The
+// same with the artefact gate (issue 31): 21 channels with HEOG and VEOG, the EOG regression on
+// every sample and the potato on every epoch.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -21,11 +23,17 @@ using bench::paperModel;
 namespace {
 
 // 30 trials (10 per class) of the simulated participant, one every 8 s, as a recording.
-eeg::Recording simulatedTraining() {
-  eeg::SimulatedParticipant p(eeg::loadProfileByName("skilled"), rig::paperMontage(), 1000.0, 7);
+std::vector<std::string> eogMontage() {
+  auto m = rig::paperMontage();
+  m.insert(m.end(), {"HEOG", "VEOG"});
+  return m;
+}
+
+eeg::Recording simulatedTraining(const std::vector<std::string>& labels) {
+  eeg::SimulatedParticipant p(eeg::loadProfileByName("skilled"), labels, 1000.0, 7);
   (void)p.start(time::Nanos(0));
   eeg::Recording r;
-  r.info.labels = rig::paperMontage();
+  r.info.labels = labels;
   r.info.sampling_rate_hz = 1000.0;
   const MiClass cls[3] = {MiClass::kLeftHand, MiClass::kRest, MiClass::kRightHand};
   eeg::EegChunk c;
@@ -37,13 +45,16 @@ eeg::Recording simulatedTraining() {
   }
   p.generate(8000 * 30 + 2000, c);
   r.data = c.data;
-  r.samples = static_cast<std::int64_t>(c.data.size() / 19);
+  r.samples = static_cast<std::int64_t>(c.data.size() / labels.size());
   return r;
 }
 
-nlohmann::json trainedModel(const std::string& pipeline) {
-  static const eeg::Recording rec = simulatedTraining();
-  auto e = decode::makeEpochs({rec}, {{"LHIM", "LHIM"}, {"REST", "REST"}, {"RHIM", "RHIM"}}, 0.5, 3.5, 2.0).value();
+nlohmann::json trainedModel(const std::string& pipeline, bool gate = false) {
+  static const eeg::Recording plain = simulatedTraining(rig::paperMontage()), with_eog = simulatedTraining(eogMontage());
+  auto e = decode::makeEpochs({gate ? with_eog : plain}, {{"LHIM", "LHIM"}, {"REST", "REST"}, {"RHIM", "RHIM"}}, 0.5, 3.5,
+                              2.0, {}, decode::kMarginAfter_s, {}, gate)
+               .value();
+  decode::rejectArtefacts(e);
   decode::PairwiseClassifier clf(pipeline);
   std::vector<std::size_t> all(e.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
@@ -53,12 +64,14 @@ nlohmann::json trainedModel(const std::string& pipeline) {
 
 }  // namespace
 
-static void runTrials(benchmark::State& state, const nlohmann::json& model) {
-  eeg::SimulatedParticipant p(eeg::loadProfileByName("default"), rig::paperMontage(), 1000.0, 1);
+static void runTrials(benchmark::State& state, const nlohmann::json& model,
+                      const std::vector<std::string>& labels = rig::paperMontage()) {
+  eeg::SimulatedParticipant p(eeg::loadProfileByName("default"), labels, 1000.0, 1);
   (void)p.start(time::Nanos(0));
   eeg::EegChunk c;
-  p.generate(10000, c);  // 10 s of EEG, replayed
-  auto dec = decode::OnlineDecoder::fromModel(model, rig::paperMontage(), 1000.0).value();
+  p.generate(10100, c);  // 10 s of EEG, replayed (and the chunk that starts at its end)
+  const std::size_t nc = labels.size();
+  auto dec = decode::OnlineDecoder::fromModel(model, labels, 1000.0).value();
   dec.process(c.data.data(), 4000);  // the stream before the first cue
   std::size_t at = 4000;
   double worst_ms = 0;
@@ -68,10 +81,10 @@ static void runTrials(benchmark::State& state, const nlohmann::json& model) {
     dec.beginEpoch(cue, cue + 4000);
     for (int k = 0; k < 64; ++k) {
       const auto t0 = std::chrono::steady_clock::now();
-      dec.process(&c.data[(at % 10000) * 19], 62);
+      dec.process(&c.data[(at % 10000) * nc], 62);
       at += 62;
       if (k == 63) {
-        dec.process(&c.data[(at % 10000) * 19], 32);
+        dec.process(&c.data[(at % 10000) * nc], 32);
         at += 32;
       }
       if (dec.decisionReady()) {
@@ -96,3 +109,10 @@ static void BM_OnlineTrainedModel(benchmark::State& state) {
   runTrials(state, trainedModel(name));
 }
 BENCHMARK(BM_OnlineTrainedModel)->DenseRange(0, 7)->Unit(benchmark::kMillisecond);
+
+static void BM_OnlineGatedModel(benchmark::State& state) {
+  const std::string name = decode::pipelineNames().at(static_cast<std::size_t>(state.range(0)));
+  state.SetLabel(name + " + artefact gate");
+  runTrials(state, trainedModel(name, true), eogMontage());
+}
+BENCHMARK(BM_OnlineGatedModel)->DenseRange(0, 7)->Unit(benchmark::kMillisecond);

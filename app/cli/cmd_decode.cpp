@@ -157,6 +157,8 @@ int runTrain(const Args& a) {
   const auto w = parseList(a.get("window", setup ? "0,4" : "0.5,3.5"), "--window", 2);
   config.window_start_s = w[0];
   config.acquisition.on = setup || a.has("acquisition");
+  // the artefact gate: on, but not in the paper's set-up (the paper's decoder had none, l.254-261)
+  config.artefact_gate = !setup && !a.has("no-artefact-gate");
   config.window_end_s = w[1];
   config.candidates = *candidates;
   config.folds = static_cast<int>(a.number("cv", 5));
@@ -197,7 +199,10 @@ int runTrain(const Args& a) {
   }
   std::vector<std::string> used;
   for (const auto& f : outcome->epochs->files) used.push_back(eeg::runLabel(f));
-  json summary{{"pipeline", pipeline},      {"n_trials", e.size()}, {"runs", used},
+  json gate{{"on", e.gate.on}, {"trials_loaded", outcome->loaded}, {"trials_rejected", outcome->rejected.size()},
+            {"rejected", outcome->rejected}};
+  if (e.gate.eog) gate["eog_regression"] = e.gate.eog->eog;
+  json summary{{"pipeline", pipeline},      {"n_trials", e.size()}, {"runs", used}, {"artefact_gate", gate},
                      {"classes", e.classes},      {"cv_accuracy", cv.mean_accuracy},
                      {"cv_sd", cv.sd_accuracy},   {"cv_folds", folds},
                      {"cv_auc", std::isfinite(cv.mean_auc) ? json(cv.mean_auc) : json(nullptr)},
@@ -227,6 +232,17 @@ int runTrain(const Args& a) {
     std::string list;
     for (const auto& r : used) list += (list.empty() ? "" : ", ") + r;
     std::printf("trained on %zu run%s: %s\n", used.size(), used.size() == 1 ? "" : "s", list.c_str());
+    if (e.gate.on) {
+      std::string eog = "no EOG channels";
+      if (e.gate.eog) {
+        eog = "EOG regressed out of the EEG:";
+        for (const auto& c : e.gate.eog->eog) eog += " " + c;
+      }
+      std::printf("artefact gate: %zu of %zu trials rejected (potato); %s\n", outcome->rejected.size(), outcome->loaded,
+                  eog.c_str());
+    } else {
+      std::printf("artefact gate: off (every channel a possible feature, no trial rejected)\n");
+    }
     if (const auto out = a.get("out")) std::printf("model written to %s\n", out->c_str());
   }
   return kOk;
@@ -257,7 +273,7 @@ Command decodeTrain() {
   c.name = "train";
   c.summary = "train and cross-validate a decoder (paper, csp, fbcsp, riemann, ts-lr, ts-en, acm, mdm)";
   c.usage =
-      "INPUT... --pipeline NAME [--runs training] [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--paper-procedure | --paper-setup] [--feature-set per-pair|per-session] [--filter zero-phase|causal] [--out model.json] "
+      "INPUT... --pipeline NAME [--runs training] [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--paper-procedure | --paper-setup] [--feature-set per-pair|per-session] [--no-artefact-gate] [--filter zero-phase|causal] [--out model.json] "
       "[--json]";
   c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann | ts-lr | ts-en | acm | mdm (default paper); a,b,...: the best by CV accuracy; best: every pipeline but acm (paper with the Table III procedure), as the console's \"best of all\""},
                {"quiet", "", "no progress line (on a terminal one is shown)"},
@@ -271,6 +287,7 @@ Command decodeTrain() {
                {"paper-setup", "", "paper: the paper's decoder set-up (its 1-100 Hz + 60 Hz notch acquisition chain, Table III procedure with one feature set per session, 64 sub-epochs ending every 62.5 ms over the 0-4 s stimulus)"},
                {"acquisition", "", "the paper's acquisition chain (1-100 Hz 4th-order Butterworth, 60 Hz notch) on the continuous signal before the epochs are cut; online too"},
                {"paper-procedure", "", "paper: Table III's selection (3-5 features, 2/4/6 Hz bands in 7-29 Hz, Laplacian after)"},
+               {"no-artefact-gate", "", "no artefact gate (docs/decoding.md): every channel, EOG too, may be a feature; no EOG regression; no trial rejected (the paper's set-up has none)"},
                {"feature-set", "per-pair|per-session", "with --paper-procedure: 3-5 features for each pair from its own r² map (default), or one set of 3-5 per session for the three pairs, as Table III lists them (the default of --paper-setup)"},
                kFilterOption,
                {"out", "model.json", "write the model trained on all trials"},

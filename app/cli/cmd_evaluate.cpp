@@ -75,12 +75,18 @@ int runEvaluate(const Args& a) {
   if (folds < 2) throw UsageError("--cv must be at least 2");
   // each INPUT is a session; FILE+FILE joins the runs of one session
   std::vector<decode::EvaluationSession> sessions;
+  // the artefact gate, as train applies it (docs/decoding.md): EEG channels only, the EOG
+  // regression, the potato's rejected trials left out of each session before its folds
+  const bool gate = !a.has("no-artefact-gate");
+  json rejected = json::object();
   for (const auto& input : a.positional()) {
     std::vector<std::string> files;
     std::stringstream ss(input);
     for (std::string f; std::getline(ss, f, '+');) files.push_back(f);
-    auto l = decode::loadEpochs(files, *events, w[0], w[1]);
+    auto l = decode::loadEpochs(files, *events, w[0], w[1], {}, {}, {}, gate);
     if (!l) throw UsageError(l.error().message);
+    const std::size_t loaded = l->epochs.size();
+    rejected[input] = {{"trials_loaded", loaded}, {"trials_rejected", decode::rejectArtefacts(l->epochs).size()}};
     sessions.push_back({input, std::move(l->epochs)});
   }
   decode::PipelineOptions options;
@@ -114,7 +120,8 @@ int runEvaluate(const Args& a) {
     }
     out["pipelines"] = per;
     out["evaluation"] = {{"kind", "within-session"}, {"folds", folds},     {"repeats", repeats},
-                         {"window_s", w},            {"filter", a.get("filter", "zero-phase")}};
+                         {"window_s", w},            {"filter", a.get("filter", "zero-phase")},
+                         {"artefact_gate", {{"on", gate}, {"sessions", rejected}}}};
     std::cout << out.dump(2) << "\n";
     return kOk;
   }
@@ -135,7 +142,7 @@ Command decodeEvaluate() {
   Command c;
   c.name = "evaluate";
   c.summary = "compare pipelines as MOABB does: within-session k-fold CV, accuracy and ROC-AUC";
-  c.usage = "INPUT... [--events MAP] --pipelines a,b,... [--window T0,T1] [--cv 5 --repeats 1 --seed 0] [--filter zero-phase|causal] [--json] [--png OUT.png]";
+  c.usage = "INPUT... [--events MAP] --pipelines a,b,... [--window T0,T1] [--cv 5 --repeats 1 --seed 0] [--filter zero-phase|causal] [--no-artefact-gate] [--json] [--png OUT.png]";
   c.options = {{"events", "MAP", "event label -> class (default: sabci's cues and the usual codes, as train)"},
                {"pipelines", "a,b,...", "the pipelines to compare"},
                {"window", "T0,T1", "seconds after the cue (default 0.5,3.5)"},
@@ -143,6 +150,7 @@ Command decodeEvaluate() {
                {"repeats", "N", "repeats of the k-fold split (default 1)", Check::kOrdinal},
                {"seed", "S", "seed of the splits (default 0: scikit-learn's random_state 0, 1, ... per repeat)", Check::kCount},
                kFilterOption,
+               {"no-artefact-gate", "", "every channel, every trial (default: the gate as train applies it)"},
                {"json", "", "JSON output"},
                {"png", "OUT.png", "a bar plot of the scores"}};
   c.minPositional = 1;

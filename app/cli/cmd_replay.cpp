@@ -19,6 +19,9 @@ int runDecode(const Args& a) {
   if (!model_file) throw UsageError("--model M.json is required");
   auto model = decode::loadModel(*model_file);
   if (!model) throw UsageError(model.error().message);
+  // --no-artefact-gate: no epoch rejected (the model's EOG regression stays: its classifier was
+  // trained on the regressed signal)
+  if (a.has("no-artefact-gate")) model->layout.gate.potato.reset();
   // sabci's own cues (uncued runs' IMAGINE among them) besides the usual codes
   auto map = decode::parseEventMap(a.get("events", std::string(decode::kDefaultEventMap) + ",IMAGINE=IMAGINE,stimulus:IMAGINE=IMAGINE"));
   if (!map) throw UsageError(map.error().message);
@@ -37,6 +40,7 @@ int runDecode(const Args& a) {
     for (const auto& e : *out) {
       json pairs = json::array();
       for (const auto& p : e.decision.pairs)
+        if (e.decision.rejected.empty())
         pairs.push_back({{"classes", {std::string(name(p.a)), std::string(name(p.b))}},
                          {"winner", std::string(name(p.winner))},
                          {"votes", {{std::string(name(p.a)), p.sub_epochs - p.votes_b}, {std::string(name(p.b)), p.votes_b}}}});
@@ -45,10 +49,12 @@ int runDecode(const Args& a) {
                         {"onset", e.onset_s},
                         {"cue", std::string(name(e.cue))},
                         {"decision", std::string(name(e.decision.decision))},
-                        {"pairs", pairs}});
+                        {"pairs", pairs},
+                        {"rejected", e.decision.rejected.empty() ? json(nullptr) : json(e.decision.rejected)}});
       if (!a.json())
-        std::printf("%s trial %d at %.3f s: cue %s -> %s\n", f.filename().c_str(), e.trial, e.onset_s,
-                    std::string(name(e.cue)).c_str(), std::string(name(e.decision.decision)).c_str());
+        std::printf("%s trial %d at %.3f s: cue %s -> %s%s\n", f.filename().c_str(), e.trial, e.onset_s,
+                    std::string(name(e.cue)).c_str(), std::string(name(e.decision.decision)).c_str(),
+                    e.decision.rejected.empty() ? "" : (" (rejected: " + e.decision.rejected + ")").c_str());
     }
   }
   if (a.json()) std::cout << json{{"epochs", epochs}}.dump(2) << "\n";
@@ -61,10 +67,11 @@ Command decodeReplay() {
   Command c;
   c.name = "decode";
   c.summary = "replay recordings through the online decoder (the code a live session runs)";
-  c.usage = "INPUT... --model M.json [--events MAP] [--epoch S] [--json]";
+  c.usage = "INPUT... --model M.json [--events MAP] [--epoch S] [--no-artefact-gate] [--json]";
   c.options = {{"model", "M.json", "the model (sabci-cli train --out)", Check::kInput},
                {"events", "MAP", "event label -> cue (default: sabci's cues and the usual codes)"},
                {"epoch", "S", "epoch length where an event has no duration (default 4, the paper's)", Check::kNumber},
+               {"no-artefact-gate", "", "reject no epoch (the model's potato off; its EOG regression stays)"},
                {"json", "", "JSON output"}};
   c.minPositional = 1;
   c.maxPositional = -1;

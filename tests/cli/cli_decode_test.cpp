@@ -9,6 +9,7 @@
 
 #include "cli/cli_test_util.hpp"
 #include "sabci/analysis/performance.hpp"
+#include "sabci/eeg/montage.hpp"
 
 using nlohmann::json;
 
@@ -238,5 +239,72 @@ TEST(CliDecode, ThePaperSetupVotes64SubEpochsOnlineAsOffline) {
       EXPECT_EQ(std::to_string(p["votes"][b].get<int>()), r[a + "_vs_" + b + "_votes_" + b]) << i;
     }
   }
+  std::filesystem::remove_all(dir);
+}
+
+// Issue 31, the artefact gate: a simulated participant with no motor imagery whose eyes follow the
+// cue (resources/participants/eyes-only.yaml), on the rig with HEOG/VEOG. Without the gate the
+// paper's pipeline "decodes" imagery vs rest from bands of the HEOG channel; with it (the default)
+// the EOG is never a feature, it is regressed out of the EEG, and imagery vs rest is at chance;
+// online, cued runs are not above chance (the binomial 95 % interval's top; NONE, an answer the
+// 2-of-3 vote gives on noise, counts as wrong, so chance is below 1/3) and every decision row says
+// whether the gate rejected it.
+TEST(CliDecode, EyesThatFollowTheCueDecodeWithoutTheGateAndNotWithIt) {
+  const std::string dir = "/tmp/sabci_cli_eyes_" + std::to_string(::getpid());
+  const std::string rig = " --rig " + std::string(SABCI_SOURCE_DIR) + "/resources/rigs/sim-eog.yaml --sim-profile eyes-only";
+  std::filesystem::remove_all(dir);
+  for (int k = 0; k < 3; ++k)
+    ASSERT_EQ(runCli("run --protocol training --participant 01 --out " + dir + rig + " --seed " + std::to_string(k + 1)).status, 0);
+  const std::string ses = dir + "/sub-01/ses-1";
+  // the recording says which channels are EOG, and the BIDS validator accepts it
+  const auto channels = sabci::analysis::readTsv(ses + "/eeg/sub-01_ses-1_task-training_run-1_channels.tsv");
+  ASSERT_EQ(channels.size(), 21u);
+  EXPECT_EQ(channels[19].at("name"), "HEOG");
+  EXPECT_EQ(channels[19].at("type"), "EOG");
+  EXPECT_EQ(channels[4].at("type"), "EEG");
+  const json sidecar = json::parse(slurp(ses + "/eeg/sub-01_ses-1_task-training_run-1_eeg.json"));
+  EXPECT_EQ(sidecar["EEGChannelCount"], 19);
+  EXPECT_EQ(sidecar["EOGChannelCount"], 2);
+  const CliRun valid = runShell("cd /tmp && " + std::string(SABCI_BIDS_VALIDATOR) + " " + dir + " --json");
+  json report;
+  ASSERT_NO_THROW(report = json::parse(valid.out)) << valid.out.substr(0, 2000) << valid.err;
+  EXPECT_EQ(report["issues"]["errors"].size(), 0u) << report["issues"]["errors"].dump().substr(0, 2000);
+  const std::string two = " --events LHIM=MI,RHIM=MI,REST=REST --pipeline paper --cv 5 --repeats 2 --json";
+  const CliRun off = runCli("train " + ses + two + " --no-artefact-gate");
+  ASSERT_EQ(off.status, 0) << off.err;
+  const json o = json::parse(off.out);
+  EXPECT_GT(o["cv_auc"].get<double>(), 0.8) << "the eyes decode";
+  EXPECT_EQ(o["artefact_gate"]["on"], false);
+  bool heog = false;
+  for (const auto& f : o["features"]) heog = heog || f["channel"] == "HEOG";
+  EXPECT_TRUE(heog) << o["features"].dump();
+  const CliRun on = runCli("train " + ses + two);
+  ASSERT_EQ(on.status, 0) << on.err;
+  const json g = json::parse(on.out);
+  EXPECT_LT(g["cv_auc"].get<double>(), 0.65) << "with the gate, imagery vs rest is not decoded";
+  EXPECT_EQ(g["artefact_gate"]["on"], true);
+  EXPECT_EQ(g["artefact_gate"]["eog_regression"], json({"HEOG", "VEOG"}));
+  EXPECT_EQ(g["artefact_gate"]["trials_loaded"].get<std::size_t>(),
+            g["n_trials"].get<std::size_t>() + g["artefact_gate"]["trials_rejected"].get<std::size_t>());
+  for (const auto& f : g["features"]) EXPECT_EQ(sabci::eeg::montage::kindOf(f["channel"]), sabci::eeg::montage::ChannelKind::kEeg);
+  // online: the gated model in two cued runs (30 trials at 1/3: 5..15 correct is the binomial 95 % interval)
+  const std::string model = dir + "/gated.json";
+  ASSERT_EQ(runCli("train " + ses + " --pipeline csp --cv 2 --repeats 1 --out " + model).status, 0);
+  int correct = 0, rows = 0;
+  for (int k = 0; k < 2; ++k) {
+    const CliRun run = runCli("run --protocol goal-cued --participant 01 --model " + model + " --out " + dir + rig +
+                              " --seed " + std::to_string(20 + k) + " --json");
+    ASSERT_EQ(run.status, 0) << run.err;
+    for (auto& r : sabci::analysis::readTsv(json::parse(run.out)["files"]["decisions"].get<std::string>())) {
+      ++rows;
+      correct += r["decision"] == r["cue"];
+      ASSERT_TRUE(r.count("rejected") && r.count("adapted"));
+      if (r["rejected"] != "n/a") EXPECT_EQ(r["decision"], "NONE") << "a rejected epoch moves nothing";
+    }
+  }
+  EXPECT_EQ(rows, 30);
+  EXPECT_LE(correct, 15) << "not above chance: the binomial 95 % interval for 30 trials at 1/3 is 5..15";
+  std::printf("eyes-only, gate on: imagery vs rest CV AUC %.3f (off: %.3f); online cued %d of %d\n",
+              g["cv_auc"].get<double>(), o["cv_auc"].get<double>(), correct, rows);
   std::filesystem::remove_all(dir);
 }

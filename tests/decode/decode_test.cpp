@@ -71,7 +71,7 @@ eeg::Recording simulatedRecording(const std::string& profile, int trials_per_cla
   (void)p.start(time::Nanos(0));
   eeg::Recording r;
   r.info = p.info();
-  const char* names[] = {"REST", "LHIM", "RHIM"};
+  const char* names[] = {"LHIM", "RHIM", "REST"};  // MiClass order, as imagine() reads k % 3
   for (int k = 0; k < 3 * trials_per_class; ++k) {
     const double onset = 3.0 + 7.0 * k;
     p.imagine(static_cast<eeg::Intent>(k % 3), onset, 4.0);

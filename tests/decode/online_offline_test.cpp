@@ -12,6 +12,8 @@
 #include "sabci/decode/classifier.hpp"
 #include "sabci/decode/model.hpp"
 #include "sabci/decode/online_decoder.hpp"
+#include "sabci/eeg/simulated_participant.hpp"
+#include "sabci/rig/rig.hpp"
 
 using namespace sabci;
 using namespace sabci::decode;
@@ -40,13 +42,28 @@ double relativeDifference(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return (a - b).cwiseAbs().maxCoeff() / std::max(1e-300, b.cwiseAbs().maxCoeff());
 }
 
-void streamAndCompare(const Case& c, const std::string& pipeline, std::size_t chunk, const PipelineOptions& o = {},
-                      const AcquisitionChain& acquisition = {}) {
-  SCOPED_TRACE(std::string(c.file) + " " + pipeline + " chunk " + std::to_string(chunk));
-  auto rec = eeg::loadRecording(std::string(SABCI_SHARED_EEG) + "/" + c.file);
-  ASSERT_TRUE(rec.ok()) << rec.error().message;
-  auto e = makeEpochs({*rec}, c.map, 0.5, 3.5, kMarginBefore_s, {}, kMarginAfter_s, acquisition);  // 2 s before, 0.5 s after
+// The artefact gate on (gate): the epochs are the EEG channels less the EOG regression, and the
+// potato's rejected trials are left out of the fit; online those epochs come out rejected (NONE,
+// no pair voting) and every other one as offline.
+void streamAndCompare(const eeg::Recording& recording, const EventMap& map, const std::string& label,
+                      const std::string& pipeline, std::size_t chunk, const PipelineOptions& o = {},
+                      const AcquisitionChain& acquisition = {}, bool gate = false) {
+  SCOPED_TRACE(label + " " + pipeline + " chunk " + std::to_string(chunk));
+  const eeg::Recording* rec = &recording;
+  const Case c{label.c_str(), map};
+  auto e = makeEpochs({*rec}, c.map, 0.5, 3.5, kMarginBefore_s, {}, kMarginAfter_s, acquisition, gate);  // 2 s before, 0.5 s after
   ASSERT_TRUE(e.ok()) << e.error().message;
+  const auto cues = cueSamples(*rec, *e, c.map);
+  ASSERT_EQ(cues.size(), e->size());
+  const std::vector<std::size_t> rejected = rejectArtefacts(*e);  // nothing with the gate off
+  std::vector<long> kept_index(cues.size(), -1);  // cue k -> its trial among the kept
+  for (std::size_t k = 0, r = 0, t = 0; k < cues.size(); ++k) {
+    if (r < rejected.size() && rejected[r] == k) {
+      ++r;
+      continue;
+    }
+    kept_index[k] = static_cast<long>(t++);
+  }
   PairwiseClassifier offline(pipeline, o);
   std::vector<std::size_t> all(e->size());
   std::iota(all.begin(), all.end(), std::size_t{0});
@@ -56,8 +73,7 @@ void streamAndCompare(const Case& c, const std::string& pipeline, std::size_t ch
   ASSERT_TRUE(model.ok()) << model.error().message;
   auto dec = OnlineDecoder::fromModel(*model, rec->info.labels, rec->info.sampling_rate_hz);
   ASSERT_TRUE(dec.ok()) << dec.error().message;
-  const auto cues = cueSamples(*rec, *e, c.map);
-  ASSERT_EQ(cues.size(), e->size());
+  std::size_t rejected_online = 0;
   const std::size_t nc = rec->info.channelCount();
   std::size_t next = 0, decided = 0;
   double worst = 0;
@@ -70,9 +86,16 @@ void streamAndCompare(const Case& c, const std::string& pipeline, std::size_t ch
     dec->process(&rec->data[static_cast<std::size_t>(at) * nc], static_cast<std::size_t>(n));
     at += n;
     if (!dec->decisionReady()) continue;
-    const std::size_t t = next - 1;
     const OnlineDecision d = dec->takeDecision();
     ASSERT_TRUE(d.complete);
+    if (kept_index[next - 1] < 0) {  // the potato rejected it when it was fitted, and rejects it live
+      EXPECT_FALSE(d.rejected.empty()) << "cue " << next - 1;
+      EXPECT_TRUE(d.decision.none());
+      ++rejected_online;
+      continue;
+    }
+    EXPECT_TRUE(d.rejected.empty()) << d.rejected;
+    const auto t = static_cast<std::size_t>(kept_index[next - 1]);
     const auto verdicts = offline.verdicts(*e, t);
     ASSERT_EQ(d.pairs.size(), verdicts.size());
     for (std::size_t p = 0; p < verdicts.size(); ++p) {
@@ -90,9 +113,17 @@ void streamAndCompare(const Case& c, const std::string& pipeline, std::size_t ch
     ++decided;
   }
   EXPECT_EQ(decided, e->size());
+  EXPECT_EQ(rejected_online, rejected.size());
   EXPECT_LE(worst, 1e-9);
   std::printf("%s %s chunk %zu: %zu trials, largest relative feature difference %g\n", c.file, pipeline.c_str(), chunk,
               decided, worst);
+}
+
+void streamAndCompare(const Case& c, const std::string& pipeline, std::size_t chunk, const PipelineOptions& o = {},
+                      const AcquisitionChain& acquisition = {}) {
+  auto rec = eeg::loadRecording(std::string(SABCI_SHARED_EEG) + "/" + c.file);
+  ASSERT_TRUE(rec.ok()) << rec.error().message;
+  streamAndCompare(*rec, c.map, c.file, pipeline, chunk, o, acquisition);
 }
 
 const Case kGraz{"graz/erds_sample.gdf", {{"769", "LHIM"}, {"770", "RHIM"}}};
@@ -188,4 +219,44 @@ TEST(OnlineIsOffline, TheDecisionWaitsForTheMarginAfterOnlyWhenItIsRead) {
     dec->process(&rec->data[static_cast<std::size_t>(end - 1) * nc], 1);
     EXPECT_TRUE(dec->decisionReady());
   }
+}
+
+// The artefact gate online (issue 31): a simulated participant whose eyes follow the cue, recorded
+// with HEOG and VEOG, one trial hit by a 400 µV electrode pop on C3. The stream goes through the
+// model's EOG regression sample by sample and its potato epoch by epoch: the features are the
+// offline ones, and the trial the potato rejected offline is rejected live (NONE, no pair voting).
+TEST(OnlineIsOffline, TheArtefactGateRunsOnTheStreamAsOnTheRecording) {
+  std::vector<std::string> labels = rig::paperMontage();
+  labels.insert(labels.end(), {"HEOG", "VEOG"});
+  const double fs = 250;
+  eeg::SimulatedParticipant p(eeg::loadProfileByName("eyes-only"), labels, fs, 5);
+  (void)p.start(time::Nanos(0));
+  eeg::Recording r;
+  r.info = p.info();
+  const char* names[] = {"LHIM", "RHIM", "REST"};  // MiClass order, as imagine() reads k % 3
+  const int trials = 36;
+  for (int k = 0; k < trials; ++k) {
+    const double onset = 3.0 + 7.0 * k;
+    p.imagine(static_cast<eeg::Intent>(k % 3), onset, 4.0);
+    r.events.push_back({onset, 4.0, names[k % 3], static_cast<std::int64_t>(onset * fs)});
+  }
+  eeg::EegChunk c;
+  p.generate(static_cast<std::size_t>((3.0 + 7.0 * trials + 2) * fs), c);
+  r.data = c.data;
+  r.samples = static_cast<std::int64_t>(c.samples());
+  const std::size_t nc = labels.size(), c3 = 4;
+  for (std::int64_t s = static_cast<std::int64_t>((3.0 + 7.0 * 10 + 1.0) * fs); s < (3.0 + 7.0 * 10 + 1.6) * fs; ++s)
+    r.data[static_cast<std::size_t>(s) * nc + c3] += 400.0f;  // trial 10: the pop
+  const EventMap map{{"LHIM", "LHIM"}, {"RHIM", "RHIM"}, {"REST", "REST"}};
+  for (const char* pipeline : {"paper", "csp", "ts-lr"}) streamAndCompare(r, map, "eyes-only", pipeline, 37, {}, {}, true);
+  streamAndCompare(r, map, "eyes-only", "csp", 50, {}, AcquisitionChain{true, 60}, true);  // after the chain
+  // what the gate did offline: EEG channels only, both EOG channels regressed out, the pop rejected
+  auto e = makeEpochs({r}, map, 0.5, 3.5, kMarginBefore_s, {}, kMarginAfter_s, {}, true);
+  ASSERT_TRUE(e.ok());
+  EXPECT_EQ(e->channels.size(), 19u);
+  ASSERT_TRUE(e->gate.eog.has_value());
+  EXPECT_EQ(e->gate.eog->eog, (std::vector<std::string>{"HEOG", "VEOG"}));
+  const auto rejected = rejectArtefacts(*e);
+  EXPECT_NE(std::find(rejected.begin(), rejected.end(), 10u), rejected.end()) << "the pop's trial";
+  EXPECT_LE(rejected.size(), 3u);
 }

@@ -249,6 +249,10 @@ TEST(TrainingView, TrainsTheClickedFeaturesAndSavesAModelTheDecoderLoads) {
   v.train();
   ASSERT_TRUE(again.wait(240000) || again.count() == 1);
   const auto& best = *v.model();
+  // the artefact gate is on, as sabci-cli train's default, and the model records it
+  EXPECT_TRUE(v.artefactGate());
+  EXPECT_EQ(best["artefact_gate"]["on"], true);
+  EXPECT_NE(v.status().indexOf("Artefact gate: 0 of"), -1) << v.status().toStdString();
   EXPECT_EQ(QString::fromStdString(best["pipeline"].get<std::string>()), v.trainedPipeline());
   EXPECT_EQ(best["training_accuracy"]["runs"].size(), 2u) << "the paper's accuracy per recorded run";
   EXPECT_TRUE(decode::OnlineDecoder::fromModel(best, m.channels, 1000).ok()) << "every pipeline runs live";

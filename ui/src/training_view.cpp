@@ -1,5 +1,6 @@
 #include "sabci/ui/training_view.hpp"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QFileDialog>
 #include <QGridLayout>
@@ -139,6 +140,7 @@ TrainingView::TrainingView(QWidget* parent)
       save_(new QPushButton(tr("Save model…"))),
       open_(new QPushButton(tr("Open model…"))),
       pipeline_(new QComboBox),
+      gate_(new QCheckBox(tr("Artefact gate"))),
       progress_(new QProgressBar),
       status_(new QLabel),
       cv_label_(new QLabel),
@@ -151,6 +153,10 @@ TrainingView::TrainingView(QWidget* parent)
   top->addWidget(inputs_, 1);
   top->addWidget(browse);
   top->addWidget(load_);
+  gate_->setChecked(true);
+  gate_->setToolTip(tr("EEG channels only (never EOG, EMG), the EOG regressed out of the EEG, and the trials the "
+                       "Riemannian potato rejects left out; online, a rejected epoch decides nothing (docs/decoding.md)"));
+  top->addWidget(gate_);
   v->addLayout(top);
   auto* maps = new QHBoxLayout;
   for (auto& m : maps_) {
@@ -191,6 +197,9 @@ TrainingView::TrainingView(QWidget* parent)
     if (!d.isEmpty()) setInputs(inputs() << d);
   });
   connect(load_, &QPushButton::clicked, this, &TrainingView::load);
+  connect(gate_, &QCheckBox::toggled, this, [this] {
+    if (epochs_) load();  // the epochs are the gate's
+  });
   connect(auto_, &QPushButton::clicked, this, &TrainingView::autoSelect);
   connect(train_, &QPushButton::clicked, this, &TrainingView::train);
   connect(save_, &QPushButton::clicked, this, [this] {
@@ -230,9 +239,11 @@ void TrainingView::load() {
   for (const QString& s : inputs()) in.push_back(s.trimmed().toStdString());
   setBusy(true, tr("Loading and computing the r² maps…"));
   progress_->setRange(0, 0);  // busy
-  worker_ = std::thread([this, in] {
+  const bool gate = gate_->isChecked();
+  gate_html_.clear();
+  worker_ = std::thread([this, in, gate] {
     // a session folder: its training runs, as sabci-cli train (study::TrainingConfig::runs)
-    auto l = decode::loadEpochs(in, decode::kDefaultEventMap, 0.5, 3.5, {}, study::TrainingConfig{}.runs);
+    auto l = decode::loadEpochs(in, decode::kDefaultEventMap, 0.5, 3.5, {}, study::TrainingConfig{}.runs, {}, gate);
     std::shared_ptr<decode::LoadedEpochs> e;
     std::vector<decode::R2Map> maps;
     QString error;
@@ -289,11 +300,22 @@ QString TrainingView::status() const {
     counts << QString("%1 %2").arg(QString::fromStdString(classes_[i])).arg(i < n.size() ? n[i] : 0);
   QStringList chosen;
   for (auto* m : maps_) chosen << QString::number(m->features().size());
-  return tr("%1 trials (%2) from %3 recordings; features chosen per pair: %4 (none: the top 4 of each training fold)")
-      .arg(epochs_->epochs.size())
-      .arg(counts.join(", "))
-      .arg(epochs_->files.size())
-      .arg(chosen.join(" / "));
+  QString gate = tr("artefact gate off: every channel");
+  if (epochs_->epochs.gate.on) {
+    QStringList eog;
+    if (epochs_->epochs.gate.eog)
+      for (const auto& c : epochs_->epochs.gate.eog->eog) eog << QString::fromStdString(c);
+    gate = eog.isEmpty() ? tr("artefact gate on: %1 EEG channels").arg(epochs_->epochs.channels.size())
+                         : tr("artefact gate on: %1 EEG channels, %2 regressed out").arg(epochs_->epochs.channels.size()).arg(eog.join(", "));
+  }
+  QString text = tr("%1 trials (%2) from %3 recordings; %4; features chosen per pair: %5 (none: the top 4 of each training fold)")
+                     .arg(epochs_->epochs.size())
+                     .arg(counts.join(", "))
+                     .arg(epochs_->files.size())
+                     .arg(gate)
+                     .arg(chosen.join(" / "));
+  if (!gate_html_.isEmpty()) text += ". " + gate_html_;
+  return text;
 }
 
 QString TrainingView::runsText(const std::vector<decode::RunAccuracy>& runs) {
@@ -402,6 +424,9 @@ void TrainingView::train() {
             candidates_html_ = tr("Pipelines (CV accuracy): %1").arg(rows.join(", "));
           }
           runs_html_ = runsText(t.runs);
+          gate_html_ = o.epochs->epochs.gate.on
+                           ? tr("Artefact gate: %1 of %2 trials rejected").arg(o.rejected.size()).arg(o.loaded)
+                           : tr("Artefact gate off");
           // what was trained on every trial: the features of each pair
           for (std::size_t i = 0; i < pairs_.size() && i < maps_.size(); ++i) {
             maps_[i]->setFeatures({});
@@ -505,4 +530,9 @@ bool TrainingView::loadModel(const QString& file) {
   return true;
 }
 
+}  // namespace sabci::ui
+
+namespace sabci::ui {
+void TrainingView::setArtefactGate(bool on) { gate_->setChecked(on); }
+bool TrainingView::artefactGate() const { return gate_->isChecked(); }
 }  // namespace sabci::ui

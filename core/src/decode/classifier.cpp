@@ -86,6 +86,7 @@ nlohmann::json PairwiseClassifier::toJson(const EpochSet& e) const {
   // online decoder runs it on the stream
   if (e.acquisition.on)
     j["acquisition"] = {{"band_hz", {1.0, 100.0}}, {"order", 4}, {"notch_hz", e.acquisition.mains_hz}};
+  j["artefact_gate"] = gateJson(e.gate);
   return j;
 }
 

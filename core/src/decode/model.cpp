@@ -53,6 +53,42 @@ Result<Model> modelFromJson(const nlohmann::json& j) {
       l.acquisition.mains_hz = finite(at(a, "notch_hz", "acquisition"), "acquisition.notch_hz", 0, 1000);
     }
 
+    if (j.contains("artefact_gate")) {  // absent: a model from before the gate, which had none
+      const auto& g = j.at("artefact_gate");
+      if (!g.is_object()) fail("artefact_gate", "expected an object");
+      const auto& on = at(g, "on", "artefact_gate");
+      if (!on.is_boolean()) fail("artefact_gate.on", "expected true or false");
+      l.gate.on = on.get<bool>();
+      const auto nc = static_cast<long>(l.channels.size());
+      if (l.gate.on && g.contains("eog_regression")) {
+        const auto& r = g.at("eog_regression");
+        const std::string rf = "artefact_gate.eog_regression";
+        EogRegression reg;
+        const auto& eog_names = array(at(r, "eog", rf), rf + ".eog", 1, 16);
+        for (std::size_t i = 0; i < eog_names.size(); ++i) {
+          reg.eog.push_back(text(eog_names[i], item(rf + ".eog", i)));
+          if (std::find(l.channels.begin(), l.channels.end(), reg.eog.back()) != l.channels.end())
+            fail(rf + ".eog", "'" + reg.eog.back().substr(0, 40) + "' is also a feature channel");
+        }
+        reg.b = matrix(at(r, "b", rf), rf + ".b", static_cast<long>(reg.eog.size()), nc);
+        l.gate.eog = std::move(reg);
+      }
+      if (l.gate.on && g.contains("potato")) {
+        const auto& p = g.at("potato");
+        const std::string pf = "artefact_gate.potato";
+        Potato pot;
+        pot.whiten = matrix(at(p, "reference_whitening", pf), pf + ".reference_whitening", nc, nc);
+        pot.mean = finite(at(p, "log_distance_mean", pf), pf + ".log_distance_mean", -1e3, 1e3);
+        pot.sd = finite(at(p, "log_distance_sd", pf), pf + ".log_distance_sd", 1e-9, 1e3);
+        pot.threshold = finite(at(p, "threshold_z", pf), pf + ".threshold_z", 0.5, 100);
+        const auto& band = array(at(p, "band_hz", pf), pf + ".band_hz", 2, 2);
+        pot.lo_hz = finite(band[0], pf + ".band_hz", 0.1, 1e4);
+        pot.hi_hz = finite(band[1], pf + ".band_hz", 0.1, 1e4);
+        if (!(pot.hi_hz > pot.lo_hz) || pot.hi_hz >= l.fs / 2) fail(pf + ".band_hz", "expected [low, high] below half the sampling rate");
+        l.gate.potato = std::move(pot);
+      }
+    }
+
     const std::size_t n = l.classes.size(), want = n * (n - 1) / 2;
     const auto& pairs = array(at(j, "pairs", ""), "pairs", want, want);
     std::vector<std::pair<int, int>> index;

@@ -61,6 +61,12 @@ Result<OnlineDecoder> OnlineDecoder::fromModel(Model m, const std::vector<std::s
     if (it == labels.end() && used[c] && missing.size() < 64) missing.push_back(l.channels[c].substr(0, 40));
     d.source_.push_back(it == labels.end() ? -1 : static_cast<long>(it - labels.begin()));
   }
+  if (l.gate.eog)  // the EOG channels the regression reads (artefact_gate.hpp)
+    for (const auto& c : l.gate.eog->eog) {
+      const auto it = std::find(labels.begin(), labels.end(), eeg::montage::normalise(c));
+      if (it == labels.end() && missing.size() < 64) missing.push_back(c.substr(0, 40));
+      d.eog_source_.push_back(it == labels.end() ? -1 : static_cast<long>(it - labels.begin()));
+    }
   if (!missing.empty()) {
     std::string list;
     for (const auto& c : missing) list += (list.empty() ? "" : ", ") + c;
@@ -80,11 +86,12 @@ Result<OnlineDecoder> OnlineDecoder::fromModel(Model m, const std::vector<std::s
   d.ring_.assign(static_cast<std::size_t>(d.capacity_) * d.channels_, 0.0);
   if (l.acquisition.on) {
     try {
-      d.acquisition_.emplace(dsp::acquisitionChain(fs, l.acquisition.mains_hz), d.channels_);
+      d.acquisition_.emplace(dsp::acquisitionChain(fs, l.acquisition.mains_hz), d.channels_ + d.eog_source_.size());
     } catch (const std::invalid_argument& e) {
       return makeError(ErrorCode::kBadInput, std::string("model: acquisition: ") + e.what());
     }
   }
+  d.frame_.assign(d.channels_ + d.eog_source_.size(), 0.0);
   d.trial_ = l;
   d.trial_.data.assign(1, Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(d.channels_), d.length_));
   d.trial_.label.assign(1, 0);
@@ -110,8 +117,16 @@ void OnlineDecoder::process(const float* data, std::size_t samples) {
   for (std::size_t s = 0; s < samples; ++s) {
     double* row = &ring_[static_cast<std::size_t>(n_ % capacity_) * channels_];
     const float* in = data + s * stream_channels_;
-    for (std::size_t c = 0; c < channels_; ++c) row[c] = source_[c] < 0 ? 0.0 : static_cast<double>(in[source_[c]]);
-    if (acquisition_) acquisition_->process(row, 1);  // one frame: the same arithmetic as offline's whole run
+    if (eog_source_.empty()) {
+      for (std::size_t c = 0; c < channels_; ++c) row[c] = source_[c] < 0 ? 0.0 : static_cast<double>(in[source_[c]]);
+      if (acquisition_) acquisition_->process(row, 1);  // one frame: the same arithmetic as offline's whole run
+    } else {  // the model's channels and the EOG's, through the chain, then the regression
+      for (std::size_t c = 0; c < channels_; ++c) frame_[c] = source_[c] < 0 ? 0.0 : static_cast<double>(in[source_[c]]);
+      for (std::size_t k = 0; k < eog_source_.size(); ++k) frame_[channels_ + k] = static_cast<double>(in[eog_source_[k]]);
+      if (acquisition_) acquisition_->process(frame_.data(), 1);
+      subtractEog(model_.layout.gate.eog->b, frame_.data() + channels_, frame_.data());
+      std::copy(frame_.begin(), frame_.begin() + static_cast<std::ptrdiff_t>(channels_), row);
+    }
     ++n_;
     if (first_ >= 0 && n_ == first_ + length_) classify();
   }
@@ -124,6 +139,16 @@ void OnlineDecoder::classify() {
     for (std::size_t c = 0; c < channels_; ++c) x(static_cast<Eigen::Index>(c), s) = row[c];
   }
   decided_ = {};
+  if (const GateVerdict v = judge(model_.layout.gate, trial_, 0); v.rejected) {
+    decided_.rejected = v.reason;  // NONE: the arm does not move on an artefact
+    for (const auto& [a, b] : model_.classifier->pairs())  // the pairs, none of which voted
+      decided_.pairs.push_back({classes_[static_cast<std::size_t>(a)], classes_[static_cast<std::size_t>(b)], 0, 0,
+                                classes_[static_cast<std::size_t>(a)]});
+    last_first_ = first_;
+    first_ = -1;
+    ready_ = true;
+    return;
+  }
   std::vector<int> winners;
   for (const auto& v : model_.classifier->verdicts(trial_, 0)) {
     const auto a = static_cast<std::size_t>(v.a), b = static_cast<std::size_t>(v.b);

@@ -134,6 +134,28 @@ std::vector<std::size_t> neighbours(const std::vector<std::string>& labels, std:
   return out;
 }
 
+ChannelKind kindOf(const std::string& label) {
+  const std::string u = upper(label);
+  auto has = [&u](const char* w) { return u.find(w) != std::string::npos; };
+  if (position(label)) return ChannelKind::kEeg;
+  if (has("EOG")) return ChannelKind::kEog;
+  if (has("EMG")) return ChannelKind::kEmg;
+  if (has("ECG") || has("EKG")) return ChannelKind::kEcg;
+  if (has("STATUS") || has("TRIG") || u.rfind("STI", 0) == 0) return ChannelKind::kMisc;
+  return ChannelKind::kEeg;
+}
+
+const char* kindName(ChannelKind k) {
+  switch (k) {
+    case ChannelKind::kEeg: return "EEG";
+    case ChannelKind::kEog: return "EOG";
+    case ChannelKind::kEmg: return "EMG";
+    case ChannelKind::kEcg: return "ECG";
+    case ChannelKind::kMisc: return "MISC";
+  }
+  return "EEG";
+}
+
 const std::vector<std::string>& knownSites() {
   static const std::vector<std::string> v = [] {
     std::vector<std::string> s;

@@ -23,7 +23,7 @@ ParticipantProfile ParticipantProfile::forSession(int session) const {
 ParticipantProfile loadProfile(const std::filesystem::path& file) {
   const YamlFile f = YamlFile::load(file);
   const YAML::Node& r = f.root();
-  f.allowOnly(r, {"name", "motor_imagery", "rhythms", "p300", "artefacts", "sessions"}, "");
+  f.allowOnly(r, {"name", "motor_imagery", "rhythms", "p300", "artefacts", "eyes", "sessions"}, "");
   ParticipantProfile p;
   p.name = f.get<std::string>(r, "name", "name", file.stem().string());
   auto num = [&](const YAML::Node& map, const char* key, const std::string& prefix, double fallback, double lo,
@@ -73,6 +73,12 @@ ParticipantProfile loadProfile(const std::filesystem::path& file) {
     if (p.line_hz != 0 && p.line_hz != 50 && p.line_hz != 60) f.fail(m["line_hz"], "artefacts.line_hz", "must be 50 or 60 (or 0: none)");
     p.line_uv = num(m, "line_uv", "artefacts", p.line_uv, 0, 200);
     p.drift_uv = num(m, "drift_uv", "artefacts", p.drift_uv, 0, 500);
+  }
+  if (const YAML::Node m = r["eyes"]) {
+    f.allowOnly(m, {"follow_cue", "saccade_uv", "refixation_hz"}, "eyes");
+    p.eyes_follow_cue = num(m, "follow_cue", "eyes", p.eyes_follow_cue, 0, 1);
+    p.saccade_uv = num(m, "saccade_uv", "eyes", p.saccade_uv, 0, 1000);
+    p.refixation_hz = num(m, "refixation_hz", "eyes", p.refixation_hz, 0, 5);
   }
   if (const YAML::Node list = r["sessions"]) {
     if (!list.IsSequence() || list.size() > 100) f.fail(list, "sessions", "expected a list of at most 100 sessions");

@@ -83,6 +83,15 @@ SimulatedParticipant::SimulatedParticipant(ParticipantProfile profile, std::vect
     w_blink_.push_back(std::min(1.0, gauss(siteAngle(l, "Fpz"), 30.0) / fp1));
     w_emg_.push_back(std::max(gauss(siteAngle(l, "T7"), 25.0), gauss(siteAngle(l, "T8"), 25.0)));
     w_line_.push_back(u(event_rng_));
+    // The corneo-retinal dipole seen on the scalp for a horizontal gaze shift, relative to the
+    // HEOG across the outer canthi: about 0.4 at F7/F8 and 0.15 one step from them (Fp1/Fp2,
+    // F3/F4, T3/T4), falling off behind; left sites negative for a gaze to the right (the
+    // propagation factors reviewed by Croft & Barry 2000 are of this size).
+    w_heog_.push_back(0.4 * (gauss(siteAngle(l, "F8"), 35.0) - gauss(siteAngle(l, "F7"), 35.0)));
+    const bool eog = montage::kindOf(l) == montage::ChannelKind::kEog;
+    std::string up = l;
+    for (auto& ch : up) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+    eog_.push_back(!eog ? 0 : up.find('V') != std::string::npos ? 2 : 1);
   }
   drift_.assign(n_, 0.0);
   drift_pole_ = std::exp(-2 * kPi * 0.05 / rate_);  // slow drift: AR(1) with a 0.05 Hz corner
@@ -194,6 +203,19 @@ void SimulatedParticipant::imagine(Intent intent, double onset_s, double duratio
   const bool shows = u(event_rng_) < consistency;
   const double depth = shows ? std::clamp(source_depth_ * (1 + 0.15 * n(event_rng_)), 0.0, 1.0) : 0.0;
   erd_.push_back({onset_s, onset_s + duration_s, intent == Intent::kRightHand ? -1 : 1, depth, 0, 0});
+  // the eyes go to the cue's side (drawn only for a profile whose eyes follow the cue, so other
+  // profiles' streams are what they were)
+  if (profile_.eyes_follow_cue > 0 && u(event_rng_) < profile_.eyes_follow_cue) {
+    const double side = intent == Intent::kRightHand ? 1.0 : -1.0, shift = side * profile_.saccade_uv;
+    double t = onset_s + 0.2;
+    gaze_plan_.emplace_back(t, shift);
+    if (profile_.refixation_hz > 0) {
+      std::exponential_distribution<double> gap(profile_.refixation_hz);
+      std::uniform_real_distribution<double> jitter(-0.25, 0.25);
+      while ((t += gap(event_rng_)) < onset_s + duration_s) gaze_plan_.emplace_back(t, shift + jitter(event_rng_) * profile_.saccade_uv);
+    }
+    gaze_plan_.emplace_back(onset_s + duration_s + 0.2, 0.0);
+  }
 }
 
 void SimulatedParticipant::stimulus(double onset_s) {
@@ -262,6 +284,16 @@ void SimulatedParticipant::sampleOnce(float* out) {
   const double bt = t - blink_start_;
   const double blink = (blink_start_ >= 0 && bt < 0.3) ? profile_.blink_uv * std::pow(std::sin(kPi * bt / 0.3), 2) : 0.0;
   const bool emg = t >= emg_start_ && t < emg_end_;
+  // the gaze: to each planned target in a 40 ms saccade
+  while (!gaze_plan_.empty() && gaze_plan_.front().first <= t) {
+    gaze_target_uv_ = gaze_plan_.front().second;
+    gaze_plan_.pop_front();
+  }
+  if (gaze_uv_ != gaze_target_uv_) {
+    const double step = std::max(profile_.saccade_uv, 1.0) / (0.04 * rate_);
+    gaze_uv_ = std::abs(gaze_target_uv_ - gaze_uv_) <= step ? gaze_target_uv_
+                                                             : gaze_uv_ + std::copysign(step, gaze_target_uv_ - gaze_uv_);
+  }
   // mains: a rotating phasor (no sin() per sample)
   const double c = line_c_ * line_cos_ - line_s_ * line_sin_, s = line_s_ * line_cos_ + line_c_ * line_sin_;
   const double renorm = 1.0 / std::sqrt(c * c + s * s);
@@ -271,11 +303,15 @@ void SimulatedParticipant::sampleOnce(float* out) {
     double x = 0;
     const double* row = &mix_[i * n_];
     for (std::size_t j = 0; j < n_; ++j) x += row[j] * src_[j];
+    if (eog_[i] != 0) x *= 0.5;  // an EOG electrode by the eye picks up half the scalp's background
     drift_[i] = drift_pole_ * drift_[i] + drift_gain_ * normal();
     x += profile_.drift_uv * drift_[i];
     x += profile_.line_uv * w_line_[i] * line_s_;
     if (blink != 0) x += blink * w_blink_[i];
     if (emg && w_emg_[i] > 0.05) x += profile_.emg_uv * w_emg_[i] * normal();
+    if (gaze_uv_ != 0 && eog_[i] == 0) x += gaze_uv_ * w_heog_[i];
+    if (eog_[i] == 1) x += gaze_uv_;       // HEOG: the gaze
+    if (eog_[i] == 2) x += 2.0 * blink;   // VEOG: a blink twice its size at Fp1/Fp2
     out[i] = static_cast<float>(x);
   }
   ++next_;

@@ -246,6 +246,8 @@ void SessionEngine::stimulusEnd(std::size_t k, double onset_s) {
     decode::OnlineDecision od = decoder_->takeDecision();
     d.decision = od.decision;
     d.pairs = std::move(od.pairs);
+    d.rejected = std::move(od.rejected);
+    if (!d.rejected.empty()) log::info("session", "trial ", t.trial, ": rejected by the artefact gate (", d.rejected, "): NONE");
   }
   record(EventType::kDecision, std::string(name(d.decision)), 0, t.trial);
   if (protocol_.ask_intent && intents_) {

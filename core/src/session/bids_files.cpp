@@ -146,6 +146,7 @@ void writeDatasetFiles(const fs::path& root, const std::string& participant) {
 void writeElectrodes(const RunLayout& l, const std::vector<std::string>& channels) {
   std::string tsv = "name\tx\ty\tz\n";
   for (const auto& c : channels) {
+    if (eeg::montage::kindOf(c) != eeg::montage::ChannelKind::kEeg) continue;  // electrodes.tsv: the EEG's
     const auto p = eeg::montage::position(c);
     if (p)
       tsv += c + "\t" + fixedTrimmed((*p)(0), 4) + "\t" + fixedTrimmed((*p)(1), 4) + "\t" + fixedTrimmed((*p)(2), 4) + "\n";
@@ -186,7 +187,9 @@ void writeDecisionsSidecar(const RunLayout& l, const std::vector<std::string>& c
       {"onset", "the stimulus's onset (the start of the classified epoch), on the session clock"},
       {"cue", "what the stimulus asked for: LHIM, RHIM, REST or IMAGINE (free choice)"},
       {"intent", "what the participant said they intended (uncued runs); n/a otherwise"},
-      {"decision", "the class chosen by the vote of the three pairwise classifiers (paper eq. 7)"}};
+      {"decision", "the class chosen by the vote of the three pairwise classifiers (paper eq. 7)"},
+      {"rejected", "why the artefact gate rejected the epoch (decision NONE: the arm did not move), or n/a"},
+      {"adapted", "what an adaptive decoder changed after the trial, or n/a"}};
   for (const auto& c : columns) {
     if (auto f = fixed.find(c); f != fixed.end()) {
       j[c] = {{"Description", f->second}};

@@ -2,9 +2,11 @@
 
 #include "sabci/session/bids_files.hpp"
 #include "sabci/session/marker_text.hpp"
+#include "sabci/eeg/montage.hpp"
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <ctime>
@@ -132,12 +134,17 @@ Result<std::unique_ptr<Recorder>> Recorder::create(RecordingSetup setup) {
   {
     std::ofstream ch(f.channels);
     ch << "name\ttype\tunits\tstatus\n";
-    for (const auto& c : setup.channels) ch << c << "\tEEG\tuV\tgood\n";
+    for (const auto& c : setup.channels) ch << c << "\t" << eeg::montage::kindName(eeg::montage::kindOf(c)) << "\tuV\tgood\n";
   }
   r->writeSidecar(-1);
 
+  // EDF+ labels: "EEG C3"; a label that names its kind already stays as it is ("HEOG")
   std::vector<BdfChannel> channels;
-  for (const auto& c : setup.channels) channels.push_back({"EEG " + c, "uV", -262144, 262144, "", ""});
+  for (const auto& c : setup.channels) {
+    const auto kind = eeg::montage::kindOf(c);
+    const std::string label = kind == eeg::montage::ChannelKind::kEeg ? "EEG " + c : c;
+    channels.push_back({label, "uV", -262144, 262144, "", ""});
+  }
   BdfHeaderInfo info;
   const std::time_t now = std::time(nullptr);
   localtime_r(&now, &info.start);
@@ -196,6 +203,13 @@ Result<std::unique_ptr<Recorder>> Recorder::create(RecordingSetup setup) {
 
 Recorder::~Recorder() { closeAll(); }
 
+namespace {
+std::size_t kindCount(const std::vector<std::string>& channels, eeg::montage::ChannelKind kind) {
+  return static_cast<std::size_t>(std::count_if(channels.begin(), channels.end(),
+                                                [kind](const auto& c) { return eeg::montage::kindOf(c) == kind; }));
+}
+}  // namespace
+
 void Recorder::writeSidecar(double duration_s) {
   nlohmann::json j = {{"TaskName", setup_.task},
                       {"TaskDescription", setup_.task_description},
@@ -203,14 +217,14 @@ void Recorder::writeSidecar(double duration_s) {
                       {"PowerLineFrequency", setup_.power_line_hz},
                       {"EEGReference", "n/a"},
                       {"SoftwareFilters", "n/a"},
-                      {"EEGChannelCount", setup_.channels.size()},
-                      {"EOGChannelCount", 0},
-                      {"ECGChannelCount", 0},
-                      {"EMGChannelCount", 0},
-                      {"MiscChannelCount", 0},
+                      {"EEGChannelCount", kindCount(setup_.channels, eeg::montage::ChannelKind::kEeg)},
+                      {"EOGChannelCount", kindCount(setup_.channels, eeg::montage::ChannelKind::kEog)},
+                      {"ECGChannelCount", kindCount(setup_.channels, eeg::montage::ChannelKind::kEcg)},
+                      {"EMGChannelCount", kindCount(setup_.channels, eeg::montage::ChannelKind::kEmg)},
+                      {"MiscChannelCount", kindCount(setup_.channels, eeg::montage::ChannelKind::kMisc)},
                       {"TriggerChannelCount", 0},
                       {"RecordingType", "continuous"},
-                      {"EEGPlacementScheme", "10-20 (the rig's montage: " + std::to_string(setup_.channels.size()) +
+                      {"EEGPlacementScheme", "10-20 (the rig's montage: " + std::to_string(kindCount(setup_.channels, eeg::montage::ChannelKind::kEeg)) +
                                                  " sites, see _electrodes.tsv)"},
                       {"Manufacturer", setup_.manufacturer},
                       {"ManufacturersModelName", setup_.device},
@@ -296,6 +310,7 @@ void Recorder::onDecision(const protocol::TrialDecision& d) {
       const std::string a(name(p.a)), b(name(p.b)), pair = a + "_vs_" + b;
       h.insert(h.end(), {pair + "_winner", pair + "_votes_" + a, pair + "_votes_" + b});
     }
+    h.insert(h.end(), {"rejected", "adapted"});
     line(decisions_, h);
     writeDecisionsSidecar(layout_, h);
     decisions_header_ = true;
@@ -303,7 +318,12 @@ void Recorder::onDecision(const protocol::TrialDecision& d) {
   std::vector<std::string> row = {std::to_string(d.trial), num(d.onset_s), cell(name(d.cue)), cell(d.intent),
                                   cell(name(d.decision))};
   for (const auto& p : d.pairs)
-    row.insert(row.end(), {cell(name(p.winner)), std::to_string(p.sub_epochs - p.votes_b), std::to_string(p.votes_b)});
+    if (p.sub_epochs == 0)  // a rejected epoch: no pair voted
+      row.insert(row.end(), {"n/a", "n/a", "n/a"});
+    else
+      row.insert(row.end(), {cell(name(p.winner)), std::to_string(p.sub_epochs - p.votes_b), std::to_string(p.votes_b)});
+  // the decoder does not adapt (yet): `adapted` is n/a on every row (CLI.md)
+  row.insert(row.end(), {d.rejected.empty() ? "n/a" : cell(d.rejected), "n/a"});
   line(decisions_, row);
   xdfString(xdf_ids_.decisions, decisionText(d), d.onset_s);
 }
@@ -436,7 +456,7 @@ void Recorder::closeAll() {
     xdf_.reset();
   }
   if (!decisions_header_ && decisions_) {
-    const std::vector<std::string> h = {"trial", "onset", "cue", "intent", "decision"};
+    const std::vector<std::string> h = {"trial", "onset", "cue", "intent", "decision", "rejected", "adapted"};
     line(decisions_, h);
     writeDecisionsSidecar(layout_, h);
     decisions_header_ = true;

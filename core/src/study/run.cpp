@@ -109,6 +109,7 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
     auto m = decode::loadModel(c.model_file);
     if (!m) return m.error();
     model = std::move(*m);
+    if (!c.artefact_gate) model->layout.gate.potato.reset();
     // the decision is taken on the model's window after the onset (and the margin after it a
     // zero-phase filter reads): it must lie within the stimulus
     const auto& l = model->layout;

@@ -46,11 +46,25 @@ Result<std::unique_ptr<Training>> Training::open(const TrainingConfig& c) {
   if (c.epochs) {
     t->epochs_ = c.epochs;
   } else {
-    auto l = decode::loadEpochs(c.inputs, c.events, c.window_start_s, c.window_end_s, {}, c.runs, c.acquisition);
+    auto l = decode::loadEpochs(c.inputs, c.events, c.window_start_s, c.window_end_s, {}, c.runs, c.acquisition,
+                                c.artefact_gate);
     if (!l) return l.error();
     t->epochs_ = std::make_shared<const decode::LoadedEpochs>(std::move(*l));
   }
   if (t->epochs_->epochs.size() == 0) return makeError(ErrorCode::kBadInput, "no trials in the inputs");
+  t->loaded_ = t->epochs_->epochs.size();
+  // the gate's potato over the training trials: the rejected ones are left out (artefact_gate.hpp)
+  if (t->epochs_->epochs.gate.on && !t->epochs_->epochs.gate.potato) {
+    decode::LoadedEpochs gated = *t->epochs_;
+    t->rejected_ = decode::rejectArtefacts(gated.epochs);
+    const auto counts = gated.epochs.countPerClass();
+    for (std::size_t k = 0; k < counts.size(); ++k)
+      if (counts[k] < 2)
+        return makeError(ErrorCode::kBadInput, "the artefact gate rejected " + std::to_string(t->rejected_.size()) + " of " +
+                                                   std::to_string(t->loaded_) + " trials, leaving class " +
+                                                   gated.epochs.classes[k] + " fewer than 2 (--no-artefact-gate to train on them)");
+    t->epochs_ = std::make_shared<const decode::LoadedEpochs>(std::move(gated));
+  }
   t->progress_.total = static_cast<int>(c.candidates.size()) * c.folds * c.repeats;
   t->progress_.step = "ready";
   return t;
@@ -74,6 +88,8 @@ Result<TrainingOutcome> Training::start() {
   started_ = true;
   TrainingOutcome out;
   out.epochs = epochs_;
+  out.rejected = rejected_;
+  out.loaded = loaded_;
   out.candidates = config_.candidates;
   const decode::EpochSet& e = epochs_->epochs;
   // what every model file says of where it came from, whichever front end trained it
@@ -83,7 +99,8 @@ Result<TrainingOutcome> Training::start() {
                             {"runs", runs},
                             {"events", config_.events},
                             {"window_s", {config_.window_start_s, config_.window_end_s}},
-                            {"acquisition_chain", config_.acquisition.on}};
+                            {"acquisition_chain", config_.acquisition.on},
+                            {"artefact_gate", {{"on", e.gate.on}, {"trials_loaded", loaded_}, {"trials_rejected", rejected_.size()}}}};
   const int per = config_.folds * config_.repeats;
   try {
     for (std::size_t i = 0; i < config_.candidates.size(); ++i) {

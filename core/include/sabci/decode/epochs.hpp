@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sabci/common/result.hpp"
+#include "sabci/decode/artefact_gate.hpp"
 #include "sabci/eeg/recording.hpp"
 
 namespace sabci::decode {
@@ -40,6 +41,9 @@ struct EpochSet {
   std::vector<int> label;                       // index into classes
   std::vector<std::string> source;              // file of each trial
   AcquisitionChain acquisition;                 // what the data went through before it was cut
+  // the artefact gate (artefact_gate.hpp): on, `channels` are the recordings' EEG channels only,
+  // with the EOG regression (fitted over the recordings) subtracted before the epochs were cut
+  ArtefactGate gate;
   std::size_t windowOffset() const { return static_cast<std::size_t>(margin_s * fs + 0.5); }
   std::size_t windowSamples() const { return static_cast<std::size_t>((window_end_s - window_start_s) * fs + 0.5); }
   // An epoch as cut around a cue: it starts samplesBeforeCue() before the cue's sample and holds
@@ -59,7 +63,7 @@ inline constexpr double kMarginBefore_s = 2.0, kMarginAfter_s = 0.5;
 Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recordings, const EventMap& map, double t0_s,
                             double t1_s, double margin_s = kMarginBefore_s,
                             const std::vector<std::string>& only_classes = {}, double margin_after_s = kMarginAfter_s,
-                            const AcquisitionChain& acquisition = {});
+                            const AcquisitionChain& acquisition = {}, bool artefact_gate = false);
 
 // The recordings `inputs` name (files; session folders give their runs) cut into epochs: what
 // `sabci-cli train`/`r2` and the console's training view load. Errors name the file.
@@ -75,6 +79,6 @@ inline constexpr const char* kDefaultEventMap =
 Result<LoadedEpochs> loadEpochs(const std::vector<std::string>& inputs, const std::string& event_map, double t0_s,
                                 double t1_s, const std::vector<std::string>& only_classes = {},
                                 const eeg::RunSelection& runs = {},
-                                const AcquisitionChain& acquisition = {});
+                                const AcquisitionChain& acquisition = {}, bool artefact_gate = false);
 
 }  // namespace sabci::decode

@@ -6,8 +6,9 @@
 // the same filters from the same first sample, the same sub-epochs, the same votes (pairScore,
 // combineVotes). Its features are therefore the offline features of that trial, for every
 // pipeline (tests/decode/online_offline_test.cpp streams recordings in odd chunks and compares).
-// There is no other conditioning: the signal the pipelines see is the recorded signal
-// (docs/decoding.md, "one signal chain").
+// The only conditioning is the model's own: its acquisition chain and its artefact gate's EOG
+// regression on every sample of the stream, as makeEpochs runs them over a recording, and the
+// gate's potato on each epoch (docs/decoding.md, "one signal chain").
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -26,6 +27,9 @@ struct OnlineDecision {
   using Pair = PairVotes;  // per pair: classes, votes for the second class, sub-epochs, winner
   std::vector<Pair> pairs;
   bool complete = true;  // false: the epoch reached back before the stream's start or out of its buffer
+  // the artefact gate rejected the epoch (artefact_gate.hpp): why ("potato z 4.2 > 3"); the
+  // decision is then NONE and no pair voted
+  std::string rejected;
 };
 
 class OnlineDecoder {
@@ -55,6 +59,8 @@ class OnlineDecoder {
   Model model_;
   std::vector<MiClass> classes_;  // the model's classes
   std::vector<long> source_;      // per model channel: its stream channel, or -1 (unread: zeros)
+  std::vector<long> eog_source_;  // per EOG channel of the model's regression: its stream channel
+  std::vector<double> frame_;     // one sample: the model's channels, then the EOG channels
   std::size_t stream_channels_ = 0, channels_ = 0;
   std::vector<double> ring_;  // capacity_ samples x channels_
   // the model's acquisition chain on the stream, from its first sample (epochs.hpp), when it has one

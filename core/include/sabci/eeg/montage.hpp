@@ -25,6 +25,14 @@ enum class Laplacian { kSmall, kLarge };
 // four, nearest first. Empty if the montage has none at that distance.
 std::vector<std::size_t> neighbours(const std::vector<std::string>& labels, std::size_t channel, Laplacian kind);
 
+// What a channel records, from its label (BIDS channels.tsv types): EOG (HEOG, VEOG, "EOG:ch01",
+// "EOG L"), EMG, ECG ("ECG", "EKG"), MISC (triggers and status channels), else EEG (a 10-10 site,
+// or a label that says nothing else, as "Channel 1": the recording is an EEG's). Only EEG channels
+// are ever a decoder's features when the artefact gate is on (decode/artefact_gate.hpp).
+enum class ChannelKind { kEeg, kEog, kEmg, kEcg, kMisc };
+ChannelKind kindOf(const std::string& label);
+const char* kindName(ChannelKind k);  // "EEG", "EOG", "EMG", "ECG", "MISC"
+
 // Every 10-10 site sabci knows, in a canonical order.
 const std::vector<std::string>& knownSites();
 

@@ -45,6 +45,17 @@ struct ParticipantProfile {
   double line_hz = 60.0;  // the paper's lab (Mexico): 60 Hz mains
   double line_uv = 2.0;
   double drift_uv = 15.0;
+  // Eyes that follow the cue (profile `eyes:`): in a trial of imagery the gaze goes to the cue's
+  // side (LHIM left, RHIM right; rest: none) with probability `eyes_follow_cue`, 0.2 s after the
+  // cue (a saccade's latency) in a 40 ms saccade, stays there with refixations of a quarter of the
+  // shift at `refixation_hz`, and comes back 0.2 s after the cue ends. `saccade_uv`: that gaze
+  // shift's horizontal EOG across the outer canthi (HEOG), about 16 µV per degree, so 80 µV for a
+  // 5° shift (EOG sensitivity is reported between 5 and 20 µV/°). It spreads to the scalp as the
+  // corneo-retinal dipole does (simulated_participant.cpp: about 0.4 of HEOG at F7/F8, 0.15 at
+  // Fp1/F3/T3, little behind), and the rig's HEOG/VEOG channels record it.
+  double eyes_follow_cue = 0.0;
+  double saccade_uv = 80.0;
+  double refixation_hz = 1.5;
   std::vector<SessionProfile> sessions;
 
   // The profile as it is in session `session` (1, 2, ...): the entry's values over the base ones.

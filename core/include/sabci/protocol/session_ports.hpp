@@ -36,6 +36,7 @@ struct TrialDecision {
   std::optional<MiClass> intent;  // uncued goal selection: the participant's stated class
   Decision decision;
   std::vector<PairVotes> pairs;
+  std::string rejected;  // the artefact gate's reason (decision NONE), empty when not rejected
 };
 
 // What the controller did with a decision.

@@ -36,6 +36,9 @@ struct RunConfig {
   double rate = 1.0;
   std::uint64_t seed = 1;
   std::string sim_profile;  // empty: the rig's
+  // false: no epoch rejected, whatever the model's artefact gate (its potato off; its EOG
+  // regression stays, its classifier was trained on the regressed signal)
+  bool artefact_gate = true;
   bool expect_displayed = false;
   bool lsl_markers = false;  // publish sabci-markers and sabci-decisions
   bool lsl_eeg = false;      // and the EEG the session reads, as sabci-eeg

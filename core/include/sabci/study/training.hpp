@@ -43,6 +43,11 @@ struct TrainingConfig {
   std::string events = decode::kDefaultEventMap;
   double window_start_s = 0.5, window_end_s = 3.5;  // after the cue
   decode::AcquisitionChain acquisition;  // the paper's chain before the epochs are cut (off by default)
+  // The artefact gate (decode/artefact_gate.hpp; on by default, `--no-artefact-gate` off): the EEG
+  // channels only, the EOG regression when the inputs have EOG, and the potato, whose rejected
+  // trials the training leaves out (TrainingOutcome::rejected). Epochs a front end loads itself
+  // carry their own gate (decode::loadEpochs); the potato is fitted here for them too.
+  bool artefact_gate = true;
   // Loaded already by the front end (the console's r² maps); else loaded from `inputs`.
   std::shared_ptr<const decode::LoadedEpochs> epochs;
   std::vector<TrainingCandidate> candidates;
@@ -51,7 +56,10 @@ struct TrainingConfig {
 };
 
 struct TrainingOutcome {
-  std::shared_ptr<const decode::LoadedEpochs> epochs;
+  std::shared_ptr<const decode::LoadedEpochs> epochs;  // the trials trained on (the gate's rejected left out)
+  // the trials the gate's potato rejected: their indices among the trials loaded, and why
+  std::vector<std::size_t> rejected;
+  std::size_t loaded = 0;  // trials loaded, rejected ones included
   std::vector<TrainingCandidate> candidates;
   std::vector<decode::TrainedModel> trained;  // one per candidate
   std::size_t best = 0;
@@ -68,7 +76,8 @@ class Training final : public Job {
  public:
   // Loads the epochs (unless given): a missing file, no trials, too few folds are errors.
   static Result<std::unique_ptr<Training>> open(const TrainingConfig& config);
-  const decode::LoadedEpochs& epochs() const { return *epochs_; }
+  const decode::LoadedEpochs& epochs() const { return *epochs_; }  // the trials it trains on
+  const std::vector<std::size_t>& rejected() const { return rejected_; }  // of the trials loaded
   void addObserver(TrainingObserver* o);  // before start()
   // Trains every candidate on the calling thread. Once. kAborted after abort().
   Result<TrainingOutcome> start();
@@ -85,6 +94,8 @@ class Training final : public Job {
   explicit Training(TrainingConfig c) : config_(std::move(c)) {}
   TrainingConfig config_;
   std::shared_ptr<const decode::LoadedEpochs> epochs_;
+  std::vector<std::size_t> rejected_;
+  std::size_t loaded_ = 0;
   std::vector<TrainingObserver*> observers_;
   bool started_ = false;
   std::atomic<bool> aborted_{false};

@@ -18,6 +18,7 @@
 #include "sabci/study/job.hpp"
 #include "sabci/study/training.hpp"
 
+class QCheckBox;
 class QComboBox;
 class QLabel;
 class QLineEdit;
@@ -77,6 +78,10 @@ class TrainingView : public QWidget {
   void setPipeline(const QString& choice);
   QString pipeline() const;
   QString trainedPipeline() const { return trained_pipeline_; }
+  // The artefact gate (decode/artefact_gate.hpp; on by default, as sabci-cli train): EEG channels
+  // only, the EOG regression, the potato's rejected trials left out. Changing it reloads.
+  void setArtefactGate(bool on);
+  bool artefactGate() const;
   bool saveModel(const QString& file);
   bool loadModel(const QString& file);
   R2Heatmap* heatmap(int pair) const { return maps_[static_cast<std::size_t>(pair)]; }
@@ -98,6 +103,8 @@ class TrainingView : public QWidget {
   QLineEdit* inputs_;
   QPushButton *load_, *auto_, *train_, *save_, *open_;
   QComboBox* pipeline_;
+  QCheckBox* gate_;
+  QString gate_html_;  // what the gate did in the last training
   QString trained_pipeline_, candidates_html_, runs_html_;
   QProgressBar* progress_;
   QLabel *status_, *cv_label_;
