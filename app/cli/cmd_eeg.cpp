@@ -1,4 +1,5 @@
 // sabci-cli eeg info (CLI.md, "EEG, training, sessions").
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -8,7 +9,9 @@
 
 #include "cli.hpp"
 #include "sabci/common/format.hpp"
+#include "sabci/eeg/montage.hpp"
 #include "sabci/eeg/recording.hpp"
+#include "sabci/eeg/signal_quality.hpp"
 
 namespace sabci::cli {
 namespace {
@@ -105,6 +108,50 @@ int runInfo(const Args& a) {
   return kOk;
 }
 
+// The montage's go/no-go over a window of a recording (eeg::checkChannels): what the console's
+// device panel shows during a run, for a recording made before the session (a minute of rest).
+int runQuality(const Args& a) {
+  const double from_s = a.number("from", 0), seconds = a.number("seconds", 10);
+  if (!(from_s >= 0) || !(seconds > 0 && seconds <= 3600)) throw UsageError("--from >= 0, --seconds in (0, 3600]");
+  const double mains = a.number("mains", 60);
+  if (mains != 50 && mains != 60) throw UsageError("--mains: 50 or 60");
+  auto rec = eeg::loadRecording(a.positional()[0]);
+  if (!rec) return fail(a, rec.error());
+  const eeg::Recording& r = rec.value();
+  const double fs = r.info.sampling_rate_hz;
+  const auto first = static_cast<std::int64_t>(from_s * fs);
+  const auto n = std::min<std::int64_t>(static_cast<std::int64_t>(seconds * fs), r.samples - first);
+  if (n < 10) return fail(a, kUsage, r.file.string() + ": fewer than 10 samples from " + decimal(from_s) + " s");
+  const std::size_t nc = r.info.channelCount();
+  const auto check = eeg::checkChannels(r.info.labels, r.data.data() + static_cast<std::size_t>(first) * nc,
+                                        static_cast<std::size_t>(n), fs, mains);
+  if (a.json()) {
+    json channels = json::array();
+    for (std::size_t c = 0; c < nc; ++c) {
+      const auto& q = check.channels[c];
+      channels.push_back({{"channel", r.info.labels[c]},
+                          {"type", eeg::montage::kindName(eeg::montage::kindOf(r.info.labels[c]))},
+                          {"quality", eeg::qualityName(q.quality)},
+                          {"rms_uv", q.rms_uv},
+                          {"line_uv", q.line_uv},
+                          {"reason", q.reason.empty() ? json(nullptr) : json(q.reason)}});
+    }
+    std::cout << json{{"file", r.file.string()}, {"from_s", from_s}, {"seconds", static_cast<double>(n) / fs},
+                      {"go", check.go}, {"summary", check.summary}, {"channels", channels}}
+                     .dump(2)
+              << "\n";
+    return kOk;
+  }
+  for (std::size_t c = 0; c < nc; ++c) {
+    const auto& q = check.channels[c];
+    std::printf("%-8s %-4s %-5s RMS %6.1f uV, line %5.2f uV%s%s\n", r.info.labels[c].substr(0, 8).c_str(),
+                eeg::montage::kindName(eeg::montage::kindOf(r.info.labels[c])), eeg::qualityName(q.quality), q.rms_uv,
+                q.line_uv, q.reason.empty() ? "" : ": ", q.reason.c_str());
+  }
+  std::printf("%s\n", check.summary.c_str());
+  return kOk;
+}
+
 }  // namespace
 
 Command eegCommands() {
@@ -116,10 +163,21 @@ Command eegCommands() {
   info.minPositional = info.maxPositional = 1;
   info.positionalInputs = true;
   info.run = runInfo;
+  Command quality;
+  quality.name = "quality";
+  quality.summary = "the montage's go/no-go over a window: flat, railing, line noise, RMS against the montage (EOG as EOG)";
+  quality.usage = "RECORDING [--from S] [--seconds 10] [--mains 60] [--json]";
+  quality.options = {{"from", "S", "start of the window, seconds into the recording (default 0)", Check::kNumber},
+                     {"seconds", "S", "the window's length (default 10)", Check::kNumber},
+                     {"mains", "HZ", "50 or 60 (default 60, the paper's lab)", Check::kNumber},
+                     {"json", "", "JSON output"}};
+  quality.minPositional = quality.maxPositional = 1;
+  quality.positionalInputs = true;
+  quality.run = runQuality;
   Command c;
   c.name = "eeg";
   c.summary = "EEG recordings";
-  c.subcommands = {info};
+  c.subcommands = {info, quality};
   return c;
 }
 

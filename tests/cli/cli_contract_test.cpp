@@ -62,6 +62,10 @@ std::vector<Case> cases() {
       {"missing file", "eeg info", nope + ".bdf", 2, nope + ".bdf: no such file or folder"},
       {"bad value", "eeg info", notEeg, 2, "not a readable EEG file"},
       {"usage", "eeg info", "", 2, "wrong number of arguments"},
+      {"missing file", "eeg quality", nope + ".bdf", 2, nope + ".bdf: no such file or folder"},
+      {"bad value", "eeg quality", notEeg, 2, "not a readable EEG file"},
+      {"bad value", "eeg quality", dat() + " --seconds 0", 2, "--seconds"},
+      {"usage", "eeg quality", "", 2, "wrong number of arguments"},
       {"missing file", "xdf info", nope + ".xdf", 2, nope + ".xdf: no such file or folder"},
       {"bad value", "xdf info", notEeg, 2, "README.md"},
       {"usage", "xdf info", "", 2, "wrong number of arguments"},
@@ -129,14 +133,14 @@ TEST(CliContract, EveryCommandsMissingFileBadValueAndUsageErrorAsCliMdSays) {
   // every command of the tree is in the table, each with a bad value and a usage error (a
   // missing input file where the command reads one)
   for (const char* command : {"ik", "fk", "workspace", "robot scan", "robot move", "robot home", "robot pick-place",
-                              "robot check-geometry", "robot sim-bus", "eeg info", "xdf info", "locate", "render-scene",
+                              "robot check-geometry", "robot sim-bus", "eeg info", "eeg quality", "xdf info", "locate", "render-scene",
                               "r2", "train", "decode", "evaluate", "run", "recover", "p300", "report", "lsl pull",
                               "lsl list"}) {
     EXPECT_TRUE(kinds[command].count("bad value")) << command;
     EXPECT_TRUE(kinds[command].count("usage")) << command;
   }
   for (const char* reads : {"ik", "fk", "workspace", "robot scan", "robot move", "robot home", "robot pick-place",
-                            "robot check-geometry", "eeg info", "xdf info", "locate", "r2", "train", "decode",
+                            "robot check-geometry", "eeg info", "eeg quality", "xdf info", "locate", "r2", "train", "decode",
                             "evaluate", "run", "recover", "p300", "report"})
     EXPECT_TRUE(kinds[reads].count("missing file")) << reads;
 }

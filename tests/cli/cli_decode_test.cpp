@@ -265,6 +265,14 @@ TEST(CliDecode, EyesThatFollowTheCueDecodeWithoutTheGateAndNotWithIt) {
   const json sidecar = json::parse(slurp(ses + "/eeg/sub-01_ses-1_task-training_run-1_eeg.json"));
   EXPECT_EQ(sidecar["EEGChannelCount"], 19);
   EXPECT_EQ(sidecar["EOGChannelCount"], 2);
+  // the montage's go/no-go over the first run's rest: the HEOG's gaze steps are the eyes', not a fault
+  const CliRun quality = runCli("eeg quality " + ses + "/eeg/sub-01_ses-1_task-training_run-1_eeg.bdf --json");
+  ASSERT_EQ(quality.status, 0) << quality.err;
+  const json qj = json::parse(quality.out);
+  EXPECT_EQ(qj["go"], true) << qj["summary"];
+  ASSERT_EQ(qj["channels"].size(), 21u);
+  EXPECT_EQ(qj["channels"][19]["type"], "EOG");
+  EXPECT_EQ(qj["channels"][19]["quality"], "good");
   const CliRun valid = runShell("cd /tmp && " + std::string(SABCI_BIDS_VALIDATOR) + " " + dir + " --json");
   json report;
   ASSERT_NO_THROW(report = json::parse(valid.out)) << valid.out.substr(0, 2000) << valid.err;

@@ -1,5 +1,5 @@
 // A model file, parsed and then run: the decoder it describes is fed samples and decides, and
-// the model written back is read again.
+// the model written back is read again (an artefact gate's EOG channels are in the stream).
 #include <algorithm>
 #include <cstdlib>
 #include <nlohmann/json.hpp>
@@ -14,7 +14,8 @@ SABCI_FUZZ_TARGET(model_json) {
   auto m = sabci::decode::modelFromJson(j);
   if (!m) return 0;
   if (!sabci::decode::modelFromJson(sabci::decode::modelJson(*m))) std::abort();  // what we write, we read
-  const auto& chans = m->layout.channels;
+  auto chans = m->layout.channels;  // and the EOG channels an artefact gate's regression reads
+  if (m->layout.gate.eog) chans.insert(chans.end(), m->layout.gate.eog->eog.begin(), m->layout.gate.eog->eog.end());
   auto d = sabci::decode::OnlineDecoder::fromModel(*m, chans, m->layout.fs);
   if (!d) return 0;
   std::vector<float> x(chans.size() * 50);

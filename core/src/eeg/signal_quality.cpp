@@ -1,8 +1,11 @@
 #include "sabci/eeg/signal_quality.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+
+#include "sabci/eeg/montage.hpp"
 
 namespace sabci::eeg {
 
@@ -70,6 +73,69 @@ ChannelQuality channelQuality(const float* x, std::size_t n, std::size_t stride,
     worsen(Quality::kFair, buf);
   }
   return q;
+}
+
+QualityCheck checkChannels(const std::vector<std::string>& labels, const float* x, std::size_t n, double fs,
+                           double mains_hz, const QualityLimits& lim) {
+  QualityCheck out;
+  const std::size_t nc = labels.size();
+  std::vector<bool> eeg(nc);
+  std::vector<double> eeg_rms;
+  for (std::size_t c = 0; c < nc; ++c) {
+    eeg[c] = montage::kindOf(labels[c]) == montage::ChannelKind::kEeg;
+    QualityLimits l = lim;
+    if (!eeg[c]) l.max_rms_uv = l.fair_rms_uv = 1e30;  // an EOG's size is the eyes'
+    ChannelQuality q = channelQuality(x + c, n, nc, fs, mains_hz, l);
+    auto worsen = [&q](Quality to, const std::string& why) {
+      if (static_cast<int>(to) > static_cast<int>(q.quality)) {
+        q.quality = to;
+        q.reason = why;
+      }
+    };
+    if (n >= 10 && q.rms_uv >= lim.flat_uv) {  // railing: the extreme value held
+      float lo = x[c], hi = x[c];
+      for (std::size_t i = 0; i < n; ++i) {
+        lo = std::min(lo, x[i * nc + c]);
+        hi = std::max(hi, x[i * nc + c]);
+      }
+      std::size_t at_lo = 0, at_hi = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        at_lo += x[i * nc + c] == lo;
+        at_hi += x[i * nc + c] == hi;
+      }
+      if (static_cast<double>(std::max(at_lo, at_hi)) >= 0.01 * static_cast<double>(n)) worsen(Quality::kBad, "railing");
+    }
+    if (eeg[c] && q.quality != Quality::kBad) eeg_rms.push_back(q.rms_uv);
+    out.channels.push_back(q);
+  }
+  // RMS against the montage's median EEG channel
+  if (eeg_rms.size() >= 3) {
+    std::nth_element(eeg_rms.begin(), eeg_rms.begin() + static_cast<std::ptrdiff_t>(eeg_rms.size() / 2), eeg_rms.end());
+    const double median = eeg_rms[eeg_rms.size() / 2];
+    for (std::size_t c = 0; c < nc && median > 0; ++c) {
+      ChannelQuality& q = out.channels[c];
+      if (!eeg[c] || q.quality == Quality::kBad) continue;
+      const double ratio = q.rms_uv / median;
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "RMS %.2gx the montage's", ratio);
+      const Quality k = ratio > 10 || ratio < 0.05 ? Quality::kBad : ratio > 4 || ratio < 0.2 ? Quality::kFair : Quality::kGood;
+      if (static_cast<int>(k) > static_cast<int>(q.quality)) {
+        q.quality = k;
+        q.reason = buf;
+      }
+    }
+  }
+  std::string bad, fair;
+  for (std::size_t c = 0; c < nc; ++c) {
+    const ChannelQuality& q = out.channels[c];
+    const std::string item = labels[c].substr(0, 16) + " " + q.reason;
+    if (q.quality == Quality::kBad && eeg[c]) bad += (bad.empty() ? "" : ", ") + item;
+    else if (q.quality != Quality::kGood) fair += (fair.empty() ? "" : ", ") + item;
+  }
+  out.go = bad.empty();
+  out.summary = out.go ? "go" : "no go: " + bad;
+  if (!fair.empty()) out.summary += "; fair: " + fair;
+  return out;
 }
 
 }  // namespace sabci::eeg

@@ -38,10 +38,17 @@ void DeviceMonitor::measureEeg(DeviceSnapshot& s) {
     const auto split = static_cast<std::ptrdiff_t>(head_ * channels_);  // the oldest sample
     std::copy(last_.begin() + split, last_.end(), ordered_.begin());
     std::copy(last_.begin(), last_.begin() + split, ordered_.begin() + (last_.end() - (last_.begin() + split)));
-    for (std::size_t c = 0; c < channels_; ++c)
-      s.eeg_quality.push_back(eeg::channelQuality(ordered_.data() + c, window_, channels_, nominal, settings_.mains_hz));
+    // the montage's go/no-go (eeg::checkChannels: EOG judged as EOG, RMS against the montage, railing)
+    const auto check = eeg::checkChannels(station_.eeg().info().labels, ordered_.data(), window_, nominal, settings_.mains_hz);
+    s.eeg_quality = check.channels;
+    s.eeg_go = check.go;
+    s.eeg_summary = check.summary;
   }
   s.eeg = eegVerdict(s.eeg_rate, nominal, s.eeg_quality, settings_.rules);
+  // the reason the experimenter reads: which channel, and why
+  if (s.eeg.health == Health::kWarning && !s.eeg_summary.empty() && s.eeg_summary != "go" &&
+      s.eeg.reason.find("samples/s") == std::string::npos)
+    s.eeg.reason = s.eeg_summary;
 }
 
 DeviceMonitor::~DeviceMonitor() { stop(); }

@@ -32,4 +32,21 @@ struct ChannelQuality {
 ChannelQuality channelQuality(const float* x, std::size_t n, std::size_t stride, double fs, double mains_hz = 60.0,
                               const QualityLimits& limits = {});
 
+// The go/no-go of a montage before (or during) a session, over one window of every channel
+// (sample-major, `labels.size()` channels): each channel's channelQuality, and besides
+//  - railing: 1 % or more of the window's samples sit at its extreme value (a saturated or
+//    clipped amplifier input) - bad;
+//  - RMS against the montage: an EEG channel whose RMS is above 4 or below 0.2 times the median of
+//    the EEG channels' (a loose electrode; a bridged or shorted one) - fair, bad beyond 10 / 0.05;
+//  - EOG, EMG and ECG channels (montage::kindOf) are judged flat and railing only: their size is
+//    the eyes' and muscles', not an electrode's fault.
+// Go when no EEG channel is bad; `summary` names each channel that is not good and why.
+struct QualityCheck {
+  std::vector<ChannelQuality> channels;
+  bool go = false;
+  std::string summary;  // "go" or "no go: C3 flat, T4 railing"; fair channels after "; fair: ..."
+};
+QualityCheck checkChannels(const std::vector<std::string>& labels, const float* x, std::size_t n, double fs,
+                           double mains_hz = 60.0, const QualityLimits& limits = {});
+
 }  // namespace sabci::eeg

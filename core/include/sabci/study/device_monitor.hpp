@@ -47,6 +47,8 @@ struct DeviceSnapshot {
   // EEG over the last second received: samples per second of session time, each channel's quality
   double eeg_rate = 0;
   std::vector<eeg::ChannelQuality> eeg_quality;
+  bool eeg_go = true;        // the montage's go/no-go (eeg::checkChannels), once a window is in
+  std::string eeg_summary;  // "go", or "no go: C3 flat; fair: T4 RMS 4.5x the montage's"
   // The health rules' verdicts (study/device_health) with their reasons: the console's lights.
   Verdict robot, camera, eeg;
 };
