@@ -9,9 +9,13 @@
 
 #include "cli.hpp"
 #include "sabci/common/format.hpp"
+#include "sabci/common/paths.hpp"
 #include "sabci/eeg/montage.hpp"
 #include "sabci/eeg/recording.hpp"
 #include "sabci/eeg/signal_quality.hpp"
+#include "sabci/rig/rig.hpp"
+#include "sabci/study/montage_check.hpp"
+#include "interrupt_watcher.hpp"
 
 namespace sabci::cli {
 namespace {
@@ -108,13 +112,47 @@ int runInfo(const Args& a) {
   return kOk;
 }
 
-// The montage's go/no-go over a window of a recording (eeg::checkChannels): what the console's
-// device panel shows during a run, for a recording made before the session (a minute of rest).
+// The montage's go/no-go as text or JSON (eeg::checkChannels): per channel its kind, quality,
+// RMS, mains and why; the summary last.
+int printCheck(const Args& a, const std::vector<std::string>& labels, const eeg::QualityCheck& check, json head) {
+  if (a.json()) {
+    json channels = json::array();
+    for (std::size_t c = 0; c < labels.size(); ++c) {
+      const auto& q = check.channels[c];
+      channels.push_back({{"channel", labels[c]},
+                          {"type", eeg::montage::kindName(eeg::montage::kindOf(labels[c]))},
+                          {"quality", eeg::qualityName(q.quality)},
+                          {"rms_uv", q.rms_uv},
+                          {"line_uv", q.line_uv},
+                          {"reason", q.reason.empty() ? json(nullptr) : json(q.reason)}});
+    }
+    head["go"] = check.go;
+    head["summary"] = check.summary;
+    head["channels"] = channels;
+    std::cout << head.dump(2) << "\n";
+    return kOk;
+  }
+  for (std::size_t c = 0; c < labels.size(); ++c) {
+    const auto& q = check.channels[c];
+    std::printf("%-8s %-4s %-5s RMS %6.1f uV, line %5.2f uV%s%s\n", labels[c].substr(0, 8).c_str(),
+                eeg::montage::kindName(eeg::montage::kindOf(labels[c])), eeg::qualityName(q.quality), q.rms_uv,
+                q.line_uv, q.reason.empty() ? "" : ": ", q.reason.c_str());
+  }
+  std::printf("%s\n", check.summary.c_str());
+  return kOk;
+}
+
+double mainsOption(const Args& a) {
+  const double mains = a.number("mains", 60);
+  if (mains != 50 && mains != 60) throw UsageError("--mains: 50 or 60");
+  return mains;
+}
+
+// A recording made before the session (a minute of rest, say): a window of it judged.
 int runQuality(const Args& a) {
   const double from_s = a.number("from", 0), seconds = a.number("seconds", 10);
   if (!(from_s >= 0) || !(seconds > 0 && seconds <= 3600)) throw UsageError("--from >= 0, --seconds in (0, 3600]");
-  const double mains = a.number("mains", 60);
-  if (mains != 50 && mains != 60) throw UsageError("--mains: 50 or 60");
+  const double mains = mainsOption(a);
   auto rec = eeg::loadRecording(a.positional()[0]);
   if (!rec) return fail(a, rec.error());
   const eeg::Recording& r = rec.value();
@@ -125,31 +163,28 @@ int runQuality(const Args& a) {
   const std::size_t nc = r.info.channelCount();
   const auto check = eeg::checkChannels(r.info.labels, r.data.data() + static_cast<std::size_t>(first) * nc,
                                         static_cast<std::size_t>(n), fs, mains);
-  if (a.json()) {
-    json channels = json::array();
-    for (std::size_t c = 0; c < nc; ++c) {
-      const auto& q = check.channels[c];
-      channels.push_back({{"channel", r.info.labels[c]},
-                          {"type", eeg::montage::kindName(eeg::montage::kindOf(r.info.labels[c]))},
-                          {"quality", eeg::qualityName(q.quality)},
-                          {"rms_uv", q.rms_uv},
-                          {"line_uv", q.line_uv},
-                          {"reason", q.reason.empty() ? json(nullptr) : json(q.reason)}});
-    }
-    std::cout << json{{"file", r.file.string()}, {"from_s", from_s}, {"seconds", static_cast<double>(n) / fs},
-                      {"go", check.go}, {"summary", check.summary}, {"channels", channels}}
-                     .dump(2)
-              << "\n";
-    return kOk;
+  return printCheck(a, r.info.labels, check,
+                    {{"file", r.file.string()}, {"from_s", from_s}, {"seconds", static_cast<double>(n) / fs}});
+}
+
+// The rig's EEG, live, before the session: study::MontageCheck (the console's File > Check the montage).
+int runCheck(const Args& a) {
+  study::MontageCheckConfig c;
+  c.rig = rig::loadRig(a.get("rig") ? std::filesystem::path(*a.get("rig")) : paths::defaultRig());
+  c.seconds = a.number("seconds", 10);
+  if (!(c.seconds >= 1 && c.seconds <= 600)) throw UsageError("--seconds: 1 to 600");
+  c.mains_hz = mainsOption(a);
+  c.sim_profile = a.get("sim-profile", "");
+  c.seed = static_cast<std::uint64_t>(a.number("seed", 1));
+  auto job = study::MontageCheck::open(c);
+  if (!job) return fail(a, job.error());
+  Result<study::MontageCheckOutcome> out = makeError(ErrorCode::kAborted, "not run");
+  {
+    InterruptWatcher watcher(**job, "eeg check");
+    out = (*job)->start();
   }
-  for (std::size_t c = 0; c < nc; ++c) {
-    const auto& q = check.channels[c];
-    std::printf("%-8s %-4s %-5s RMS %6.1f uV, line %5.2f uV%s%s\n", r.info.labels[c].substr(0, 8).c_str(),
-                eeg::montage::kindName(eeg::montage::kindOf(r.info.labels[c])), eeg::qualityName(q.quality), q.rms_uv,
-                q.line_uv, q.reason.empty() ? "" : ": ", q.reason.c_str());
-  }
-  std::printf("%s\n", check.summary.c_str());
-  return kOk;
+  if (!out) return fail(a, out.error());
+  return printCheck(a, out->labels, out->check, {{"source", out->source}, {"seconds", out->seconds}});
 }
 
 }  // namespace
@@ -174,10 +209,22 @@ Command eegCommands() {
   quality.minPositional = quality.maxPositional = 1;
   quality.positionalInputs = true;
   quality.run = runQuality;
+  Command check;
+  check.name = "check";
+  check.summary = "the rig's EEG, live: the montage's go/no-go over the next seconds, before a session";
+  check.usage = "[--rig R.yaml] [--seconds 10] [--mains 60] [--sim-profile NAME] [--seed S] [--json]";
+  check.options = {{"rig", "R.yaml", "the rig whose EEG source and montage are checked (default: the simulated rig)", Check::kInput},
+                   {"seconds", "S", "of EEG read and judged (default 10)", Check::kNumber},
+                   {"mains", "HZ", "50 or 60 (default 60, the paper's lab)", Check::kNumber},
+                   {"sim-profile", "NAME", "a simulated source's participant (default: the rig's)"},
+                   {"seed", "S", "a simulated source's seed (default 1)", Check::kCount},
+                   {"json", "", "JSON output"}};
+  check.minPositional = check.maxPositional = 0;
+  check.run = runCheck;
   Command c;
   c.name = "eeg";
   c.summary = "EEG recordings";
-  c.subcommands = {info, quality};
+  c.subcommands = {info, quality, check};
   return c;
 }
 

@@ -66,6 +66,9 @@ std::vector<Case> cases() {
       {"bad value", "eeg quality", notEeg, 2, "not a readable EEG file"},
       {"bad value", "eeg quality", dat() + " --seconds 0", 2, "--seconds"},
       {"usage", "eeg quality", "", 2, "wrong number of arguments"},
+      {"missing file", "eeg check", rigNope, 2, "--rig: " + nope + "/r.yaml: no such file or folder"},
+      {"bad value", "eeg check", "--seconds 0", 2, "--seconds"},
+      {"usage", "eeg check", "extra", 2, "argument was not expected: extra"},
       {"missing file", "xdf info", nope + ".xdf", 2, nope + ".xdf: no such file or folder"},
       {"bad value", "xdf info", notEeg, 2, "README.md"},
       {"usage", "xdf info", "", 2, "wrong number of arguments"},
@@ -133,14 +136,14 @@ TEST(CliContract, EveryCommandsMissingFileBadValueAndUsageErrorAsCliMdSays) {
   // every command of the tree is in the table, each with a bad value and a usage error (a
   // missing input file where the command reads one)
   for (const char* command : {"ik", "fk", "workspace", "robot scan", "robot move", "robot home", "robot pick-place",
-                              "robot check-geometry", "robot sim-bus", "eeg info", "eeg quality", "xdf info", "locate", "render-scene",
+                              "robot check-geometry", "robot sim-bus", "eeg info", "eeg quality", "eeg check", "xdf info", "locate", "render-scene",
                               "r2", "train", "decode", "evaluate", "run", "recover", "p300", "report", "lsl pull",
                               "lsl list"}) {
     EXPECT_TRUE(kinds[command].count("bad value")) << command;
     EXPECT_TRUE(kinds[command].count("usage")) << command;
   }
   for (const char* reads : {"ik", "fk", "workspace", "robot scan", "robot move", "robot home", "robot pick-place",
-                            "robot check-geometry", "eeg info", "eeg quality", "xdf info", "locate", "r2", "train", "decode",
+                            "robot check-geometry", "eeg info", "eeg quality", "eeg check", "xdf info", "locate", "r2", "train", "decode",
                             "evaluate", "run", "recover", "p300", "report"})
     EXPECT_TRUE(kinds[reads].count("missing file")) << reads;
 }

@@ -273,6 +273,13 @@ TEST(CliDecode, EyesThatFollowTheCueDecodeWithoutTheGateAndNotWithIt) {
   ASSERT_EQ(qj["channels"].size(), 21u);
   EXPECT_EQ(qj["channels"][19]["type"], "EOG");
   EXPECT_EQ(qj["channels"][19]["quality"], "good");
+  // and live, before a session: the rig's EEG read for 2 s (study::MontageCheck)
+  const CliRun live = runCli("eeg check" + rig + " --seconds 2 --json");
+  ASSERT_EQ(live.status, 0) << live.err;
+  const json lj = json::parse(live.out);
+  EXPECT_EQ(lj["go"], true) << lj["summary"];
+  EXPECT_EQ(lj["channels"].size(), 21u);
+  EXPECT_NEAR(lj["seconds"].get<double>(), 2.0, 0.05);
   const CliRun valid = runShell("cd /tmp && " + std::string(SABCI_BIDS_VALIDATOR) + " " + dir + " --json");
   json report;
   ASSERT_NO_THROW(report = json::parse(valid.out)) << valid.out.substr(0, 2000) << valid.err;

@@ -25,6 +25,7 @@
 #include "sabci/ui/colour_calibration_dialog.hpp"
 #include "sabci/ui/decisions_view.hpp"
 #include "sabci/ui/geometry_check_dialog.hpp"
+#include "sabci/ui/montage_check_dialog.hpp"
 #include "sabci/ui/eeg_scope.hpp"
 #include "sabci/ui/experimenter_window.hpp"
 #include "sabci/ui/participant_window.hpp"
@@ -259,6 +260,32 @@ TEST(TrainingView, TrainsTheClickedFeaturesAndSavesAModelTheDecoderLoads) {
 }
 
 // Issue 19, item 4: the arm geometry check from the console, on the simulated rig's arm.
+// Issue 31, item 3: the montage's go/no-go before a session, from the console's File menu, on the
+// simulated rig with EOG (a second of EEG, real time): every channel in the table, the HEOG an
+// EOG judged good, the go in the status; the console's one job slot holds the check while it reads.
+TEST(MontageCheck, TheConsoleChecksTheMontageBeforeASession) {
+  ExperimenterWindow w;
+  w.setQuiet(true);
+  ASSERT_TRUE(w.loadRig(QString::fromStdString((paths::resourcesDir() / "rigs" / "sim-eog.yaml").string()), true));
+  MontageCheckDialog* d = w.checkMontage();
+  ASSERT_NE(d, nullptr);
+  d->setSeconds(1);
+  QSignalSpy checked(d, &MontageCheckDialog::checked);
+  d->start();
+  EXPECT_TRUE(d->running());
+  EXPECT_EQ(w.checkMontage(), nullptr) << "one job at a time";
+  ASSERT_TRUE(checked.wait(30000) || checked.count() == 1);
+  EXPECT_TRUE(checked.first().first().toBool()) << d->status().toStdString();
+  ASSERT_EQ(d->rows(), 21);
+  EXPECT_EQ(d->cell(19, MontageCheckDialog::kChannel), "HEOG");
+  EXPECT_EQ(d->cell(19, MontageCheckDialog::kType), "EOG");
+  EXPECT_EQ(d->cell(4, MontageCheckDialog::kType), "EEG");
+  EXPECT_NE(d->status().indexOf("go"), -1) << d->status().toStdString();
+  EXPECT_FALSE(d->running());
+  saveScreenshot(d, "montage-check");
+  d->close();
+}
+
 TEST(GeometryCheck, TheConsoleVisitsThePosesAndComparesWhatIsMeasured) {
   ExperimenterWindow w;
   w.setQuiet(true);

@@ -41,6 +41,7 @@
 #include "sabci/ui/decisions_view.hpp"
 #include "sabci/ui/device_status_panel.hpp"
 #include "sabci/ui/eeg_quality_view.hpp"
+#include "sabci/ui/montage_check_dialog.hpp"
 #include "sabci/ui/eeg_scope.hpp"
 #include "sabci/ui/log_view.hpp"
 #include "sabci/ui/participant_window.hpp"
@@ -224,6 +225,7 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
     if (!f.isEmpty()) setup_->addProtocolFile(f);
   });
   file->addSeparator();
+  file->addAction(tr("Check the &montage (EEG)…"), this, &ExperimenterWindow::checkMontage);
   file->addAction(tr("Check the arm's &geometry…"), this, &ExperimenterWindow::checkGeometry);
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, qApp, &QApplication::quit);
@@ -492,6 +494,25 @@ void ExperimenterWindow::setRunning(bool on) {
     pause_->setText(tr("Pause"));
     release_->setEnabled(false);
   }
+}
+
+MontageCheckDialog* ExperimenterWindow::checkMontage() {
+  if (runner_->running()) {
+    showError(tr("Montage check"), tr("The run reads the EEG: the device panel shows its quality meanwhile."));
+    return nullptr;
+  }
+  if (!rig_) {
+    showError(tr("Montage check"), tr("Open a rig first."));
+    return nullptr;
+  }
+  if (const auto job = jobs_->current()) {
+    showError(tr("Montage check"), tr("A %1 is going: wait until it has ended.").arg(QString::fromUtf8(study::jobKindName(job->kind()))));
+    return nullptr;
+  }
+  auto* d = new MontageCheckDialog(*rig_, jobs_, this);
+  d->setAttribute(Qt::WA_DeleteOnClose);
+  if (!quiet_) d->open();
+  return d;
 }
 
 GeometryCheckDialog* ExperimenterWindow::checkGeometry() {

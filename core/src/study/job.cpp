@@ -10,6 +10,8 @@ const char* jobKindName(JobKind k) {
       return "geometry check";
     case JobKind::kTraining:
       return "training";
+    case JobKind::kMontageCheck:
+      return "montage check";
   }
   return "job";
 }

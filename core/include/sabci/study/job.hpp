@@ -1,7 +1,8 @@
 #pragma once
 // The contract of every job that runs long or touches a device (docs/architecture.md, "Jobs"):
 // a protocol run (study::Run), the arm's geometry check (study::GeometryCheck), training
-// (study::Training). The CLI and the console are thin fronts over the same jobs.
+// (study::Training), the montage's go/no-go (study::MontageCheck). The CLI and the console are
+// thin fronts over the same jobs.
 //
 //   open(config) -> Result<unique_ptr<Job>>   loads the files, opens the devices (refusals and
 //                                             bad files are errors; nothing has moved yet)
@@ -21,7 +22,7 @@
 
 namespace sabci::study {
 
-enum class JobKind { kRun, kGeometryCheck, kTraining };
+enum class JobKind { kRun, kGeometryCheck, kTraining, kMontageCheck };
 const char* jobKindName(JobKind k);
 
 // A snapshot for a progress bar: `done` of `total` steps (total 0: not known yet).

@@ -34,6 +34,7 @@ class SessionSetupForm;
 class TrainingView;
 
 class GeometryCheckDialog;
+class MontageCheckDialog;
 
 class ExperimenterWindow : public QMainWindow {
   Q_OBJECT
@@ -57,6 +58,8 @@ class ExperimenterWindow : public QMainWindow {
   // The arm geometry check (HACKING.md, "Measuring the arm") on the rig's arm; refused during a
   // run. Returns the dialog shown (owned by the window), or nullptr with the reason shown.
   GeometryCheckDialog* checkGeometry();
+  // File > Check the montage: the rig's EEG read and judged before a session (not during a run).
+  MontageCheckDialog* checkMontage();
   void setQuiet(bool q) { quiet_ = q; }  // no dialogs (tests, --quit-after)
 
   SessionSetupForm* setupForm() const { return setup_; }
