@@ -162,6 +162,10 @@ TEST(ArtefactGate, ThePotatoRejectsTheArtefactAndKeepsCleanEpochs) {
   EXPECT_EQ(e.size(), 38u);
   ASSERT_TRUE(e.gate.potato.has_value());
   EXPECT_TRUE(rejectArtefacts(e).empty()) << "fitted once";
+  EpochSet two = noiseEpochs(2, {1}, 5);  // too few for a mean: no potato, nothing rejected
+  EXPECT_TRUE(rejectArtefacts(two).empty());
+  EXPECT_FALSE(two.gate.potato.has_value());
+  EXPECT_FALSE(judge(two.gate, two, 1).rejected);
 }
 
 TEST(ArtefactGate, TheModelFileRecordsTheGateAndEveryFieldIsChecked) {

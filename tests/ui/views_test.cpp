@@ -286,6 +286,36 @@ TEST(MontageCheck, TheConsoleChecksTheMontageBeforeASession) {
   d->close();
 }
 
+// The console's one stop ends the montage check too (Esc in the dialog, the window's STOP): it
+// judges the seconds read so far, and the dialog stays open.
+TEST(MontageCheck, EscInTheDialogAndTheWindowsStopEndTheReading) {
+  for (int how = 0; how < 2; ++how) {
+    SCOPED_TRACE(how == 0 ? "Esc in the dialog" : "the window's emergency stop");
+    ExperimenterWindow w;
+    w.setQuiet(true);
+    ASSERT_TRUE(w.loadRig(QString::fromStdString(paths::defaultRig().string()), true));
+    MontageCheckDialog* d = w.checkMontage();
+    ASSERT_NE(d, nullptr);
+    d->show();
+    d->setSeconds(60);
+    QSignalSpy checked(d, &MontageCheckDialog::checked);
+    d->start();
+    QTest::qWait(1500);  // more than the second the check needs to judge
+    QElapsedTimer t;
+    t.start();
+    if (how == 0)
+      QTest::keyClick(d, Qt::Key_Escape);
+    else
+      w.stopButton()->click();
+    ASSERT_TRUE(checked.wait(5000) || checked.count() == 1);
+    EXPECT_LT(t.elapsed(), 2000) << "the reading ends at the stop, not after 60 s";
+    EXPECT_TRUE(d->isVisible()) << "Esc ends the reading, it does not close the dialog";
+    EXPECT_EQ(d->rows(), 19) << d->status().toStdString();
+    EXPECT_FALSE(d->running());
+    d->close();
+  }
+}
+
 TEST(GeometryCheck, TheConsoleVisitsThePosesAndComparesWhatIsMeasured) {
   ExperimenterWindow w;
   w.setQuiet(true);

@@ -173,7 +173,8 @@ EpochSet withoutTrials(const EpochSet& e, const std::vector<std::size_t>& drop) 
 namespace sabci::decode {
 
 std::vector<std::size_t> rejectArtefacts(EpochSet& e) {
-  if (!e.gate.on || e.gate.potato || e.size() == 0) return {};
+  // a potato needs a mean of several epochs: with fewer than 3 there is none (and none rejected)
+  if (!e.gate.on || e.gate.potato || e.size() < 3) return {};
   PotatoFit fit = fitPotato(e);
   EpochSet kept = withoutTrials(e, fit.rejected);
   kept.gate.potato = std::move(fit.potato);

@@ -80,7 +80,7 @@ struct GateVerdict {
 double potatoZ(const Potato& p, const EpochSet& e, std::size_t t);
 GateVerdict judge(const ArtefactGate& g, const EpochSet& e, std::size_t t);
 
-// Fits the potato on the trials of e (all of them) and says which it rejects (ascending).
+// Fits the potato on the trials of e (all of them, at least 3) and says which it rejects (ascending).
 struct PotatoFit {
   Potato potato;
   std::vector<std::size_t> rejected;
@@ -94,7 +94,7 @@ nlohmann::json gateJson(const ArtefactGate& g);
 
 // With e's gate on and no potato yet: the potato fitted on e's trials, the trials it rejects left
 // out of e, e's gate holding the potato; returns the rejected trials' indices (among e's before).
-// Nothing changes with the gate off.
+// Nothing changes with the gate off or fewer than 3 trials (no potato then: nothing is rejected).
 std::vector<std::size_t> rejectArtefacts(EpochSet& e);
 
 // e without the trials `drop` (ascending indices).
