@@ -160,20 +160,20 @@ struct Tree {
 
 Tree::Tree(const Command& c, const std::string& path) : app(c.summary, path) { build(c, app, path); }
 
-void Tree::build(const Command& c, CLI::App& app, const std::string& path) {
+void Tree::build(const Command& c, CLI::App& node, const std::string& path) {
   auto p = std::make_unique<Parsed>();
   p->command = &c;
-  p->app = &app;
+  p->app = &node;
   p->path = path;
-  (*usage)[&app] = c.usage;
-  app.formatter(formatter);
-  app.set_help_flag("--help,-h", "show this help and exit");
+  (*usage)[&node] = c.usage;
+  node.formatter(formatter);
+  node.set_help_flag("--help,-h", "show this help and exit");
   for (const auto& o : c.options) {
     CLI::Option* opt = nullptr;
     if (o.value_name.empty()) {
-      opt = app.add_flag("--" + o.name, o.help);
+      opt = node.add_flag("--" + o.name, o.help);
     } else {
-      opt = app.add_option("--" + o.name, p->values[o.name], o.help)->type_name(o.value_name);
+      opt = node.add_option("--" + o.name, p->values[o.name], o.help)->type_name(o.value_name);
       opt->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
       if (o.check == Check::kNumber) opt->check(kNumberCheck);
       if (o.check == Check::kCount) opt->check(kCountCheck);
@@ -184,10 +184,10 @@ void Tree::build(const Command& c, CLI::App& app, const std::string& path) {
   }
   if (c.subcommands.empty()) {
     // positionals are named by the usage line; hidden from CLI11's option list
-    if (c.maxPositional != 0) app.add_option("args", p->positional, "")->expected(0, -1)->group("");
+    if (c.maxPositional != 0) node.add_option("args", p->positional, "")->expected(0, -1)->group("");
   } else {
     for (const auto& sub : c.subcommands)
-      build(sub, *app.add_subcommand(sub.name, sub.summary), path + " " + sub.name);
+      build(sub, *node.add_subcommand(sub.name, sub.summary), path + " " + sub.name);
   }
   all.push_back(std::move(p));
 }
@@ -235,8 +235,8 @@ int Command::dispatch(const std::vector<std::string>& argv, const std::string& p
   }
   try {
     Args args;
-    for (const auto& [name, opt] : at->options)
-      if (opt->count() > 0) args.values_[name] = at->values.count(name) ? at->values.at(name) : "";
+    for (const auto& [option, opt] : at->options)
+      if (opt->count() > 0) args.values_[option] = at->values.count(option) ? at->values.at(option) : "";
     args.positional_ = at->positional;
     args.path_ = at->path;
     const int n = static_cast<int>(args.positional_.size());

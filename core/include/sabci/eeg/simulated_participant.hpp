@@ -103,7 +103,6 @@ class SimulatedParticipant final : public EegSource {
   double line_c_ = 1, line_s_ = 0, line_cos_ = 1, line_sin_ = 0;
   std::deque<Window> erd_, p300_;
   double next_blink_s_ = 0, next_emg_s_ = 0, blink_start_ = -1, emg_start_ = -1, emg_end_ = -1;
-  double emg_prev_ = 0;
   // the eyes (profile `eyes:`): per site the horizontal EOG's spread (gaze right positive), the
   // EOG channels (0 a scalp site, 1 horizontal, 2 vertical), the gaze's planned targets
   // (time, HEOG µV) and where it is
