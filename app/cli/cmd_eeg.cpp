@@ -142,6 +142,8 @@ int printCheck(const Args& a, const std::vector<std::string>& labels, const eeg:
   return kOk;
 }
 
+const Option kMainsOption{"mains", "HZ", "50 or 60 (default 60, the paper's lab)", Check::kNumber};
+
 double mainsOption(const Args& a) {
   const double mains = a.number("mains", 60);
   if (mains != 50 && mains != 60) throw UsageError("--mains: 50 or 60");
@@ -204,7 +206,7 @@ Command eegCommands() {
   quality.usage = "RECORDING [--from S] [--seconds 10] [--mains 60] [--json]";
   quality.options = {{"from", "S", "start of the window, seconds into the recording (default 0)", Check::kNumber},
                      {"seconds", "S", "the window's length (default 10)", Check::kNumber},
-                     {"mains", "HZ", "50 or 60 (default 60, the paper's lab)", Check::kNumber},
+                     kMainsOption,
                      {"json", "", "JSON output"}};
   quality.minPositional = quality.maxPositional = 1;
   quality.positionalInputs = true;
@@ -215,7 +217,7 @@ Command eegCommands() {
   check.usage = "[--rig R.yaml] [--seconds 10] [--mains 60] [--sim-profile NAME] [--seed S] [--json]";
   check.options = {{"rig", "R.yaml", "the rig whose EEG source and montage are checked (default: the simulated rig)", Check::kInput},
                    {"seconds", "S", "of EEG read and judged (default 10)", Check::kNumber},
-                   {"mains", "HZ", "50 or 60 (default 60, the paper's lab)", Check::kNumber},
+                   kMainsOption,
                    {"sim-profile", "NAME", "a simulated source's participant (default: the rig's)"},
                    {"seed", "S", "a simulated source's seed (default 1)", Check::kCount},
                    {"json", "", "JSON output"}};

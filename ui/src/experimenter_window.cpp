@@ -496,19 +496,25 @@ void ExperimenterWindow::setRunning(bool on) {
   }
 }
 
-MontageCheckDialog* ExperimenterWindow::checkMontage() {
+bool ExperimenterWindow::mayOpenCheck(const QString& title, const QString& during_run) {
   if (runner_->running()) {
-    showError(tr("Montage check"), tr("The run reads the EEG: the device panel shows its quality meanwhile."));
-    return nullptr;
+    showError(title, during_run);
+    return false;
   }
   if (!rig_) {
-    showError(tr("Montage check"), tr("Open a rig first."));
-    return nullptr;
+    showError(title, tr("Open a rig first."));
+    return false;
   }
   if (const auto job = jobs_->current()) {
-    showError(tr("Montage check"), tr("A %1 is going: wait until it has ended.").arg(QString::fromUtf8(study::jobKindName(job->kind()))));
-    return nullptr;
+    showError(title, tr("A %1 is going: wait until it has ended.").arg(QString::fromUtf8(study::jobKindName(job->kind()))));
+    return false;
   }
+  return true;
+}
+
+MontageCheckDialog* ExperimenterWindow::checkMontage() {
+  if (!mayOpenCheck(tr("Montage check"), tr("The run reads the EEG: the device panel shows its quality meanwhile.")))
+    return nullptr;
   auto* d = new MontageCheckDialog(*rig_, jobs_, this);
   d->setAttribute(Qt::WA_DeleteOnClose);
   if (!quiet_) d->open();
@@ -516,18 +522,7 @@ MontageCheckDialog* ExperimenterWindow::checkMontage() {
 }
 
 GeometryCheckDialog* ExperimenterWindow::checkGeometry() {
-  if (runner_->running()) {
-    showError(tr("Arm geometry"), tr("The check moves the arm: wait until the run has ended."));
-    return nullptr;
-  }
-  if (!rig_) {
-    showError(tr("Arm geometry"), tr("Open a rig first."));
-    return nullptr;
-  }
-  if (const auto job = jobs_->current()) {
-    showError(tr("Arm geometry"), tr("A %1 is going: wait until it has ended.").arg(QString::fromUtf8(study::jobKindName(job->kind()))));
-    return nullptr;
-  }
+  if (!mayOpenCheck(tr("Arm geometry"), tr("The check moves the arm: wait until the run has ended."))) return nullptr;
   auto* d = new GeometryCheckDialog(*rig_, jobs_, this);
   d->setAttribute(Qt::WA_DeleteOnClose);
   if (!quiet_) d->open();

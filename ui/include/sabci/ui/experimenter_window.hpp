@@ -92,6 +92,8 @@ class ExperimenterWindow : public QMainWindow {
   void showEvent(QShowEvent* e) override;  // the first show: frame and all inside the screen
 
  private:
+  // A check dialog may open: no run, a rig, no other job; else the reason shown under `title`.
+  bool mayOpenCheck(const QString& title, const QString& during_run);
   void showDevices();
   void onStarted(const RunStarted& info);
   void onFinished(std::shared_ptr<const study::RunOutcome> o);
