@@ -1,6 +1,8 @@
 // sabci-cli evaluate (CLI.md, "EEG, training, sessions"): pipelines compared as MOABB compares
 // them, within session (decode/evaluation): a table, a plot, JSON.
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -56,6 +58,80 @@ bool plot(const std::vector<decode::PipelineEvaluation>& ev, double chance, cons
   return cv::imwrite(file, img);
 }
 
+// Accuracy against the number of calibration runs, one colour per pipeline: solid across sessions
+// (cross-session or transfer), dashed the same test trials with a model of the k runs alone.
+bool plotCalibration(const std::vector<decode::SessionsEvaluation>& ev, const std::string& kind, double chance,
+                     const std::string& file) {
+  const int left = 56, top = 40, w = 520, h = 260, bottom = 70;
+  cv::Mat img(top + h + bottom, left + w + 150, CV_8UC3, cv::Scalar(255, 255, 255));
+  const auto font = cv::FONT_HERSHEY_SIMPLEX;
+  const cv::Scalar ink(30, 30, 30), grid(225, 225, 225);
+  const cv::Scalar colours[] = {{180, 110, 40}, {60, 140, 230}, {70, 160, 70}, {160, 60, 160}, {40, 40, 200}, {120, 120, 120}};
+  int kmax = 1;
+  for (const auto& e : ev)
+    for (const auto& p : e.points) kmax = std::max(kmax, p.runs);
+  auto x = [&](int k) { return left + 20 + static_cast<int>(std::lround(double(k) / kmax * (w - 40))); };
+  auto y = [&](double v) { return top + h - static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * h)); };
+  for (int k = 0; k <= 10; k += 2) {
+    cv::line(img, {left, y(k / 10.0)}, {left + w, y(k / 10.0)}, grid);
+    cv::putText(img, std::to_string(k * 10) + "%", {8, y(k / 10.0) + 4}, font, 0.35, ink, 1, cv::LINE_AA);
+  }
+  for (int k = 0; k <= kmax; ++k) cv::putText(img, std::to_string(k), {x(k) - 4, top + h + 16}, font, 0.4, ink, 1, cv::LINE_AA);
+  cv::putText(img, "training runs of the tested session", {left + 120, top + h + 36}, font, 0.4, ink, 1, cv::LINE_AA);
+  for (int px = left; px < left + w; px += 10) cv::line(img, {px, y(chance)}, {px + 5, y(chance)}, ink);
+  for (std::size_t i = 0; i < ev.size(); ++i) {
+    const cv::Scalar c = colours[i % 6];
+    cv::Point last(-1, -1), last_fresh(-1, -1);
+    for (const auto& p : ev[i].points) {
+      const cv::Point at(x(p.runs), y(p.across.mean_accuracy));
+      if (last.x >= 0) cv::line(img, last, at, c, 2, cv::LINE_AA);
+      cv::circle(img, at, 4, c, cv::FILLED, cv::LINE_AA);
+      last = at;
+      if (!p.fresh) continue;
+      const cv::Point f(x(p.runs), y(p.fresh->mean_accuracy));
+      if (last_fresh.x >= 0) {  // dashed
+        const double len = cv::norm(f - last_fresh);
+        for (double d = 0; d < len; d += 10) {
+          const double e = std::min(len, d + 5);
+          cv::line(img, last_fresh + (f - last_fresh) * (d / len), last_fresh + (f - last_fresh) * (e / len), c, 2, cv::LINE_AA);
+        }
+      }
+      cv::circle(img, f, 3, c, 1, cv::LINE_AA);
+      last_fresh = f;
+    }
+    cv::line(img, {left + w + 12, top + 10 + 20 * static_cast<int>(i)}, {left + w + 32, top + 10 + 20 * static_cast<int>(i)}, c, 2);
+    cv::putText(img, ev[i].pipeline, {left + w + 38, top + 14 + 20 * static_cast<int>(i)}, font, 0.4, ink, 1, cv::LINE_AA);
+  }
+  cv::putText(img, kind + ": accuracy on each session's later runs (mean over sessions)", {left, 18}, font, 0.42, ink, 1,
+              cv::LINE_AA);
+  cv::putText(img, "solid: " + kind + "; dashed: the session's own runs alone; dotted line: chance",
+              {left, top + h + 58}, font, 0.35, ink, 1, cv::LINE_AA);
+  return cv::imwrite(file, img);
+}
+
+// The sessions of one evaluation as the JSON of within-session's pipelines entry.
+json sessionList(const decode::PipelineEvaluation& e, const std::vector<decode::EvaluationSession>& sessions,
+                 const std::vector<std::size_t>& tested) {
+  json s = json::array();
+  for (std::size_t i = 0; i < e.sessions.size(); ++i)
+    s.push_back({{"session", sessions[tested[i]].name},
+                 {"n_trials", sessions[tested[i]].epochs.size()},
+                 {"accuracy", e.sessions[i].mean_accuracy},
+                 {"roc_auc", std::isfinite(e.sessions[i].mean_auc) ? json(e.sessions[i].mean_auc) : json(nullptr)}});
+  return s;
+}
+json scores(const decode::PipelineEvaluation& e, const std::vector<decode::EvaluationSession>& sessions,
+            const std::vector<std::size_t>& tested) {
+  return {{"accuracy", figure(e.mean_accuracy, e.sd_accuracy, e.accuracy)},
+          {"roc_auc", figure(e.mean_auc, e.sd_auc, e.auc)},
+          {"sessions", sessionList(e, sessions, tested)}};
+}
+std::vector<std::size_t> allOf(std::size_t n) {
+  std::vector<std::size_t> v(n);
+  for (std::size_t i = 0; i < n; ++i) v[i] = i;
+  return v;
+}
+
 int runEvaluate(const Args& a) {
   // sabci's own recordings and the usual cue codes need no map (as train); others name theirs
   const std::optional<std::string> events = a.get("events", decode::kDefaultEventMap);
@@ -73,6 +149,23 @@ int runEvaluate(const Args& a) {
   const auto w = parseList(a.get("window", "0.5,3.5"), "--window", 2);
   const int folds = static_cast<int>(a.number("cv", 5)), repeats = static_cast<int>(a.number("repeats", 1));
   if (folds < 2) throw UsageError("--cv must be at least 2");
+  const std::string protocol = a.get("protocol", "within-session");
+  if (protocol != "within-session" && protocol != "cross-session" && protocol != "transfer")
+    throw UsageError("--protocol: '" + protocol + "' is not within-session, cross-session or transfer");
+  std::vector<int> calibration{0};
+  if (const auto k = a.get("calibration-runs")) {
+    if (protocol == "within-session") throw UsageError("--calibration-runs is for --protocol cross-session or transfer");
+    calibration.clear();
+    std::stringstream ks(*k);
+    for (std::string one; std::getline(ks, one, ',');) {
+      char* end = nullptr;
+      const long v = std::strtol(one.c_str(), &end, 10);
+      if (one.empty() || *end != '\0' || v < 0 || v > 50) throw UsageError("--calibration-runs: '" + one + "' is not a run count 0..50");
+      if (std::find(calibration.begin(), calibration.end(), static_cast<int>(v)) == calibration.end())
+        calibration.push_back(static_cast<int>(v));
+    }
+    if (calibration.empty()) throw UsageError("--calibration-runs: expected K,K,...");
+  }
   // each INPUT is a session; FILE+FILE joins the runs of one session
   std::vector<decode::EvaluationSession> sessions;
   // the artefact gate, as train applies it (docs/decoding.md): EEG channels only, the EOG
@@ -93,6 +186,72 @@ int runEvaluate(const Args& a) {
   options.zero_phase = zeroPhaseFilter(a);
   std::optional<StatusLine> line;  // the folds, as train shows them (a terminal, no --json or --quiet)
   if (StatusLine::wanted(a)) line.emplace();
+  std::size_t classes = 0;
+  for (const auto& s : sessions) classes = std::max(classes, s.epochs.classes.size());
+  const double chance = 1.0 / static_cast<double>(std::max<std::size_t>(classes, 1));
+  if (protocol != "within-session") {
+    decode::AcrossSessions how;
+    how.protocol = protocol == "transfer" ? decode::SessionProtocol::kTransfer : decode::SessionProtocol::kCrossSession;
+    how.calibration_runs = calibration;
+    const std::string train_on = a.get("train-on", "others");
+    if (train_on != "others" && train_on != "earlier") throw UsageError("--train-on: '" + train_on + "' is not others or earlier");
+    how.earlier_only = train_on == "earlier";
+    how.recentring.rest_s = std::min(how.recentring.rest_s, decode::kMarginBefore_s - w[0]);
+    if (!(how.recentring.rest_s > 0)) throw UsageError("--window: transfer needs rest before the cue (the window's start at or after -2 s)");
+    const auto ev = decode::evaluateAcrossSessions(
+        sessions, pipelines, how,
+        [&](int done, int total) {
+          if (line) line->show("evaluate: " + std::to_string(done) + " of " + std::to_string(total) + " tested sessions");
+        },
+        options);
+    line.reset();
+    if (!ev) return fail(a, kUsage, ev.error().message);
+    if (const auto png = a.get("png"); png && !plotCalibration(*ev, protocol, chance, *png))
+      return fail(a, kRuntime, "cannot write " + *png);
+    if (a.json()) {
+      json per = json::object();
+      for (const auto& e : *ev) {
+        json points = json::array();
+        for (const auto& p : e.points) {
+          json one = scores(p.across, sessions, e.tested);
+          one["runs"] = p.runs;
+          one["fresh"] = p.fresh ? scores(*p.fresh, sessions, e.tested) : json(nullptr);
+          points.push_back(std::move(one));
+        }
+        json entry = scores(e.points.front().across, sessions, e.tested);
+        entry["calibration_runs"] = std::move(points);
+        per[e.pipeline] = std::move(entry);
+      }
+      decode::Recentring r = how.recentring;
+      r.on = how.protocol == decode::SessionProtocol::kTransfer;
+      const int most = *std::max_element(calibration.begin(), calibration.end());
+      json out = json::object();
+      out["pipelines"] = per;
+      out["evaluation"] = {{"kind", protocol},
+                           {"calibration_runs", calibration},
+                           {"train_on", how.earlier_only ? "earlier sessions" : "the other sessions"},
+                           {"tested_runs", "each session's runs after its first " + std::to_string(most)},
+                           {"window_s", w},
+                           {"filter", a.get("filter", "zero-phase")},
+                           {"transfer", decode::recentringJson(r)},
+                           {"artefact_gate", {{"on", gate}, {"sessions", rejected}}}};
+      std::cout << out.dump(2) << "\n";
+      return kOk;
+    }
+    std::printf("%s, %zu sessions (trained on %s), each tested on its runs after the first %d\n", protocol.c_str(),
+                sessions.size(), how.earlier_only ? "the earlier ones" : "the others",
+                *std::max_element(calibration.begin(), calibration.end()));
+    std::printf("%-10s %-5s %-17s %-17s %s\n", "pipeline", "runs", "accuracy", "ROC-AUC", "its runs alone");
+    for (const auto& e : *ev)
+      for (const auto& p : e.points) {
+        char auc[32] = "-", fresh[32] = "-";
+        if (std::isfinite(p.across.mean_auc)) std::snprintf(auc, sizeof auc, "%.3f ± %.3f", p.across.mean_auc, p.across.sd_auc);
+        if (p.fresh) std::snprintf(fresh, sizeof fresh, "%.3f ± %.3f", p.fresh->mean_accuracy, p.fresh->sd_accuracy);
+        std::printf("%-10s %-5d %.3f ± %.3f     %-17s %s\n", e.pipeline.c_str(), p.runs, p.across.mean_accuracy,
+                    p.across.sd_accuracy, auc, fresh);
+      }
+    return kOk;
+  }
   const auto ev = decode::evaluateWithinSession(
       sessions, pipelines, folds, repeats, static_cast<std::uint64_t>(a.number("seed", 0)),
       [&](int done, int total) {
@@ -100,24 +259,12 @@ int runEvaluate(const Args& a) {
       },
       options);
   line.reset();
-  std::size_t classes = 0;
-  for (const auto& s : sessions) classes = std::max(classes, s.epochs.classes.size());
-  if (const auto png = a.get("png"); png && !plot(ev, 1.0 / static_cast<double>(std::max<std::size_t>(classes, 1)), *png)) {
+  if (const auto png = a.get("png"); png && !plot(ev, chance, *png)) {
     return fail(a, kRuntime, "cannot write " + *png);
   }
   if (a.json()) {
     json out = json::object(), per = json::object();
-    for (const auto& e : ev) {
-      json s = json::array();
-      for (std::size_t i = 0; i < sessions.size(); ++i)
-        s.push_back({{"session", sessions[i].name},
-                     {"n_trials", sessions[i].epochs.size()},
-                     {"accuracy", e.sessions[i].mean_accuracy},
-                     {"roc_auc", std::isfinite(e.sessions[i].mean_auc) ? json(e.sessions[i].mean_auc) : json(nullptr)}});
-      per[e.pipeline] = {{"accuracy", figure(e.mean_accuracy, e.sd_accuracy, e.accuracy)},
-                         {"roc_auc", figure(e.mean_auc, e.sd_auc, e.auc)},
-                         {"sessions", s}};
-    }
+    for (const auto& e : ev) per[e.pipeline] = scores(e, sessions, allOf(sessions.size()));
     out["pipelines"] = per;
     out["evaluation"] = {{"kind", "within-session"}, {"folds", folds},     {"repeats", repeats},
                          {"window_s", w},            {"filter", a.get("filter", "zero-phase")},
@@ -141,10 +288,13 @@ int runEvaluate(const Args& a) {
 Command decodeEvaluate() {
   Command c;
   c.name = "evaluate";
-  c.summary = "compare pipelines as MOABB does: within-session k-fold CV, accuracy and ROC-AUC";
-  c.usage = "INPUT... [--events MAP] --pipelines a,b,... [--window T0,T1] [--cv 5 --repeats 1 --seed 0] [--filter zero-phase|causal] [--no-artefact-gate] [--json] [--png OUT.png]";
+  c.summary = "compare pipelines as MOABB does: within-session k-fold CV or across sessions (with transfer), accuracy and ROC-AUC";
+  c.usage = "INPUT... [--events MAP] --pipelines a,b,... [--protocol within-session|cross-session|transfer] [--calibration-runs K,...] [--train-on others|earlier] [--window T0,T1] [--cv 5 --repeats 1 --seed 0] [--filter zero-phase|causal] [--no-artefact-gate] [--json] [--png OUT.png]";
   c.options = {{"events", "MAP", "event label -> class (default: sabci's cues and the usual codes, as train)"},
                {"pipelines", "a,b,...", "the pipelines to compare"},
+               {"protocol", "P", "within-session (default: k-fold CV in each session), cross-session (train on the other sessions, test on each) or transfer (the same, every session re-centred)"},
+               {"calibration-runs", "K,...", "cross-session, transfer: also train on the tested session's first K runs, for each K (default 0); every K tested on the runs after the largest"},
+               {"train-on", "others|earlier", "cross-session, transfer: the other sessions (default, MOABB's) or only those before the tested one (a new day)"},
                {"window", "T0,T1", "seconds after the cue (default 0.5,3.5)"},
                {"cv", "K", "folds per session (default 5, MOABB's)", Check::kCount},
                {"repeats", "N", "repeats of the k-fold split (default 1)", Check::kOrdinal},

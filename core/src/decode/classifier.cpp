@@ -87,6 +87,8 @@ nlohmann::json PairwiseClassifier::toJson(const EpochSet& e) const {
   if (e.acquisition.on)
     j["acquisition"] = {{"band_hz", {1.0, 100.0}}, {"order", 4}, {"notch_hz", e.acquisition.mains_hz}};
   j["artefact_gate"] = gateJson(e.gate);
+  // trained on re-centred sessions (recentre.hpp): the online decoder re-centres the new one
+  if (e.recentre.on) j["transfer"] = recentringJson(e.recentre);
   return j;
 }
 

@@ -116,6 +116,7 @@ Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recs, const Event
       for (std::size_t c = 0; c < keep.size(); ++c) y[c] = row[keep[c]];
       subtractEog(e.gate.eog->b, n.data(), y.data());
     };
+    bool first = true;
     for (const auto& ev : r.events) {
       const auto it = map.find(ev.label);
       if (it == map.end()) continue;
@@ -123,15 +124,24 @@ Result<EpochSet> makeEpochs(const std::vector<eeg::Recording>& recs, const Event
       if (cls == e.classes.end()) continue;
       const std::int64_t start = ev.sample - before;
       if (start < 0 || start + length > r.samples) continue;
-      Eigen::MatrixXd m(nc, length);
-      for (std::int64_t s = 0; s < length; ++s) {
-        if (e.gate.eog) {
-          regressed(start + s);
-          for (Eigen::Index c = 0; c < nc; ++c) m(c, s) = y[static_cast<std::size_t>(c)];
-        } else {
-          for (Eigen::Index c = 0; c < nc; ++c) m(c, s) = sample(start + s, c);
+      auto cut = [&](std::int64_t from, std::int64_t n_samples) {
+        Eigen::MatrixXd m(nc, n_samples);
+        for (std::int64_t s = 0; s < n_samples; ++s) {
+          if (e.gate.eog) {
+            regressed(from + s);
+            for (Eigen::Index c = 0; c < nc; ++c) m(c, s) = y[static_cast<std::size_t>(c)];
+          } else {
+            for (Eigen::Index c = 0; c < nc; ++c) m(c, s) = sample(from + s, c);
+          }
         }
+        return m;
+      };
+      if (first) {  // the recording's lead-in before its first epoch (recentre.hpp)
+        const std::int64_t lead = std::min<std::int64_t>(start, std::llround(kLeadIn_s * e.fs));
+        e.lead_in[r.file.string()] = cut(start - lead, lead);
+        first = false;
       }
+      Eigen::MatrixXd m = cut(start, length);
       e.data.push_back(std::move(m));
       e.label.push_back(static_cast<int>(cls - e.classes.begin()));
       e.source.push_back(r.file.string());

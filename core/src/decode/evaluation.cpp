@@ -1,5 +1,10 @@
 #include "sabci/decode/evaluation.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
 namespace sabci::decode {
 
 std::vector<PipelineEvaluation> evaluateWithinSession(const std::vector<EvaluationSession>& sessions,
@@ -24,6 +29,172 @@ std::vector<PipelineEvaluation> evaluateWithinSession(const std::vector<Evaluati
     }
     std::tie(ev.mean_accuracy, ev.sd_accuracy) = meanSd(ev.accuracy);
     std::tie(ev.mean_auc, ev.sd_auc) = meanSd(ev.auc);
+    out.push_back(std::move(ev));
+  }
+  return out;
+}
+
+std::vector<int> runIndex(const EpochSet& e) {
+  std::vector<std::string> seen;
+  std::vector<int> run;
+  for (std::size_t t = 0; t < e.size(); ++t) {
+    const std::string& f = t < e.source.size() ? e.source[t] : std::string();
+    auto it = std::find(seen.begin(), seen.end(), f);
+    if (it == seen.end()) it = seen.insert(seen.end(), f);
+    run.push_back(static_cast<int>(it - seen.begin()));
+  }
+  return run;
+}
+
+namespace {
+
+// `from`'s trials `trials` appended to `into` (whose layout is from's when it has no trials yet).
+void appendTrials(EpochSet& into, const EpochSet& from, const std::vector<std::size_t>& trials) {
+  if (into.channels.empty()) {
+    into = from;
+    into.data.clear();
+    into.label.clear();
+    into.source.clear();
+  }
+  for (const auto t : trials) {
+    into.data.push_back(from.data[t]);
+    into.label.push_back(from.label[t]);
+    into.source.push_back(from.source[t]);
+  }
+}
+
+struct Score {
+  double accuracy = 0, auc = std::numeric_limits<double>::quiet_NaN();
+};
+Score scoreOn(const PairwiseClassifier& clf, const EpochSet& e, const std::vector<std::size_t>& test) {
+  Score s;
+  int correct = 0;
+  std::vector<double> scores;
+  std::vector<int> truth;
+  for (const auto t : test) {
+    const auto v = clf.verdicts(e, t);
+    std::vector<int> winners;
+    for (const auto& x : v) winners.push_back(x.winner());
+    correct += combineVotes(winners, e.classes.size()) == e.label[t];
+    if (e.classes.size() == 2) {
+      scores.push_back(v[0].score.sum);
+      truth.push_back(e.label[t] == v[0].b ? 1 : 0);
+    }
+  }
+  s.accuracy = test.empty() ? 0.0 : double(correct) / static_cast<double>(test.size());
+  if (e.classes.size() == 2) s.auc = rocAuc(scores, truth);
+  return s;
+}
+
+void add(PipelineEvaluation& ev, const Score& s) {
+  CvResult r;
+  r.folds = 1;
+  r.repeats = 1;
+  r.mean_accuracy = s.accuracy;
+  r.sd_accuracy = 0;
+  r.fold_accuracy = {s.accuracy};
+  if (std::isfinite(s.auc)) {
+    r.mean_auc = s.auc;
+    r.sd_auc = 0;
+    r.fold_auc = {s.auc};
+    ev.auc.push_back(s.auc);
+  }
+  ev.accuracy.push_back(s.accuracy);
+  ev.sessions.push_back(std::move(r));
+}
+
+void finish(PipelineEvaluation& ev) {
+  std::tie(ev.mean_accuracy, ev.sd_accuracy) = meanSd(ev.accuracy);
+  if (!ev.auc.empty()) std::tie(ev.mean_auc, ev.sd_auc) = meanSd(ev.auc);
+  else ev.mean_auc = ev.sd_auc = std::numeric_limits<double>::quiet_NaN();
+}
+
+}  // namespace
+
+Result<std::vector<SessionsEvaluation>> evaluateAcrossSessions(const std::vector<EvaluationSession>& sessions,
+                                                               const std::vector<std::string>& pipelines,
+                                                               const AcrossSessions& how,
+                                                               const std::function<void(int, int)>& progress,
+                                                               const PipelineOptions& options) {
+  if (sessions.size() < 2) return makeError(ErrorCode::kBadInput, "across sessions needs at least two sessions");
+  if (how.calibration_runs.empty()) return makeError(ErrorCode::kBadInput, "no calibration run count given");
+  const EpochSet& first = sessions[0].epochs;
+  for (const auto& s : sessions) {
+    const EpochSet& e = s.epochs;
+    if (e.channels != first.channels || e.fs != first.fs || e.classes != first.classes ||
+        e.window_start_s != first.window_start_s || e.window_end_s != first.window_end_s)
+      return makeError(ErrorCode::kBadInput, "session " + s.name + ": its channels, rate, classes or window differ from " +
+                                                 sessions[0].name + "'s");
+  }
+  const int most = *std::max_element(how.calibration_runs.begin(), how.calibration_runs.end());
+  if (*std::min_element(how.calibration_runs.begin(), how.calibration_runs.end()) < 0)
+    return makeError(ErrorCode::kBadInput, "a calibration run count below 0");
+  // per session: its runs; as a training session and as the tested one (re-centred or as recorded)
+  const bool transfer = how.protocol == SessionProtocol::kTransfer;
+  Recentring r = how.recentring;
+  r.on = transfer;
+  std::vector<std::vector<int>> runs;
+  std::vector<EpochSet> as_source, as_target;
+  for (const auto& s : sessions) {
+    runs.push_back(runIndex(s.epochs));
+    const int n = runs.back().empty() ? 0 : *std::max_element(runs.back().begin(), runs.back().end()) + 1;
+    if (n <= most)
+      return makeError(ErrorCode::kBadInput, "session " + s.name + " has " + std::to_string(n) + " run(s): " +
+                                                 std::to_string(most) + " calibration run(s) leave none to test");
+    as_source.push_back(s.epochs);
+    as_target.push_back(s.epochs);
+    if (transfer) {
+      recentreSession(as_source.back(), r);
+      recentreCausally(as_target.back(), r);
+    }
+  }
+  std::vector<SessionsEvaluation> out;
+  std::vector<std::size_t> tested;
+  for (std::size_t s = how.earlier_only ? 1 : 0; s < sessions.size(); ++s) tested.push_back(s);
+  const int total = static_cast<int>(pipelines.size() * how.calibration_runs.size() * tested.size());
+  int done = 0;
+  for (const auto& p : pipelines) {
+    SessionsEvaluation ev;
+    ev.pipeline = p;
+    ev.tested = tested;
+    for (const int k : how.calibration_runs) {
+      CalibrationPoint point;
+      point.runs = k;
+      point.across.pipeline = p;
+      if (k > 0) {
+        point.fresh.emplace();
+        point.fresh->pipeline = p;
+      }
+      for (const std::size_t s : tested) {
+        std::vector<std::size_t> calibration, test;
+        for (std::size_t t = 0; t < runs[s].size(); ++t) {
+          if (runs[s][t] < k) calibration.push_back(t);
+          if (runs[s][t] >= most) test.push_back(t);
+        }
+        EpochSet train;
+        for (std::size_t o = 0; o < (how.earlier_only ? s : sessions.size()); ++o) {
+          if (o == s) continue;
+          std::vector<std::size_t> all(as_source[o].size());
+          std::iota(all.begin(), all.end(), std::size_t{0});
+          appendTrials(train, as_source[o], all);
+        }
+        appendTrials(train, as_target[s], calibration);
+        std::vector<std::size_t> every(train.size());
+        std::iota(every.begin(), every.end(), std::size_t{0});
+        PairwiseClassifier clf(p, options);
+        clf.fit(train, every);
+        add(point.across, scoreOn(clf, as_target[s], test));
+        if (point.fresh) {  // the k runs alone, as recorded
+          PairwiseClassifier own(p, options);
+          own.fit(sessions[s].epochs, calibration);
+          add(*point.fresh, scoreOn(own, sessions[s].epochs, test));
+        }
+        if (progress) progress(++done, total);
+      }
+      finish(point.across);
+      if (point.fresh) finish(*point.fresh);
+      ev.points.push_back(std::move(point));
+    }
     out.push_back(std::move(ev));
   }
   return out;

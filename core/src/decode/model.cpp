@@ -89,6 +89,27 @@ Result<Model> modelFromJson(const nlohmann::json& j) {
       }
     }
 
+    if (j.contains("transfer")) {  // absent: a model of one session's data, not re-centred
+      const auto& t = j.at("transfer");
+      if (!t.is_object()) fail("transfer", "expected an object");
+      const auto& on = at(t, "recentre", "transfer");
+      if (!on.is_boolean()) fail("transfer.recentre", "expected true or false");
+      if (on.get<bool>()) {
+        if (name == "paper") fail("transfer.recentre", "the paper pipeline's electrode band powers do not transfer by re-centering");
+        Recentring& r = l.recentre;
+        r.on = true;
+        const auto& band = array(at(t, "band_hz", "transfer"), "transfer.band_hz", 2, 2);
+        r.lo_hz = finite(band[0], "transfer.band_hz", 0.1, 1e4);
+        r.hi_hz = finite(band[1], "transfer.band_hz", 0.1, 1e4);
+        if (!(r.hi_hz > r.lo_hz) || r.hi_hz >= l.fs / 2) fail("transfer.band_hz", "expected [low, high] below half the sampling rate");
+        r.rest_s = finite(at(t, "rest_s", "transfer"), "transfer.rest_s", 0.05, 30);
+        if (r.rest_s > l.margin_s - l.window_start_s + 1e-9)
+          fail("transfer.rest_s", "longer than the epoch holds before the cue (" + decimal(l.margin_s - l.window_start_s) + " s)");
+        r.rest_windows = integer(at(t, "rest_windows", "transfer"), "transfer.rest_windows", 1, 1000);
+        r.per_class = integer(at(t, "per_class", "transfer"), "transfer.per_class", 0, 1000);
+      }
+    }
+
     const std::size_t n = l.classes.size(), want = n * (n - 1) / 2;
     const auto& pairs = array(at(j, "pairs", ""), "pairs", want, want);
     std::vector<std::pair<int, int>> index;

@@ -96,11 +96,16 @@ Result<OnlineDecoder> OnlineDecoder::fromModel(Model m, const std::vector<std::s
   d.trial_.data.assign(1, Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(d.channels_), d.length_));
   d.trial_.label.assign(1, 0);
   d.trial_.source.assign(1, "stream");
+  if (l.recentre.on) {
+    d.reference_.emplace(l.recentre);
+    d.whiten_ = Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(d.channels_), static_cast<Eigen::Index>(d.channels_));
+    d.raw_ = d.trial_;
+  }
   d.model_ = std::move(m);
   return d;
 }
 
-void OnlineDecoder::beginEpoch(std::int64_t cue, std::int64_t) {
+void OnlineDecoder::beginEpoch(std::int64_t cue, std::int64_t, std::optional<MiClass> cued) {
   ready_ = false;
   decided_ = {};
   first_ = cue - before_;
@@ -110,7 +115,42 @@ void OnlineDecoder::beginEpoch(std::int64_t cue, std::int64_t) {
     ready_ = true;
     return;
   }
+  cued_ = -1;
+  if (cued)
+    for (std::size_t i = 0; i < classes_.size(); ++i)
+      if (classes_[i] == *cued) cued_ = static_cast<int>(i);
+  if (reference_) {
+    cue_ = cue;
+    reference_due_ = true;
+    if (n_ >= cue_) updateReference();
+  }
   if (n_ >= first_ + length_) classify();  // the stream is already past the epoch
+}
+
+void OnlineDecoder::updateReference() {
+  reference_due_ = false;
+  const Recentring& r = model_.layout.recentre;
+  if (pending_class_ >= 0) reference_->addTrial(windowCovariance(r, raw_, 0), pending_class_);
+  pending_class_ = -1;
+  const double fs = model_.layout.fs;
+  auto cut = [&](std::int64_t from, std::int64_t n) {
+    Eigen::MatrixXd m(static_cast<Eigen::Index>(channels_), std::max<std::int64_t>(n, 0));
+    for (std::int64_t s = 0; s < n; ++s) {
+      const double* row = &ring_[static_cast<std::size_t>((from + s) % capacity_) * channels_];
+      for (std::size_t c = 0; c < channels_; ++c) m(static_cast<Eigen::Index>(c), s) = row[c];
+    }
+    return m;
+  };
+  if (!lead_in_taken_) {  // the run's first epoch: the stream before it (makeEpochs' lead_in)
+    lead_in_taken_ = true;
+    const std::int64_t start = cue_ - before_;
+    const std::int64_t lead = std::min<std::int64_t>({start, static_cast<std::int64_t>(std::llround(kLeadIn_s * fs)), start - std::max<std::int64_t>(n_ - capacity_, 0)});
+    if (lead > 0) reference_->addLeadIn(cut(start - lead, lead), fs);
+  }
+  // the rest before the cue: the last rest_s of the epoch's samples before it (recentre.cpp)
+  const std::int64_t len = std::min<std::int64_t>(std::llround(r.rest_s * fs), before_);
+  reference_->addRest(restCovariance(r, cut(cue_ - len, len), static_cast<std::size_t>(std::max<std::int64_t>(len, 0)), fs));
+  whiten_ = reference_->whitener(static_cast<Eigen::Index>(channels_));
 }
 
 void OnlineDecoder::process(const float* data, std::size_t samples) {
@@ -128,6 +168,7 @@ void OnlineDecoder::process(const float* data, std::size_t samples) {
       std::copy(frame_.begin(), frame_.begin() + static_cast<std::ptrdiff_t>(channels_), row);
     }
     ++n_;
+    if (reference_due_ && n_ == cue_) updateReference();
     if (first_ >= 0 && n_ == first_ + length_) classify();
   }
 }
@@ -139,6 +180,11 @@ void OnlineDecoder::classify() {
     for (std::size_t c = 0; c < channels_; ++c) x(static_cast<Eigen::Index>(c), s) = row[c];
   }
   decided_ = {};
+  if (reference_) {  // re-centred by the reference of the epoch's cue (recentreCausally offline)
+    if (reference_due_) updateReference();
+    raw_.data[0] = x;
+    x = whiten_ * raw_.data[0];
+  }
   if (const GateVerdict v = judge(model_.layout.gate, trial_, 0); v.rejected) {
     decided_.rejected = v.reason;  // NONE: the arm does not move on an artefact
     for (const auto& [a, b] : model_.classifier->pairs())  // the pairs, none of which voted
@@ -158,6 +204,9 @@ void OnlineDecoder::classify() {
   }
   const int best = combineVotes(winners, classes_.size());
   if (best != kNone) decided_.decision = Decision{classes_[static_cast<std::size_t>(best)]};
+  // a decided cued trial joins the reference's class-balanced buffer at the next cue (off the
+  // decision's path: its covariance is computed then)
+  if (reference_ && cued_ >= 0) pending_class_ = cued_;
   last_first_ = first_;
   first_ = -1;
   ready_ = true;

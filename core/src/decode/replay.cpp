@@ -39,7 +39,7 @@ Result<std::vector<ReplayedEpoch>> replay(const eeg::Recording& rec, OnlineDecod
       if (epochs[next].first_sample > at) {
         n = epochs[next].first_sample - at;
       } else {
-        decoder.beginEpoch(epochs[next].first_sample, epochs[next].end_sample);
+        decoder.beginEpoch(epochs[next].first_sample, epochs[next].end_sample, epochs[next].cue.cls);
         open = next++;
       }
     }

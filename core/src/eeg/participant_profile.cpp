@@ -8,10 +8,11 @@
 
 namespace sabci::eeg {
 
-ParticipantProfile ParticipantProfile::forSession(int session) const {
+ParticipantProfile ParticipantProfile::forSession(int number) const {
   ParticipantProfile p = *this;
-  if (sessions.empty() || session < 1) return p;
-  const SessionProfile& s = sessions[static_cast<std::size_t>(std::min<int>(session, static_cast<int>(sessions.size())) - 1)];
+  p.session = std::max(number, 1);
+  if (sessions.empty() || number < 1) return p;
+  const SessionProfile& s = sessions[static_cast<std::size_t>(std::min<int>(number, static_cast<int>(sessions.size())) - 1)];
   if (s.erd_depth) p.erd_depth = *s.erd_depth;
   if (s.consistency) p.consistency = *s.consistency;
   if (s.online_consistency) p.online_consistency = *s.online_consistency;
@@ -20,11 +21,21 @@ ParticipantProfile ParticipantProfile::forSession(int session) const {
   return p;
 }
 
-ParticipantProfile loadProfile(const std::filesystem::path& file) {
+namespace {
+ParticipantProfile loadProfile(const std::filesystem::path& file, int depth) {
   const YamlFile f = YamlFile::load(file);
   const YAML::Node& r = f.root();
-  f.allowOnly(r, {"name", "motor_imagery", "rhythms", "p300", "artefacts", "eyes", "sessions"}, "");
+  f.allowOnly(r, {"name", "extends", "motor_imagery", "rhythms", "p300", "artefacts", "eyes", "sessions", "shift"}, "");
   ParticipantProfile p;
+  if (r["extends"]) {
+    const auto base = f.get<std::string>(r, "extends", "extends", "");
+    if (depth >= 4) f.fail(r["extends"], "extends", "a chain of more than 4 profiles");
+    if (base.empty() || base.find_first_of("/\\.") != std::string::npos)
+      f.fail(r["extends"], "extends", "expected the name of a profile in resources/participants");
+    const auto path = file.parent_path() / (base + ".yaml");
+    if (!std::filesystem::exists(path)) f.fail(r["extends"], "extends", "no profile " + path.string());
+    p = loadProfile(path, depth + 1);
+  }
   p.name = f.get<std::string>(r, "name", "name", file.stem().string());
   auto num = [&](const YAML::Node& map, const char* key, const std::string& prefix, double fallback, double lo,
                  double hi) {
@@ -59,8 +70,10 @@ ParticipantProfile loadProfile(const std::filesystem::path& file) {
     p.p300_latency_ms = num(m, "latency_ms", "p300", p.p300_latency_ms, 150, 700);
     p.p300_width_ms = num(m, "width_ms", "p300", p.p300_width_ms, 20, 300);
     p.p300_jitter_ms = num(m, "jitter_ms", "p300", p.p300_jitter_ms, 0, 200);
-    p.fatigue_amplitude_per_repetition = num(m, "fatigue_amplitude_per_repetition", "p300", 0.0, -0.25, 0.25);
-    p.fatigue_latency_ms_per_repetition = num(m, "fatigue_latency_ms_per_repetition", "p300", 0.0, -50, 100);
+    p.fatigue_amplitude_per_repetition =
+        num(m, "fatigue_amplitude_per_repetition", "p300", p.fatigue_amplitude_per_repetition, -0.25, 0.25);
+    p.fatigue_latency_ms_per_repetition =
+        num(m, "fatigue_latency_ms_per_repetition", "p300", p.fatigue_latency_ms_per_repetition, -50, 100);
   }
   if (const YAML::Node m = r["artefacts"]) {
     f.allowOnly(m, {"blink_rate_hz", "blink_uv", "emg_rate_hz", "emg_uv", "line_hz", "line_uv", "drift_uv"},
@@ -80,7 +93,14 @@ ParticipantProfile loadProfile(const std::filesystem::path& file) {
     p.saccade_uv = num(m, "saccade_uv", "eyes", p.saccade_uv, 0, 1000);
     p.refixation_hz = num(m, "refixation_hz", "eyes", p.refixation_hz, 0, 5);
   }
+  if (const YAML::Node m = r["shift"]) {
+    f.allowOnly(m, {"cap_deg", "gain_sd", "background_sd"}, "shift");
+    p.shift.cap_deg = num(m, "cap_deg", "shift", p.shift.cap_deg, 0, 30);
+    p.shift.gain_sd = num(m, "gain_sd", "shift", p.shift.gain_sd, 0, 1);
+    p.shift.background_sd = num(m, "background_sd", "shift", p.shift.background_sd, 0, 1);
+  }
   if (const YAML::Node list = r["sessions"]) {
+    p.sessions.clear();
     if (!list.IsSequence() || list.size() > 100) f.fail(list, "sessions", "expected a list of at most 100 sessions");
     for (std::size_t i = 0; i < list.size(); ++i) {
       const YAML::Node m = list[i];
@@ -104,6 +124,9 @@ ParticipantProfile loadProfile(const std::filesystem::path& file) {
   }
   return p;
 }
+}  // namespace
+
+ParticipantProfile loadProfile(const std::filesystem::path& file) { return loadProfile(file, 0); }
 
 ParticipantProfile loadProfileByName(const std::string& name) {
   return loadProfile(paths::resourcesDir() / "participants" / (name + ".yaml"));

@@ -5,6 +5,8 @@
 #include <complex>
 #include <numbers>
 
+#include <Eigen/Geometry>
+
 #include "sabci/eeg/montage.hpp"
 
 namespace sabci::eeg {
@@ -60,6 +62,7 @@ SimulatedParticipant::SimulatedParticipant(ParticipantProfile profile, std::vect
     }
     for (std::size_t j = 0; j < n_; ++j) mix_[i * n_ + j] /= std::sqrt(norm);
   }
+  placeCap();
   // 1/f background: three AR(1) processes with corners at 1, 6 and 36 Hz, equal variance each.
   const double corners[3] = {1.0, 6.0, 36.0};
   for (int k = 0; k < 3; ++k) {
@@ -106,6 +109,48 @@ SimulatedParticipant::SimulatedParticipant(ParticipantProfile profile, std::vect
       emg(std::max(profile_.emg_rate_hz, 1e-9));
   next_blink_s_ = profile_.blink_rate_hz > 0 ? blink(event_rng_) : 1e300;
   next_emg_s_ = profile_.emg_rate_hz > 0 ? emg(event_rng_) : 1e300;
+}
+
+// The session's cap (ParticipantProfile::SessionShift): from session 2 on, the electrodes sit on
+// the head rotated by cap_deg about a horizontal axis of a direction drawn for the session, so the
+// volume-conduction kernel of each electrode is taken from where it now is to the (unmoved) source
+// sites; each channel's gain and each source site's background level are drawn too. One draw per
+// session number, from its own generator: the run's seed and the other streams are untouched, and
+// session 1 (or a profile without a shift) is exactly the unshifted participant. The artefacts
+// (blinks, EMG, the eyes, mains) keep their nominal sites; the ERD depth is calibrated on the cap
+// as placed (the mu drop measured at C3 stays the profile's: the skill is the same, the geometry
+// is not).
+void SimulatedParticipant::placeCap() {
+  background_scale_.assign(n_, 1.0);
+  gain_.assign(n_, 1.0);
+  const SessionShift& sh = profile_.shift;
+  if (profile_.session < 2 || !sh.any()) return;
+  std::mt19937_64 g(0x5e55105eULL + 1000003ULL * static_cast<std::uint64_t>(profile_.session));
+  std::normal_distribution<double> n(0, 1);
+  std::uniform_real_distribution<double> u(0, 2 * kPi);
+  const double azimuth = u(g);
+  const Eigen::Vector3d axis(std::cos(azimuth), std::sin(azimuth), 0);
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(sh.cap_deg * kPi / 180.0, axis).toRotationMatrix();
+  for (std::size_t i = 0; i < n_; ++i) gain_[i] = std::exp(sh.gain_sd * n(g));
+  for (std::size_t j = 0; j < n_; ++j) background_scale_[j] = std::exp(sh.background_sd * n(g));
+  if (sh.cap_deg <= 0) return;
+  const auto& L = info_.labels;
+  for (std::size_t i = 0; i < n_; ++i) {
+    const auto pi = montage::position(L[i]);
+    if (!pi || montage::kindOf(L[i]) != montage::ChannelKind::kEeg) continue;  // an unknown site keeps its row
+    const Eigen::Vector3d at = rot * pi->normalized();
+    double norm = 0;
+    std::vector<double> row(n_, 0.0);
+    for (std::size_t j = 0; j < n_; ++j) {
+      const auto pj = montage::position(L[j]);
+      if (!pj) continue;
+      const double c = std::clamp(at.dot(pj->normalized()), -1.0, 1.0);
+      row[j] = gauss(std::acos(c) * 180.0 / kPi, 22.0);
+      norm += row[j] * row[j];
+    }
+    if (norm <= 0) continue;
+    for (std::size_t j = 0; j < n_; ++j) mix_[i * n_ + j] = row[j] / std::sqrt(norm);
+  }
 }
 
 // The source-level ERD depth that gives the profile's erd_depth as the drop of mu-band power
@@ -261,7 +306,7 @@ void SimulatedParticipant::sampleOnce(float* out) {
       ar_[j][k] = ar_pole_[k] * ar_[j][k] + ar_gain_[k] * normal();
       bg += ar_[j][k];
     }
-    double s = profile_.background_uv * bg;
+    double s = profile_.background_uv * background_scale_[j] * bg;
     if (w_mu_[j] > 1e-3) {
       const double rhythm = profile_.mu_uv * mu_[j].step(normal()) + profile_.beta_uv * beta_[j].step(normal());
       s += w_mu_[j] * rhythm * (any_erd ? erdGain(static_cast<int>(j), t) : 1.0);
@@ -312,7 +357,7 @@ void SimulatedParticipant::sampleOnce(float* out) {
     if (gaze_uv_ != 0 && eog_[i] == 0) x += gaze_uv_ * w_heog_[i];
     if (eog_[i] == 1) x += gaze_uv_;       // HEOG: the gaze
     if (eog_[i] == 2) x += 2.0 * blink;   // VEOG: a blink twice its size at Fp1/Fp2
-    out[i] = static_cast<float>(x);
+    out[i] = static_cast<float>(gain_[i] * x);
   }
   ++next_;
 }

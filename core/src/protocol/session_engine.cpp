@@ -213,7 +213,7 @@ void SessionEngine::startTrial(std::size_t k) {
   pending_.push_back(clock_.schedule(time::fromSeconds(onset), [this, k, onset] {
     const TrialPlan& tp = plan_[k];
     phase_ = Phase::kStimulus;
-    if (decoder_) decoder_->beginEpoch(sampleAt(onset), sampleAt(onset + protocol_.stimulus_s));
+    if (decoder_) decoder_->beginEpoch(sampleAt(onset), sampleAt(onset + protocol_.stimulus_s), tp.cue.cls);
     record(EventType::kStimulus, std::string(name(tp.cue)), protocol_.stimulus_s, tp.trial, onset, tp.cue);
     pending_.push_back(clock_.schedule(time::fromSeconds(onset + protocol_.stimulus_s),
                                        [this, k, onset] { stimulusEnd(k, onset); }));

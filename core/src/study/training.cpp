@@ -1,5 +1,6 @@
 #include "sabci/study/training.hpp"
 
+#include <filesystem>
 #include <sstream>
 
 #include "sabci/common/log.hpp"
@@ -53,6 +54,37 @@ Result<std::unique_ptr<Training>> Training::open(const TrainingConfig& c) {
   }
   if (t->epochs_->epochs.size() == 0) return makeError(ErrorCode::kBadInput, "no trials in the inputs");
   t->loaded_ = t->epochs_->epochs.size();
+  if (c.transfer) {  // each input a session, re-centred by its own reference (decode/recentre.hpp)
+    for (const auto& cand : c.candidates)
+      if (cand.pipeline == "paper")
+        return makeError(ErrorCode::kBadInput, "the paper pipeline does not transfer by re-centering: its features are "
+                                               "named electrodes' band powers (docs/decoding.md); train it on the session itself");
+    decode::LoadedEpochs centred = *t->epochs_;
+    decode::EpochSet& e = centred.epochs;
+    decode::Recentring r;
+    r.rest_s = std::min(r.rest_s, static_cast<double>(e.samplesBeforeCue()) / e.fs);
+    if (!(r.rest_s > 0.1)) return makeError(ErrorCode::kBadInput, "transfer needs rest before the cue: the window starts too early");
+    std::vector<std::vector<std::size_t>> per_input(c.inputs.size());
+    for (std::size_t k = 0; k < e.size(); ++k) {
+      const std::filesystem::path src = std::filesystem::weakly_canonical(e.source[k]);
+      bool found = false;
+      for (std::size_t i = 0; i < c.inputs.size(); ++i) {
+        const std::filesystem::path in = std::filesystem::weakly_canonical(c.inputs[i]);
+        const auto rel = src.lexically_relative(in);
+        if (src == in || (!rel.empty() && *rel.begin() != "..")) {
+          per_input[i].push_back(k);
+          found = true;
+          break;
+        }
+      }
+      if (!found) return makeError(ErrorCode::kBadInput, e.source[k] + ": not in any input, so of no session to re-centre by");
+    }
+    for (const auto& trials : per_input)
+      if (!trials.empty()) decode::recentreSession(e, r, trials);
+    t->sessions_ = 0;
+    for (const auto& trials : per_input) t->sessions_ += trials.empty() ? 0 : 1;
+    t->epochs_ = std::make_shared<const decode::LoadedEpochs>(std::move(centred));
+  }
   // the gate's potato over the training trials: the rejected ones are left out (artefact_gate.hpp)
   if (t->epochs_->epochs.gate.on && !t->epochs_->epochs.gate.potato) {
     decode::LoadedEpochs gated = *t->epochs_;
@@ -101,6 +133,8 @@ Result<TrainingOutcome> Training::start() {
                             {"window_s", {config_.window_start_s, config_.window_end_s}},
                             {"acquisition_chain", config_.acquisition.on},
                             {"artefact_gate", {{"on", e.gate.on}, {"trials_loaded", loaded_}, {"trials_rejected", rejected_.size()}}}};
+  if (e.recentre.on)
+    provenance["transfer"] = {{"recentre", true}, {"sessions", config_.inputs}, {"sessions_with_trials", sessions_}};
   const int per = config_.folds * config_.repeats;
   try {
     for (std::size_t i = 0; i < config_.candidates.size(); ++i) {

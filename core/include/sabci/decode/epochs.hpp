@@ -9,6 +9,7 @@
 
 #include "sabci/common/result.hpp"
 #include "sabci/decode/artefact_gate.hpp"
+#include "sabci/decode/recentre.hpp"
 #include "sabci/eeg/recording.hpp"
 
 namespace sabci::decode {
@@ -44,6 +45,12 @@ struct EpochSet {
   // the artefact gate (artefact_gate.hpp): on, `channels` are the recordings' EEG channels only,
   // with the EOG regression (fitted over the recordings) subtracted before the epochs were cut
   ArtefactGate gate;
+  // session-to-session transfer (recentre.hpp): on, each trial's samples are whitened by its
+  // session's reference (after the gate's regression, before everything else)
+  Recentring recentre;
+  // per recording (source): up to kLeadIn_s of its signal before its first epoch, as the epochs
+  // are (channels, chain, regression): the rest a run's re-centering reference starts from
+  std::map<std::string, Eigen::MatrixXd> lead_in;
   std::size_t windowOffset() const { return static_cast<std::size_t>(margin_s * fs + 0.5); }
   std::size_t windowSamples() const { return static_cast<std::size_t>((window_end_s - window_start_s) * fs + 0.5); }
   // An epoch as cut around a cue: it starts samplesBeforeCue() before the cue's sample and holds

@@ -8,7 +8,11 @@
 // pipeline (tests/decode/online_offline_test.cpp streams recordings in odd chunks and compares).
 // The only conditioning is the model's own: its acquisition chain and its artefact gate's EOG
 // regression on every sample of the stream, as makeEpochs runs them over a recording, and the
-// gate's potato on each epoch (docs/decoding.md, "one signal chain").
+// gate's potato on each epoch (docs/decoding.md, "one signal chain"). A model trained on re-centred
+// sessions (recentre.hpp) re-centres the stream's: the reference is estimated from this stream as
+// it goes (the rest before each cue, when the cue's sample arrives; each decided cued trial, at
+// the next cue), and each epoch is whitened by the reference of its cue before anything else,
+// exactly as recentreCausally() does over a recording's trials.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -44,7 +48,9 @@ class OnlineDecoder {
   // An epoch opens at the stimulus onset, stream sample `cue_sample` (the stimulus ends at
   // `end_sample`; the model's window must end by then, study::Run checks it). The decision is
   // ready once the stream holds the model's window after the cue.
-  void beginEpoch(std::int64_t cue_sample, std::int64_t end_sample);
+  // `cued`: the class the stimulus cues (a cued run), which the re-centering reference's
+  // class-balanced buffer takes the decided trial under; nothing for an uncued trial.
+  void beginEpoch(std::int64_t cue_sample, std::int64_t end_sample, std::optional<MiClass> cued = std::nullopt);
   bool decisionReady() const { return ready_; }
   OnlineDecision takeDecision();
   std::int64_t samplesSeen() const { return n_; }
@@ -56,6 +62,7 @@ class OnlineDecoder {
 
  private:
   void classify();
+  void updateReference();  // at the open epoch's cue: the last decided trial, the rest before the cue
   Model model_;
   std::vector<MiClass> classes_;  // the model's classes
   std::vector<long> source_;      // per model channel: its stream channel, or -1 (unread: zeros)
@@ -71,6 +78,14 @@ class OnlineDecoder {
   bool ready_ = false;
   OnlineDecision decided_;
   EpochSet trial_;
+  // re-centering (the model's layout.recentre on): the stream's reference, the open epoch's
+  // whitening, its cue and cued class index (-1: uncued), the last decided trial's raw samples
+  std::optional<SessionReference> reference_;
+  Eigen::MatrixXd whiten_;
+  std::int64_t cue_ = -1;
+  bool reference_due_ = false, lead_in_taken_ = false;
+  int cued_ = -1, pending_class_ = -1;
+  EpochSet raw_;
 };
 
 }  // namespace sabci::decode

@@ -17,6 +17,19 @@ struct SessionProfile {
   std::optional<double> fatigue_amplitude_per_repetition, fatigue_latency_ms_per_repetition;
 };
 
+// How the recording of a later session differs from the first's though the brain does not (issue
+// 31, item 4; profile `shift:`): the cap put on again a little elsewhere, so every electrode sees
+// the sources through a different mixing (the montage rotated on the head by `cap_deg` about a
+// horizontal axis of random direction: 1 cm of scalp is about 6°), each channel's gain changed
+// (electrode contact and impedance: a factor exp(gain_sd N(0, 1)) per channel), and the
+// background's level per site (exp(background_sd N(0, 1))). Session 1 is the reference placement;
+// each later session draws its own from the session's number alone (not the run's seed), so every
+// run of a session has the same cap, and the runs of a session differ as before.
+struct SessionShift {
+  double cap_deg = 0, gain_sd = 0, background_sd = 0;
+  bool any() const { return cap_deg > 0 || gain_sd > 0 || background_sd > 0; }
+};
+
 struct ParticipantProfile {
   std::string name = "default";
   // Motor imagery: event-related desynchronisation over the contralateral sensorimotor cortex.
@@ -57,12 +70,16 @@ struct ParticipantProfile {
   double saccade_uv = 80.0;
   double refixation_hz = 1.5;
   std::vector<SessionProfile> sessions;
+  SessionShift shift;  // from session 2 on
+  int session = 1;     // which session the profile is for (forSession)
 
   // The profile as it is in session `session` (1, 2, ...): the entry's values over the base ones.
   ParticipantProfile forSession(int session) const;
 };
 
-ParticipantProfile loadProfile(const std::filesystem::path& file);  // throws LoadError
+// `extends: NAME` starts from resources/participants/NAME.yaml (the fields given override it; a
+// chain of at most 4). Throws LoadError.
+ParticipantProfile loadProfile(const std::filesystem::path& file);
 // resources/participants/NAME.yaml
 ParticipantProfile loadProfileByName(const std::string& name);
 

@@ -74,6 +74,7 @@ class SimulatedParticipant final : public EegSource {
   void sampleOnce(float* out);
   double erdGain(int site, double t) const;
   void calibrate();
+  void placeCap();  // the session's mixing, gains and background (profile `shift:`)
   Resonator makeResonator(double centre_hz, double bandwidth_hz) const;
 
   ParticipantProfile profile_;
@@ -97,6 +98,9 @@ class SimulatedParticipant final : public EegSource {
   std::vector<Resonator> mu_, beta_, alpha_;
   std::vector<double> w_mu_, w_alpha_, w_p300_, w_blink_, w_emg_, w_line_;
   std::vector<double> w_left_, w_right_;  // proximity to C3 / C4 (ERD spatial extent)
+  // the session's shift (profile `shift:`, from session 2): per source site its background's level,
+  // per channel its gain (1 without a shift)
+  std::vector<double> background_scale_, gain_;
   std::vector<double> drift_;
   double drift_pole_ = 0, drift_gain_ = 0;
   std::vector<double> src_;  // scratch

@@ -48,6 +48,11 @@ struct TrainingConfig {
   // trials the training leaves out (TrainingOutcome::rejected). Epochs a front end loads itself
   // carry their own gate (decode::loadEpochs); the potato is fitted here for them too.
   bool artefact_gate = true;
+  // Session-to-session transfer (decode/recentre.hpp; `train --transfer`): each input is a session
+  // (a session folder, or a recording) whose trials are re-centred by that session's own
+  // reference before anything else; the model then re-centres the stream of the session it
+  // decodes. Not for the paper pipeline, whose electrode band powers do not transfer.
+  bool transfer = false;
   // Loaded already by the front end (the console's r² maps); else loaded from `inputs`.
   std::shared_ptr<const decode::LoadedEpochs> epochs;
   std::vector<TrainingCandidate> candidates;
@@ -96,6 +101,7 @@ class Training final : public Job {
   std::shared_ptr<const decode::LoadedEpochs> epochs_;
   std::vector<std::size_t> rejected_;
   std::size_t loaded_ = 0;
+  std::size_t sessions_ = 0;  // with transfer: the inputs that gave trials
   std::vector<TrainingObserver*> observers_;
   bool started_ = false;
   std::atomic<bool> aborted_{false};

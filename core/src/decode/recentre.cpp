@@ -1,0 +1,137 @@
+#include "sabci/decode/recentre.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+
+#include "pipeline_parts.hpp"
+#include "sabci/decode/epochs.hpp"
+
+namespace sabci::decode {
+namespace {
+double invSqrt(double x) { return 1.0 / std::sqrt(x); }
+dsp::Sos referenceBand(const Recentring& r, double fs) { return parts::bandPass(fs, r.lo_hz, std::min(r.hi_hz, 0.45 * fs)); }
+}  // namespace
+
+void SessionReference::addRest(const Eigen::MatrixXd& cov) {
+  if (!cov.allFinite()) return;
+  rest_.push_back(cov);
+  while (static_cast<int>(rest_.size()) > r_.rest_windows) rest_.pop_front();
+}
+
+void SessionReference::addTrial(const Eigen::MatrixXd& cov, int cls) {
+  if (cls < 0 || cls > 63 || !cov.allFinite()) return;
+  if (trials_.size() <= static_cast<std::size_t>(cls)) trials_.resize(static_cast<std::size_t>(cls) + 1);
+  auto& q = trials_[static_cast<std::size_t>(cls)];
+  q.push_back(cov);
+  while (static_cast<int>(q.size()) > r_.per_class) q.pop_front();
+}
+
+void SessionReference::addLeadIn(const Eigen::MatrixXd& lead, double fs) {
+  const auto len = static_cast<Eigen::Index>(std::llround(r_.rest_s * fs));
+  if (len < 16) return;
+  const Eigen::Index n = lead.cols() / len;
+  for (Eigen::Index k = n - 1; k >= 0; --k)
+    addRest(restCovariance(r_, lead, static_cast<std::size_t>(lead.cols() - k * len), fs));
+}
+
+std::size_t SessionReference::balancedTrials() const {
+  std::size_t m = trials_.empty() ? 0 : static_cast<std::size_t>(-1);
+  std::size_t classes = 0;
+  for (const auto& q : trials_) {
+    if (q.empty()) continue;  // a class index never seen (a model's class absent so far) does not count
+    ++classes;
+    m = std::min(m, q.size());
+  }
+  // balanced only once two classes have trials: one class alone would be the imbalance itself
+  return classes >= 2 ? m * classes : 0;
+}
+
+std::vector<Eigen::MatrixXd> SessionReference::members() const {
+  std::vector<Eigen::MatrixXd> all(rest_.begin(), rest_.end());
+  std::size_t classes = 0;
+  for (const auto& q : trials_) classes += q.empty() ? 0 : 1;
+  if (classes >= 2) {
+    const std::size_t m = balancedTrials() / classes;
+    for (const auto& q : trials_)
+      if (!q.empty())
+        for (std::size_t k = q.size() - m; k < q.size(); ++k) all.push_back(q[k]);
+  }
+  return all;
+}
+
+Eigen::MatrixXd SessionReference::whitener(Eigen::Index channels) const {
+  const auto all = members();
+  if (all.empty()) return Eigen::MatrixXd::Identity(channels, channels);
+  const Eigen::MatrixXd w = parts::spdFunction(parts::riemannianMean(all), invSqrt);
+  return w.allFinite() ? w : Eigen::MatrixXd::Identity(channels, channels);
+}
+
+Eigen::MatrixXd restCovariance(const Recentring& r, const Eigen::MatrixXd& x, std::size_t cue, double fs) {
+  const auto want = static_cast<std::size_t>(std::llround(r.rest_s * fs));
+  const std::size_t len = std::min({want, cue, static_cast<std::size_t>(x.cols())});
+  if (len < 16) return Eigen::MatrixXd::Constant(x.rows(), x.rows(), std::nan(""));  // too little to say
+  const Eigen::MatrixXd seg = x.middleCols(static_cast<Eigen::Index>(cue - len), static_cast<Eigen::Index>(len));
+  return parts::oasCovariance(parts::bandWindow(seg, 0, len, referenceBand(r, fs), parts::Phase::kZeroPhase));
+}
+
+Eigen::MatrixXd restCovariance(const Recentring& r, const EpochSet& e, std::size_t t) {
+  return restCovariance(r, e.data[t], static_cast<std::size_t>(std::max<std::int64_t>(e.samplesBeforeCue(), 0)), e.fs);
+}
+
+Eigen::MatrixXd windowCovariance(const Recentring& r, const EpochSet& e, std::size_t t) {
+  return parts::oasCovariance(parts::bandWindow(e, t, referenceBand(r, e.fs), parts::Phase::kCausal));
+}
+
+void recentreSession(EpochSet& e, const Recentring& r, const std::vector<std::size_t>& trials) {
+  std::vector<std::size_t> mine = trials;
+  if (mine.empty())
+    for (std::size_t t = 0; t < e.size(); ++t) mine.push_back(t);
+  Recentring all = r;  // the whole session: every rest window, every trial's class in balance
+  all.rest_windows = static_cast<int>(std::max<std::size_t>(mine.size(), 1));
+  all.per_class = static_cast<int>(std::max<std::size_t>(mine.size(), 1));
+  SessionReference whole(all);
+  for (const auto t : mine) {
+    if (const auto lead = e.lead_in.find(e.source[t]); lead != e.lead_in.end() && (t == 0 || e.source[t - 1] != e.source[t]))
+      whole.addLeadIn(lead->second, e.fs);
+    whole.addRest(restCovariance(r, e, t));
+    whole.addTrial(windowCovariance(r, e, t), e.label[t]);
+  }
+  const Eigen::MatrixXd w = whole.whitener(static_cast<Eigen::Index>(e.channels.size()));
+  for (const auto t : mine) {
+    if (const auto lead = e.lead_in.find(e.source[t]); lead != e.lead_in.end() && (t == mine.front() || e.source[t - 1] != e.source[t]))
+      lead->second = w * lead->second;  // every sample the session holds, so it is centred as a whole
+    e.data[t] = w * e.data[t];
+  }
+  e.recentre = r;
+  e.recentre.on = true;
+}
+
+void recentreCausally(EpochSet& e, const Recentring& r, const std::vector<bool>& cued, const ArtefactGate* gate) {
+  std::optional<SessionReference> ref;
+  for (std::size_t t = 0; t < e.size(); ++t) {
+    // each run (recording) starts its reference anew, as a run's online decoder does
+    if (!ref || (t > 0 && e.source[t] != e.source[t - 1])) {
+      ref.emplace(r);
+      if (const auto lead = e.lead_in.find(e.source[t]); lead != e.lead_in.end()) ref->addLeadIn(lead->second, e.fs);
+    }
+    ref->addRest(restCovariance(r, e, t));
+    const Eigen::MatrixXd w = ref->whitener(static_cast<Eigen::Index>(e.channels.size()));
+    const Eigen::MatrixXd cov = windowCovariance(r, e, t);  // of the samples as recorded
+    e.data[t] = w * e.data[t];
+    // a decided cued trial joins the balanced buffer, unless the gate rejected it (judged, as
+    // online, on the re-centred epoch)
+    if ((cued.empty() || (t < cued.size() && cued[t])) && !(gate && judge(*gate, e, t).rejected))
+      ref->addTrial(cov, e.label[t]);
+  }
+  e.recentre = r;
+  e.recentre.on = true;
+}
+
+nlohmann::json recentringJson(const Recentring& r) {
+  if (!r.on) return {{"recentre", false}};
+  return {{"recentre", true},   {"band_hz", {r.lo_hz, r.hi_hz}}, {"rest_s", r.rest_s},
+          {"rest_windows", r.rest_windows}, {"per_class", r.per_class}};
+}
+
+}  // namespace sabci::decode
