@@ -3,7 +3,9 @@
 // a simulated participant's three classes: the epoch cut from the stream and classified. Goal:
 // at least 500x faster than real time, the decision within 5 ms of the epoch's last sample. The
 // same with the artefact gate (issue 31): 21 channels with HEOG and VEOG, the EOG regression on
-// every sample and the potato on every epoch.
+// every sample and the potato on every epoch; and with re-centering besides (transfer models, all
+// but paper): the reference updated at each cue (the rest before it, the last trial), each epoch
+// whitened. worst_chunk_ms: the slowest chunk of all, the cue's (the reference's update) included.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -49,11 +51,12 @@ eeg::Recording simulatedTraining(const std::vector<std::string>& labels) {
   return r;
 }
 
-nlohmann::json trainedModel(const std::string& pipeline, bool gate = false) {
+nlohmann::json trainedModel(const std::string& pipeline, bool gate = false, bool transfer = false) {
   static const eeg::Recording plain = simulatedTraining(rig::paperMontage()), with_eog = simulatedTraining(eogMontage());
   auto e = decode::makeEpochs({gate ? with_eog : plain}, {{"LHIM", "LHIM"}, {"REST", "REST"}, {"RHIM", "RHIM"}}, 0.5, 3.5,
                               2.0, {}, decode::kMarginAfter_s, {}, gate)
                .value();
+  if (transfer) decode::recentreSession(e, decode::Recentring{});
   decode::rejectArtefacts(e);
   decode::PairwiseClassifier clf(pipeline);
   std::vector<std::size_t> all(e.size());
@@ -74,13 +77,14 @@ static void runTrials(benchmark::State& state, const nlohmann::json& model,
   auto dec = decode::OnlineDecoder::fromModel(model, labels, 1000.0).value();
   dec.process(c.data.data(), 4000);  // the stream before the first cue
   std::size_t at = 4000;
-  double worst_ms = 0;
+  double worst_ms = 0, worst_chunk_ms = 0;
   std::int64_t decided = 0;
   for (auto _ : state) {
     const std::int64_t cue = dec.samplesSeen();
-    dec.beginEpoch(cue, cue + 4000);
+    auto t0 = std::chrono::steady_clock::now();
+    dec.beginEpoch(cue, cue + 4000, kMiClasses[static_cast<std::size_t>(decided % 3)]);
     for (int k = 0; k < 64; ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
+      if (k > 0) t0 = std::chrono::steady_clock::now();
       dec.process(&c.data[(at % 10000) * nc], 62);
       at += 62;
       if (k == 63) {
@@ -93,11 +97,13 @@ static void runTrials(benchmark::State& state, const nlohmann::json& model,
         decided += d.complete;
         worst_ms = std::max(worst_ms, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
       }
+      worst_chunk_ms = std::max(worst_chunk_ms, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
   }
   if (decided != state.iterations()) state.SkipWithError("a trial was not decided");
   state.counters["x_real_time"] = benchmark::Counter(4.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["last_chunk_to_decision_ms"] = worst_ms;
+  state.counters["worst_chunk_ms"] = worst_chunk_ms;
 }
 
 static void BM_OnlinePaperShapedModel(benchmark::State& state) { runTrials(state, paperModel(rig::paperMontage())); }
@@ -116,3 +122,10 @@ static void BM_OnlineGatedModel(benchmark::State& state) {
   runTrials(state, trainedModel(name, true), eogMontage());
 }
 BENCHMARK(BM_OnlineGatedModel)->DenseRange(0, 7)->Unit(benchmark::kMillisecond);
+
+static void BM_OnlineTransferModel(benchmark::State& state) {
+  const std::string name = decode::pipelineNames().at(static_cast<std::size_t>(state.range(0)));
+  state.SetLabel(name + " + artefact gate + re-centering");
+  runTrials(state, trainedModel(name, true, true), eogMontage());
+}
+BENCHMARK(BM_OnlineTransferModel)->DenseRange(1, 7)->Unit(benchmark::kMillisecond);

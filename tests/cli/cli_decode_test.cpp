@@ -323,3 +323,70 @@ TEST(CliDecode, EyesThatFollowTheCueDecodeWithoutTheGateAndNotWithIt) {
               g["cv_auc"].get<double>(), o["cv_auc"].get<double>(), correct, rows);
   std::filesystem::remove_all(dir);
 }
+
+// Issue 31, items 1 and 5: train --transfer, evaluate --protocol cross-session|transfer with
+// calibration runs, decode with a transfer model, on a small simulated study whose second session
+// is recorded through a shifted cap (paper-s4-shifted).
+TEST(CliDecode, ASessionShiftIsTransferredByReCentering) {
+  const std::string dir = "/tmp/sabci_cli_transfer_" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  for (int ses = 1; ses <= 2; ++ses)
+    for (int run = 1; run <= 2; ++run) {
+      const CliRun r = runCli("run --protocol training --participant T1 --session " + std::to_string(ses) +
+                              " --sim-profile paper-s4-shifted --seed 5 --out " + dir);
+      ASSERT_EQ(r.status, 0) << r.err;
+    }
+  auto runFile = [&](int ses, int run) {
+    return dir + "/sub-T1/ses-" + std::to_string(ses) + "/eeg/sub-T1_ses-" + std::to_string(ses) +
+           "_task-training_run-" + std::to_string(run) + "_eeg.bdf";
+  };
+  const std::string ses1 = runFile(1, 1) + "+" + runFile(1, 2), ses2 = runFile(2, 1) + "+" + runFile(2, 2);
+  // a transfer model says so; the paper pipeline refuses (its electrode band powers do not transfer)
+  const std::string model = dir + "/transfer.json";
+  const CliRun t = runCli("train " + dir + "/sub-T1/ses-1 --pipeline mdm --transfer --repeats 1 --json --out " + model);
+  ASSERT_EQ(t.status, 0) << t.err;
+  std::ifstream in(model);
+  const json m = json::parse(in);
+  EXPECT_TRUE(m["transfer"]["recentre"].get<bool>());
+  EXPECT_EQ(m["transfer"]["band_hz"], json::array({8.0, 30.0}));
+  EXPECT_EQ(m["provenance"]["transfer"]["sessions_with_trials"], 1);
+  const CliRun paper = runCli("train " + dir + "/sub-T1/ses-1 --pipeline paper --transfer");
+  EXPECT_EQ(paper.status, 2);
+  EXPECT_NE(paper.err.find("does not transfer"), std::string::npos) << paper.err;
+  // decode: the new session's run decided from its stream, re-centred as it goes
+  const CliRun d = runCli("decode " + runFile(2, 1) + " --model " + model + " --json");
+  ASSERT_EQ(d.status, 0) << d.err;
+  const json dj = json::parse(d.out);
+  ASSERT_EQ(dj["epochs"].size(), 30u);
+  int right = 0;
+  for (const auto& e : dj["epochs"]) right += e["decision"] == e["cue"];
+  EXPECT_GE(right, 14) << "well above chance (10 of 30)";
+  // evaluate across sessions: the JSON of within-session per k, with the fresh figure beside
+  const std::string png = dir + "/transfer.png";
+  const CliRun ev = runCli("evaluate " + ses1 + " " + ses2 +
+                           " --pipelines mdm --protocol transfer --train-on earlier --calibration-runs 0,1 --json --png " + png);
+  ASSERT_EQ(ev.status, 0) << ev.err;
+  const json j = json::parse(ev.out);
+  EXPECT_EQ(j["evaluation"]["kind"], "transfer");
+  EXPECT_EQ(j["evaluation"]["calibration_runs"], json::array({0, 1}));
+  EXPECT_TRUE(j["evaluation"]["transfer"]["recentre"].get<bool>());
+  const json& p = j["pipelines"]["mdm"];
+  EXPECT_EQ(p["accuracy"]["folds"], 1) << "one tested session: the second (train on earlier)";
+  EXPECT_EQ(p["sessions"][0]["session"], ses2);
+  EXPECT_EQ(p["sessions"][0]["n_trials"], 60);
+  ASSERT_EQ(p["calibration_runs"].size(), 2u);
+  EXPECT_TRUE(p["calibration_runs"][0]["fresh"].is_null()) << "no runs of its own: no fresh model";
+  EXPECT_TRUE(p["calibration_runs"][1]["fresh"]["accuracy"]["mean"].is_number());
+  EXPECT_GT(p["accuracy"]["mean"].get<double>(), 0.45);
+  EXPECT_FALSE(cv::imread(png).empty());
+  const CliRun cross = runCli("evaluate " + ses1 + " " + ses2 + " --pipelines mdm --protocol cross-session --json");
+  ASSERT_EQ(cross.status, 0) << cross.err;
+  EXPECT_EQ(json::parse(cross.out)["pipelines"]["mdm"]["accuracy"]["folds"], 2) << "each session tested (MOABB's)";
+  // refused, naming why
+  const CliRun most = runCli("evaluate " + ses1 + " " + ses2 + " --pipelines mdm --protocol transfer --calibration-runs 2");
+  EXPECT_EQ(most.status, 2);
+  EXPECT_NE(most.err.find("has 2 run(s)"), std::string::npos) << most.err;
+  EXPECT_EQ(runCli("evaluate " + ses1 + " --pipelines mdm --calibration-runs 1").status, 2) << "within-session has no calibration runs";
+  EXPECT_EQ(runCli("evaluate " + ses1 + " " + ses2 + " --pipelines mdm --protocol leave-one-out").status, 2);
+  std::filesystem::remove_all(dir);
+}

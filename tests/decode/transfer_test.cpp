@@ -89,6 +89,7 @@ TEST(SessionReference, TakesTheSameNumberOfTrialsOfEachClass) {
   EXPECT_EQ(ref.balancedTrials(), 0u) << "one class alone is the imbalance itself";
   ref.addTrial(b, 2);
   EXPECT_EQ(ref.balancedTrials(), 2u) << "one of each";
+  ref.update();
   // the mean of one a and one b: the geometric mean of the diagonals, sqrt(4) = 2 and sqrt(2)
   const Eigen::MatrixXd w = ref.whitener(2);
   EXPECT_NEAR(w(0, 0), 1 / std::sqrt(2.0), 1e-9);
@@ -106,6 +107,7 @@ TEST(Recentring, ASessionReCentredAsAWholeIsCentredAtTheIdentity) {
   {
     SessionReference raw(r);
     for (std::size_t t = 0; t < e->size(); ++t) raw.addRest(restCovariance(r, *e, t));
+    raw.update();
     const Eigen::MatrixXd w = raw.whitener(static_cast<Eigen::Index>(e->channels.size()));
     EXPECT_GT((w - Eigen::MatrixXd::Identity(w.rows(), w.cols())).cwiseAbs().maxCoeff(), 0.5) << "as recorded: far from I";
   }
@@ -124,6 +126,7 @@ TEST(Recentring, ASessionReCentredAsAWholeIsCentredAtTheIdentity) {
   EXPECT_EQ(whole.restWindows(), 24u + 6u) << "each trial's rest and the lead-in's six 1.5 s windows (10 s)";
   // near, not at, the identity: the covariances are OAS-shrunk, and shrinkage towards a multiple of
   // I does not commute with the whitening; as recorded the reference is in µV² (w ~ 1/10 µV)
+  whole.update();
   const Eigen::MatrixXd w = whole.whitener(static_cast<Eigen::Index>(e->channels.size()));
   const double off = (w - Eigen::MatrixXd::Identity(w.rows(), w.cols())).cwiseAbs().maxCoeff();
   std::printf("re-centred reference: largest entry of its whitening less I %.3f\n", off);

@@ -150,6 +150,7 @@ void OnlineDecoder::updateReference() {
   // the rest before the cue: the last rest_s of the epoch's samples before it (recentre.cpp)
   const std::int64_t len = std::min<std::int64_t>(std::llround(r.rest_s * fs), before_);
   reference_->addRest(restCovariance(r, cut(cue_ - len, len), static_cast<std::size_t>(std::max<std::int64_t>(len, 0)), fs));
+  reference_->update();
   whiten_ = reference_->whitener(static_cast<Eigen::Index>(channels_));
 }
 

@@ -162,6 +162,11 @@ MatrixXd riemannianMean(const std::vector<MatrixXd>& c, int max_iterations) {
   MatrixXd m = MatrixXd::Zero(c[0].rows(), c[0].cols());
   for (const auto& x : c) m += x;
   m /= static_cast<double>(c.size());
+  return riemannianMean(c, m, 1e-9, max_iterations);
+}
+
+MatrixXd riemannianMean(const std::vector<MatrixXd>& c, const MatrixXd& start, double tolerance, int max_iterations) {
+  MatrixXd m = start;
   for (int it = 0; it < max_iterations; ++it) {
     const MatrixXd half = spdFunction(m, sqrtOf), whiten = spdFunction(m, invSqrtOf);
     MatrixXd j = MatrixXd::Zero(m.rows(), m.cols());
@@ -169,7 +174,7 @@ MatrixXd riemannianMean(const std::vector<MatrixXd>& c, int max_iterations) {
     j /= static_cast<double>(c.size());
     m = half * symmetricExp(j) * half;
     m = (m + m.transpose()) / 2;
-    if (j.norm() < 1e-9) break;
+    if (j.norm() < tolerance) break;
   }
   return m;
 }

@@ -48,6 +48,9 @@ MatrixXd symmetricExp(const MatrixXd& m);
 // The affine-invariant (Riemannian) mean of SPD matrices, as pyriemann's mean_riemann: from the
 // arithmetic mean, M <- M^½ exp(mean log(M^-½ C M^-½)) M^½ until the mean log's norm < 1e-9.
 MatrixXd riemannianMean(const std::vector<MatrixXd>& c, int max_iterations = 50);
+// The same from `start` (a warm start: the mean before a few matrices changed), until the mean
+// log's norm is below `tolerance`.
+MatrixXd riemannianMean(const std::vector<MatrixXd>& c, const MatrixXd& start, double tolerance, int max_iterations = 50);
 // The log map at the reference whose M^-½ is `whiten`, as a vector: upper triangle of
 // log(W C W), off-diagonal entries times √2 (pyriemann's TangentSpace).
 VectorXd tangentVector(const MatrixXd& whiten, const MatrixXd& c);

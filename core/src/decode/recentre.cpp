@@ -60,11 +60,23 @@ std::vector<Eigen::MatrixXd> SessionReference::members() const {
   return all;
 }
 
-Eigen::MatrixXd SessionReference::whitener(Eigen::Index channels) const {
+void SessionReference::update() {
   const auto all = members();
-  if (all.empty()) return Eigen::MatrixXd::Identity(channels, channels);
-  const Eigen::MatrixXd w = parts::spdFunction(parts::riemannianMean(all), invSqrt);
-  return w.allFinite() ? w : Eigen::MatrixXd::Identity(channels, channels);
+  if (all.empty()) return;
+  const bool warm = mean_.rows() == all[0].rows() && mean_.allFinite();
+  mean_ = warm ? parts::riemannianMean(all, mean_, 1e-7, 2) : parts::riemannianMean(all);
+  const Eigen::MatrixXd w = parts::spdFunction(mean_, invSqrt);
+  if (w.allFinite()) {
+    whiten_ = w;
+  } else {
+    mean_.resize(0, 0);
+    whiten_.resize(0, 0);
+  }
+}
+
+Eigen::MatrixXd SessionReference::whitener(Eigen::Index channels) const {
+  if (whiten_.rows() != channels) return Eigen::MatrixXd::Identity(channels, channels);
+  return whiten_;
 }
 
 Eigen::MatrixXd restCovariance(const Recentring& r, const Eigen::MatrixXd& x, std::size_t cue, double fs) {
@@ -97,6 +109,7 @@ void recentreSession(EpochSet& e, const Recentring& r, const std::vector<std::si
     whole.addRest(restCovariance(r, e, t));
     whole.addTrial(windowCovariance(r, e, t), e.label[t]);
   }
+  whole.update();
   const Eigen::MatrixXd w = whole.whitener(static_cast<Eigen::Index>(e.channels.size()));
   for (const auto t : mine) {
     if (const auto lead = e.lead_in.find(e.source[t]); lead != e.lead_in.end() && (t == mine.front() || e.source[t - 1] != e.source[t]))
@@ -116,6 +129,7 @@ void recentreCausally(EpochSet& e, const Recentring& r, const std::vector<bool>&
       if (const auto lead = e.lead_in.find(e.source[t]); lead != e.lead_in.end()) ref->addLeadIn(lead->second, e.fs);
     }
     ref->addRest(restCovariance(r, e, t));
+    ref->update();
     const Eigen::MatrixXd w = ref->whitener(static_cast<Eigen::Index>(e.channels.size()));
     const Eigen::MatrixXd cov = windowCovariance(r, e, t);  // of the samples as recorded
     e.data[t] = w * e.data[t];

@@ -63,7 +63,11 @@ class SessionReference {
   // The lead-in (channels x samples before a run's first epoch) as rest windows of rest_s, the
   // latest ending at its end, oldest first.
   void addLeadIn(const Eigen::MatrixXd& lead, double fs);
-  // M^-½ of the Riemannian mean of the rest windows and the balanced trials (identity when empty).
+  // The Riemannian mean of the rest windows and the balanced trials: the first to convergence, then
+  // each update at most two fixed-point steps from the last mean (one or two matrices changed:
+  // the mean moves little), and its M^-½ kept for whitener(). The same steps offline and online.
+  void update();
+  // M^-½ of the last update() (the identity before any, or with nothing to average).
   Eigen::MatrixXd whitener(Eigen::Index channels) const;
   std::size_t restWindows() const { return rest_.size(); }
   std::size_t balancedTrials() const;  // how many trials the mean reads now
@@ -73,6 +77,7 @@ class SessionReference {
   Recentring r_;
   std::deque<Eigen::MatrixXd> rest_;
   std::vector<std::deque<Eigen::MatrixXd>> trials_;  // per class, oldest first
+  Eigen::MatrixXd mean_, whiten_;                      // of the last update()
 };
 
 // The covariances a reference reads from trial t of e (its own channels, samples as they are):
