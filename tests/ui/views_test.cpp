@@ -257,6 +257,30 @@ TEST(TrainingView, TrainsTheClickedFeaturesAndSavesAModelTheDecoderLoads) {
   EXPECT_EQ(QString::fromStdString(best["pipeline"].get<std::string>()), v.trainedPipeline());
   EXPECT_EQ(best["training_accuracy"]["runs"].size(), 2u) << "the paper's accuracy per recorded run";
   EXPECT_TRUE(decode::OnlineDecoder::fromModel(best, m.channels, 1000).ok()) << "every pipeline runs live";
+  // issue 31, item 1: transfer, as sabci-cli train --transfer: best of all without paper (it does
+  // not transfer), the input re-centred, the model says so and re-centres live
+  EXPECT_FALSE(v.transfer()) << "off by default, as the CLI";
+  v.setTransfer(true);
+  for (const auto& c : v.candidates()) EXPECT_NE(c.pipeline, "paper");
+  v.setPipeline("mdm");
+  QSignalSpy third(&v, &TrainingView::trained);
+  v.train();
+  ASSERT_TRUE(third.wait(120000) || third.count() == 1);
+  ASSERT_TRUE(third.first().first().toBool()) << v.status().toStdString();
+  const auto& moved = *v.model();
+  EXPECT_EQ(moved["transfer"]["recentre"], true);
+  EXPECT_EQ(moved["provenance"]["transfer"]["sessions_with_trials"], 1);
+  EXPECT_NE(v.status().indexOf("Transfer: each of the 1 input"), -1) << v.status().toStdString();
+  auto live = decode::OnlineDecoder::fromModel(moved, m.channels, 1000);
+  ASSERT_TRUE(live.ok()) << live.error().message;
+  EXPECT_TRUE(live->model().layout.recentre.on);
+  v.setPipeline("paper-table3");
+  QSignalSpy refused(&v, &TrainingView::trained);
+  v.train();
+  ASSERT_TRUE(refused.count() == 1 || refused.wait(30000));
+  EXPECT_FALSE(refused.first().first().toBool());
+  EXPECT_NE(v.shownStatus().indexOf("does not transfer"), -1) << v.shownStatus().toStdString();
+  v.setTransfer(false);
 }
 
 // Issue 19, item 4: the arm geometry check from the console, on the simulated rig's arm.

@@ -1,5 +1,6 @@
 #include "sabci/ui/training_view.hpp"
 
+#include <algorithm>
 #include <QCheckBox>
 #include <QComboBox>
 #include <QFileDialog>
@@ -141,6 +142,7 @@ TrainingView::TrainingView(QWidget* parent)
       open_(new QPushButton(tr("Open model…"))),
       pipeline_(new QComboBox),
       gate_(new QCheckBox(tr("Artefact gate"))),
+      transfer_(new QCheckBox(tr("Transfer across sessions"))),
       progress_(new QProgressBar),
       status_(new QLabel),
       cv_label_(new QLabel),
@@ -157,6 +159,10 @@ TrainingView::TrainingView(QWidget* parent)
   gate_->setToolTip(tr("EEG channels only (never EOG, EMG), the EOG regressed out of the EEG, and the trials the "
                        "Riemannian potato rejects left out; online, a rejected epoch decides nothing (docs/decoding.md)"));
   top->addWidget(gate_);
+  transfer_->setToolTip(tr("Each input is a session (a session folder), re-centred by its own reference; the model "
+                           "re-centres each new session's stream and decides from its first trial, so a new day needs "
+                           "few or no training runs. Not the paper pipeline (docs/decoding.md, \"Fewer training runs\")"));
+  top->addWidget(transfer_);
   v->addLayout(top);
   auto* maps = new QHBoxLayout;
   for (auto& m : maps_) {
@@ -344,7 +350,12 @@ std::vector<study::TrainingCandidate> TrainingView::candidates() const {
   if (table3) o.chosen_features.clear();
   if (per_session) o.paper_feature_set = decode::PipelineOptions::FeatureSet::kPerSession;
   auto c = study::trainingCandidates(table3 ? std::string("paper") : choice.toStdString(), o, table3);
-  return c ? *c : std::vector<study::TrainingCandidate>{};
+  if (!c) return {};
+  // with transfer, "best of all" leaves out paper (it does not transfer); a paper choice stays, so
+  // the training says why it refuses
+  if (transfer_->isChecked() && choice == "best")
+    c->erase(std::remove_if(c->begin(), c->end(), [](const auto& x) { return x.pipeline == "paper"; }), c->end());
+  return *c;
 }
 
 nlohmann::json TrainingView::provenance() const {
@@ -357,6 +368,8 @@ void TrainingView::train() {
   if (worker_.joinable()) worker_.join();
   study::TrainingConfig config;
   config.epochs = epochs_;
+  for (const QString& in : inputs()) config.inputs.push_back(in.trimmed().toStdString());  // the sessions, for transfer
+  config.transfer = transfer_->isChecked();
   config.candidates = candidates();
   auto opened = study::Training::open(config);
   if (!opened) {
@@ -427,6 +440,9 @@ void TrainingView::train() {
           gate_html_ = o.epochs->epochs.gate.on
                            ? tr("Artefact gate: %1 of %2 trials rejected").arg(o.rejected.size()).arg(o.loaded)
                            : tr("Artefact gate off");
+          if (o.epochs->epochs.recentre.on)
+            gate_html_ += tr(". Transfer: each of the %n input(s) re-centred by its own reference", nullptr,
+                             static_cast<int>(inputs().size()));
           // what was trained on every trial: the features of each pair
           for (std::size_t i = 0; i < pairs_.size() && i < maps_.size(); ++i) {
             maps_[i]->setFeatures({});
@@ -535,4 +551,7 @@ bool TrainingView::loadModel(const QString& file) {
 namespace sabci::ui {
 void TrainingView::setArtefactGate(bool on) { gate_->setChecked(on); }
 bool TrainingView::artefactGate() const { return gate_->isChecked(); }
+QString TrainingView::shownStatus() const { return status_->text(); }
+void TrainingView::setTransfer(bool on) { transfer_->setChecked(on); }
+bool TrainingView::transfer() const { return transfer_->isChecked(); }
 }  // namespace sabci::ui

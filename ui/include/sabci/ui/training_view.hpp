@@ -82,12 +82,17 @@ class TrainingView : public QWidget {
   // only, the EOG regression, the potato's rejected trials left out. Changing it reloads.
   void setArtefactGate(bool on);
   bool artefactGate() const;
+  // Session-to-session transfer (off by default, as sabci-cli train): each input is a session,
+  // re-centred by its own reference; the model re-centres each new session's stream.
+  void setTransfer(bool on);
+  bool transfer() const;
   bool saveModel(const QString& file);
   bool loadModel(const QString& file);
   R2Heatmap* heatmap(int pair) const { return maps_[static_cast<std::size_t>(pair)]; }
   std::optional<decode::CvResult> cv() const { return cv_; }
   const std::optional<nlohmann::json>& model() const { return model_; }
   QString status() const;
+  QString shownStatus() const;  // the status line as the experimenter reads it (a refusal's reason too)
   QString confusionCell(int row, int col) const;
 
  signals:
@@ -104,6 +109,8 @@ class TrainingView : public QWidget {
   QPushButton *load_, *auto_, *train_, *save_, *open_;
   QComboBox* pipeline_;
   QCheckBox* gate_;
+  // transfer (decode/recentre.hpp; sabci-cli train --transfer): each input a session, re-centred
+  QCheckBox* transfer_;
   QString gate_html_;  // what the gate did in the last training
   QString trained_pipeline_, candidates_html_, runs_html_;
   QProgressBar* progress_;
