@@ -161,6 +161,7 @@ int runTrain(const Args& a) {
   config.artefact_gate = !setup && !a.has("no-artefact-gate");
   config.window_end_s = w[1];
   config.transfer = a.has("transfer");
+  config.adaptive = a.has("adaptive");
   if (config.transfer && setup) throw UsageError("--transfer: the paper's set-up trains each session anew (its pipeline does not transfer)");
   config.candidates = *candidates;
   config.folds = static_cast<int>(a.number("cv", 5));
@@ -275,7 +276,7 @@ Command decodeTrain() {
   c.name = "train";
   c.summary = "train and cross-validate a decoder (paper, csp, fbcsp, riemann, ts-lr, ts-en, acm, mdm)";
   c.usage =
-      "INPUT... --pipeline NAME [--runs training] [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--paper-procedure | --paper-setup] [--feature-set per-pair|per-session] [--transfer] [--no-artefact-gate] [--filter zero-phase|causal] [--out model.json] "
+      "INPUT... --pipeline NAME [--runs training] [--events MAP] [--window T0,T1] [--cv 5 --repeats 10 --seed 0] [--paper-procedure | --paper-setup] [--feature-set per-pair|per-session] [--transfer] [--adaptive] [--no-artefact-gate] [--filter zero-phase|causal] [--out model.json] "
       "[--json]";
   c.options = {{"pipeline", "NAME", "paper | csp | fbcsp | riemann | ts-lr | ts-en | acm | mdm (default paper); a,b,...: the best by CV accuracy; best: every pipeline but acm (paper with the Table III procedure), as the console's \"best of all\""},
                {"quiet", "", "no progress line (on a terminal one is shown)"},
@@ -289,6 +290,7 @@ Command decodeTrain() {
                {"paper-setup", "", "paper: the paper's decoder set-up (its 1-100 Hz + 60 Hz notch acquisition chain, Table III procedure with one feature set per session, 64 sub-epochs ending every 62.5 ms over the 0-4 s stimulus)"},
                {"acquisition", "", "the paper's acquisition chain (1-100 Hz 4th-order Butterworth, 60 Hz notch) on the continuous signal before the epochs are cut; online too"},
                {"paper-procedure", "", "paper: Table III's selection (3-5 features, 2/4/6 Hz bands in 7-29 Hz, Laplacian after)"},
+               {"adaptive", "", "co-adaptive decoding (docs/decoding.md): during a run each pair's bias follows the participant (supervised in cued runs, unsupervised in uncued), capped, every change logged; run/decode --freeze-adaptation freeze it"},
                {"transfer", "", "each INPUT a session, re-centred by its own reference (docs/decoding.md, \"Fewer training runs\"): the model re-centres each new session's stream and decides from its first trial; not for --pipeline paper"},
                {"no-artefact-gate", "", "no artefact gate (docs/decoding.md): every channel, EOG too, may be a feature; no EOG regression; no trial rejected (the paper's set-up has none)"},
                {"feature-set", "per-pair|per-session", "with --paper-procedure: 3-5 features for each pair from its own r² map (default), or one set of 3-5 per session for the three pairs, as Table III lists them (the default of --paper-setup)"},

@@ -22,6 +22,7 @@ int runDecode(const Args& a) {
   // --no-artefact-gate: no epoch rejected (the model's EOG regression stays: its classifier was
   // trained on the regressed signal)
   if (a.has("no-artefact-gate")) model->layout.gate.potato.reset();
+  if (a.has("freeze-adaptation")) model->adaptation.on = false;  // the model as trained
   // sabci's own cues (uncued runs' IMAGINE among them) besides the usual codes
   auto map = decode::parseEventMap(a.get("events", std::string(decode::kDefaultEventMap) + ",IMAGINE=IMAGINE,stimulus:IMAGINE=IMAGINE"));
   if (!map) throw UsageError(map.error().message);
@@ -50,7 +51,8 @@ int runDecode(const Args& a) {
                         {"cue", std::string(name(e.cue))},
                         {"decision", std::string(name(e.decision.decision))},
                         {"pairs", pairs},
-                        {"rejected", e.decision.rejected.empty() ? json(nullptr) : json(e.decision.rejected)}});
+                        {"rejected", e.decision.rejected.empty() ? json(nullptr) : json(e.decision.rejected)},
+                        {"adapted", e.decision.adapted.empty() ? json(nullptr) : json(e.decision.adapted)}});
       if (!a.json())
         std::printf("%s trial %d at %.3f s: cue %s -> %s%s\n", f.filename().c_str(), e.trial, e.onset_s,
                     std::string(name(e.cue)).c_str(), std::string(name(e.decision.decision)).c_str(),
@@ -67,11 +69,12 @@ Command decodeReplay() {
   Command c;
   c.name = "decode";
   c.summary = "replay recordings through the online decoder (the code a live session runs)";
-  c.usage = "INPUT... --model M.json [--events MAP] [--epoch S] [--no-artefact-gate] [--json]";
+  c.usage = "INPUT... --model M.json [--events MAP] [--epoch S] [--no-artefact-gate] [--freeze-adaptation] [--json]";
   c.options = {{"model", "M.json", "the model (sabci-cli train --out)", Check::kInput},
                {"events", "MAP", "event label -> cue (default: sabci's cues and the usual codes)"},
                {"epoch", "S", "epoch length where an event has no duration (default 4, the paper's)", Check::kNumber},
                {"no-artefact-gate", "", "reject no epoch (the model's potato off; its EOG regression stays)"},
+               {"freeze-adaptation", "", "an adaptive model decides as trained, without adapting"},
                {"json", "", "JSON output"}};
   c.minPositional = 1;
   c.maxPositional = -1;

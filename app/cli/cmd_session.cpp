@@ -156,6 +156,7 @@ int runRun(const Args& a) {
   c.rig_file = a.get("rig") ? paths::resolve(*a.get("rig")) : paths::defaultRig();
   if (a.get("model")) c.model_file = *a.get("model");
   c.artefact_gate = !a.has("no-artefact-gate");
+  c.freeze_adaptation = a.has("freeze-adaptation");
   c.root = *a.get("out");
   c.participant = *a.get("participant");
   // both whole numbers from 1, checked while parsing (Check::kOrdinal); no --run: the next free one
@@ -262,7 +263,7 @@ Command sessionRun() {
   c.name = "run";
   c.summary = "run one protocol (a run of a session) and record it";
   c.usage =
-      "--protocol P.yaml [--rig R.yaml] --participant ID --session N [--run K] [--model M.json] [--no-artefact-gate] [--speed max|1] "
+      "--protocol P.yaml [--rig R.yaml] --participant ID --session N [--run K] [--model M.json] [--no-artefact-gate] [--freeze-adaptation] [--speed max|1] "
       "[--seed S] [--sim-profile NAME] [--lsl-markers] [--lsl-eeg] --out ROOT [--quiet] [--json]";
   c.options = {{"protocol", "P.yaml", "protocol file (or the name of one in protocols/)"},
                {"rig", "R.yaml", "rig file (default: resources/rigs/sim.yaml)", Check::kInput},
@@ -271,6 +272,7 @@ Command sessionRun() {
                {"run", "K", "run number (default: the next free one)", Check::kOrdinal},
                {"model", "M.json", "classifier model (sabci-cli train --out), for classified protocols", Check::kInput},
                {"no-artefact-gate", "", "decide on every epoch (the model's artefact gate rejects none; its EOG regression stays)"},
+               {"freeze-adaptation", "", "an adaptive model (train --adaptive) decides as trained, without adapting"},
                {"speed", "max|1", "max: simulated time as fast as the CPU allows; 1: real time (default max)"},
                {"seed", "S", "seed of the stimulus order and the simulation (default 1)", Check::kCount},
                {"sim-profile", "NAME", "simulated participant: resources/participants/NAME.yaml"},

@@ -390,3 +390,94 @@ TEST(CliDecode, ASessionShiftIsTransferredByReCentering) {
   EXPECT_EQ(runCli("evaluate " + ses1 + " " + ses2 + " --pipelines mdm --protocol leave-one-out").status, 2);
   std::filesystem::remove_all(dir);
 }
+
+// Issue 31, item 2: an adaptive model's run replays exactly with decode (decisions and every
+// logged change), and frozen it decides as the model without adaptation.
+TEST(CliDecode, AnAdaptiveRunReplaysExactlyAndFrozenItDecidesAsTrained) {
+  const std::string dir = "/tmp/sabci_cli_adaptive_" + std::to_string(::getpid());
+  std::filesystem::remove_all(dir);
+  for (int run = 1; run <= 2; ++run)
+    ASSERT_EQ(runCli("run --protocol training --participant A1 --session 1 --sim-profile paper-s4-shifted --seed 9 --out " + dir).status, 0);
+  const std::string model = dir + "/adaptive.json", plain = dir + "/plain.json";
+  // with transfer: without re-centering the shifted cap moves every covariance, and the gate's potato
+  // rejects most of the next session's epochs (nothing to adapt on)
+  ASSERT_EQ(runCli("train " + dir + "/sub-A1/ses-1 --pipeline ts-lr --transfer --adaptive --repeats 1 --quiet --out " + model).status, 0);
+  json m;
+  {
+    std::ifstream in(model);
+    m = json::parse(in);
+  }
+  ASSERT_EQ(m["adaptation"]["on"], true);
+  ASSERT_EQ(m["adaptation"]["pairs"].size(), 3u);
+  json without = m;
+  without.erase("adaptation");
+  std::ofstream(plain) << without.dump();
+  // a cued run of the next session (another cap) with the adaptive model
+  const CliRun run = runCli("run --protocol goal-cued --participant A1 --session 2 --sim-profile paper-s4-shifted --seed 9 --model " +
+                            model + " --out " + dir + " --json");
+  ASSERT_EQ(run.status, 0) << run.err;
+  const json rj = json::parse(run.out);
+  // the XDF holds the stream as the decoder read it (float32); the BDF quantises it to 24 bits
+  const std::string eeg = rj["files"]["xdf"], bdf = rj["files"]["eeg"], decisions = rj["files"]["decisions"];
+  std::ifstream tsv(decisions);
+  std::string header;
+  std::getline(tsv, header);
+  std::vector<std::string> columns;
+  {
+    std::stringstream hs(header);
+    for (std::string c; std::getline(hs, c, '\t');) columns.push_back(c);
+  }
+  const auto col = [&](const std::string& name) {
+    return static_cast<std::size_t>(std::find(columns.begin(), columns.end(), name) - columns.begin());
+  };
+  ASSERT_LT(col("adapted"), columns.size());
+  std::vector<std::string> live_decision, live_adapted;
+  for (std::string row; std::getline(tsv, row);) {
+    std::vector<std::string> cells;
+    std::stringstream rs(row);
+    for (std::string c; std::getline(rs, c, '\t');) cells.push_back(c);
+    ASSERT_EQ(cells.size(), columns.size()) << row;
+    live_decision.push_back(cells[col("decision")]);
+    live_adapted.push_back(cells[col("adapted")]);
+  }
+  ASSERT_GE(live_decision.size(), 10u);
+  int changed = 0;
+  for (const auto& a : live_adapted) changed += a != "n/a";
+  EXPECT_GE(changed, static_cast<int>(live_adapted.size()) - 3) << "nearly every cued trial moves a bias";
+  EXPECT_NE(live_adapted[1].find("supervised"), std::string::npos) << live_adapted[1];
+  // decode replays the run: the same decisions, the same changes, trial for trial
+  const CliRun replay = runCli("decode " + eeg + " --model " + model + " --json");
+  ASSERT_EQ(replay.status, 0) << replay.err;
+  const json ep = json::parse(replay.out)["epochs"];
+  ASSERT_EQ(ep.size(), live_decision.size());
+  for (std::size_t t = 0; t < ep.size(); ++t) {
+    EXPECT_EQ(ep[t]["decision"], live_decision[t]) << "trial " << t + 1;
+    EXPECT_EQ(ep[t]["adapted"].is_null() ? std::string("n/a") : ep[t]["adapted"].get<std::string>(), live_adapted[t])
+        << "trial " << t + 1;
+  }
+  // from the BDF (24-bit samples) the same decisions; the logged values may differ in the last digit
+  const json from_bdf = json::parse(runCli("decode " + bdf + " --model " + model + " --json").out)["epochs"];
+  ASSERT_EQ(from_bdf.size(), ep.size());
+  for (std::size_t t = 0; t < ep.size(); ++t) EXPECT_EQ(from_bdf[t]["decision"], ep[t]["decision"]) << "trial " << t + 1;
+  // frozen: exactly the model without adaptation, and nothing logged
+  const json frozen = json::parse(runCli("decode " + eeg + " --model " + model + " --freeze-adaptation --json").out)["epochs"];
+  const json as_trained = json::parse(runCli("decode " + eeg + " --model " + plain + " --json").out)["epochs"];
+  ASSERT_EQ(frozen.size(), as_trained.size());
+  int differ = 0;
+  for (std::size_t t = 0; t < frozen.size(); ++t) {
+    EXPECT_EQ(frozen[t]["decision"], as_trained[t]["decision"]);
+    EXPECT_EQ(frozen[t]["pairs"], as_trained[t]["pairs"]);
+    EXPECT_TRUE(frozen[t]["adapted"].is_null());
+    differ += frozen[t]["decision"] != ep[t]["decision"];
+  }
+  std::printf("adaptive run: %zu trials, %d decisions differ from the frozen model's\n", ep.size(), differ);
+  // a frozen live run logs nothing
+  const CliRun still = runCli("run --protocol goal-cued --participant A1 --session 2 --sim-profile paper-s4-shifted --seed 9 --model " +
+                              model + " --freeze-adaptation --out " + dir + " --json");
+  ASSERT_EQ(still.status, 0) << still.err;
+  std::ifstream st(json::parse(still.out)["files"]["decisions"].get<std::string>());
+  std::string line;
+  std::getline(st, line);
+  while (std::getline(st, line)) EXPECT_EQ(line.substr(line.rfind('\t') + 1), "n/a") << line;
+  std::filesystem::remove_all(dir);
+}

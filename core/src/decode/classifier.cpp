@@ -1,5 +1,7 @@
 #include "sabci/decode/classifier.hpp"
 
+#include "sabci/decode/adaptation.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -35,6 +37,16 @@ void PairwiseClassifier::adopt(std::vector<std::pair<int, int>> pairs, std::vect
 std::vector<PairVerdict> PairwiseClassifier::verdicts(const EpochSet& e, std::size_t t) const {
   std::vector<PairVerdict> v;
   for (std::size_t i = 0; i < pairs_.size(); ++i) v.push_back({pairs_[i].first, pairs_[i].second, pipelines_[i]->score(e, t)});
+  return v;
+}
+
+std::vector<PairVerdict> PairwiseClassifier::verdicts(const EpochSet& e, std::size_t t, const std::vector<double>& offsets,
+                                                      std::vector<double>* mean_raw) const {
+  std::vector<PairVerdict> v;
+  if (mean_raw) mean_raw->assign(pairs_.size(), 0.0);
+  for (std::size_t i = 0; i < pairs_.size(); ++i)
+    v.push_back({pairs_[i].first, pairs_[i].second,
+                 pipelines_[i]->score(e, t, i < offsets.size() ? offsets[i] : 0.0, mean_raw ? &(*mean_raw)[i] : nullptr)});
   return v;
 }
 
@@ -274,7 +286,7 @@ std::pair<double, double> meanSdOfRuns(const std::vector<RunAccuracy>& runs) {
 
 TrainedModel trainModel(const EpochSet& e, const std::string& pipeline, int folds, int repeats, std::uint64_t seed,
                         const PipelineOptions& o, nlohmann::json provenance,
-                        const std::function<void(int, int)>& progress) {
+                        const std::function<void(int, int)>& progress, bool adaptive) {
   TrainedModel t;
   t.cv = crossValidate(e, pipeline, folds, repeats, seed, o, progress);
   PairwiseClassifier clf(pipeline, o);
@@ -294,6 +306,7 @@ TrainedModel trainModel(const EpochSet& e, const std::string& pipeline, int fold
   provenance["n_trials"] = e.size();
   t.model["provenance"] = std::move(provenance);
   t.model["cv"] = cvJson(t.cv);
+  if (adaptive) t.model["adaptation"] = adaptationJson(fitAdaptation(clf, e));  // adaptation.hpp
   return t;
 }
 

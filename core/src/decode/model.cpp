@@ -161,6 +161,28 @@ Result<Model> modelFromJson(const nlohmann::json& j) {
       m.cv = std::move(r);
     }
     if (j.contains("provenance")) m.provenance = j.at("provenance");
+    if (j.contains("adaptation")) {  // absent: a model that does not adapt
+      const auto& a = j.at("adaptation");
+      if (!a.is_object()) fail("adaptation", "expected an object");
+      const auto& on = at(a, "on", "adaptation");
+      if (!on.is_boolean()) fail("adaptation.on", "expected true or false");
+      if (on.get<bool>()) {
+        Adaptation& ad = m.adaptation;
+        ad.on = true;
+        ad.rate = finite(at(a, "rate", "adaptation"), "adaptation.rate", 0, 1);
+        ad.cap_sd = finite(at(a, "cap_sd", "adaptation"), "adaptation.cap_sd", 0, 100);
+        const auto& ps = array(at(a, "pairs", "adaptation"), "adaptation.pairs", want, want);
+        for (std::size_t i = 0; i < ps.size(); ++i) {
+          const std::string pf = item("adaptation.pairs", i);
+          PairAdaptation pa;
+          const auto& cm = array(at(ps[i], "class_mean", pf), pf + ".class_mean", 2, 2);
+          pa.class_mean = {finite(cm[0], pf + ".class_mean", -1e12, 1e12), finite(cm[1], pf + ".class_mean", -1e12, 1e12)};
+          pa.global_mean = finite(at(ps[i], "global_mean", pf), pf + ".global_mean", -1e12, 1e12);
+          pa.decision_sd = finite(at(ps[i], "decision_sd", pf), pf + ".decision_sd", 1e-12, 1e12);
+          ad.pairs.push_back(pa);
+        }
+      }
+    }
     if (j.contains("training_accuracy")) {
       const auto& runs = array(at(j.at("training_accuracy"), "runs", "training_accuracy"), "training_accuracy.runs", 0, 100000);
       for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -237,6 +259,7 @@ nlohmann::json modelJson(const Model& m) {
   if (m.cv) j["cv"] = cvJson(*m.cv);
   if (!m.provenance.is_null()) j["provenance"] = m.provenance;
   if (!m.training_runs.empty()) j["training_accuracy"] = trainingAccuracyJson(m.training_runs);
+  if (m.adaptation.on) j["adaptation"] = adaptationJson(m.adaptation);
   return j;
 }
 

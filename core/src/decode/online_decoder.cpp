@@ -101,6 +101,12 @@ Result<OnlineDecoder> OnlineDecoder::fromModel(Model m, const std::vector<std::s
     d.whiten_ = Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(d.channels_), static_cast<Eigen::Index>(d.channels_));
     d.raw_ = d.trial_;
   }
+  if (m.adaptation.on) {
+    if (m.adaptation.pairs.size() != m.classifier->pairs().size())
+      return makeError(ErrorCode::kBadInput, "model: adaptation.pairs: not one per pair");
+    d.adapter_.emplace(m.adaptation);
+  }
+  d.class_names_ = l.classes;
   d.model_ = std::move(m);
   return d;
 }
@@ -197,7 +203,11 @@ void OnlineDecoder::classify() {
     return;
   }
   std::vector<int> winners;
-  for (const auto& v : model_.classifier->verdicts(trial_, 0)) {
+  std::vector<double> mean_raw;
+  const bool adapting = adapts();
+  const auto verdicts = adapting ? model_.classifier->verdicts(trial_, 0, adapter_->offsets(), &mean_raw)
+                                 : model_.classifier->verdicts(trial_, 0);
+  for (const auto& v : verdicts) {
     const auto a = static_cast<std::size_t>(v.a), b = static_cast<std::size_t>(v.b);
     decided_.pairs.push_back({classes_[a], classes_[b], v.score.votes_b, v.score.sub_epochs,
                               classes_[static_cast<std::size_t>(v.winner())]});
@@ -208,6 +218,8 @@ void OnlineDecoder::classify() {
   // a decided cued trial joins the reference's class-balanced buffer at the next cue (off the
   // decision's path: its covariance is computed then)
   if (reference_ && cued_ >= 0) pending_class_ = cued_;
+  // co-adaptation after the decision, for the next trial (adaptation.hpp)
+  if (adapting) decided_.adapted = adapter_->update(model_.classifier->pairs(), mean_raw, cued_, class_names_);
   last_first_ = first_;
   first_ = -1;
   ready_ = true;

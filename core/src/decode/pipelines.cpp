@@ -29,6 +29,18 @@ PairScore PairPipeline::score(const EpochSet& e, std::size_t trial) const {
   return pairScore(d);
 }
 
+PairScore PairPipeline::score(const EpochSet& e, std::size_t trial, double offset, double* mean_raw) const {
+  std::vector<double> d;
+  double sum = 0;
+  for (const auto& f : featureVectors(e, trial)) {
+    d.push_back(decision(f));
+    sum += d.back();
+    d.back() += offset;
+  }
+  if (mean_raw) *mean_raw = d.empty() ? 0.0 : sum / static_cast<double>(d.size());
+  return pairScore(d);
+}
+
 std::vector<std::size_t> PairPipeline::channelsUsed(const EpochSet& layout) const {
   std::vector<std::size_t> all(layout.channels.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;

@@ -247,6 +247,7 @@ void SessionEngine::stimulusEnd(std::size_t k, double onset_s) {
     d.decision = od.decision;
     d.pairs = std::move(od.pairs);
     d.rejected = std::move(od.rejected);
+    d.adapted = std::move(od.adapted);
     if (!d.rejected.empty()) log::info("session", "trial ", t.trial, ": rejected by the artefact gate (", d.rejected, "): NONE");
   }
   record(EventType::kDecision, std::string(name(d.decision)), 0, t.trial);

@@ -322,8 +322,8 @@ void Recorder::onDecision(const protocol::TrialDecision& d) {
       row.insert(row.end(), {"n/a", "n/a", "n/a"});
     else
       row.insert(row.end(), {cell(name(p.winner)), std::to_string(p.sub_epochs - p.votes_b), std::to_string(p.votes_b)});
-  // the decoder does not adapt (yet): `adapted` is n/a on every row (CLI.md)
-  row.insert(row.end(), {d.rejected.empty() ? "n/a" : cell(d.rejected), "n/a"});
+  // `adapted`: what an adaptive decoder changed after the trial (decode/adaptation.hpp), else n/a
+  row.insert(row.end(), {d.rejected.empty() ? "n/a" : cell(d.rejected), d.adapted.empty() ? "n/a" : cell(d.adapted)});
   line(decisions_, row);
   xdfString(xdf_ids_.decisions, decisionText(d), d.onset_s);
 }

@@ -110,6 +110,7 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
     if (!m) return m.error();
     model = std::move(*m);
     if (!c.artefact_gate) model->layout.gate.potato.reset();
+    if (c.freeze_adaptation) model->adaptation.on = false;
     // the decision is taken on the model's window after the onset (and the margin after it a
     // zero-phase filter reads): it must lie within the stimulus
     const auto& l = model->layout;

@@ -158,7 +158,7 @@ Result<TrainingOutcome> Training::start() {
       nlohmann::json p = provenance;
       p["procedure"] = c.label();
       out.trained.push_back(decode::trainModel(e, c.pipeline, config_.folds, config_.repeats, config_.seed, c.options,
-                                               std::move(p), fold));
+                                               std::move(p), fold, config_.adaptive));
     }
   } catch (const Aborted&) {
     std::lock_guard lock(mutex_);

@@ -36,6 +36,10 @@ class PairwiseClassifier {
   void adopt(std::vector<std::pair<int, int>> pairs, std::vector<std::unique_ptr<PairPipeline>> pipelines);
   int predict(const EpochSet& e, std::size_t trial) const;  // class index or kNone
   std::vector<PairVerdict> verdicts(const EpochSet& e, std::size_t trial) const;
+  // With each pair's offset added to its decisions (adaptation.hpp); mean_raw: each pair's mean
+  // decision before it.
+  std::vector<PairVerdict> verdicts(const EpochSet& e, std::size_t trial, const std::vector<double>& offsets,
+                                    std::vector<double>* mean_raw) const;
   // Each pair's vote for an epoch: (class a, class b, winner).
   std::vector<std::tuple<int, int, int>> votes(const EpochSet& e, std::size_t trial) const;
   nlohmann::json toJson(const EpochSet& e) const;
@@ -120,6 +124,6 @@ std::size_t chooseBest(const std::vector<TrainedModel>& candidates);
 
 TrainedModel trainModel(const EpochSet& e, const std::string& pipeline, int folds, int repeats, std::uint64_t seed,
                         const PipelineOptions& o, nlohmann::json provenance,
-                        const std::function<void(int, int)>& progress = {});
+                        const std::function<void(int, int)>& progress = {}, bool adaptive = false);
 
 }  // namespace sabci::decode

@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sabci/common/result.hpp"
+#include "sabci/decode/adaptation.hpp"
 #include "sabci/decode/classifier.hpp"
 #include "sabci/decode/epochs.hpp"
 
@@ -33,6 +34,7 @@ struct Model {
   std::optional<CvResult> cv;  // the cross-validation train ran (fold accuracies are not kept)
   std::vector<RunAccuracy> training_runs;  // the paper's training accuracy, per recorded run
   nlohmann::json provenance;    // inputs, events, created, sabci_version, n_trials (null when absent)
+  Adaptation adaptation;        // co-adaptive decoding (adaptation.hpp; "adaptation"), off when absent
   const std::string& pipeline() const { return classifier->pipelineName(); }
 };
 

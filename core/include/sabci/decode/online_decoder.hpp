@@ -34,6 +34,9 @@ struct OnlineDecision {
   // the artefact gate rejected the epoch (artefact_gate.hpp): why ("potato z 4.2 > 3"); the
   // decision is then NONE and no pair voted
   std::string rejected;
+  // co-adaptation (adaptation.hpp): what this trial changed, "LHIM-RHIM +0 -> -0.031 supervised";
+  // empty when nothing did (a model that does not adapt, adaptation frozen, a rejected epoch)
+  std::string adapted;
 };
 
 class OnlineDecoder {
@@ -55,6 +58,10 @@ class OnlineDecoder {
   OnlineDecision takeDecision();
   std::int64_t samplesSeen() const { return n_; }
   const Model& model() const { return model_; }
+  // A model that adapts (adaptation.hpp; frozen, run/decode --freeze-adaptation, is the model
+  // with its adaptation off: the decisions are then the model's without it, exactly).
+  bool adapts() const { return adapter_.has_value(); }
+  const std::vector<double>* adaptationOffsets() const { return adapter_ ? &adapter_->offsets() : nullptr; }
   // The last epoch classified, one trial cut as makeEpochs cuts it: what its features came from.
   const EpochSet& lastEpoch() const { return trial_; }
   // The stream samples of the last epoch: [first, first + length).
@@ -86,6 +93,8 @@ class OnlineDecoder {
   bool reference_due_ = false, lead_in_taken_ = false;
   int cued_ = -1, pending_class_ = -1;
   EpochSet raw_;
+  std::optional<Adapter> adapter_;  // the run's co-adaptive offsets, from the model's
+  std::vector<std::string> class_names_;
 };
 
 }  // namespace sabci::decode

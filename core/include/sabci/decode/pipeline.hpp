@@ -103,6 +103,9 @@ class PairPipeline {
   virtual std::vector<Eigen::VectorXd> featureVectors(const EpochSet& e, std::size_t trial) const = 0;
   virtual double decision(const Eigen::VectorXd& features) const = 0;  // > 0: class b
   PairScore score(const EpochSet& e, std::size_t trial) const;
+  // The same with `offset` added to every sub-epoch's decision (co-adaptation, adaptation.hpp);
+  // `mean_raw`: the mean decision before it.
+  PairScore score(const EpochSet& e, std::size_t trial, double offset, double* mean_raw) const;
   int predict(const EpochSet& e, std::size_t trial) const { return score(e, trial).winner; }
   // The fitted pipeline as a model file's pair entry, and back. load() checks every field against
   // `layout` (the model's channels, rate and window; no trials) and throws fields::ModelError

@@ -37,6 +37,7 @@ struct TrialDecision {
   Decision decision;
   std::vector<PairVotes> pairs;
   std::string rejected;  // the artefact gate's reason (decision NONE), empty when not rejected
+  std::string adapted;   // what an adaptive decoder changed after the trial (adaptation.hpp), empty: nothing
 };
 
 // What the controller did with a decision.

@@ -39,6 +39,8 @@ struct RunConfig {
   // false: no epoch rejected, whatever the model's artefact gate (its potato off; its EOG
   // regression stays, its classifier was trained on the regressed signal)
   bool artefact_gate = true;
+  // true: a model that adapts (decode/adaptation.hpp) does not (its adaptation off)
+  bool freeze_adaptation = false;
   bool expect_displayed = false;
   bool lsl_markers = false;  // publish sabci-markers and sabci-decisions
   bool lsl_eeg = false;      // and the EEG the session reads, as sabci-eeg

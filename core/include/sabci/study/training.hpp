@@ -53,6 +53,9 @@ struct TrainingConfig {
   // reference before anything else; the model then re-centres the stream of the session it
   // decodes. Not for the paper pipeline, whose electrode band powers do not transfer.
   bool transfer = false;
+  // Co-adaptive decoding (decode/adaptation.hpp; `train --adaptive`): the model adapts each pair's
+  // bias during a run, logged trial by trial; a run or a replay may freeze it.
+  bool adaptive = false;
   // Loaded already by the front end (the console's r² maps); else loaded from `inputs`.
   std::shared_ptr<const decode::LoadedEpochs> epochs;
   std::vector<TrainingCandidate> candidates;
