@@ -78,7 +78,7 @@ bool plotCalibration(const std::vector<decode::SessionsEvaluation>& ev, const st
   }
   for (int k = 0; k <= kmax; ++k) cv::putText(img, std::to_string(k), {x(k) - 4, top + h + 16}, font, 0.4, ink, 1, cv::LINE_AA);
   cv::putText(img, "training runs of the tested session", {left + 120, top + h + 36}, font, 0.4, ink, 1, cv::LINE_AA);
-  for (int px = left; px < left + w; px += 10) cv::line(img, {px, y(chance)}, {px + 5, y(chance)}, ink);
+  for (int px = left; px < left + w; px += 6) cv::circle(img, {px, y(chance)}, 1, cv::Scalar(120, 120, 120), cv::FILLED);
   for (std::size_t i = 0; i < ev.size(); ++i) {
     const cv::Scalar c = colours[i % 6];
     cv::Point last(-1, -1), last_fresh(-1, -1);
@@ -104,7 +104,7 @@ bool plotCalibration(const std::vector<decode::SessionsEvaluation>& ev, const st
   }
   cv::putText(img, kind + ": accuracy on each session's later runs (mean over sessions)", {left, 18}, font, 0.42, ink, 1,
               cv::LINE_AA);
-  cv::putText(img, "solid: " + kind + "; dashed: the session's own runs alone; dotted line: chance",
+  cv::putText(img, "solid: " + kind + "; dashed, open dots: a model of the k runs alone; grey dots: chance",
               {left, top + h + 58}, font, 0.35, ink, 1, cv::LINE_AA);
   return cv::imwrite(file, img);
 }
