@@ -123,6 +123,18 @@ TEST(DecisionsView, PromptAnswersTheIntentAndListsVotes) {
   v.addDecision(d);
   EXPECT_EQ(v.cell(0, 5), "hit");  // scored against the stated intent
   EXPECT_TRUE(v.cell(0, 4).contains("LHIM|RHIM 3:30→RHIM")) << v.cell(0, 4).toStdString();
+  // issue 31: what the gate rejected and what an adaptive decoder changed, on the trial's row
+  protocol::TrialDecision g = d;
+  g.trial = 4;
+  g.decision = Decision{};
+  g.rejected = "potato z 4.2 > 3";
+  v.addDecision(g);
+  EXPECT_EQ(v.cell(1, 4), "rejected: potato z 4.2 > 3");
+  protocol::TrialDecision a = d;
+  a.trial = 5;
+  a.adapted = "LHIM-RHIM +0 -> -0.05 supervised";
+  v.addDecision(a);
+  EXPECT_TRUE(v.cell(2, 4).endsWith("· adapted")) << v.cell(2, 4).toStdString();
 }
 
 TEST(ColourCalibration, ClickedPixelsGiveThresholdsSavedToTheRig) {
@@ -260,6 +272,7 @@ TEST(TrainingView, TrainsTheClickedFeaturesAndSavesAModelTheDecoderLoads) {
   // issue 31, item 1: transfer, as sabci-cli train --transfer: best of all without paper (it does
   // not transfer), the input re-centred, the model says so and re-centres live
   EXPECT_FALSE(v.transfer()) << "off by default, as the CLI";
+  EXPECT_FALSE(w.setupForm()->freezeAdaptation()) << "an adaptive model adapts unless the experimenter freezes it";
   v.setTransfer(true);
   for (const auto& c : v.candidates()) EXPECT_NE(c.pipeline, "paper");
   v.setPipeline("mdm");

@@ -112,16 +112,21 @@ void DecisionsView::addDecision(const protocol::TrialDecision& d) {
   const bool scored = truth.has_value();
   const bool hit = scored && d.decision == *truth;
   const QString result = !scored ? QString("—") : hit ? tr("hit") : tr("miss");
+  // the artefact gate's rejection instead of votes; an adaptive decoder's change after the trial
+  QString vote_text = d.rejected.empty() ? votes.join("  ") : tr("rejected: %1").arg(QString::fromStdString(d.rejected));
+  if (!d.adapted.empty()) vote_text += tr("  · adapted");
   const QStringList cells{QString::number(d.trial),
                           nameText(d.cue),
                           d.intent ? nameText(*d.intent) : QString(),
                           nameText(d.decision),
-                          votes.join("  "),
+                          vote_text,
                           result,
                           QString()};
   for (int c = 0; c < cells.size(); ++c) {
     auto* item = new QTableWidgetItem(cells[c]);
     if (c == 5 && scored) item->setForeground(hit ? QColor(0, 130, 0) : QColor(190, 0, 0));
+    if (c == 4 && !d.adapted.empty()) item->setToolTip(QString::fromStdString(d.adapted));
+    if (c == 4 && !d.rejected.empty()) item->setForeground(QColor(150, 90, 0));
     table_->setItem(r, c, item);
   }
   table_->scrollToBottom();

@@ -544,6 +544,7 @@ bool ExperimenterWindow::startRun() {
   r.protocol_file = setup_->protocolPath();
   r.rig_file = QString::fromStdString(rig_->file.string());
   r.model_file = setup_->modelPath();
+  r.freeze_adaptation = setup_->freezeAdaptation();
   r.root = setup_->dataRoot();
   r.participant = setup_->participant();
   r.session = setup_->session();

@@ -101,6 +101,7 @@ bool SessionRunner::start(const RunRequest& r, QString* error) {
   c.protocol_file = r.protocol_file.toStdString();
   c.rig_file = r.rig_file.toStdString();
   c.model_file = r.model_file.toStdString();
+  c.freeze_adaptation = r.freeze_adaptation;
   c.root = r.root.toStdString();
   c.participant = r.participant.toStdString();
   c.session = r.session;

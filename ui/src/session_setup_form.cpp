@@ -2,6 +2,7 @@
 
 #include "vocabulary_text.hpp"
 
+#include <QCheckBox>
 #include <QComboBox>
 #include <QDir>
 #include <QFileDialog>
@@ -78,6 +79,10 @@ SessionSetupForm::SessionSetupForm(QWidget* parent)
   };
   model_->setPlaceholderText(tr("none (training runs)"));
   form->addRow(tr("Model"), fileRow(model_, tr("Model"), false));
+  freeze_ = new QCheckBox(tr("Freeze adaptation"), this);
+  freeze_->setToolTip(tr("An adaptive model (sabci-cli train --adaptive) decides as it was trained: no bias follows "
+                         "the participant during the run (docs/decoding.md)"));
+  form->addRow(QString(), freeze_);
   seed_->setRange(0, 1000000);
   seed_->setValue(1);
   seed_->setToolTip(tr("Seeds the run's plan and the simulated devices (with participant, session and run)"));
@@ -164,6 +169,9 @@ int SessionSetupForm::run() const { return run_->value(); }
 QString SessionSetupForm::modelPath() const { return model_->text().trimmed(); }
 void SessionSetupForm::setModelPath(const QString& path) { model_->setText(path); }
 std::uint64_t SessionSetupForm::seed() const { return static_cast<std::uint64_t>(seed_->value()); }
+bool SessionSetupForm::freezeAdaptation() const { return freeze_->isChecked(); }
+void SessionSetupForm::setFreezeAdaptation(bool on) { freeze_->setChecked(on); }
+
 double SessionSetupForm::rate() const { return speed_->currentData().toDouble(); }
 bool SessionSetupForm::setRate(double rate) {
   for (int i = 0; i < speed_->count(); ++i)

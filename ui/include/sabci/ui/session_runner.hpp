@@ -30,6 +30,7 @@ struct RunRequest {
   int run = 0;  // 0: the next free run
   std::uint64_t seed = 1;
   double rate = 1.0;  // 0: as fast as possible (simulated time); 1: real time; > 1 faster rehearsal
+  bool freeze_adaptation = false;  // an adaptive model decides as trained
 };
 
 // What the views need to know when a run starts.

@@ -4,6 +4,7 @@
 #include <QGroupBox>
 #include <cstdint>
 
+class QCheckBox;
 class QComboBox;
 class QLabel;
 class QLineEdit;
@@ -25,6 +26,9 @@ class SessionSetupForm : public QGroupBox {
   QString rigPath() const { return rig_path_; }
   int run() const;            // 0: the next free run
   QString modelPath() const;  // empty: none (training runs)
+  // An adaptive model (decode/adaptation.hpp) decides as trained: sabci-cli run --freeze-adaptation
+  bool freezeAdaptation() const;
+  void setFreezeAdaptation(bool on);
   void setModelPath(const QString& path);
   std::uint64_t seed() const;
   double rate() const;  // 0: as fast as possible (simulated time), 1: real time, > 1 faster
@@ -48,6 +52,7 @@ class SessionSetupForm : public QGroupBox {
   QSpinBox* session_;
   QSpinBox* run_;
   QSpinBox* seed_;
+  QCheckBox* freeze_;
   QComboBox* speed_;
   QLineEdit* model_;
   QLineEdit* root_;
