@@ -5,12 +5,13 @@
 // same with the artefact gate (issue 31): 21 channels with HEOG and VEOG, the EOG regression on
 // every sample and the potato on every epoch; and with re-centering besides (transfer models, all
 // but paper): the reference updated at each cue (the rest before it, the last trial), each epoch
-// whitened. worst_chunk_ms: the slowest chunk of all, the cue's (the reference's update) included.
+// whitened, and each pair's bias adapted after each decision (adaptation.hpp). worst_chunk_ms: the slowest chunk of all, the cue's (the reference's update) included.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 
 #include "paper_model.hpp"
+#include "sabci/decode/adaptation.hpp"
 #include "sabci/decode/classifier.hpp"
 #include "sabci/decode/online_decoder.hpp"
 #include "sabci/eeg/simulated_participant.hpp"
@@ -62,7 +63,9 @@ nlohmann::json trainedModel(const std::string& pipeline, bool gate = false, bool
   std::vector<std::size_t> all(e.size());
   for (std::size_t i = 0; i < all.size(); ++i) all[i] = i;
   clf.fit(e, all);
-  return clf.toJson(e);
+  nlohmann::json j = clf.toJson(e);
+  if (transfer) j["adaptation"] = decode::adaptationJson(decode::fitAdaptation(clf, e));  // and co-adaptive
+  return j;
 }
 
 }  // namespace
@@ -125,7 +128,7 @@ BENCHMARK(BM_OnlineGatedModel)->DenseRange(0, 7)->Unit(benchmark::kMillisecond);
 
 static void BM_OnlineTransferModel(benchmark::State& state) {
   const std::string name = decode::pipelineNames().at(static_cast<std::size_t>(state.range(0)));
-  state.SetLabel(name + " + artefact gate + re-centering");
+  state.SetLabel(name + " + gate + re-centering + adaptation");
   runTrials(state, trainedModel(name, true, true), eogMontage());
 }
 BENCHMARK(BM_OnlineTransferModel)->DenseRange(1, 7)->Unit(benchmark::kMillisecond);

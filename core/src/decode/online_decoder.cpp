@@ -189,8 +189,8 @@ void OnlineDecoder::classify() {
   decided_ = {};
   if (reference_) {  // re-centred by the reference of the epoch's cue (recentreCausally offline)
     if (reference_due_) updateReference();
-    raw_.data[0] = x;
-    x = whiten_ * raw_.data[0];
+    raw_.data[0].swap(x);  // the samples as cut kept for the reference (no copy), the epoch whitened
+    trial_.data[0].noalias() = whiten_ * raw_.data[0];
   }
   if (const GateVerdict v = judge(model_.layout.gate, trial_, 0); v.rejected) {
     decided_.rejected = v.reason;  // NONE: the arm does not move on an artefact
