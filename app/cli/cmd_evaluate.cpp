@@ -25,18 +25,25 @@ json figure(double mean, double sd, const std::vector<double>& folds) {
   return {{"mean", mean}, {"sd", sd}, {"folds", folds.size()}, {"per_fold", folds}};
 }
 
+// The plots' horizontal grid, 0-100 % every 20 %, labelled at the left; y: the value's row.
+template <class Row>
+void percentGrid(cv::Mat& img, int left, int right, const Row& y) {
+  for (int k = 0; k <= 10; k += 2) {
+    cv::line(img, {left, y(k / 10.0)}, {right, y(k / 10.0)}, cv::Scalar(225, 225, 225));
+    cv::putText(img, std::to_string(k * 10) + "%", {8, y(k / 10.0) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.35,
+                cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
+  }
+}
+
 // Grouped bars (accuracy, ROC-AUC) per pipeline with ±SD whiskers, the chance level dashed.
 bool plot(const std::vector<decode::PipelineEvaluation>& ev, double chance, const std::string& file) {
   const int bar = 26, gap = 30, left = 56, top = 40, h = 260, bottom = 50;
   const int w = left + static_cast<int>(ev.size()) * (2 * bar + gap) + 20;
   cv::Mat img(top + h + bottom, std::max(w, 360), CV_8UC3, cv::Scalar(255, 255, 255));
   const auto font = cv::FONT_HERSHEY_SIMPLEX;
-  const cv::Scalar ink(30, 30, 30), acc(180, 110, 40), auc(60, 140, 230), grid(225, 225, 225);
+  const cv::Scalar ink(30, 30, 30), acc(180, 110, 40), auc(60, 140, 230);
   auto y = [&](double v) { return top + h - static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * h)); };
-  for (int k = 0; k <= 10; k += 2) {
-    cv::line(img, {left, y(k / 10.0)}, {img.cols - 10, y(k / 10.0)}, grid);
-    cv::putText(img, std::to_string(k * 10) + "%", {8, y(k / 10.0) + 4}, font, 0.35, ink, 1, cv::LINE_AA);
-  }
+  percentGrid(img, left, img.cols - 10, y);
   for (int x = left; x < img.cols - 10; x += 10) cv::line(img, {x, y(chance)}, {x + 5, y(chance)}, ink);
   for (std::size_t i = 0; i < ev.size(); ++i) {
     const int x0 = left + 10 + static_cast<int>(i) * (2 * bar + gap);
@@ -65,17 +72,14 @@ bool plotCalibration(const std::vector<decode::SessionsEvaluation>& ev, const st
   const int left = 56, top = 40, w = 520, h = 260, bottom = 70;
   cv::Mat img(top + h + bottom, left + w + 150, CV_8UC3, cv::Scalar(255, 255, 255));
   const auto font = cv::FONT_HERSHEY_SIMPLEX;
-  const cv::Scalar ink(30, 30, 30), grid(225, 225, 225);
+  const cv::Scalar ink(30, 30, 30);
   const cv::Scalar colours[] = {{180, 110, 40}, {60, 140, 230}, {70, 160, 70}, {160, 60, 160}, {40, 40, 200}, {120, 120, 120}};
   int kmax = 1;
   for (const auto& e : ev)
     for (const auto& p : e.points) kmax = std::max(kmax, p.runs);
   auto x = [&](int k) { return left + 20 + static_cast<int>(std::lround(double(k) / kmax * (w - 40))); };
   auto y = [&](double v) { return top + h - static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * h)); };
-  for (int k = 0; k <= 10; k += 2) {
-    cv::line(img, {left, y(k / 10.0)}, {left + w, y(k / 10.0)}, grid);
-    cv::putText(img, std::to_string(k * 10) + "%", {8, y(k / 10.0) + 4}, font, 0.35, ink, 1, cv::LINE_AA);
-  }
+  percentGrid(img, left, left + w, y);
   for (int k = 0; k <= kmax; ++k) cv::putText(img, std::to_string(k), {x(k) - 4, top + h + 16}, font, 0.4, ink, 1, cv::LINE_AA);
   cv::putText(img, "training runs of the tested session", {left + 120, top + h + 36}, font, 0.4, ink, 1, cv::LINE_AA);
   for (int px = left; px < left + w; px += 6) cv::circle(img, {px, y(chance)}, 1, cv::Scalar(120, 120, 120), cv::FILLED);

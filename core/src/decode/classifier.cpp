@@ -179,6 +179,30 @@ std::vector<std::vector<std::size_t>> stratifiedFolds(const std::vector<int>& la
   return folds;
 }
 
+TestScore scoreTrials(const PairwiseClassifier& clf, const EpochSet& e, const std::vector<std::size_t>& test,
+                      std::vector<std::vector<int>>* confusion) {
+  TestScore s;
+  int correct = 0;
+  std::vector<double> scores;
+  std::vector<int> truth;
+  for (const auto t : test) {
+    const auto v = clf.verdicts(e, t);
+    std::vector<int> winners;
+    for (const auto& x : v) winners.push_back(x.winner());
+    const int p = combineVotes(winners, e.classes.size());
+    if (e.classes.size() == 2) {
+      scores.push_back(v[0].score.sum);
+      truth.push_back(e.label[t] == v[0].b ? 1 : 0);
+    }
+    correct += p == e.label[t];
+    if (confusion)
+      ++(*confusion)[static_cast<std::size_t>(e.label[t])][p == kNone ? e.classes.size() : static_cast<std::size_t>(p)];
+  }
+  s.accuracy = test.empty() ? 0.0 : double(correct) / static_cast<double>(test.size());
+  if (e.classes.size() == 2) s.auc = rocAuc(scores, truth);
+  return s;
+}
+
 CvResult crossValidate(const EpochSet& e, const std::string& pipeline, int folds, int repeats, std::uint64_t seed,
                        const PipelineOptions& o, const std::function<void(int, int)>& progress) {
   CvResult r;
@@ -199,25 +223,9 @@ CvResult crossValidate(const EpochSet& e, const std::string& pipeline, int folds
         if (!tested[i]) train.push_back(i);
       PairwiseClassifier clf(pipeline, folds_options);
       clf.fit(e, train);
-      int correct = 0;
-      std::vector<double> scores;
-      std::vector<int> truth;
-      for (auto t : f[static_cast<std::size_t>(k)]) {
-        const auto v = clf.verdicts(e, t);
-        std::vector<int> winners;
-        for (const auto& x : v) winners.push_back(x.winner());
-        const int p = combineVotes(winners, e.classes.size());
-        if (e.classes.size() == 2) {
-          scores.push_back(v[0].score.sum);
-          truth.push_back(e.label[t] == v[0].b ? 1 : 0);
-        }
-        correct += p == e.label[t];
-        ++r.confusion[static_cast<std::size_t>(e.label[t])]
-                     [p == kNone ? e.classes.size() : static_cast<std::size_t>(p)];
-      }
-      r.fold_accuracy.push_back(
-          f[static_cast<std::size_t>(k)].empty() ? 0.0 : double(correct) / f[static_cast<std::size_t>(k)].size());
-      if (e.classes.size() == 2) r.fold_auc.push_back(rocAuc(scores, truth));
+      const TestScore s = scoreTrials(clf, e, f[static_cast<std::size_t>(k)], &r.confusion);
+      r.fold_accuracy.push_back(s.accuracy);
+      if (e.classes.size() == 2) r.fold_auc.push_back(s.auc);
       if (progress) progress(rep * folds + k + 1, repeats * folds);
     }
   }

@@ -63,30 +63,7 @@ void appendTrials(EpochSet& into, const EpochSet& from, const std::vector<std::s
   }
 }
 
-struct Score {
-  double accuracy = 0, auc = std::numeric_limits<double>::quiet_NaN();
-};
-Score scoreOn(const PairwiseClassifier& clf, const EpochSet& e, const std::vector<std::size_t>& test) {
-  Score s;
-  int correct = 0;
-  std::vector<double> scores;
-  std::vector<int> truth;
-  for (const auto t : test) {
-    const auto v = clf.verdicts(e, t);
-    std::vector<int> winners;
-    for (const auto& x : v) winners.push_back(x.winner());
-    correct += combineVotes(winners, e.classes.size()) == e.label[t];
-    if (e.classes.size() == 2) {
-      scores.push_back(v[0].score.sum);
-      truth.push_back(e.label[t] == v[0].b ? 1 : 0);
-    }
-  }
-  s.accuracy = test.empty() ? 0.0 : double(correct) / static_cast<double>(test.size());
-  if (e.classes.size() == 2) s.auc = rocAuc(scores, truth);
-  return s;
-}
-
-void add(PipelineEvaluation& ev, const Score& s) {
+void add(PipelineEvaluation& ev, const TestScore& s) {
   CvResult r;
   r.folds = 1;
   r.repeats = 1;
@@ -183,11 +160,11 @@ Result<std::vector<SessionsEvaluation>> evaluateAcrossSessions(const std::vector
         std::iota(every.begin(), every.end(), std::size_t{0});
         PairwiseClassifier clf(p, options);
         clf.fit(train, every);
-        add(point.across, scoreOn(clf, as_target[s], test));
+        add(point.across, scoreTrials(clf, as_target[s], test));
         if (point.fresh) {  // the k runs alone, as recorded
           PairwiseClassifier own(p, options);
           own.fit(sessions[s].epochs, calibration);
-          add(*point.fresh, scoreOn(own, sessions[s].epochs, test));
+          add(*point.fresh, scoreTrials(own, sessions[s].epochs, test));
         }
         if (progress) progress(++done, total);
       }

@@ -98,7 +98,6 @@ Result<OnlineDecoder> OnlineDecoder::fromModel(Model m, const std::vector<std::s
   d.trial_.source.assign(1, "stream");
   if (l.recentre.on) {
     d.reference_.emplace(l.recentre);
-    d.whiten_ = Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(d.channels_), static_cast<Eigen::Index>(d.channels_));
     d.raw_ = d.trial_;
   }
   if (m.adaptation.on) {
@@ -106,7 +105,6 @@ Result<OnlineDecoder> OnlineDecoder::fromModel(Model m, const std::vector<std::s
       return makeError(ErrorCode::kBadInput, "model: adaptation.pairs: not one per pair");
     d.adapter_.emplace(m.adaptation);
   }
-  d.class_names_ = l.classes;
   d.model_ = std::move(m);
   return d;
 }
@@ -141,10 +139,7 @@ void OnlineDecoder::updateReference() {
   const double fs = model_.layout.fs;
   auto cut = [&](std::int64_t from, std::int64_t n) {
     Eigen::MatrixXd m(static_cast<Eigen::Index>(channels_), std::max<std::int64_t>(n, 0));
-    for (std::int64_t s = 0; s < n; ++s) {
-      const double* row = &ring_[static_cast<std::size_t>((from + s) % capacity_) * channels_];
-      for (std::size_t c = 0; c < channels_; ++c) m(static_cast<Eigen::Index>(c), s) = row[c];
-    }
+    fromRing(from, m);
     return m;
   };
   if (!lead_in_taken_) {  // the run's first epoch: the stream before it (makeEpochs' lead_in)
@@ -157,7 +152,13 @@ void OnlineDecoder::updateReference() {
   const std::int64_t len = std::min<std::int64_t>(std::llround(r.rest_s * fs), before_);
   reference_->addRest(restCovariance(r, cut(cue_ - len, len), static_cast<std::size_t>(std::max<std::int64_t>(len, 0)), fs));
   reference_->update();
-  whiten_ = reference_->whitener(static_cast<Eigen::Index>(channels_));
+}
+
+void OnlineDecoder::fromRing(std::int64_t from, Eigen::MatrixXd& into) const {
+  for (Eigen::Index s = 0; s < into.cols(); ++s) {
+    const double* row = &ring_[static_cast<std::size_t>((from + s) % capacity_) * channels_];
+    for (std::size_t c = 0; c < channels_; ++c) into(static_cast<Eigen::Index>(c), s) = row[c];
+  }
 }
 
 void OnlineDecoder::process(const float* data, std::size_t samples) {
@@ -182,15 +183,12 @@ void OnlineDecoder::process(const float* data, std::size_t samples) {
 
 void OnlineDecoder::classify() {
   Eigen::MatrixXd& x = trial_.data[0];
-  for (std::int64_t s = 0; s < length_; ++s) {
-    const double* row = &ring_[static_cast<std::size_t>((first_ + s) % capacity_) * channels_];
-    for (std::size_t c = 0; c < channels_; ++c) x(static_cast<Eigen::Index>(c), s) = row[c];
-  }
+  fromRing(first_, x);  // channels x length_
   decided_ = {};
   if (reference_) {  // re-centred by the reference of the epoch's cue (recentreCausally offline)
     if (reference_due_) updateReference();
     raw_.data[0].swap(x);  // the samples as cut kept for the reference (no copy), the epoch whitened
-    trial_.data[0].noalias() = whiten_ * raw_.data[0];
+    trial_.data[0].noalias() = reference_->whitener(static_cast<Eigen::Index>(channels_)) * raw_.data[0];
   }
   if (const GateVerdict v = judge(model_.layout.gate, trial_, 0); v.rejected) {
     decided_.rejected = v.reason;  // NONE: the arm does not move on an artefact
@@ -219,7 +217,7 @@ void OnlineDecoder::classify() {
   // decision's path: its covariance is computed then)
   if (reference_ && cued_ >= 0) pending_class_ = cued_;
   // co-adaptation after the decision, for the next trial (adaptation.hpp)
-  if (adapting) decided_.adapted = adapter_->update(model_.classifier->pairs(), mean_raw, cued_, class_names_);
+  if (adapting) decided_.adapted = adapter_->update(model_.classifier->pairs(), mean_raw, cued_, model_.layout.classes);
   last_first_ = first_;
   first_ = -1;
   ready_ = true;

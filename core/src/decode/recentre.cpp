@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <set>
+#include <string>
 
 #include "pipeline_parts.hpp"
 #include "sabci/decode/epochs.hpp"
@@ -35,28 +37,29 @@ void SessionReference::addLeadIn(const Eigen::MatrixXd& lead, double fs) {
     addRest(restCovariance(r_, lead, static_cast<std::size_t>(lead.cols() - k * len), fs));
 }
 
-std::size_t SessionReference::balancedTrials() const {
-  std::size_t m = trials_.empty() ? 0 : static_cast<std::size_t>(-1);
-  std::size_t classes = 0;
+std::size_t SessionReference::perClass() const {
+  std::size_t m = static_cast<std::size_t>(-1), classes = 0;
   for (const auto& q : trials_) {
     if (q.empty()) continue;  // a class index never seen (a model's class absent so far) does not count
     ++classes;
     m = std::min(m, q.size());
   }
   // balanced only once two classes have trials: one class alone would be the imbalance itself
-  return classes >= 2 ? m * classes : 0;
+  return classes >= 2 ? m : 0;
+}
+
+std::size_t SessionReference::balancedTrials() const {
+  std::size_t classes = 0;
+  for (const auto& q : trials_) classes += q.empty() ? 0 : 1;
+  return perClass() * classes;
 }
 
 std::vector<Eigen::MatrixXd> SessionReference::members() const {
   std::vector<Eigen::MatrixXd> all(rest_.begin(), rest_.end());
-  std::size_t classes = 0;
-  for (const auto& q : trials_) classes += q.empty() ? 0 : 1;
-  if (classes >= 2) {
-    const std::size_t m = balancedTrials() / classes;
-    for (const auto& q : trials_)
-      if (!q.empty())
-        for (std::size_t k = q.size() - m; k < q.size(); ++k) all.push_back(q[k]);
-  }
+  const std::size_t m = perClass();
+  for (const auto& q : trials_)
+    if (m > 0 && !q.empty())
+      for (std::size_t k = q.size() - m; k < q.size(); ++k) all.push_back(q[k]);
   return all;
 }
 
@@ -103,19 +106,18 @@ void recentreSession(EpochSet& e, const Recentring& r, const std::vector<std::si
   all.rest_windows = static_cast<int>(std::max<std::size_t>(mine.size(), 1));
   all.per_class = static_cast<int>(std::max<std::size_t>(mine.size(), 1));
   SessionReference whole(all);
+  std::set<std::string> runs;  // the session's recordings: each one's lead-in once, before its first trial
   for (const auto t : mine) {
-    if (const auto lead = e.lead_in.find(e.source[t]); lead != e.lead_in.end() && (t == 0 || e.source[t - 1] != e.source[t]))
+    if (const auto lead = e.lead_in.find(e.source[t]); runs.insert(e.source[t]).second && lead != e.lead_in.end())
       whole.addLeadIn(lead->second, e.fs);
     whole.addRest(restCovariance(r, e, t));
     whole.addTrial(windowCovariance(r, e, t), e.label[t]);
   }
   whole.update();
   const Eigen::MatrixXd w = whole.whitener(static_cast<Eigen::Index>(e.channels.size()));
-  for (const auto t : mine) {
-    if (const auto lead = e.lead_in.find(e.source[t]); lead != e.lead_in.end() && (t == mine.front() || e.source[t - 1] != e.source[t]))
-      lead->second = w * lead->second;  // every sample the session holds, so it is centred as a whole
-    e.data[t] = w * e.data[t];
-  }
+  for (const auto t : mine) e.data[t] = w * e.data[t];
+  for (const auto& run : runs)  // every sample the session holds, so it is centred as a whole
+    if (const auto lead = e.lead_in.find(run); lead != e.lead_in.end()) lead->second = w * lead->second;
   e.recentre = r;
   e.recentre.on = true;
 }

@@ -1,6 +1,7 @@
 #include "sabci/study/training.hpp"
 
 #include <filesystem>
+#include <map>
 #include <sstream>
 
 #include "sabci/common/log.hpp"
@@ -64,21 +65,21 @@ Result<std::unique_ptr<Training>> Training::open(const TrainingConfig& c) {
     decode::Recentring r;
     r.rest_s = std::min(r.rest_s, static_cast<double>(e.samplesBeforeCue()) / e.fs);
     if (!(r.rest_s > 0.1)) return makeError(ErrorCode::kBadInput, "transfer needs rest before the cue: the window starts too early");
-    std::vector<std::vector<std::size_t>> per_input(c.inputs.size());
-    for (std::size_t k = 0; k < e.size(); ++k) {
-      const std::filesystem::path src = std::filesystem::weakly_canonical(e.source[k]);
-      bool found = false;
-      for (std::size_t i = 0; i < c.inputs.size(); ++i) {
-        const std::filesystem::path in = std::filesystem::weakly_canonical(c.inputs[i]);
-        const auto rel = src.lexically_relative(in);
-        if (src == in || (!rel.empty() && *rel.begin() != "..")) {
-          per_input[i].push_back(k);
-          found = true;
-          break;
-        }
+    // each recording's input, found once per recording (its trials are many)
+    std::vector<std::filesystem::path> inputs;
+    for (const auto& in : c.inputs) inputs.push_back(std::filesystem::weakly_canonical(in));
+    std::map<std::string, std::size_t> input_of;
+    for (const auto& f : e.source) {
+      if (input_of.count(f)) continue;
+      const std::filesystem::path src = std::filesystem::weakly_canonical(f);
+      for (std::size_t i = 0; i < inputs.size() && !input_of.count(f); ++i) {
+        const auto rel = src.lexically_relative(inputs[i]);
+        if (src == inputs[i] || (!rel.empty() && *rel.begin() != "..")) input_of[f] = i;
       }
-      if (!found) return makeError(ErrorCode::kBadInput, e.source[k] + ": not in any input, so of no session to re-centre by");
+      if (!input_of.count(f)) return makeError(ErrorCode::kBadInput, f + ": not in any input, so of no session to re-centre by");
     }
+    std::vector<std::vector<std::size_t>> per_input(c.inputs.size());
+    for (std::size_t k = 0; k < e.size(); ++k) per_input[input_of.at(e.source[k])].push_back(k);
     for (const auto& trials : per_input)
       if (!trials.empty()) decode::recentreSession(e, r, trials);
     t->sessions_ = 0;

@@ -75,6 +75,16 @@ double rocAuc(const std::vector<double>& scores, const std::vector<int>& labels)
 // Mean and sample SD (NaN for none, SD 0 for one).
 std::pair<double, double> meanSd(const std::vector<double>& x);
 
+// A fitted classifier scored on trials `test` of e: the accuracy (NONE counts wrong; 0 without
+// trials) and, with two classes, the ROC-AUC of the pair's summed decision values (else NaN);
+// `confusion` ([true][predicted, last column NONE]), when given, counts each trial. What a
+// cross-validation fold and a tested session score alike.
+struct TestScore {
+  double accuracy = 0, auc = std::numeric_limits<double>::quiet_NaN();
+};
+TestScore scoreTrials(const PairwiseClassifier& clf, const EpochSet& e, const std::vector<std::size_t>& test,
+                      std::vector<std::vector<int>>* confusion = nullptr);
+
 // The test trials of each of k stratified folds, exactly as scikit-learn's
 // StratifiedKFold(k, shuffle=True, random_state) splits (1.2; MOABB's within-session folds):
 // classes numbered by first appearance, each class's fold numbers allocated round robin over the

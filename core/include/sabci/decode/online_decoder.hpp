@@ -70,6 +70,8 @@ class OnlineDecoder {
  private:
   void classify();
   void updateReference();  // at the open epoch's cue: the last decided trial, the rest before the cue
+  // stream samples [from, from + into.cols()) out of the ring into `into` (channels x samples)
+  void fromRing(std::int64_t from, Eigen::MatrixXd& into) const;
   Model model_;
   std::vector<MiClass> classes_;  // the model's classes
   std::vector<long> source_;      // per model channel: its stream channel, or -1 (unread: zeros)
@@ -85,16 +87,14 @@ class OnlineDecoder {
   bool ready_ = false;
   OnlineDecision decided_;
   EpochSet trial_;
-  // re-centering (the model's layout.recentre on): the stream's reference, the open epoch's
-  // whitening, its cue and cued class index (-1: uncued), the last decided trial's raw samples
+  // re-centering (the model's layout.recentre on): the stream's reference, the open epoch's cue
+  // and cued class index (-1: uncued), the last decided trial's raw samples
   std::optional<SessionReference> reference_;
-  Eigen::MatrixXd whiten_;
   std::int64_t cue_ = -1;
   bool reference_due_ = false, lead_in_taken_ = false;
   int cued_ = -1, pending_class_ = -1;
   EpochSet raw_;
   std::optional<Adapter> adapter_;  // the run's co-adaptive offsets, from the model's
-  std::vector<std::string> class_names_;
 };
 
 }  // namespace sabci::decode

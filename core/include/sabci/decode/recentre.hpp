@@ -74,6 +74,7 @@ class SessionReference {
 
  private:
   std::vector<Eigen::MatrixXd> members() const;
+  std::size_t perClass() const;  // trials taken of each class: the fewest any has, 0 below two classes
   Recentring r_;
   std::deque<Eigen::MatrixXd> rest_;
   std::vector<std::deque<Eigen::MatrixXd>> trials_;  // per class, oldest first
