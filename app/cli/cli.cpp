@@ -182,13 +182,10 @@ void Tree::build(const Command& c, CLI::App& node, const std::string& path) {
     }
     p->options[o.name] = opt;
   }
-  if (c.subcommands.empty()) {
-    // positionals are named by the usage line; hidden from CLI11's option list
-    if (c.maxPositional != 0) node.add_option("args", p->positional, "")->expected(0, -1)->group("");
-  } else {
-    for (const auto& sub : c.subcommands)
-      build(sub, *node.add_subcommand(sub.name, sub.summary), path + " " + sub.name);
-  }
+  // positionals are named by the usage line; hidden from CLI11's option list. A command with
+  // both (timing RECORDING..., timing check): a subcommand's name is the subcommand.
+  if (c.maxPositional != 0) node.add_option("args", p->positional, "")->expected(0, -1)->group("");
+  for (const auto& sub : c.subcommands) build(sub, *node.add_subcommand(sub.name, sub.summary), path + " " + sub.name);
   all.push_back(std::move(p));
 }
 
@@ -229,7 +226,7 @@ int Command::dispatch(const std::vector<std::string>& argv, const std::string& p
   }
   Parsed* at = chosen();
   const Command& c = *at->command;
-  if (!c.subcommands.empty() || !c.run) {  // a group without its command
+  if (!c.run) {  // a group without its command
     std::cerr << at->app->help();
     return kUsage;
   }

@@ -110,6 +110,7 @@ Command sessionRun();
 Command sessionRecover();
 Command analysisP300();
 Command analysisReport();
+Command analysisTiming();
 Command lslCommands();
 
 }  // namespace sabci::cli

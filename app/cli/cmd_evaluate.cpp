@@ -200,6 +200,8 @@ int runEvaluate(const Args& a) {
     const std::string train_on = a.get("train-on", "others");
     if (train_on != "others" && train_on != "earlier") throw UsageError("--train-on: '" + train_on + "' is not others or earlier");
     how.earlier_only = train_on == "earlier";
+    how.procrustes = a.has("procrustes");
+    if (how.procrustes && protocol != "transfer") throw UsageError("--procrustes is an option of --protocol transfer");
     how.recentring.rest_s = std::min(how.recentring.rest_s, decode::kMarginBefore_s - w[0]);
     if (!(how.recentring.rest_s > 0)) throw UsageError("--window: transfer needs rest before the cue (the window's start at or after -2 s)");
     const auto ev = decode::evaluateAcrossSessions(
@@ -238,6 +240,7 @@ int runEvaluate(const Args& a) {
                            {"window_s", w},
                            {"filter", a.get("filter", "zero-phase")},
                            {"transfer", decode::recentringJson(r)},
+                           {"procrustes", how.procrustes},
                            {"artefact_gate", {{"on", gate}, {"sessions", rejected}}}};
       std::cout << out.dump(2) << "\n";
       return kOk;
@@ -293,11 +296,12 @@ Command decodeEvaluate() {
   Command c;
   c.name = "evaluate";
   c.summary = "compare pipelines as MOABB does: within-session k-fold CV or across sessions (with transfer), accuracy and ROC-AUC";
-  c.usage = "INPUT... [--events MAP] --pipelines a,b,... [--protocol within-session|cross-session|transfer] [--calibration-runs K,...] [--train-on others|earlier] [--window T0,T1] [--cv 5 --repeats 1 --seed 0] [--filter zero-phase|causal] [--no-artefact-gate] [--json] [--png OUT.png]";
+  c.usage = "INPUT... [--events MAP] --pipelines a,b,... [--protocol within-session|cross-session|transfer] [--calibration-runs K,...] [--train-on others|earlier] [--procrustes] [--window T0,T1] [--cv 5 --repeats 1 --seed 0] [--filter zero-phase|causal] [--no-artefact-gate] [--json] [--png OUT.png]";
   c.options = {{"events", "MAP", "event label -> class (default: sabci's cues and the usual codes, as train)"},
                {"pipelines", "a,b,...", "the pipelines to compare"},
                {"protocol", "P", "within-session (default: k-fold CV in each session), cross-session (train on the other sessions, test on each) or transfer (the same, every session re-centred)"},
                {"calibration-runs", "K,...", "cross-session, transfer: also train on the tested session's first K runs, for each K (default 0); every K tested on the runs after the largest"},
+               {"procrustes", "", "transfer with K >= 1: also stretch and rotate the tested session onto the training ones by its K runs' labels (Riemannian Procrustes analysis)"},
                {"train-on", "others|earlier", "cross-session, transfer: the other sessions (default, MOABB's) or only those before the tested one (a new day)"},
                {"window", "T0,T1", "seconds after the cue (default 0.5,3.5)"},
                {"cv", "K", "folds per session (default 5, MOABB's)", Check::kCount},

@@ -213,7 +213,9 @@ int runRun(const Args& a) {
                         {"decisions", o.files.decisions.string()},
                         {"robot", o.files.robot.string()},
                         {"vision", o.files.vision.string()},
-                        {"xdf", o.files.xdf.string()}}},
+                        {"xdf", o.files.xdf.string()},
+                        {"adapted_model", o.files.adapted_model.empty() ? json(nullptr) : json(o.files.adapted_model.string())},
+                        {"timing", o.files.timing.empty() ? json(nullptr) : json(o.files.timing.string())}}},
                       {"virtual_s", o.virtual_s},
                       {"wall_s", o.wall_s}}
                      .dump(2)
@@ -227,6 +229,8 @@ int runRun(const Args& a) {
     else
       std::printf("performance: not classified (train a model from this run: sabci-cli train)\n");
     std::printf("recorded: %s\n", o.files.eeg.c_str());
+    if (!o.files.adapted_model.empty())
+      std::printf("adapted model (run --model it to continue from where this run left): %s\n", o.files.adapted_model.c_str());
   }
   return o.aborted ? kRuntime : kOk;
 }

@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
   root.options = {{"version", "", "print the version and exit"}};
   root.subcommands = {kinematicsIk(), kinematicsFk(), kinematicsWorkspace(), robotCommands(), eegCommands(), xdfCommands(),
                       visionLocate(), visionRenderScene(), decodeR2(), decodeTrain(), decodeReplay(), decodeEvaluate(), sessionRun(), sessionRecover(), analysisP300(),
-                      analysisReport(), lslCommands()};
+                      analysisReport(), analysisTiming(), lslCommands()};
   std::vector<std::string> args(argv, argv + argc);
   args[0] = "sabci-cli";
   try {

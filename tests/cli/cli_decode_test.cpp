@@ -479,5 +479,65 @@ TEST(CliDecode, AnAdaptiveRunReplaysExactlyAndFrozenItDecidesAsTrained) {
   std::string line;
   std::getline(st, line);
   while (std::getline(st, line)) EXPECT_EQ(line.substr(line.rfind('\t') + 1), "n/a") << line;
+  EXPECT_TRUE(json::parse(still.out)["files"]["adapted_model"].is_null()) << "frozen: nothing adapted, no model written";
+
+  // the adaptive run wrote its model where it left it: provenance, and each pair's state at the last
+  // logged change (the log's "%+.4g")
+  ASSERT_TRUE(rj["files"]["adapted_model"].is_string()) << run.out;
+  json adapted;
+  {
+    std::ifstream in(rj["files"]["adapted_model"].get<std::string>());
+    adapted = json::parse(in);
+  }
+  EXPECT_EQ(adapted["provenance"]["adapted"]["from"], "adaptive.json");
+  EXPECT_EQ(adapted["provenance"]["adapted"]["trials_adapted"], changed);
+  EXPECT_EQ(adapted["provenance"]["adapted"]["run"], std::filesystem::path(bdf).filename().string());
+  EXPECT_EQ(adapted["provenance"]["inputs"], m["provenance"]["inputs"]) << "the training provenance kept";
+  const auto shown = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%+.4g", v);
+    return std::string(b);
+  };
+  for (std::size_t p = 0; p < 3; ++p) {
+    const auto ab = adapted["pairs"][p]["classes"];
+    const std::string name = ab[0].get<std::string>() + "-" + ab[1].get<std::string>() + " ";
+    std::string last;
+    for (const auto& a : live_adapted)
+      for (std::size_t at = a.find(name); at != std::string::npos; at = a.find(name, at + 1)) {
+        const std::size_t arrow = a.find("-> ", at);
+        last = a.substr(arrow + 3, a.find(' ', arrow + 3) - arrow - 3);
+      }
+    ASSERT_FALSE(last.empty()) << name << "never adapted";
+    EXPECT_EQ(shown(adapted["adaptation"]["pairs"][p]["state"]["offset"].get<double>()), last) << name;
+  }
+  // the next run continues from there: its first change of each pair starts at that offset
+  const std::string adapted_file = dir + "/adapted.json";
+  std::filesystem::copy_file(rj["files"]["adapted_model"].get<std::string>(), adapted_file);
+  const CliRun next = runCli("run --protocol goal-cued --participant A1 --session 2 --sim-profile paper-s4-shifted --seed 9 --model " +
+                             adapted_file + " --out " + dir + " --json");
+  ASSERT_EQ(next.status, 0) << next.err;
+  std::ifstream nt(json::parse(next.out)["files"]["decisions"].get<std::string>());
+  std::getline(nt, line);
+  std::getline(nt, line);
+  const std::string first = line.substr(line.rfind('\t') + 1);
+  ASSERT_NE(first, "n/a");
+  const std::size_t dash = first.find(' ');
+  const std::string pair_name = first.substr(0, dash + 1), from = first.substr(dash + 1, first.find(' ', dash + 1) - dash - 1);
+  int matched = 0;
+  for (std::size_t p = 0; p < 3; ++p) {
+    const auto ab = adapted["pairs"][p]["classes"];
+    if (ab[0].get<std::string>() + "-" + ab[1].get<std::string>() + " " != pair_name) continue;
+    ++matched;
+    EXPECT_EQ(from, shown(adapted["adaptation"]["pairs"][p]["state"]["offset"].get<double>())) << first;
+    EXPECT_NE(from, "+0") << "not training's start";
+  }
+  EXPECT_EQ(matched, 1) << first;
+  // a state beyond the cap is refused, naming the field
+  json beyond = adapted;
+  beyond["adaptation"]["pairs"][0]["state"]["offset"] = 1e6;
+  std::ofstream(dir + "/beyond.json") << beyond.dump();
+  const CliRun refused = runCli("decode " + eeg + " --model " + dir + "/beyond.json --json");
+  EXPECT_NE(refused.status, 0);
+  EXPECT_NE(refused.err.find("adaptation.pairs[0].state.offset"), std::string::npos) << refused.err;
   std::filesystem::remove_all(dir);
 }

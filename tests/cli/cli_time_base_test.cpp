@@ -63,16 +63,31 @@ TEST(CliTimeBase, ARunWhoseDevicesOpenLateKeepsEveryFileOnSessionTime) {
   for (std::size_t k = 0; k + 1 < trials.size(); ++k) trials[k].second = trials[k + 1].first - 2.0 - 0.5;
   const auto robot = sabci::analysis::readTsv(out["files"]["robot"].get<std::string>());
   int commands = 0;
+  std::vector<double> motions, moves;
   for (const auto& r : robot) {
     const double t = std::stod(r.at("time_s"));
     const std::string what = r.at("what");
     if (what.rfind("action", 0) == 0) continue;  // the rows after each action: its end time
+    if (what == "motion") {                       // a read-back: where the command it follows moved the arm
+      motions.push_back(t);
+      continue;
+    }
     ++commands;
+    if (what == "move") moves.push_back(t);
     bool inside = t >= 0 && t <= 2.0;  // the robot goes home during the baseline
     for (const auto& [from, to] : trials) inside = inside || (t >= from - 1e-3 && t <= to);
     EXPECT_TRUE(inside) << what << " at " << t << " s lies in no trial's action window";
   }
   EXPECT_GE(commands, 1);
+  // each first movement read back follows its move by about one poll (20 ms): the simulated servos
+  // keep time across session zero (they froze for as long as the EEG took to open, 2.5 s here)
+  for (const double m : motions) {
+    double last = -1e9;
+    for (const double v : moves)
+      if (v <= m) last = std::max(last, v);
+    EXPECT_GE(m - last, 0.0) << "motion at " << m << " s";
+    EXPECT_LT(m - last, 0.2) << "motion at " << m << " s, the move before it at " << last << " s";
+  }
   // the decisions at their stimuli
   const auto decisions = sabci::analysis::readTsv(out["files"]["decisions"].get<std::string>());
   ASSERT_EQ(decisions.size(), 3u);

@@ -65,3 +65,33 @@ TEST(Adaptation, ModelFileRoundTrip) {
   EXPECT_EQ(j["pairs"][0]["class_mean"], nlohmann::json::array({-2.0, 2.0}));
   EXPECT_EQ(adaptationJson(Adaptation{})["on"], false);
 }
+
+TEST(Adaptation, ARunContinuedFromItsAdaptedStateGoesOnAsOneRun) {
+  // a run of 10 trials then 10 more, in one Adapter, against two runs: the second started from
+  // the first's now() (what <run>_model-adapted.json holds), through the model file's JSON
+  const std::vector<std::pair<double, int>> trials{{1.5, 0}, {3.0, 2}, {-0.5, -1}, {2.0, 2}, {-3.5, 0}, {0.7, -1},
+                                                    {4.0, 2}, {-1.0, 0}, {2.5, -1}, {3.3, 2}};
+  Adapter one(oneAdaptivePair()), first(oneAdaptivePair());
+  for (const auto& [d, c] : trials) one.update(kPair, {d}, c, kNames), first.update(kPair, {d}, c, kNames);
+  EXPECT_EQ(first.trialsAdapted(), 10);
+  const nlohmann::json saved = adaptationJson(first.now());
+  ASSERT_TRUE(saved["pairs"][0].contains("state"));
+  Adaptation back;
+  back.on = true;
+  back.rate = saved["rate"];
+  back.cap_sd = saved["cap_sd"];
+  PairAdaptation p = oneAdaptivePair().pairs[0];
+  p.state = PairAdaptation::State{{saved["pairs"][0]["state"]["class_mean"][0], saved["pairs"][0]["state"]["class_mean"][1]},
+                                  saved["pairs"][0]["state"]["global_mean"],
+                                  saved["pairs"][0]["state"]["offset"]};
+  back.pairs = {p};
+  Adapter second(back);
+  EXPECT_EQ(second.offset(0), first.offset(0)) << "starts where the first run left";
+  EXPECT_NE(second.offset(0), 0.0);
+  for (const auto& [d, c] : trials) {
+    one.update(kPair, {d + 0.4}, c, kNames);
+    second.update(kPair, {d + 0.4}, c, kNames);
+    EXPECT_EQ(second.offset(0), one.offset(0));
+  }
+  EXPECT_EQ(second.now().pairs[0].class_mean, oneAdaptivePair().pairs[0].class_mean) << "training's means (the cap's base) kept";
+}

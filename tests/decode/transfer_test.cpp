@@ -9,6 +9,10 @@
 #include <cstdio>
 #include <numeric>
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
+#include "decode/pipeline_parts.hpp"
 #include "sabci/decode/classifier.hpp"
 #include "sabci/decode/evaluation.hpp"
 #include "sabci/decode/model.hpp"
@@ -238,4 +242,77 @@ TEST(Recentring, AcrossShiftedSessionsReCenteringRecoversWhatTheShiftCosts) {
   const auto refused = evaluateAcrossSessions(sessions, pipelines, k3);
   ASSERT_FALSE(refused.ok());
   EXPECT_NE(refused.error().message.find("ses-1 has 3 run(s)"), std::string::npos) << refused.error().message;
+}
+
+TEST(Recentring, ProcrustesRotationBringsRotatedClassMeansBack) {
+  // class means near the identity (re-centred), the target's rotated by a known R
+  Eigen::MatrixXd skew = Eigen::MatrixXd::Zero(6, 6);
+  skew(0, 3) = 0.4, skew(1, 4) = -0.3, skew(2, 5) = 0.25, skew(0, 1) = 0.2;
+  skew = skew - skew.transpose().eval();
+  const Eigen::MatrixXd id = Eigen::MatrixXd::Identity(6, 6);
+  const Eigen::MatrixXd r = (id + 0.5 * skew).partialPivLu().solve(id - 0.5 * skew);  // orthogonal
+  std::vector<Eigen::MatrixXd> a, b;
+  for (int c = 0; c < 3; ++c) {
+    Eigen::VectorXd d(6);
+    for (int i = 0; i < 6; ++i) d(i) = 1.0 + 0.4 * std::sin(1.3 * (i + 1) * (c + 1));
+    const Eigen::MatrixXd m = d.asDiagonal();
+    a.push_back(m);
+    b.push_back(r.transpose() * m * r);
+  }
+  const Eigen::MatrixXd u = procrustesRotation(a, b, 500);
+  EXPECT_LT((u * u.transpose() - id).norm(), 1e-9) << "orthogonal";
+  double before = 0, after = 0;
+  for (int c = 0; c < 3; ++c) {
+    before += (a[c] - b[c]).norm();
+    after += (a[c] - u * b[c] * u.transpose()).norm();
+  }
+  std::printf("Procrustes: class means apart %.3f before, %.2e after\n", before, after);
+  EXPECT_LT(after, 1e-3 * before);
+}
+
+TEST(Recentring, ProcrustesAlignUndoesAStretchAndARotationOfTheSameSession) {
+  auto src = makeEpochs({simulatedRun("paper-s4", 1, 5, 24)}, kMap, 0.5, 3.5);
+  ASSERT_TRUE(src.ok()) << src.error().message;
+  Recentring r;
+  recentreSession(*src, r);
+  const Eigen::Index n = static_cast<Eigen::Index>(src->channels.size());
+  // the target: the same trials, each stretched by its own covariance (C -> C^1.6) and all rotated
+  // by a known orthogonal R: what a session of the same brain through another "cap" could look like
+  Eigen::MatrixXd skew = Eigen::MatrixXd::Zero(n, n);
+  for (Eigen::Index i = 0; i + 1 < n; ++i) skew(i, i + 1) = 0.15 * std::sin(0.7 * static_cast<double>(i + 1));
+  skew = skew - skew.transpose().eval();
+  const Eigen::MatrixXd id = Eigen::MatrixXd::Identity(n, n);
+  const Eigen::MatrixXd rot = (id + 0.5 * skew).partialPivLu().solve(id - 0.5 * skew);
+  EpochSet tgt = *src;
+  for (std::size_t t = 0; t < tgt.size(); ++t) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(windowCovariance(r, *src, t));
+    const Eigen::VectorXd q = es.eigenvalues().array().max(1e-300).pow(0.3);  // (1.6 - 1) / 2
+    tgt.data[t] = rot * es.eigenvectors() * q.asDiagonal() * es.eigenvectors().transpose() * src->data[t];
+  }
+  std::vector<std::size_t> calibration(24);  // every trial labelled: with fewer, U also fits their noise (n = 21)
+  std::iota(calibration.begin(), calibration.end(), std::size_t{0});
+  const auto meansApart = [&](const EpochSet& e) {  // Σ_c ||A_c - B_c||: source's and e's class means
+    double d = 0;
+    for (int c = 0; c < 3; ++c) {
+      std::vector<Eigen::MatrixXd> a, b;
+      for (std::size_t t = 0; t < e.size(); ++t)
+        if (src->label[t] == c) a.push_back(windowCovariance(r, *src, t)), b.push_back(windowCovariance(r, e, t));
+      d += (parts::riemannianMean(a) - parts::riemannianMean(b)).norm();
+    }
+    return d;
+  };
+  const double before = meansApart(tgt);
+  const auto fit = procrustesAlign(*src, tgt, calibration, r);
+  const double after = meansApart(tgt);
+  std::printf("Procrustes: stretch p %.3f (1/1.6 = %.3f), class means apart %.3f before, %.3f after\n", fit.stretch,
+              1 / 1.6, before, after);
+  EXPECT_EQ(fit.classes, 3);
+  EXPECT_NEAR(fit.stretch, 1 / 1.6, 0.06) << "the dispersion matched back (OAS makes it approximate)";
+  EXPECT_LT((fit.rotation * fit.rotation.transpose() - id).norm(), 1e-9) << "orthogonal";
+  EXPECT_LT(after, 0.15 * before) << "the target's class means brought back onto the source's";
+  // no calibration trial: nothing changes
+  EpochSet same = *src;
+  const auto none = procrustesAlign(*src, same, {}, r);
+  EXPECT_EQ(none.stretch, 1.0);
+  EXPECT_EQ((same.data[3] - src->data[3]).norm(), 0.0);
 }

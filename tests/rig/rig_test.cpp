@@ -42,7 +42,7 @@ std::string errorOf(const std::string& yaml) {
 
 TEST(Rig, BadEntriesNameFileLineAndField) {
   EXPECT_EQ(errorOf("name: x\nrobto: sim\n"), "bad.yaml:2: robto: unknown field (known: name, eeg, robot, camera, "
-                                              "montage, urdf, servos, participant_screen, sim_profile, seed, vision, record)");
+                                              "montage, urdf, servos, participant_screen, sim_profile, seed, vision, record, sensors)");
   EXPECT_EQ(errorOf("name: x\neeg: bluetooth:cap\n"),
             "bad.yaml:2: eeg: unknown device 'bluetooth:cap' (expected one of: sim, file, lsl)");
   EXPECT_EQ(errorOf("servos:\n  J0: {id: 1}\n  J2: {id: 1}\n"), "bad.yaml:3: servos.J2.id: ID 1 used twice");
@@ -61,4 +61,28 @@ TEST(Rig, RecordListsOtherLslStreamsForTheXdf) {
   ASSERT_EQ(r.record.size(), 2u);
   EXPECT_EQ(r.record[0].arg, "type=Markers");
   EXPECT_EQ(r.record[1].arg, "Glove");
+}
+
+TEST(Rig, SensorsNameMontageChannelsAndTheSimulatedLags) {
+  const rig::Rig r = rig::loadRig(paths::resourcesDir() / "rigs" / "sim-timing.yaml");
+  ASSERT_TRUE(r.sensors.photodiode && r.sensors.audio);
+  EXPECT_EQ(r.sensors.photodiode->channel, "AUX1");
+  EXPECT_EQ(r.sensors.audio->channel, "AUX2");
+  EXPECT_EQ(r.sensors.patch.frames, 3);
+  EXPECT_EQ(r.sensors.patch.corner, rig::Corner::kBottomLeft);
+  EXPECT_EQ(r.sensors.simulated.display_lag_ms, 20);
+  EXPECT_EQ(r.sensors.simulated.amplifier_delay_ms, 50);
+  EXPECT_FALSE(rig::loadRig(paths::resourcesDir() / "rigs" / "sim.yaml").sensors.any());
+  const std::string m = "montage: [C3, C4, AUX1, AUX2]\n";
+  EXPECT_EQ(errorOf(m + "sensors:\n  photodiode: {channel: AUX3}\n"),
+            "bad.yaml:3: sensors.photodiode.channel: 'AUX3' is not a montage channel");
+  EXPECT_EQ(errorOf(m + "sensors:\n  photodiode: {channel: AUX1}\n  audio: {channel: AUX1}\n"),
+            "bad.yaml:4: sensors.audio.channel: 'AUX1' is the other sensor's");
+  EXPECT_EQ(errorOf(m + "sensors:\n  photodiode: {channel: AUX1, polarity: up}\n"),
+            "bad.yaml:3: sensors.photodiode.polarity: positive or negative");
+  EXPECT_EQ(errorOf(m + "sensors:\n  photodiode: {channel: AUX1}\n  patch: {corner: middle}\n"),
+            "bad.yaml:4: sensors.patch.corner: top-left, top-right, bottom-left or bottom-right");
+  EXPECT_EQ(errorOf(m + "sensors:\n  photodiode: {channel: AUX1}\n  simulated: {display_lag_ms: -3}\n"),
+            "bad.yaml:4: sensors.simulated.display_lag_ms: 0..500");
+  EXPECT_EQ(errorOf(m + "sensors: {}\n"), "bad.yaml:2: sensors: names neither a photodiode nor an audio channel");
 }

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <QElapsedTimer>
+
 #include <QApplication>
 #include <QImage>
 #include <QTemporaryDir>
@@ -11,6 +13,7 @@
 #include "sabci/ui/participant_window.hpp"
 #include "sabci/ui/session_setup_form.hpp"
 
+using namespace sabci;
 using namespace sabci::ui;
 
 TEST(ExperimenterWindow, SimulatedRigFillsTheDevicePanel) {
@@ -87,6 +90,47 @@ TEST(ParticipantWindow, IsItsOwnTopLevelWindowBlackWhenIdle) {
   EXPECT_TRUE(p.isWindow());
   EXPECT_TRUE(p.isVisible());
   EXPECT_EQ(p.stimulus()->cue(), StimulusView::Cue::kBlack);
+}
+
+TEST(ParticipantWindow, DrawsThePhotodiodePatchWhiteOnAStimulusOnsetThenBlack) {
+  ParticipantWindow p;
+  p.resize(640, 400);
+  p.showOnScreen(0);
+  EXPECT_EQ(p.photodiodePatch(), nullptr) << "no photodiode in the rig: no patch";
+  rig::PhotodiodePatch spec;
+  spec.size_px = 40;
+  spec.corner = rig::Corner::kBottomRight;
+  spec.frames = 2;
+  p.setPhotodiodePatch(spec);
+  ASSERT_NE(p.photodiodePatch(), nullptr);
+  QCoreApplication::processEvents();
+  EXPECT_EQ(p.photodiodePatch()->geometry(), QRect(p.width() - 40, p.height() - 40, 40, 40));
+  const auto patchColour = [&p] {
+    const QImage img = p.grab().toImage();
+    return img.pixelColor(p.width() - 20, p.height() - 20).lightness();
+  };
+  EXPECT_LT(patchColour(), 20) << "black between stimuli";
+  protocol::SessionEvent cross;
+  cross.type = EventType::kCross;
+  cross.id = 1;
+  p.present(cross, 1.0);
+  EXPECT_FALSE(p.patchLit()) << "only a stimulus onset lights it";
+  protocol::SessionEvent stim;
+  stim.type = EventType::kStimulus;
+  stim.id = 2;
+  stim.cue = MiClass::kLeftHand;
+  stim.duration_s = 4;
+  p.present(stim, 1.0);
+  EXPECT_TRUE(p.patchLit());
+  EXPECT_GT(patchColour(), 235) << "white on the onset's frame";
+  QElapsedTimer t;
+  t.start();
+  while (p.patchLit() && t.elapsed() < 2000) QCoreApplication::processEvents(QEventLoop::AllEvents, 5);
+  EXPECT_FALSE(p.patchLit()) << "black after its frames";
+  EXPECT_LT(t.elapsed(), 500);
+  EXPECT_LT(patchColour(), 20);
+  p.setPhotodiodePatch(std::nullopt);
+  EXPECT_FALSE(p.photodiodePatch()->isVisible());
 }
 
 TEST(SessionSetupForm, ShowsWhatTheProtocolHolds) {

@@ -26,6 +26,7 @@
 #include "sabci/ui/decisions_view.hpp"
 #include "sabci/ui/geometry_check_dialog.hpp"
 #include "sabci/ui/montage_check_dialog.hpp"
+#include "sabci/ui/timing_check_dialog.hpp"
 #include "sabci/ui/eeg_scope.hpp"
 #include "sabci/ui/experimenter_window.hpp"
 #include "sabci/ui/participant_window.hpp"
@@ -320,6 +321,43 @@ TEST(MontageCheck, TheConsoleChecksTheMontageBeforeASession) {
   EXPECT_NE(d->status().indexOf("go"), -1) << d->status().toStdString();
   EXPECT_FALSE(d->running());
   saveScreenshot(d, "montage-check");
+  d->close();
+}
+
+// Issue 32, item 4: the timing self-test from the console's File menu, on the simulated rig with
+// sensors: the flashes and beeps measured (70 and 80 ms), pass, the histograms drawn, the verdict
+// in the data folder; the console's one job slot holds it while it runs.
+TEST(TimingCheck, TheConsoleChecksTheTimingBeforeAStudy) {
+  QTemporaryDir root;
+  ExperimenterWindow w;
+  w.setQuiet(true);
+  ASSERT_TRUE(w.loadRig(QString::fromStdString((paths::resourcesDir() / "rigs" / "sim-timing.yaml").string()), true));
+  w.setupForm()->setDataRoot(root.path());
+  TimingCheckDialog* d = w.checkTiming();
+  ASSERT_NE(d, nullptr);
+  d->setFlashes(10);
+  QSignalSpy checked(d, &TimingCheckDialog::checked);
+  d->start();
+  EXPECT_TRUE(d->running() || checked.count() == 1);
+  ASSERT_TRUE(checked.wait(30000) || checked.count() == 1);
+  EXPECT_TRUE(checked.first().first().toBool()) << d->status().toStdString();
+  ASSERT_EQ(d->rows(), 2);
+  EXPECT_EQ(d->cell(0, TimingCheckDialog::kEvent), "stimulus");
+  EXPECT_NEAR(d->cell(0, TimingCheckDialog::kMean).section(' ', 0, 0).toDouble(), 70.0, 2.0);
+  EXPECT_EQ(d->cell(1, TimingCheckDialog::kEvent), "beep");
+  EXPECT_NEAR(d->cell(1, TimingCheckDialog::kMean).section(' ', 0, 0).toDouble(), 80.0, 1.0);
+  EXPECT_NE(d->status().indexOf("PASS"), -1) << d->status().toStdString();
+  EXPECT_TRUE(study::passedTimingCheckToday(root.path().toStdString(), w.rig()->name));
+  saveScreenshot(d, "timing-check");
+  // any recording measured in the same view: the check's own
+  std::string bdf;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(root.path().toStdString()))
+    if (e.path().string().ends_with("_eeg.bdf")) bdf = e.path().string();
+  ASSERT_FALSE(bdf.empty());
+  EXPECT_TRUE(d->measure(QString::fromStdString(bdf))) << d->status().toStdString();
+  EXPECT_EQ(d->rows(), 2);
+  EXPECT_FALSE(d->measure("/nowhere/sub-x_ses-1_task-t_run-1_eeg.bdf"));
+  EXPECT_NE(d->status().indexOf("Not measured"), -1) << d->status().toStdString();
   d->close();
 }
 

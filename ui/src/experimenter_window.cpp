@@ -42,6 +42,7 @@
 #include "sabci/ui/device_status_panel.hpp"
 #include "sabci/ui/eeg_quality_view.hpp"
 #include "sabci/ui/montage_check_dialog.hpp"
+#include "sabci/ui/timing_check_dialog.hpp"
 #include "sabci/ui/eeg_scope.hpp"
 #include "sabci/ui/log_view.hpp"
 #include "sabci/ui/participant_window.hpp"
@@ -226,6 +227,7 @@ ExperimenterWindow::ExperimenterWindow(QWidget* parent)
   });
   file->addSeparator();
   file->addAction(tr("Check the &montage (EEG)…"), this, &ExperimenterWindow::checkMontage);
+  file->addAction(tr("Check the &timing (photodiode, sound)…"), this, &ExperimenterWindow::checkTiming);
   file->addAction(tr("Check the arm's &geometry…"), this, &ExperimenterWindow::checkGeometry);
   file->addSeparator();
   file->addAction(tr("&Quit"), QKeySequence::Quit, qApp, &QApplication::quit);
@@ -521,6 +523,15 @@ MontageCheckDialog* ExperimenterWindow::checkMontage() {
   return d;
 }
 
+TimingCheckDialog* ExperimenterWindow::checkTiming() {
+  if (!mayOpenCheck(tr("Timing check"), tr("The check flashes the participant screen: wait until the run has ended.")))
+    return nullptr;
+  auto* d = new TimingCheckDialog(setup_->rigPath(), *rig_, setup_->dataRoot(), jobs_, participant_.get(), this);
+  d->setAttribute(Qt::WA_DeleteOnClose);
+  if (!quiet_) d->open();
+  return d;
+}
+
 GeometryCheckDialog* ExperimenterWindow::checkGeometry() {
   if (!mayOpenCheck(tr("Arm geometry"), tr("The check moves the arm: wait until the run has ended."))) return nullptr;
   auto* d = new GeometryCheckDialog(*rig_, jobs_, this);
@@ -580,6 +591,7 @@ void ExperimenterWindow::onStarted(const RunStarted& info) {
   const bool process = info.bci == Bci::kProcessControl;
   participant_->setPanes(info.participant_view, info.camera_sees_robot);
   participant_->setCoordinates(info.participant_coordinates);
+  participant_->setPhotodiodePatch(info.photodiode_patch);
   for (ArmDrawing* d : {robot_->drawing(), participant_->arm()}) {
     if (info.model) d->setModel(info.model);  // training runs open no arm: keep the rig's
     d->setTarget(info.target_mm);

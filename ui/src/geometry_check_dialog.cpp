@@ -10,6 +10,7 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
+#include "job_worker.hpp"
 
 namespace sabci::ui {
 
@@ -127,16 +128,9 @@ void GeometryCheckDialog::start() {
   stop_->setEnabled(true);
   step_->setEnabled(false);
   status_->setText(tr("Opening the rig's arm and moving…"));
-  worker_ = std::thread([this, job] {
-    Result<std::vector<robot::GeometryReading>> r = std::vector<robot::GeometryReading>{};
-    try {
-      r = job->start();
-    } catch (const std::exception& e) {  // no exception crosses the thread
-      job->emergencyStop();
-      r = makeError(ErrorCode::kIo, e.what());
-    }
-    QMetaObject::invokeMethod(this, [this, r] { showResult(r); }, Qt::QueuedConnection);
-  });
+  worker_ = startOnWorker<std::vector<robot::GeometryReading>>(
+      this, job, [this](const Result<std::vector<robot::GeometryReading>>& r) { showResult(r); },
+      [](study::GeometryCheck& j) { j.emergencyStop(); });
 }
 
 void GeometryCheckDialog::stop() {

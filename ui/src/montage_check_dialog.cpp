@@ -8,6 +8,8 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
+#include "job_worker.hpp"
+
 #include "sabci/eeg/montage.hpp"
 
 namespace sabci::ui {
@@ -91,15 +93,7 @@ void MontageCheckDialog::start() {
   stop_->setEnabled(true);
   seconds_->setEnabled(false);
   status_->setText(tr("Reading %1 s of EEG…").arg(seconds_->value()));
-  worker_ = std::thread([this, job] {
-    Result<study::MontageCheckOutcome> r = makeError(ErrorCode::kAborted, "not run");
-    try {
-      r = job->start();
-    } catch (const std::exception& e) {  // no exception crosses the thread
-      r = makeError(ErrorCode::kIo, e.what());
-    }
-    QMetaObject::invokeMethod(this, [this, r] { showResult(r); }, Qt::QueuedConnection);
-  });
+  worker_ = startOnWorker<study::MontageCheckOutcome>(this, job, [this](const Result<study::MontageCheckOutcome>& r) { showResult(r); });
 }
 
 void MontageCheckDialog::stop() {

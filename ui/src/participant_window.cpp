@@ -150,9 +150,50 @@ double ParticipantWindow::refreshHz() const {
   return hz > 1 ? hz : 60.0;
 }
 
+void ParticipantWindow::setPhotodiodePatch(const std::optional<rig::PhotodiodePatch>& patch) {
+  patch_spec_ = patch;
+  if (!patch) {
+    if (patch_) patch_->hide();
+    return;
+  }
+  if (!patch_) {
+    patch_ = new QWidget(this);
+    patch_->setObjectName("photodiodePatch");
+    patch_->setAutoFillBackground(true);
+  }
+  lightPatch(false);
+  placePatch();
+  patch_->show();
+  patch_->raise();
+}
+
+void ParticipantWindow::placePatch() {
+  if (!patch_ || !patch_spec_) return;
+  const int s = patch_spec_->size_px;
+  const bool right = patch_spec_->corner == rig::Corner::kTopRight || patch_spec_->corner == rig::Corner::kBottomRight;
+  const bool bottom = patch_spec_->corner == rig::Corner::kBottomLeft || patch_spec_->corner == rig::Corner::kBottomRight;
+  patch_->setGeometry(right ? width() - s : 0, bottom ? height() - s : 0, s, s);
+  patch_->raise();
+}
+
+void ParticipantWindow::lightPatch(bool on) {
+  patch_lit_ = on;
+  if (!patch_) return;
+  QPalette pal = patch_->palette();
+  pal.setColor(QPalette::Window, on ? Qt::white : Qt::black);
+  patch_->setPalette(pal);
+  patch_->update();
+}
+
+void ParticipantWindow::resizeEvent(QResizeEvent* e) {
+  QWidget::resizeEvent(e);
+  placePatch();
+}
+
 void ParticipantWindow::reset() {
   ++generation_;
   pending_id_ = 0;
+  lightPatch(false);
   view_->setCue(StimulusView::Cue::kBlack);
   setAxis(QString());
 }
@@ -173,6 +214,14 @@ void ParticipantWindow::present(const protocol::SessionEvent& e, double rate) {
                     : e.cue == MiClass::kRightHand ? Cue::kArrowRight
                                                    : Cue::kBlack;  // REST: the black screen
     showCue(cue, e.id, e.onset_s, e.duration_s, rate);
+    if (patch_spec_ && patch_) {  // white on this frame (flushed with the cue), black after its frames
+      lightPatch(true);
+      const std::uint64_t g = ++patch_generation_;
+      const int ms = static_cast<int>(std::ceil(1000.0 * patch_spec_->frames / refreshHz()));
+      QTimer::singleShot(std::max(ms, 1), this, [this, g] {
+        if (g == patch_generation_) lightPatch(false);
+      });
+    }
   } else if (e.type == EventType::kPause || e.type == EventType::kAbort) {
     showCue(Cue::kBlack, 0, e.onset_s, 0, rate);
   }

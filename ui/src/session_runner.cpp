@@ -148,6 +148,7 @@ void SessionRunner::work(study::RunConfig c) {
       info.home_mm = ri.home_mm;
       info.participant_view = ri.participant_view;
       info.camera_sees_robot = ri.camera_sees_robot;
+      info.photodiode_patch = ri.photodiode_patch;
       info.participant_coordinates = ri.participant_coordinates;
       bool aborted_early = false;
       {

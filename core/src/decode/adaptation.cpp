@@ -41,15 +41,30 @@ nlohmann::json adaptationJson(const Adaptation& a) {
   if (!a.on) return {{"on", false}};
   nlohmann::json pairs = nlohmann::json::array();
   for (const auto& p : a.pairs)
-    pairs.push_back({{"class_mean", {p.class_mean[0], p.class_mean[1]}}, {"global_mean", p.global_mean}, {"decision_sd", p.decision_sd}});
+  {
+    nlohmann::json pj{{"class_mean", {p.class_mean[0], p.class_mean[1]}}, {"global_mean", p.global_mean}, {"decision_sd", p.decision_sd}};
+    if (p.state)
+      pj["state"] = {{"class_mean", {p.state->class_mean[0], p.state->class_mean[1]}},
+                     {"global_mean", p.state->global_mean},
+                     {"offset", p.state->offset}};
+    pairs.push_back(std::move(pj));
+  }
   return {{"on", true}, {"rate", a.rate}, {"cap_sd", a.cap_sd}, {"pairs", pairs}};
 }
 
 Adapter::Adapter(const Adaptation& a) : a_(a), offset_(a.pairs.size(), 0.0) {
-  for (const auto& p : a.pairs) {
-    m_.push_back(p.class_mean);
-    g_.push_back(p.global_mean);
+  for (std::size_t p = 0; p < a.pairs.size(); ++p) {
+    const auto& s = a.pairs[p].state;
+    m_.push_back(s ? s->class_mean : a.pairs[p].class_mean);
+    g_.push_back(s ? s->global_mean : a.pairs[p].global_mean);
+    if (s) offset_[p] = s->offset;
   }
+}
+
+Adaptation Adapter::now() const {
+  Adaptation a = a_;
+  for (std::size_t p = 0; p < a.pairs.size(); ++p) a.pairs[p].state = PairAdaptation::State{m_[p], g_[p], offset_[p]};
+  return a;
 }
 
 std::string Adapter::update(const std::vector<std::pair<int, int>>& pairs, const std::vector<double>& mean_raw, int cued,
@@ -82,6 +97,7 @@ std::string Adapter::update(const std::vector<std::pair<int, int>>& pairs, const
     log += (log.empty() ? "" : "; ") + std::string(one);
     offset_[p] = next;
   }
+  if (!log.empty()) ++trials_adapted_;
   return log;
 }
 

@@ -155,12 +155,19 @@ Result<std::vector<SessionsEvaluation>> evaluateAcrossSessions(const std::vector
           std::iota(all.begin(), all.end(), std::size_t{0});
           appendTrials(train, as_source[o], all);
         }
-        appendTrials(train, as_target[s], calibration);
+        EpochSet aligned;
+        const EpochSet* target = &as_target[s];
+        if (transfer && how.procrustes && !calibration.empty()) {
+          aligned = as_target[s];
+          procrustesAlign(train, aligned, calibration, r);
+          target = &aligned;
+        }
+        appendTrials(train, *target, calibration);
         std::vector<std::size_t> every(train.size());
         std::iota(every.begin(), every.end(), std::size_t{0});
         PairwiseClassifier clf(p, options);
         clf.fit(train, every);
-        add(point.across, scoreTrials(clf, as_target[s], test));
+        add(point.across, scoreTrials(clf, *target, test));
         if (point.fresh) {  // the k runs alone, as recorded
           PairwiseClassifier own(p, options);
           own.fit(sessions[s].epochs, calibration);

@@ -179,6 +179,17 @@ Result<Model> modelFromJson(const nlohmann::json& j) {
           pa.class_mean = {finite(cm[0], pf + ".class_mean", -1e12, 1e12), finite(cm[1], pf + ".class_mean", -1e12, 1e12)};
           pa.global_mean = finite(at(ps[i], "global_mean", pf), pf + ".global_mean", -1e12, 1e12);
           pa.decision_sd = finite(at(ps[i], "decision_sd", pf), pf + ".decision_sd", 1e-12, 1e12);
+          if (ps[i].contains("state")) {  // where an adaptive run left the pair
+            const std::string sf = pf + ".state";
+            const auto& st = ps[i].at("state");
+            const auto& sm = array(at(st, "class_mean", sf), sf + ".class_mean", 2, 2);
+            PairAdaptation::State s;
+            s.class_mean = {finite(sm[0], sf + ".class_mean", -1e12, 1e12), finite(sm[1], sf + ".class_mean", -1e12, 1e12)};
+            s.global_mean = finite(at(st, "global_mean", sf), sf + ".global_mean", -1e12, 1e12);
+            const double cap = ad.cap_sd * pa.decision_sd;
+            s.offset = finite(at(st, "offset", sf), sf + ".offset (within the cap, cap_sd x decision_sd)", -cap, cap);
+            pa.state = s;
+          }
           ad.pairs.push_back(pa);
         }
       }

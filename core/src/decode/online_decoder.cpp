@@ -230,4 +230,11 @@ OnlineDecision OnlineDecoder::takeDecision() {
   return d;
 }
 
+std::optional<Model> OnlineDecoder::adaptedModel() const {
+  if (!adapter_ || adapter_->trialsAdapted() == 0) return std::nullopt;
+  Model m = model_;
+  m.adaptation = adapter_->now();
+  return m;
+}
+
 }  // namespace sabci::decode

@@ -1,5 +1,7 @@
 #include "sabci/decode/recentre.hpp"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -142,6 +144,94 @@ void recentreCausally(EpochSet& e, const Recentring& r, const std::vector<bool>&
   }
   e.recentre = r;
   e.recentre.on = true;
+}
+
+namespace {
+double procrustesCost(const std::vector<Eigen::MatrixXd>& a, const std::vector<Eigen::MatrixXd>& b, const Eigen::MatrixXd& u) {
+  double f = 0;
+  for (std::size_t c = 0; c < a.size(); ++c) f += (a[c] - u * b[c] * u.transpose()).squaredNorm();
+  return f;
+}
+}  // namespace
+
+Eigen::MatrixXd procrustesRotation(const std::vector<Eigen::MatrixXd>& a, const std::vector<Eigen::MatrixXd>& b,
+                                   int iterations) {
+  const Eigen::Index n = a.empty() ? 0 : a[0].rows();
+  Eigen::MatrixXd u = Eigen::MatrixXd::Identity(n, n);
+  if (a.empty() || a.size() != b.size()) return u;
+  const Eigen::MatrixXd id = Eigen::MatrixXd::Identity(n, n);
+  double f = procrustesCost(a, b, u), step = 1.0 / std::max(1e-12, f);
+  for (int it = 0; it < iterations && f > 1e-20; ++it) {
+    Eigen::MatrixXd g = Eigen::MatrixXd::Zero(n, n);  // the Euclidean gradient
+    for (std::size_t c = 0; c < a.size(); ++c) g -= 4.0 * (a[c] - u * b[c] * u.transpose()) * u * b[c];
+    const Eigen::MatrixXd omega = g * u.transpose() - u * g.transpose();  // skew: the gradient on O(n)
+    if (omega.norm() < 1e-14) break;
+    bool moved = false;
+    for (int halve = 0; halve < 40; ++halve, step /= 2) {
+      const Eigen::MatrixXd w = 0.5 * step * omega;
+      const Eigen::MatrixXd next = (id + w).partialPivLu().solve((id - w) * u);  // Cayley: stays orthogonal
+      const double fn = procrustesCost(a, b, next);
+      if (fn < f) {
+        u = next;
+        f = fn;
+        step *= 2;
+        moved = true;
+        break;
+      }
+    }
+    if (!moved) break;
+  }
+  return u;
+}
+
+namespace {
+double dispersion(const std::vector<Eigen::MatrixXd>& c) {  // mean ||log C||_F² = mean Σ log²(λ)
+  double d = 0;
+  for (const auto& m : c) {
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(m);
+    d += es.eigenvalues().array().max(1e-300).log().square().sum();
+  }
+  return c.empty() ? 0.0 : d / static_cast<double>(c.size());
+}
+}  // namespace
+
+ProcrustesFit procrustesAlign(const EpochSet& source, EpochSet& target, const std::vector<std::size_t>& calibration,
+                              const Recentring& r) {
+  ProcrustesFit fit;
+  const Eigen::Index n = target.data.empty() ? 0 : target.data[0].rows();
+  fit.rotation = Eigen::MatrixXd::Identity(n, n);
+  if (calibration.empty() || source.size() == 0) return fit;
+  std::vector<Eigen::MatrixXd> src(source.size());
+  for (std::size_t t = 0; t < source.size(); ++t) src[t] = windowCovariance(r, source, t);
+  std::vector<Eigen::MatrixXd> all(target.size());
+  for (std::size_t t = 0; t < target.size(); ++t) all[t] = windowCovariance(r, target, t);
+  std::vector<Eigen::MatrixXd> cal;
+  for (const auto t : calibration) cal.push_back(all[t]);
+  const double ds = dispersion(src), dt = dispersion(cal);
+  if (ds > 0 && dt > 0 && std::isfinite(ds / dt)) fit.stretch = std::sqrt(ds / dt);
+  const double half = 0.5 * (fit.stretch - 1.0);
+  for (std::size_t t = 0; t < target.size(); ++t) {  // stretch: samples by C_t^((p-1)/2), covariances C_t^p
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(all[t]);
+    const Eigen::VectorXd lam = es.eigenvalues().array().max(1e-300);
+    const Eigen::MatrixXd& v = es.eigenvectors();
+    if (half != 0.0) target.data[t] = v * lam.array().pow(half).matrix().asDiagonal() * v.transpose() * target.data[t];
+    all[t] = v * lam.array().pow(fit.stretch).matrix().asDiagonal() * v.transpose();
+  }
+  std::vector<Eigen::MatrixXd> a, b;  // the class means, source and stretched target
+  for (int c = 0; c < static_cast<int>(source.classes.size()); ++c) {
+    std::vector<Eigen::MatrixXd> sc, tc;
+    for (std::size_t t = 0; t < source.size(); ++t)
+      if (source.label[t] == c) sc.push_back(src[t]);
+    for (const auto t : calibration)
+      if (target.label[t] == c) tc.push_back(all[t]);
+    if (sc.empty() || tc.empty()) continue;
+    a.push_back(parts::riemannianMean(sc));
+    b.push_back(parts::riemannianMean(tc));
+  }
+  fit.classes = static_cast<int>(a.size());
+  fit.rotation = procrustesRotation(a, b);
+  for (auto& x : target.data) x = fit.rotation * x;
+  return fit;
 }
 
 nlohmann::json recentringJson(const Recentring& r) {

@@ -40,11 +40,13 @@ Result<std::unique_ptr<LslSource>> LslSource::open(const std::string& spec, doub
 }
 
 Status LslSource::start(time::Nanos now) {
+  // the two clocks read together (`now` was read just before the call), before connecting: the
+  // connection's own time must not shift the mapping
+  lsl_at_start_ = lsl::lslClock();
+  session_at_start_ = time::toSeconds(now);
   auto in = lsl::Inlet::open(stream_, config_);
   if (!in) return in.error();
   inlet_ = std::move(*in);
-  lsl_at_start_ = lsl::lslClock();
-  session_at_start_ = time::toSeconds(now);
   next_index_ = 0;
   last_ts_ = -1;
   incidents_.clear();
@@ -79,6 +81,28 @@ Result<std::size_t> LslSource::read(time::Nanos /*now*/, EegChunk& out) {
   std::size_t added = 0;
   for (std::size_t i = 0; i < scratch_.size(); ++i) {
     const auto& s = scratch_[i];
+    if (last_ts_ < 0 && next_index_ == 0 && inlet_->timeCorrectionKnown()) {
+      // The first sample: sample k of the recording is session time k / rate. Samples stamped
+      // before the session's start are not its; the time from the start to the first sample
+      // (the inlet connecting, the peer's chunking) is recorded as zeros, so that the EEG lies on
+      // the events' time base (an incident when longer than kStartGap_s). Only once the clock
+      // offset is known (else, as a stamp a second or more off: the samples as they come).
+      const double at = s.timestamp + correction - lsl_at_start_ + session_at_start_;
+      if (std::isfinite(at) && at < -0.5 * period && at > -kSlack_s) continue;
+      const double lead = std::isfinite(at) && at < kSlack_s ? std::min(at, static_cast<double>(admitted) * period) : 0.0;
+      const auto fill = static_cast<std::int64_t>(std::llround(std::max(0.0, lead) * rate));
+      if (fill > 0) {
+        if (out.data.empty()) out.first_time_s = at - static_cast<double>(fill) * period;
+        out.data.insert(out.data.end(), static_cast<std::size_t>(fill) * nc, 0.0f);
+        if (static_cast<double>(fill) * period > kStartGap_s) {
+          incidents_.push_back({0.0, static_cast<double>(fill) * period, "eeg_gap", 0});
+          log::warn("lsl", info_.name, ": the stream's first sample came ", static_cast<double>(fill) * period,
+                    " s after the session's start; recorded as a gap");
+        }
+        next_index_ += fill;
+        added += static_cast<std::size_t>(fill);
+      }
+    }
     if (last_ts_ >= 0) {
       const double steps = std::round((s.timestamp - last_ts_) / period) - 1;
       if (steps > 0) {

@@ -142,6 +142,8 @@ ChannelKind kindOf(const std::string& label) {
   if (has("EMG")) return ChannelKind::kEmg;
   if (has("ECG") || has("EKG")) return ChannelKind::kEcg;
   if (has("STATUS") || has("TRIG") || u.rfind("STI", 0) == 0) return ChannelKind::kMisc;
+  // an amplifier's auxiliary inputs: timing sensors (a photodiode, the sound card), never EEG
+  if (u.rfind("AUX", 0) == 0 || has("PHOTO") || has("AUDIO") || has("SOUND") || has("MIC")) return ChannelKind::kMisc;
   return ChannelKind::kEeg;
 }
 

@@ -44,7 +44,7 @@ SimulatedParticipant::Resonator SimulatedParticipant::makeResonator(double f0, d
 
 SimulatedParticipant::SimulatedParticipant(ParticipantProfile profile, std::vector<std::string> labels, double rate,
                                            std::uint64_t seed)
-    : profile_(std::move(profile)), rate_(rate), n_(labels.size()), rng_(seed), event_rng_(seed * 7919 + 17) {
+    : profile_(std::move(profile)), rate_(rate), n_(labels.size()), rng_(seed), event_rng_(seed * 7919 + 17), sensor_rng_(seed * 104729 + 3) {
   info_.name = "sabci simulated participant (" + profile_.name + ")";
   for (auto& l : labels) info_.labels.push_back(montage::normalise(l));
   info_.sampling_rate_hz = rate;
@@ -286,8 +286,32 @@ double SimulatedParticipant::erdGain(int site, double t) const {
   return g;
 }
 
+void SimulatedParticipant::setSensors(const SimulatedSensors& s) {
+  sensors_ = s;
+  const auto valid = [this](int c) { return c >= -1 && c < static_cast<int>(n_); };
+  if (!valid(s.photodiode)) sensors_.photodiode = -1;
+  if (!valid(s.audio)) sensors_.audio = -1;
+}
+
+void SimulatedParticipant::flash(double flip_s) {
+  if (sensors_.photodiode < 0) return;
+  double lag = sensors_.display_lag_s;
+  if (sensors_.display_jitter_s > 0) lag += sensors_.display_jitter_s * std::normal_distribution<double>()(sensor_rng_);
+  const double on = flip_s + std::max(lag, 0.0);
+  lights_.emplace_back(on, on + sensors_.flash_s);
+  if (lights_.size() > 256) lights_.pop_front();  // bounded, whatever calls it
+}
+
+void SimulatedParticipant::sound(double out_s, double duration_s) {
+  if (sensors_.audio < 0 || !(duration_s > 0)) return;
+  const double on = out_s + sensors_.audio_lag_s;
+  tones_.emplace_back(on, on + duration_s);
+  if (tones_.size() > 256) tones_.pop_front();
+}
+
 void SimulatedParticipant::sampleOnce(float* out) {
-  const double t = time::toSeconds(t0_) + static_cast<double>(next_) / rate_;
+  // physical time: the amplifier's delay puts what happened at t into sample (t + delay) * fs
+  const double t = time::toSeconds(t0_) + static_cast<double>(next_) / rate_ - sensors_.amplifier_delay_s;
   while (!erd_.empty() && erd_.front().end_s + 1.0 < t) erd_.pop_front();
   while (!p300_.empty() && p300_.front().end_s < t) p300_.pop_front();
   // The P300 (with a small N1) as a function of time since each stimulus.
@@ -358,6 +382,21 @@ void SimulatedParticipant::sampleOnce(float* out) {
     if (eog_[i] == 1) x += gaze_uv_;       // HEOG: the gaze
     if (eog_[i] == 2) x += 2.0 * blink;   // VEOG: a blink twice its size at Fp1/Fp2
     out[i] = static_cast<float>(gain_[i] * x);
+  }
+  if (sensors_.photodiode >= 0 || sensors_.audio >= 0) {
+    while (!lights_.empty() && lights_.front().second <= t) lights_.pop_front();
+    while (!tones_.empty() && tones_.front().second <= t) tones_.pop_front();
+    if (sensors_.photodiode >= 0) {
+      const bool lit = !lights_.empty() && lights_.front().first <= t;
+      out[sensors_.photodiode] =
+          static_cast<float>(sensors_.photodiode_polarity * (lit ? sensors_.light_uv : 0.0) + 5.0 * normal());
+    }
+    if (sensors_.audio >= 0) {
+      double a = 0;
+      if (!tones_.empty() && tones_.front().first <= t)
+        a = sensors_.tone_uv * std::sin(2 * kPi * sensors_.tone_hz * (t - tones_.front().first));
+      out[sensors_.audio] = static_cast<float>(sensors_.audio_polarity * a + 5.0 * normal());
+    }
   }
   ++next_;
 }

@@ -92,7 +92,7 @@ Rig parseRig(const std::string& yaml_text, const std::string& name, const std::f
   const YAML::Node& root = f.root();
   f.allowOnly(root,
               {"name", "eeg", "robot", "camera", "montage", "urdf", "servos", "participant_screen", "sim_profile",
-               "seed", "vision", "record"},
+               "seed", "vision", "record", "sensors"},
               "");
   Rig r;
   r.file = name;
@@ -212,7 +212,82 @@ Rig parseRig(const std::string& yaml_text, const std::string& name, const std::f
       }
     }
   }
+  if (const YAML::Node s = root["sensors"]) {
+    f.allowOnly(s, {"photodiode", "audio", "patch", "simulated", "check"}, "sensors");
+    std::set<std::string> montage(r.montage.begin(), r.montage.end()), used;
+    const auto sensor = [&](const char* key) -> std::optional<Sensor> {
+      const YAML::Node n = s[key];
+      if (!n) return std::nullopt;
+      const std::string field = std::string("sensors.") + key;
+      f.allowOnly(n, {"channel", "polarity"}, field);
+      Sensor out;
+      out.channel = f.get<std::string>(n, "channel", field + ".channel");
+      if (!montage.count(out.channel))
+        f.fail(n["channel"], field + ".channel", "'" + out.channel + "' is not a montage channel");
+      if (!used.insert(out.channel).second) f.fail(n["channel"], field + ".channel", "'" + out.channel + "' is the other sensor's");
+      const std::string pol = f.get<std::string>(n, "polarity", field + ".polarity", "positive");
+      if (pol != "positive" && pol != "negative") f.fail(n["polarity"], field + ".polarity", "positive or negative");
+      out.polarity = pol == "positive" ? 1 : -1;
+      return out;
+    };
+    r.sensors.photodiode = sensor("photodiode");
+    r.sensors.audio = sensor("audio");
+    if (const YAML::Node p = s["patch"]) {
+      f.allowOnly(p, {"size_px", "corner", "frames"}, "sensors.patch");
+      PhotodiodePatch& pp = r.sensors.patch;
+      pp.size_px = f.get<int>(p, "size_px", "sensors.patch.size_px", pp.size_px);
+      if (pp.size_px < 8 || pp.size_px > 400) f.fail(p["size_px"], "sensors.patch.size_px", "8..400 pixels");
+      pp.frames = f.get<int>(p, "frames", "sensors.patch.frames", pp.frames);
+      if (pp.frames < 1 || pp.frames > 60) f.fail(p["frames"], "sensors.patch.frames", "1..60 frames");
+      const std::string corner = f.get<std::string>(p, "corner", "sensors.patch.corner", "bottom-left");
+      bool known = false;
+      for (Corner k : {Corner::kTopLeft, Corner::kTopRight, Corner::kBottomLeft, Corner::kBottomRight})
+        if (corner == rig::name(k)) pp.corner = k, known = true;
+      if (!known) f.fail(p["corner"], "sensors.patch.corner", "top-left, top-right, bottom-left or bottom-right");
+    }
+    if (const YAML::Node m = s["simulated"]) {
+      f.allowOnly(m, {"display_lag_ms", "display_jitter_ms", "audio_lag_ms", "amplifier_delay_ms", "refresh_hz"},
+                  "sensors.simulated");
+      SimulatedTiming& st = r.sensors.simulated;
+      const auto ms = [&](const char* key, double& v, double hi) {
+        const std::string field = std::string("sensors.simulated.") + key;
+        v = f.get<double>(m, key, field, v);
+        if (!(v >= 0 && v <= hi)) f.fail(m[key], field, "0.." + std::to_string(static_cast<int>(hi)));
+      };
+      ms("display_lag_ms", st.display_lag_ms, 500);
+      ms("display_jitter_ms", st.display_jitter_ms, 50);
+      ms("audio_lag_ms", st.audio_lag_ms, 500);
+      ms("amplifier_delay_ms", st.amplifier_delay_ms, 500);
+      st.refresh_hz = f.get<double>(m, "refresh_hz", "sensors.simulated.refresh_hz", st.refresh_hz);
+      if (!(st.refresh_hz >= 20 && st.refresh_hz <= 500)) f.fail(m["refresh_hz"], "sensors.simulated.refresh_hz", "20..500 Hz");
+    }
+    if (const YAML::Node c = s["check"]) {
+      f.allowOnly(c, {"display_jitter_ms", "audio_jitter_ms", "flashes", "required"}, "sensors.check");
+      TimingCheckLimits& l = r.sensors.check;
+      if (c["display_jitter_ms"]) {
+        l.display_jitter_ms = f.get<double>(c, "display_jitter_ms", "sensors.check.display_jitter_ms");
+        if (!(*l.display_jitter_ms > 0 && *l.display_jitter_ms <= 100))
+          f.fail(c["display_jitter_ms"], "sensors.check.display_jitter_ms", "0..100 ms");
+      }
+      l.audio_jitter_ms = f.get<double>(c, "audio_jitter_ms", "sensors.check.audio_jitter_ms", l.audio_jitter_ms);
+      if (!(l.audio_jitter_ms > 0 && l.audio_jitter_ms <= 100)) f.fail(c["audio_jitter_ms"], "sensors.check.audio_jitter_ms", "0..100 ms");
+      l.flashes = f.get<int>(c, "flashes", "sensors.check.flashes", l.flashes);
+      if (l.flashes < 4 || l.flashes > 200) f.fail(c["flashes"], "sensors.check.flashes", "4..200");
+      l.required = f.get<bool>(c, "required", "sensors.check.required", false);
+    }
+    if (!r.sensors.any()) f.fail(s, "sensors", "names neither a photodiode nor an audio channel");
+  }
   return r;
+}
+
+std::string_view name(Corner c) {
+  switch (c) {
+    case Corner::kTopLeft: return "top-left";
+    case Corner::kTopRight: return "top-right";
+    case Corner::kBottomLeft: return "bottom-left";
+    case Corner::kBottomRight: return "bottom-right";
+  }
+  return "bottom-left";
 }
 
 Rig loadRig(const std::filesystem::path& file) {

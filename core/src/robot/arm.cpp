@@ -341,6 +341,10 @@ Arm::Wait Arm::beginWait(time::Nanos timeout, int tolerance) const {
   }
   w.tolerance = tolerance > 0 ? tolerance : settings_.tolerance_ticks;
   w.deadline = clock_.now() + w.timeout;
+  {
+    std::lock_guard lock(latest_mutex_);
+    for (const auto& [id, l] : latest_) w.start[id] = l.ticks;
+  }
   return w;
 }
 
@@ -353,6 +357,7 @@ Result<bool> Arm::pollWait(Wait& w) {
 Result<bool> Arm::pollOnce(Wait& w) {
   if (bus_.engaged()) return makeError(ErrorCode::kAborted, "emergency stop");
   bool all = true;
+  std::optional<ArmMotion> motion;
   for (const auto& [id, goal] : goals()) {
     auto r = readPosition(bus_, id);
     if (!r) {
@@ -363,12 +368,22 @@ Result<bool> Arm::pollOnce(Wait& w) {
     for (const auto& s : servos_)
       if (s.id == id && (r->error & p1::kShutdownErrors)) return deviceError(s, r->error).error();
     const int at = p1::word(r->params);
+    if (const auto s = w.start.find(id); !w.moved && s != w.start.end() && std::abs(at - s->second) >= kMotionTicks) {
+      if (!motion) motion.emplace();
+      motion->time_s = clock_.nowSeconds();  // when this read returned
+      motion->from_ticks.emplace_back(id, s->second);
+      motion->at_ticks.emplace_back(id, at);
+    }
     if (std::abs(at - goal) > w.tolerance) {
       all = false;
       w.lagging = "servo " + std::to_string(id) + " at " + std::to_string(at) + " ticks, goal " + std::to_string(goal);
     }
   }
   w.failed_polls = 0;
+  if (motion) {
+    w.moved = true;
+    for (const auto& f : motion_listeners_) f(*motion);
+  }
   if (all) return true;
   if (clock_.now() >= w.deadline)
     return makeError(ErrorCode::kTimeout,

@@ -1,5 +1,8 @@
 #include "sabci/robot/serial_port.hpp"
 
+#include "sabci/common/log.hpp"
+#include "sabci/robot/usb_latency.hpp"
+
 #include <fcntl.h>
 #include <linux/serial.h>
 #include <poll.h>
@@ -68,6 +71,8 @@ Result<std::unique_ptr<SerialPort>> SerialPort::open(const std::string& path, in
     ioctl(fd, TIOCSSERIAL, &ss);
   }
   tcflush(fd, TCIOFLUSH);
+  if (const auto timer = usbLatencyTimer(path))  // FTDI: what the low-latency request left it at
+    if (const std::string advice = latencyTimerAdvice(*timer); !advice.empty()) log::warn("robot", path, ": ", advice);
   return std::unique_ptr<SerialPort>(new SerialPort(fd, path, baud));
 }
 

@@ -197,7 +197,11 @@ SimulatedServoChain::SimulatedServoChain(time::Clock& clock, const std::vector<s
 
 void SimulatedServoChain::advanceTo(time::Nanos now) {
   const double dt = time::toSeconds(now - last_);
-  if (dt <= 0) return;
+  if (dt < 0) {  // the clock's zero moved on (session zero): resume from here, no time lost or gained
+    last_ = now;
+    return;
+  }
+  if (dt == 0) return;
   // Integrate in steps of at most 10 ms so that temperature and motion stay smooth.
   const int steps = std::max(1, static_cast<int>(std::ceil(dt / 0.01)));
   for (auto& s : servos_)

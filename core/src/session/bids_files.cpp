@@ -83,15 +83,19 @@ RunLayout runLayout(const fs::path& root, const std::string& participant, int se
   l.protocol_copy = l.source / (stem + "_protocol.yaml");
   l.rig_copy = l.source / (stem + "_rig.yaml");
   l.model_copy = l.source / (stem + "_model.json");
+  l.model_adapted = l.source / (stem + "_model-adapted.json");
+  l.timing_root = root / "derivatives" / "sabci-timing";
+  l.timing = l.timing_root / sub / ses / "eeg" / (stem + "_timing.json");
   l.log = l.source / (stem + "_log.txt");
   return l;
 }
 
 RunLayout runLayoutOfEeg(const fs::path& eeg) {
   const std::string name = eeg.filename().string();
-  const std::string stem = name.substr(0, name.size() - std::string("_eeg.bdf").size());
+  const std::string stem = name.size() > 8 ? name.substr(0, name.size() - std::string("_eeg.bdf").size()) : name;
   const fs::path ses = eeg.parent_path().parent_path(), sub = ses.parent_path();
-  const std::string participant = sub.filename().string().substr(4);
+  const std::string sub_dir = sub.filename().string();  // sub-X (any path: a bad one gives a layout that does not exist)
+  const std::string participant = sub_dir.size() > 4 ? sub_dir.substr(4) : sub_dir;
   int session = 1;
   try {
     session = std::stoi(ses.filename().string().substr(4));

@@ -11,7 +11,7 @@ using lsl::Config;
 using lsl::lslClock;
 
 Result<std::unique_ptr<LslStreams>> LslStreams::open(const eeg::StreamInfo& eeg, bool with_eeg,
-                                                     const Config& config) {
+                                                     const time::Clock* session_clock, const Config& config) {
   std::unique_ptr<LslStreams> s(new LslStreams());
   StreamInfo m;
   m.name = "sabci-markers";
@@ -40,7 +40,13 @@ Result<std::unique_ptr<LslStreams>> LslStreams::open(const eeg::StreamInfo& eeg,
   }
   s->rate_ = eeg.sampling_rate_hz > 0 ? eeg.sampling_rate_hz : 1000;
   s->base_ = lslClock();
+  s->clock_ = session_clock;
   return s;
+}
+
+void LslStreams::onStarted() {
+  // told right after session zero, but maybe after other observers: the session's own now
+  base_ = lslClock() - (clock_ && clock_->sessionStarted() ? clock_->nowSeconds() : 0.0);
 }
 
 void LslStreams::onEvent(const protocol::SessionEvent& e) { markers_->pushString(markerText(e), base_ + e.onset_s); }

@@ -279,6 +279,17 @@ void Recorder::onDisplayed(std::int64_t id, double displayed_s) {
   flushHeld(false);
 }
 
+Status Recorder::saveAdaptedModel(const nlohmann::json& model) {
+  try {
+    writeJsonFile(layout_.model_adapted, model);
+  } catch (const std::exception& e) {
+    return makeError(ErrorCode::kIo, "cannot write " + layout_.model_adapted.string() + ": " + e.what());
+  }
+  files_.adapted_model = layout_.model_adapted;
+  log::info("session", "the adapted model: ", layout_.model_adapted.string());
+  return {};
+}
+
 void Recorder::onEeg(const eeg::EegChunk& chunk) {
   std::lock_guard lock(mutex_);
   if (closed_) return;
@@ -379,6 +390,16 @@ void Recorder::recordArmCommands(robot::Arm& arm) {
     row.insert(row.end(), {cell(ticksText(c.goal_ticks)), "n/a", "n/a", "n/a", "n/a"});
     line(robot_, row);
     xdfString(xdf_ids_.robot, row[1] + " " + row[5], c.time_s);
+  });
+  // the first movement after each command, from the read-back positions (stamped when read)
+  arm.addMotionListener([this](const robot::ArmMotion& m) {
+    if (!started_.load()) return;
+    std::lock_guard lock(mutex_);
+    if (closed_) return;
+    const std::vector<std::string> row = {num(m.time_s), "motion", "n/a", "n/a", "n/a", "n/a", cell(ticksText(m.at_ticks)),
+                                          "n/a", "n/a", "n/a"};
+    line(robot_, row);
+    xdfString(xdf_ids_.robot, "motion " + row[6], m.time_s);
   });
 }
 

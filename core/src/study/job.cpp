@@ -12,6 +12,8 @@ const char* jobKindName(JobKind k) {
       return "training";
     case JobKind::kMontageCheck:
       return "montage check";
+    case JobKind::kTimingCheck:
+      return "timing check";
   }
   return "job";
 }

@@ -18,6 +18,10 @@
 #include "sabci/robot/pick_place.hpp"
 #include "sabci/sim/sim_experimenter.hpp"
 #include "sabci/sim/simulated_behaviour.hpp"
+#include "sabci/sim/simulated_sensors.hpp"
+#include "sabci/analysis/timing.hpp"
+#include "sabci/study/timing_check.hpp"
+#include "sabci/session/bids_files.hpp"
 
 namespace sabci::study {
 
@@ -74,6 +78,7 @@ struct Run::Parts final : protocol::IntentSource {
   std::unique_ptr<protocol::Controller> controller;
   std::unique_ptr<sim::SimExperimenter> experimenter;
   std::unique_ptr<sim::SimulatedBehaviour> behaviour;
+  std::unique_ptr<sim::SimulatedSensorsHook> sensors;  // the simulated amplifier's timing sensors (rig sensors:)
   std::unique_ptr<session::LslStreams> streams;
   std::unique_ptr<DeviceMonitor> monitor;
   std::vector<RunObserver*> observers;  // fixed once start() runs
@@ -103,6 +108,10 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
   p->config = c;
   p->proto = protocol::loadProtocol(c.protocol_file);
   p->rig = rig::loadRig(c.rig_file);
+  if (p->rig.sensors.check.required && !c.timing_check && !passedTimingCheckToday(c.root, p->rig.name))
+    return makeError(ErrorCode::kRefused, "rig " + p->rig.name + " requires a passed timing check from today (sensors.check.required): " +
+                                              "sabci-cli timing check --rig " + c.rig_file.string() + " --out " + c.root.string() +
+                                              ", or the console's Timing check");
   const protocol::Protocol& proto = p->proto;
   std::optional<decode::Model> model;
   if (!c.model_file.empty()) {
@@ -178,7 +187,10 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
   rs.protocol_file = c.protocol_file;
   rs.rig_file = c.rig_file;
   rs.model_file = c.model_file;
-  rs.expect_displayed = c.expect_displayed;
+  // a simulated amplifier with timing sensors and no participant window: the simulated display
+  // flips each on-screen event and reports it, as the window does (sim/simulated_sensors.hpp)
+  const bool sim_display = st.simulatedParticipant() && p->rig.sensors.any() && !c.expect_displayed;
+  rs.expect_displayed = c.expect_displayed || sim_display;
   // The rig's other LSL streams (record:), found before anything is written: one missing refuses the run.
   std::unique_ptr<session::LslRecording> extra;
   if (!p->rig.record.empty()) {
@@ -250,6 +262,11 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
     sp->setOnline(classify);
     p->behaviour = std::make_unique<sim::SimulatedBehaviour>(*sp, engine, seed, process);
     engine.addObserver(p->behaviour.get());
+    if (p->rig.sensors.any()) {
+      sp->setSensors(sim::simulatedSensors(p->rig.sensors, info.labels));
+      p->sensors = std::make_unique<sim::SimulatedSensorsHook>(*sp, engine, clock, p->rig.sensors, proto.beep_s, seed, sim_display);
+      engine.addObserver(p->sensors.get());
+    }
     engine.setIntentSource(p->behaviour.get());
   } else if (c.answers_intents) {
     engine.setIntentSource(p.get());
@@ -257,7 +274,7 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
     return makeError(ErrorCode::kBadInput, "protocol " + proto.name + " asks the participant's intent: no one to ask");
   }
   if (c.lsl_markers || c.lsl_eeg) {
-    auto ss = session::LslStreams::open(info, c.lsl_eeg);
+    auto ss = session::LslStreams::open(info, c.lsl_eeg, p->clock.get());
     if (!ss) return ss.error();
     p->streams = std::move(*ss);
     engine.addObserver(p->streams.get());
@@ -283,6 +300,7 @@ Result<std::unique_ptr<Run>> Run::open(const RunConfig& c) {
   ri.participant_view = proto.participant_view;
   ri.participant_coordinates = proto.participant_coordinates;
   ri.camera_sees_robot = p->rig.camera_sees_robot;
+  if (p->rig.sensors.photodiode) ri.photodiode_patch = p->rig.sensors.patch;
   auto r = std::unique_ptr<Run>(new Run(std::move(p)));
   r->info_ = std::move(ri);
   return r;
@@ -331,6 +349,18 @@ Result<RunOutcome> Run::start() {
   running_ = false;
   if (!ran) return ran.error();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  if (p_->decoder)
+    if (auto adapted = p_->decoder->adaptedModel()) {  // the run's co-adaptation, as a model of its own
+      const auto& files = p_->recorder->files();
+      nlohmann::json& prov = adapted->provenance;
+      if (!prov.is_object()) prov = nlohmann::json::object();
+      prov["adapted"] = {{"from", p_->config.model_file.filename().string()},
+                         {"run", files.eeg.filename().string()},
+                         {"trials_adapted", p_->decoder->adaptationTrials()},
+                         {"log", files.decisions.filename().string() + " (column adapted)"}};
+      if (auto saved = p_->recorder->saveAdaptedModel(decode::modelJson(*adapted)); !saved)
+        log::warn("session", saved.error().message);
+    }
 
   RunOutcome out;
   out.protocol = info_.protocol;
@@ -342,6 +372,19 @@ Result<RunOutcome> Run::start() {
   out.actions = engine.actions();
   out.performance = analysis::runPerformance(p_->proto, out.decisions, out.actions);
   out.files = p_->recorder->files();
+  if (p_->rig.sensors.any() && !engine.aborted()) {  // the run times itself: its sensors, into its recording
+    auto t = analysis::measureRecording(out.files.eeg);
+    if (!t) {
+      out.timing_error = t.error();
+      log::warn("session", "timing: ", t.error().message);
+    } else if (auto w = analysis::writeTimingSidecars(*t); !w) {
+      log::warn("session", "timing: ", w.error().message);
+    } else {
+      out.files.timing = session::runLayoutOfEeg(out.files.eeg).timing;
+      log::info("session", analysis::timingNotes(*t));
+    }
+    if (t) out.timing = std::move(*t);
+  }
   out.virtual_s = engine.endS();
   out.wall_s = wall;
   return out;

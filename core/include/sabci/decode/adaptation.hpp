@@ -20,6 +20,7 @@
 // switch (run/decode --freeze-adaptation) freezes it: the decisions are then the model's without
 // adaptation, exactly.
 #include <array>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -33,6 +34,14 @@ struct PairAdaptation {
   std::array<double, 2> class_mean{0, 0};  // m⁰_a, m⁰_b: the training trials' mean decision per class
   double global_mean = 0;                  // g⁰: of all the pair's training trials
   double decision_sd = 1;                  // of the training trials' mean decisions (the cap's unit)
+  // Where an adaptive run left the pair (a model an adaptive run wrote, `<run>_model-adapted.json`):
+  // the next run starts from these running means and this offset, while m⁰, g⁰ and the cap stay
+  // training's. Absent: from training's own values, offset 0.
+  struct State {
+    std::array<double, 2> class_mean{0, 0};
+    double global_mean = 0, offset = 0;
+  };
+  std::optional<State> state;
 };
 
 struct Adaptation {
@@ -53,6 +62,9 @@ class Adapter {
   explicit Adapter(const Adaptation& a);
   double offset(std::size_t pair) const { return offset_.at(pair); }
   const std::vector<double>& offsets() const { return offset_; }
+  int trialsAdapted() const { return trials_adapted_; }  // updates that changed something, this run
+  // The adaptation with each pair's state where this run has brought it (PairAdaptation::state).
+  Adaptation now() const;
   // After a trial's decision: the pairs (a, b class indices), each pair's mean raw decision
   // (before its offset), the cued class index (-1: uncued). Returns the log of what changed
   // ("LHIM-RHIM -0.12 supervised; ..."), empty when nothing did.
@@ -63,6 +75,7 @@ class Adapter {
   Adaptation a_;
   std::vector<std::array<double, 2>> m_;
   std::vector<double> g_, offset_;
+  int trials_adapted_ = 0;
 };
 
 }  // namespace sabci::decode

@@ -56,6 +56,9 @@ struct AcrossSessions {
   // train on the sessions before the tested one only (a new day: only earlier days exist), so the
   // first session is not tested; false: on all the others (MOABB's CrossSession)
   bool earlier_only = false;
+  // kTransfer with k >= 1: the tested session also stretched and rotated onto the training
+  // sessions by its k runs' labels (Riemannian Procrustes analysis, procrustesAlign in recentre.hpp)
+  bool procrustes = false;
 };
 struct CalibrationPoint {
   int runs = 0;

@@ -62,6 +62,10 @@ class OnlineDecoder {
   // with its adaptation off: the decisions are then the model's without it, exactly).
   bool adapts() const { return adapter_.has_value(); }
   const std::vector<double>* adaptationOffsets() const { return adapter_ ? &adapter_->offsets() : nullptr; }
+  // An adaptive decoder that changed something: its model with the adaptation where it is now
+  // (each pair's state), for the next run to start from; none otherwise.
+  std::optional<Model> adaptedModel() const;
+  int adaptationTrials() const { return adapter_ ? adapter_->trialsAdapted() : 0; }
   // The last epoch classified, one trial cut as makeEpochs cuts it: what its features came from.
   const EpochSet& lastEpoch() const { return trial_; }
   // The stream samples of the last epoch: [first, first + length).

@@ -98,6 +98,32 @@ void recentreSession(EpochSet& e, const Recentring& r, const std::vector<std::si
 void recentreCausally(EpochSet& e, const Recentring& r, const std::vector<bool>& cued = {},
                       const ArtefactGate* gate = nullptr);
 
+// Riemannian Procrustes analysis (Rodrigues, Jutten and Congedo 2019, "Riemannian Procrustes
+// analysis: transfer learning for brain-computer interfaces", IEEE TBME 66:2390-2401), offline with
+// labels, after both sides are re-centred (their step 1, here recentreSession/recentreCausally):
+//  - stretch (their step 2): the target's dispersion about the identity, d = mean ||log C_i||_F²
+//    (= δ_R(C_i, I)², their eq. 8), matched to the source's by C -> C^p, p = sqrt(d_src / d_tgt)
+//    (||log C^p||² = p² ||log C||²). sabci's pipelines read samples, so each target trial's samples
+//    are transformed by its own C_t^((p-1)/2): their sample covariance in the reference band and
+//    window is then C_t^p (trial-wise, as the paper's stretch is; OAS's shrinkage, estimated again
+//    on the new samples, makes that approximate);
+//  - rotate (step 3): the orthogonal U that brings the target's class means onto the source's,
+//    min_U Σ_c ||A_c - U B_c Uᵀ||_F² (sabci: the Frobenius distance where Rodrigues minimise the
+//    Riemannian one; near the identity, where re-centred means lie, the two agree to second
+//    order), by gradient descent on O(n) with Cayley steps from U = I; samples x' = U x.
+Eigen::MatrixXd procrustesRotation(const std::vector<Eigen::MatrixXd>& source_means,
+                                   const std::vector<Eigen::MatrixXd>& target_means, int iterations = 200);
+struct ProcrustesFit {
+  double stretch = 1.0;      // p
+  Eigen::MatrixXd rotation;  // U
+  int classes = 0;           // class means the rotation matched (a class absent on either side is skipped)
+};
+// Fits p and U on `source` (all its trials) and the target's labelled trials `calibration`, and
+// applies both to every trial of `target` (calibration and the rest). No calibration trial: nothing
+// changes (p = 1, U = I).
+ProcrustesFit procrustesAlign(const EpochSet& source, EpochSet& target, const std::vector<std::size_t>& calibration,
+                              const Recentring& r);
+
 // The model file's "transfer": {"recentre": true, "band_hz", "rest_s", "rest_windows",
 // "per_class"}, or {"recentre": false}.
 nlohmann::json recentringJson(const Recentring& r);

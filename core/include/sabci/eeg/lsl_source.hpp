@@ -25,6 +25,7 @@ class LslSource final : public EegSource {
   Result<std::size_t> read(time::Nanos now, EegChunk& out) override;
   std::vector<EegEvent> takeIncidents() override;
   static constexpr double kSlack_s = 1.0;
+  static constexpr double kStartGap_s = 0.1;  // a longer wait for the first sample is an incident
   static constexpr std::size_t kMaxIncidents = 1000;  // kept between two session pumps
 
   const GapDetector& gaps() const { return gaps_; }

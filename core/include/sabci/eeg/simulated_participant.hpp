@@ -23,6 +23,19 @@ namespace sabci::eeg {
 
 using Intent = MiClass;  // what the simulated participant imagines
 
+// The simulated amplifier's timing sensors and lags (rig `sensors:`, docs/timing.md): a
+// photodiode channel lit by each flash after the display's lag (and a jitter drawn per flash), an
+// audio channel carrying each beep's tone after the sound card's lag, and every channel of the
+// amplifier late by its delay: sample n holds what happened at n / fs - amplifier_delay_s.
+struct SimulatedSensors {
+  int photodiode = -1, audio = -1;  // channel indexes (-1: none)
+  int photodiode_polarity = 1, audio_polarity = 1;
+  double display_lag_s = 0, display_jitter_s = 0, audio_lag_s = 0, amplifier_delay_s = 0;
+  double flash_s = 0.05;                   // how long the patch stays white (its frames / refresh)
+  double light_uv = 2000, tone_uv = 800;   // a photodiode's mV, a line-level tone through a divider
+  double tone_hz = 220;                    // below the amplifier's Nyquist frequency
+};
+
 class SimulatedParticipant final : public EegSource {
  public:
   SimulatedParticipant(ParticipantProfile profile, std::vector<std::string> labels, double rate_hz = 1000.0,
@@ -38,6 +51,11 @@ class SimulatedParticipant final : public EegSource {
   void imagine(Intent intent, double onset_s, double duration_s = 4.0);
   // A stimulus the participant attends to: a P300 follows.
   void stimulus(double onset_s);
+  // The sensors (before start()); the frame with the white patch flipped at flip_s (the light
+  // follows after the display's lag), the beep's sound sent out at out_s for duration_s.
+  void setSensors(const SimulatedSensors& s);
+  void flash(double flip_s);
+  void sound(double out_s, double duration_s);
   // The trial repetition (run 1, 2, ...) for the fatigue trend.
   void setRepetition(int run) { repetition_ = run; }
   // A manipulation run (the decoder online): imagery as consistent as the profile's
@@ -114,6 +132,10 @@ class SimulatedParticipant final : public EegSource {
   std::vector<int> eog_;
   std::deque<std::pair<double, double>> gaze_plan_;
   double gaze_uv_ = 0, gaze_target_uv_ = 0;
+  // the timing sensors: the light's and the tone's [on, off) in physical time, oldest first
+  SimulatedSensors sensors_;
+  std::mt19937_64 sensor_rng_;
+  std::deque<std::pair<double, double>> lights_, tones_;
 };
 
 }  // namespace sabci::eeg

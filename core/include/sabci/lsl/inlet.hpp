@@ -52,6 +52,7 @@ class Inlet {
   Result<double> timeCorrection(double timeout_s = 2.0);
   // The newest correction the probe thread measured (0 until the first; never blocks).
   double lastTimeCorrection() const { return correction_.load(); }
+  bool timeCorrectionKnown() const { return correction_known_.load(); }  // a probe has answered
   static constexpr double kProbeInterval_s = 5.0;
   StreamInfo info() const;  // the stream connected to (a copy: the reader thread may reconnect)
   bool connected() const { return connected_.load(); }

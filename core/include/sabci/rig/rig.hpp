@@ -42,6 +42,45 @@ struct HsvThreshold {
   int h_lo = 0, h_hi = 179, s_min = 0, v_min = 0;
 };
 
+// Timing sensors on the amplifier's AUX inputs (rig `sensors:`; docs/timing.md): a photodiode
+// on the participant screen's patch and the sound card's output, each a montage channel.
+struct Sensor {
+  std::string channel;  // a montage label
+  int polarity = 1;     // +1: the signal rises at an onset (light on, sound), -1: it falls
+};
+enum class Corner : std::uint8_t { kTopLeft, kTopRight, kBottomLeft, kBottomRight };
+std::string_view name(Corner c);  // "top-left", ...
+struct PhotodiodePatch {
+  int size_px = 48;                    // a square
+  Corner corner = Corner::kBottomLeft;
+  int frames = 3;                      // white for this many frames from each stimulus onset, then black
+};
+// The simulated rig's lags (`sensors.simulated:`), so that what `timing` reports can be checked
+// against what was set: a light at the flip + display_lag (+ N(0, display_jitter) per flash),
+// the beep's sound at its output + audio_lag, and every channel of the amplifier late by
+// amplifier_delay. The simulated display flips at refresh_hz.
+struct SimulatedTiming {
+  double display_lag_ms = 0, display_jitter_ms = 0, audio_lag_ms = 0, amplifier_delay_ms = 0;
+  double refresh_hz = 60;
+};
+// The timing self-test's limits (`sensors.check:`; sabci-cli timing check, the console's Timing
+// check): the stimulus lag's SD at most display_jitter_ms (default one frame of refresh_hz), the
+// beep's at most audio_jitter_ms; `required`: a protocol run on this rig is refused without a
+// passed check of it from the same day in the run's data folder.
+struct TimingCheckLimits {
+  std::optional<double> display_jitter_ms;  // none: one frame, 1000 / simulated.refresh_hz
+  double audio_jitter_ms = 2.0;
+  int flashes = 20;
+  bool required = false;
+};
+struct Sensors {
+  std::optional<Sensor> photodiode, audio;
+  PhotodiodePatch patch;
+  SimulatedTiming simulated;
+  TimingCheckLimits check;
+  bool any() const { return photodiode || audio; }
+};
+
 struct Rig {
   std::filesystem::path file;  // where it was loaded from (empty for defaults)
   std::string name;
@@ -66,6 +105,7 @@ struct Rig {
   // the live camera image; otherwise the arm drawn from the URDF at the angles read back.
   bool camera_sees_robot = false;
   std::map<std::string, HsvThreshold> colour_thresholds;
+  Sensors sensors;
 
   const Servo* servoForJoint(const std::string& joint) const;
 };

@@ -56,6 +56,16 @@ struct ServoState {
   std::uint8_t error = 0;
 };
 
+// The arm's first movement after a command (docs/timing.md, the loop to the arm): the first poll
+// of a wait whose read-back position of some servo has left where the move started from by
+// kMotionTicks or more, stamped when that read returned.
+struct ArmMotion {
+  double time_s = 0;                             // the arm's clock, as ArmCommand::time_s
+  std::vector<std::pair<int, int>> from_ticks;   // (id, ticks) where the servos were
+  std::vector<std::pair<int, int>> at_ticks;     // (id, ticks) as read then
+};
+inline constexpr int kMotionTicks = 2;  // 0.6°: more than a still servo's read-back wanders
+
 // One command sent (for the robot log).
 struct ArmCommand {
   double time_s;  // the arm's clock: during a run, session time (time/clock.hpp)
@@ -103,6 +113,8 @@ class Arm {
     time::Nanos deadline{}, timeout{};
     int tolerance = 0, failed_polls = 0;
     std::string lagging;
+    std::map<int, int> start;  // where the servos were when the wait began (their latest reads)
+    bool moved = false;        // the first movement was told (addMotionListener)
   };
   Wait beginWait(time::Nanos timeout = time::Nanos::zero(), int tolerance_ticks = 0) const;
   Result<bool> pollWait(Wait& w);
@@ -138,6 +150,9 @@ class Arm {
   // one that sent this one; a command sent while another thread is telling is told by that one).
   // A listener must not call the arm. Add before the session starts.
   void addCommandListener(std::function<void(const ArmCommand&)> f) { listeners_.push_back(std::move(f)); }
+  // Told of each wait's first movement (ArmMotion), on the thread that polls. Add before the
+  // session starts; a listener must not call the arm.
+  void addMotionListener(std::function<void(const ArmMotion&)> f) { motion_listeners_.push_back(std::move(f)); }
 
   // Checks a goal without sending it (the planner uses this for every waypoint).
   Status checkGoal(const kinematics::ArmAngles& urdf_q, double wrist_rad) const;
@@ -178,6 +193,7 @@ class Arm {
   mutable std::mutex latest_mutex_;  // a stop's hold reads positions from another thread
   std::map<int, Latest> latest_;
   std::vector<std::function<void(const ArmCommand&)>> listeners_;
+  std::vector<std::function<void(const ArmMotion&)>> motion_listeners_;
   std::mutex queue_mutex_;   // the commands told next
   std::vector<ArmCommand> queue_;
   std::uint64_t next_seq_ = 0;

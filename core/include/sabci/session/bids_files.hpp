@@ -25,6 +25,9 @@ struct RunLayout {
   std::filesystem::path eeg, sidecar, channels, events, events_json, electrodes, coordsystem, scans;
   std::filesystem::path decisions, decisions_json;  // beh/<stem>_beh.tsv + .json
   std::filesystem::path xdf, robot, vision, protocol_copy, rig_copy, model_copy, log;
+  std::filesystem::path model_adapted;  // an adaptive run's model where it left it (<stem>_model-adapted.json)
+  // what `timing` measured (derivatives/sabci-timing/sub-*/ses-*/eeg/<stem>_timing.json)
+  std::filesystem::path timing, timing_root;
 };
 
 RunLayout runLayout(const std::filesystem::path& root, const std::string& participant, int session, const std::string& stem);

@@ -51,6 +51,8 @@ int nextFreeRun(const std::filesystem::path& root, const std::string& participan
 
 struct RecordedFiles {
   std::filesystem::path eeg, events, decisions, robot, vision, channels, sidecar, xdf;
+  std::filesystem::path adapted_model;  // written by saveAdaptedModel (empty: none)
+  std::filesystem::path timing;         // the run's measured lags (a rig with sensors; empty: none)
 };
 
 class Recorder final : public protocol::SessionObserver {
@@ -65,6 +67,9 @@ class Recorder final : public protocol::SessionObserver {
   void onEvent(const protocol::SessionEvent& e) override;
   void onDisplayed(std::int64_t id, double displayed_s) override;
   void onEeg(const eeg::EegChunk& chunk) override;
+  // After an adaptive run (decode/adaptation.hpp): the model where the run left it, beside the
+  // model copy in sourcedata (<stem>_model-adapted.json), for the next run to start from.
+  Status saveAdaptedModel(const nlohmann::json& model);
   void onDecision(const protocol::TrialDecision& d) override;
   void onFinished(double end_s, bool aborted) override;
 

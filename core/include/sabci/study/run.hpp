@@ -15,7 +15,9 @@
 #include <vector>
 
 #include "sabci/analysis/performance.hpp"
+#include "sabci/analysis/timing.hpp"
 #include "sabci/protocol/session_engine.hpp"
+#include "sabci/rig/rig.hpp"
 #include "sabci/robot/arm.hpp"
 #include "sabci/session/recorder.hpp"
 #include "sabci/study/device_monitor.hpp"
@@ -42,6 +44,8 @@ struct RunConfig {
   // true: a model that adapts (decode/adaptation.hpp) does not (its adaptation off)
   bool freeze_adaptation = false;
   bool expect_displayed = false;
+  // the timing self-test's own run (study::TimingCheck): not refused by a rig that requires a check
+  bool timing_check = false;
   bool lsl_markers = false;  // publish sabci-markers and sabci-decisions
   bool lsl_eeg = false;      // and the EEG the session reads, as sabci-eeg
   // Uncued goal-selection with a real participant: the front end answers
@@ -70,6 +74,9 @@ struct RunInfo {
   std::vector<protocol::ParticipantPane> participant_view{protocol::ParticipantPane::kStimulus};
   bool participant_coordinates = false;  // protocol `participant_coordinates`
   bool camera_sees_robot = false;
+  // the rig's photodiode patch (sensors.patch) when it names a photodiode: the participant window
+  // draws it white on each stimulus onset's frame (docs/timing.md)
+  std::optional<rig::PhotodiodePatch> photodiode_patch;
 };
 
 class RunObserver : public protocol::SessionObserver {
@@ -101,6 +108,9 @@ struct RunOutcome {
   double virtual_s = 0, wall_s = 0;
   std::vector<protocol::TrialDecision> decisions;
   std::vector<protocol::ActionReport> actions;
+  // a rig with sensors: the run measured itself (analysis::measureRecording), or why it could not
+  std::optional<analysis::RecordingTiming> timing;
+  std::optional<Error> timing_error;
 };
 
 class Run final : public Job {

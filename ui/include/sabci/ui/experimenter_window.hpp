@@ -35,6 +35,7 @@ class TrainingView;
 
 class GeometryCheckDialog;
 class MontageCheckDialog;
+class TimingCheckDialog;
 
 class ExperimenterWindow : public QMainWindow {
   Q_OBJECT
@@ -60,6 +61,8 @@ class ExperimenterWindow : public QMainWindow {
   GeometryCheckDialog* checkGeometry();
   // File > Check the montage: the rig's EEG read and judged before a session (not during a run).
   MontageCheckDialog* checkMontage();
+  // File > Check the timing: the photodiode and sound self-test (not during a run).
+  TimingCheckDialog* checkTiming();
   void setQuiet(bool q) { quiet_ = q; }  // no dialogs (tests, --quit-after)
 
   SessionSetupForm* setupForm() const { return setup_; }

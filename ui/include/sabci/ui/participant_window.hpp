@@ -17,7 +17,10 @@
 #include <functional>
 #include <vector>
 
+#include <optional>
+
 #include "sabci/protocol/protocol.hpp"
+#include "sabci/rig/rig.hpp"
 #include "sabci/protocol/session_ports.hpp"
 #include "sabci/ui/stimulus_view.hpp"
 
@@ -73,6 +76,11 @@ class ParticipantWindow : public QWidget {
   // The current axis: in the axis pane when the protocol lists one, else small on the stimulus.
   void setAxis(const QString& axis);
   void reset();  // idle: black, no axis
+  // The rig's photodiode patch (none: not drawn): a square in a corner of the window, black, white
+  // from the frame of each stimulus onset for `frames` frames (docs/timing.md).
+  void setPhotodiodePatch(const std::optional<rig::PhotodiodePatch>& patch);
+  QWidget* photodiodePatch() const { return patch_; }
+  bool patchLit() const { return patch_lit_; }
   // When each stamped frame was shown: `now_session_s()` gives the session clock.
   void setSessionClock(std::function<double()> now_session_s) { now_ = std::move(now_session_s); }
 
@@ -93,6 +101,13 @@ class ParticipantWindow : public QWidget {
  private:
   void showCue(StimulusView::Cue cue, std::int64_t stamp_id, double onset_s, double duration_s, double rate);
   StimulusView* view_;
+  QWidget* patch_ = nullptr;
+  std::optional<rig::PhotodiodePatch> patch_spec_;
+  bool patch_lit_ = false;
+  std::uint64_t patch_generation_ = 0;
+  void placePatch();
+  void lightPatch(bool on);
+  void resizeEvent(QResizeEvent* e) override;
   AxisView* axis_;
   ArmDrawing* arm_;
   CameraImage *robot_camera_, *warped_;

@@ -48,6 +48,7 @@ struct RunStarted {
   std::vector<protocol::ParticipantPane> participant_view{protocol::ParticipantPane::kStimulus};
   bool camera_sees_robot = false;
   bool participant_coordinates = false;  // the protocol lets the participant's panes print mm
+  std::optional<rig::PhotodiodePatch> photodiode_patch;  // the rig has a photodiode: draw its patch
 };
 
 struct CameraSnapshot {
