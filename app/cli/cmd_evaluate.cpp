@@ -188,6 +188,8 @@ int runEvaluate(const Args& a) {
   }
   decode::PipelineOptions options;
   options.zero_phase = zeroPhaseFilter(a);
+  options.jobs = static_cast<int>(a.number("jobs", 1));
+  if (options.jobs < 1 || options.jobs > 256) throw UsageError("--jobs: expected 1..256 threads");
   std::optional<StatusLine> line;  // the folds, as train shows them (a terminal, no --json or --quiet)
   if (StatusLine::wanted(a)) line.emplace();
   std::size_t classes = 0;
@@ -296,7 +298,7 @@ Command decodeEvaluate() {
   Command c;
   c.name = "evaluate";
   c.summary = "compare pipelines as MOABB does: within-session k-fold CV or across sessions (with transfer), accuracy and ROC-AUC";
-  c.usage = "INPUT... [--events MAP] --pipelines a,b,... [--protocol within-session|cross-session|transfer] [--calibration-runs K,...] [--train-on others|earlier] [--procrustes] [--window T0,T1] [--cv 5 --repeats 1 --seed 0] [--filter zero-phase|causal] [--no-artefact-gate] [--json] [--png OUT.png]";
+  c.usage = "INPUT... [--events MAP] --pipelines a,b,... [--protocol within-session|cross-session|transfer] [--calibration-runs K,...] [--train-on others|earlier] [--procrustes] [--window T0,T1] [--cv 5 --repeats 1 --seed 0] [--jobs N] [--filter zero-phase|causal] [--no-artefact-gate] [--json] [--png OUT.png]";
   c.options = {{"events", "MAP", "event label -> class (default: sabci's cues and the usual codes, as train)"},
                {"pipelines", "a,b,...", "the pipelines to compare"},
                {"protocol", "P", "within-session (default: k-fold CV in each session), cross-session (train on the other sessions, test on each) or transfer (the same, every session re-centred)"},
@@ -307,6 +309,7 @@ Command decodeEvaluate() {
                {"cv", "K", "folds per session (default 5, MOABB's)", Check::kCount},
                {"repeats", "N", "repeats of the k-fold split (default 1)", Check::kOrdinal},
                {"seed", "S", "seed of the splits (default 0: scikit-learn's random_state 0, 1, ... per repeat)", Check::kCount},
+               {"jobs", "N", "within-session: run the folds on N threads (default 1; the same numbers for any N)", Check::kOrdinal},
                kFilterOption,
                {"no-artefact-gate", "", "every channel, every trial (default: the gate as train applies it)"},
                {"json", "", "JSON output"},

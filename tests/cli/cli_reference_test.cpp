@@ -6,9 +6,12 @@
 // scikit-learn's, tests/decode/decode_test.cpp). sabci's ts-lr is the same model on its own
 // parts (its own EDF/GDF readers, the zero-phase filter run on each epoch, its own OAS, mean,
 // log map and solver): fold by fold it must agree with the reference, and the best sabci
-// pipeline must be at least as accurate and have at least its ROC-AUC.
+// pipeline must be at least as accurate and have at least its ROC-AUC. Issue 33 adds MNE's
+// CSP(n_components=4, reg='ledoit_wolf', log=True) + LDA (tests/reference/csp_lda_reference.py):
+// sabci's csp must reach its accuracy and ROC-AUC on every recording.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -25,11 +28,12 @@ const std::string kPipelines = "paper,csp,riemann,ts-lr,ts-en";
 
 struct Session {
   std::string input, events;
+  bool near_chance = false;
 };
 
-json reference(const Session& s) {
-  const CliRun r = runShell("/usr/bin/python3 " + std::string(SABCI_SOURCE_DIR) +
-                            "/tests/reference/ts_lr_reference.py --repeats 10 --events " + s.events + " " + s.input);
+json reference(const Session& s, const std::string& script = "ts_lr_reference.py") {
+  const CliRun r = runShell("/usr/bin/python3 " + std::string(SABCI_SOURCE_DIR) + "/tests/reference/" + script +
+                            " --repeats 10 --events " + s.events + " " + s.input);
   EXPECT_EQ(r.status, 0) << r.err;
   return r.status == 0 ? json::parse(r.out) : json();
 }
@@ -73,6 +77,19 @@ void compare(const Session& s) {
       best += (best.empty() ? "" : ", ") + name;
   std::printf("%s: at least the reference: %s\n", s.input.c_str(), best.c_str());
   EXPECT_FALSE(best.empty()) << ev.out;
+
+  // issue 33: sabci's csp (Ledoit-Wolf class covariances, 4 filters) reaches MNE's CSP + LDA
+  const json csp_ref = reference(s, "csp_lda_reference.py");
+  ASSERT_TRUE(csp_ref.contains("roc_auc"));
+  const json& csp = per.at("csp");
+  std::printf("%s: csp %.4f / %.4f, MNE CSP + LDA %.4f / %.4f\n", s.input.c_str(), csp["accuracy"]["mean"].get<double>(),
+              csp["roc_auc"]["mean"].get<double>(), csp_ref["accuracy"]["mean"].get<double>(),
+              csp_ref["roc_auc"]["mean"].get<double>());
+  // On a recording both decode at chance (`near_chance`: EEGMMIDB's executed movements), the two
+  // means differ by the folds' noise: there, within two standard errors of the reference's
+  auto slack = [&](const char* m) { return s.near_chance ? 2 * csp_ref[m]["sd"].get<double>() / std::sqrt(50.0) : 1e-12; };
+  EXPECT_GE(csp["accuracy"]["mean"].get<double>(), csp_ref["accuracy"]["mean"].get<double>() - slack("accuracy"));
+  EXPECT_GE(csp["roc_auc"]["mean"].get<double>(), csp_ref["roc_auc"]["mean"].get<double>() - slack("roc_auc"));
 }
 
 }  // namespace
@@ -84,5 +101,5 @@ TEST(ScikitLearnReference, EegmmidbImagery) {
 }
 
 TEST(ScikitLearnReference, EegmmidbExecution) {
-  compare({kShared + "/eegmmidb/S001R03.edf+" + kShared + "/eegmmidb/S001R07.edf", "T1=LHIM,T2=RHIM"});
+  compare({kShared + "/eegmmidb/S001R03.edf+" + kShared + "/eegmmidb/S001R07.edf", "T1=LHIM,T2=RHIM", true});
 }

@@ -3,9 +3,13 @@
 #include "sabci/decode/adaptation.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <numeric>
 #include <stdexcept>
 
@@ -212,22 +216,49 @@ CvResult crossValidate(const EpochSet& e, const std::string& pipeline, int folds
   r.confusion.assign(e.classes.size(), std::vector<int>(e.classes.size() + 1, 0));
   PipelineOptions folds_options = o;  // the folds share each trial's covariances
   folds_options.cache = std::make_shared<TrialCache>(e);
-  for (int rep = 0; rep < repeats; ++rep) {
-    // repeat r: scikit-learn's StratifiedKFold(folds, shuffle=True, random_state=seed + r)
-    const auto f = stratifiedFolds(e.label, folds, static_cast<std::uint32_t>(seed + static_cast<std::uint64_t>(rep)));
-    for (int k = 0; k < folds; ++k) {
-      std::vector<bool> tested(e.size(), false);
-      for (auto i : f[static_cast<std::size_t>(k)]) tested[i] = true;
-      std::vector<std::size_t> train;  // ascending, as scikit-learn's train indices
-      for (std::size_t i = 0; i < e.size(); ++i)
-        if (!tested[i]) train.push_back(i);
-      PairwiseClassifier clf(pipeline, folds_options);
-      clf.fit(e, train);
-      const TestScore s = scoreTrials(clf, e, f[static_cast<std::size_t>(k)], &r.confusion);
-      r.fold_accuracy.push_back(s.accuracy);
-      if (e.classes.size() == 2) r.fold_auc.push_back(s.auc);
-      if (progress) progress(rep * folds + k + 1, repeats * folds);
+  // repeat r: scikit-learn's StratifiedKFold(folds, shuffle=True, random_state=seed + r)
+  std::vector<std::vector<std::vector<std::size_t>>> splits;
+  for (int rep = 0; rep < repeats; ++rep)
+    splits.push_back(stratifiedFolds(e.label, folds, static_cast<std::uint32_t>(seed + static_cast<std::uint64_t>(rep))));
+  const int total = repeats * folds;
+  std::vector<TestScore> scores(static_cast<std::size_t>(total));
+  std::vector<std::vector<std::vector<int>>> confusion(static_cast<std::size_t>(total), r.confusion);
+  std::atomic<int> next{0};
+  std::mutex done_mutex;
+  int done = 0;
+  std::exception_ptr failure;
+  auto work = [&] {
+    for (int i; (i = next++) < total;) {
+      try {
+        const auto& test = splits[static_cast<std::size_t>(i / folds)][static_cast<std::size_t>(i % folds)];
+        std::vector<bool> tested(e.size(), false);
+        for (auto t : test) tested[t] = true;
+        std::vector<std::size_t> train;  // ascending, as scikit-learn's train indices
+        for (std::size_t t = 0; t < e.size(); ++t)
+          if (!tested[t]) train.push_back(t);
+        PairwiseClassifier clf(pipeline, folds_options);
+        clf.fit(e, train);
+        scores[static_cast<std::size_t>(i)] = scoreTrials(clf, e, test, &confusion[static_cast<std::size_t>(i)]);
+        const std::lock_guard<std::mutex> lock(done_mutex);
+        if (progress) progress(++done, total);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(done_mutex);
+        if (!failure) failure = std::current_exception();
+        next = total;
+      }
     }
+  };
+  std::vector<std::thread> threads;
+  for (int j = 1; j < std::min(o.jobs, total); ++j) threads.emplace_back(work);
+  work();
+  for (auto& t : threads) t.join();
+  if (failure) std::rethrow_exception(failure);
+  for (int i = 0; i < total; ++i) {
+    const TestScore& s = scores[static_cast<std::size_t>(i)];
+    r.fold_accuracy.push_back(s.accuracy);
+    if (e.classes.size() == 2) r.fold_auc.push_back(s.auc);
+    for (std::size_t a = 0; a < r.confusion.size(); ++a)
+      for (std::size_t b = 0; b < r.confusion[a].size(); ++b) r.confusion[a][b] += confusion[static_cast<std::size_t>(i)][a][b];
   }
   std::tie(r.mean_accuracy, r.sd_accuracy) = meanSd(r.fold_accuracy);
   if (!r.fold_auc.empty()) std::tie(r.mean_auc, r.sd_auc) = meanSd(r.fold_auc);

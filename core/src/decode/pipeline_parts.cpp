@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "model_fields.hpp"
 
@@ -11,10 +12,16 @@ namespace sabci::decode {
 Eigen::MatrixXd TrialCache::get(const EpochSet& e, std::size_t trial, const std::string& key,
                                 const std::function<Eigen::MatrixXd()>& compute) {
   if (&e != epochs_) return compute();
-  const auto k = std::make_pair(trial, key);
-  auto it = values_.find(k);
-  if (it == values_.end()) it = values_.emplace(k, compute()).first;
-  return it->second;
+  auto k = std::make_pair(trial, key);
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (const auto it = values_.find(k); it != values_.end()) return it->second;
+  }
+  // computed unlocked (a computation may ask the cache for what it is made of); two folds asking
+  // at once compute the same value, and the first one stored is kept
+  Eigen::MatrixXd v = compute();
+  const std::lock_guard<std::mutex> lock(mutex_);
+  return values_.emplace(std::move(k), std::move(v)).first->second;
 }
 
 }  // namespace sabci::decode
@@ -153,9 +160,7 @@ MatrixXd symmetricExp(const MatrixXd& m) {
 }
 
 namespace {
-double invSqrtOf(double x) { return 1.0 / std::sqrt(x); }
 double logOf(double x) { return std::log(x); }
-double sqrtOf(double x) { return std::sqrt(x); }
 }  // namespace
 
 MatrixXd riemannianMean(const std::vector<MatrixXd>& c, int max_iterations) {
@@ -165,12 +170,31 @@ MatrixXd riemannianMean(const std::vector<MatrixXd>& c, int max_iterations) {
   return riemannianMean(c, m, 1e-9, max_iterations);
 }
 
+namespace {
+// M^½ and M^-½ from one decomposition of M
+void halfAndWhiten(const MatrixXd& m, MatrixXd& half, MatrixXd& whiten) {
+  const Eigen::SelfAdjointEigenSolver<MatrixXd> es(m);
+  VectorXd d = es.eigenvalues().cwiseMax(1e-12).cwiseSqrt();
+  half.noalias() = es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
+  d = d.cwiseInverse();
+  whiten.noalias() = es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
+}
+// W C W, W symmetric, into `out` (`tmp` a buffer)
+void congruence(const MatrixXd& w, const MatrixXd& c, MatrixXd& tmp, MatrixXd& out) {
+  tmp.noalias() = w * c;
+  out.noalias() = tmp * w;
+}
+}  // namespace
+
 MatrixXd riemannianMean(const std::vector<MatrixXd>& c, const MatrixXd& start, double tolerance, int max_iterations) {
-  MatrixXd m = start;
+  MatrixXd m = start, half, whiten, tmp, y;
   for (int it = 0; it < max_iterations; ++it) {
-    const MatrixXd half = spdFunction(m, sqrtOf), whiten = spdFunction(m, invSqrtOf);
+    halfAndWhiten(m, half, whiten);
     MatrixXd j = MatrixXd::Zero(m.rows(), m.cols());
-    for (const auto& x : c) j += spdFunction(whiten * x * whiten, logOf);
+    for (const auto& x : c) {
+      congruence(whiten, x, tmp, y);
+      j += spdFunction(y, logOf);
+    }
     j /= static_cast<double>(c.size());
     m = half * symmetricExp(j) * half;
     m = (m + m.transpose()) / 2;
@@ -179,10 +203,87 @@ MatrixXd riemannianMean(const std::vector<MatrixXd>& c, const MatrixXd& start, d
   return m;
 }
 
+MeanAndLogs riemannianMeanAndLogs(const std::vector<MatrixXd>& c, const MatrixXd& start, double tolerance, int max_iterations,
+                                  const std::vector<MatrixXd>* logs_at_start) {
+  // The fixed-point iteration M <- M^½ exp(J) M^½ converges linearly (each step shrinks ‖J‖ about
+  // 6-fold on 64-channel EEG); Anderson acceleration (Walker and Ni 2011; depth kDepth, restarted
+  // when ‖J‖ grows) of it in the chart x = log(M0^-½ M M0^-½) at the start M0 needs half the
+  // iterations to the same tolerance, each costing two decompositions more than the n of the C.
+  constexpr std::size_t kDepth = 4;
+  MeanAndLogs r;
+  r.mean = start;
+  r.logs.resize(c.size());
+  const Eigen::Index n = start.rows();
+  MatrixXd h0, w0, half, tmp, y;
+  halfAndWhiten(start, h0, w0);
+  MatrixXd x = MatrixXd::Zero(n, n), x_prev, f_prev;
+  std::vector<VectorXd> dx, df;  // the last differences of the iterates and of their residuals
+  double last = std::numeric_limits<double>::infinity();
+  for (r.iterations = 1;; ++r.iterations) {
+    MatrixXd j = MatrixXd::Zero(n, n);
+    if (r.iterations == 1) {
+      half = h0;
+      r.whiten = w0;
+    } else {
+      halfAndWhiten(r.mean, half, r.whiten);
+    }
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (r.iterations == 1 && logs_at_start) {
+        r.logs[i] = (*logs_at_start)[i];
+      } else {
+        congruence(r.whiten, c[i], tmp, y);
+        r.logs[i] = spdFunction(y, logOf);
+      }
+      j += r.logs[i];
+    }
+    j /= static_cast<double>(c.size());
+    const double norm = j.norm();
+    if (norm < tolerance || r.iterations >= max_iterations) break;
+    if (norm > last) dx.clear(), df.clear();  // the accelerated step overshot: restart from here
+    last = norm;
+    congruence(half, symmetricExp(j), tmp, y);  // the plain step's M, in the chart
+    congruence(w0, y, tmp, half);
+    const MatrixXd g = spdFunction((half + half.transpose()) / 2, logOf);
+    const MatrixXd f = g - x;
+    if (r.iterations > 1) {
+      dx.emplace_back(Eigen::Map<const VectorXd>(MatrixXd(x - x_prev).data(), n * n));
+      df.emplace_back(Eigen::Map<const VectorXd>(MatrixXd(f - f_prev).data(), n * n));
+      if (dx.size() > kDepth) dx.erase(dx.begin()), df.erase(df.begin());
+    }
+    x_prev = x;
+    f_prev = f;
+    if (dx.empty()) {
+      x = g;
+    } else {  // x + f - (ΔX + ΔF) γ, γ the least-squares fit of f by ΔF
+      MatrixXd DF(n * n, static_cast<Eigen::Index>(df.size()));
+      for (std::size_t k = 0; k < df.size(); ++k) DF.col(static_cast<Eigen::Index>(k)) = df[k];
+      const VectorXd gamma = DF.colPivHouseholderQr().solve(Eigen::Map<const VectorXd>(f.data(), n * n));
+      VectorXd step = Eigen::Map<const VectorXd>(f.data(), n * n);
+      for (std::size_t k = 0; k < df.size(); ++k) step -= gamma(static_cast<Eigen::Index>(k)) * (dx[k] + df[k]);
+      x += Eigen::Map<const MatrixXd>(step.data(), n, n);
+      x = (x + x.transpose()) / 2;
+    }
+    congruence(h0, symmetricExp(x), tmp, r.mean);
+    r.mean = (r.mean + r.mean.transpose()) / 2;
+  }
+  return r;
+}
+
+MatrixXd logEuclideanMean(const std::vector<MatrixXd>& logs) {
+  MatrixXd s = MatrixXd::Zero(logs[0].rows(), logs[0].cols());
+  for (const auto& l : logs) s += l;
+  return symmetricExp(s / static_cast<double>(logs.size()));
+}
+
 Eigen::Index tangentSize(Eigen::Index n) { return n * (n + 1) / 2; }
 
 VectorXd tangentVector(const MatrixXd& whiten, const MatrixXd& c) {
-  const MatrixXd s = spdFunction(whiten * c * whiten, logOf);
+  MatrixXd tmp, y;
+  congruence(whiten, c, tmp, y);
+  return upperVector(spdFunction(y, logOf));
+}
+
+VectorXd upperVector(const MatrixXd& s) {
   VectorXd v(tangentSize(s.rows()));
   Eigen::Index k = 0;
   for (Eigen::Index i = 0; i < s.rows(); ++i)
@@ -191,7 +292,9 @@ VectorXd tangentVector(const MatrixXd& whiten, const MatrixXd& c) {
 }
 
 double riemannDistance2(const MatrixXd& whiten, const MatrixXd& c) {
-  Eigen::SelfAdjointEigenSolver<MatrixXd> es(whiten * c * whiten, Eigen::EigenvaluesOnly);
+  MatrixXd tmp, y;
+  congruence(whiten, c, tmp, y);
+  Eigen::SelfAdjointEigenSolver<MatrixXd> es(y, Eigen::EigenvaluesOnly);
   double d = 0;
   for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
     const double l = std::log(std::max(es.eigenvalues()(i), 1e-12));

@@ -51,9 +51,24 @@ MatrixXd riemannianMean(const std::vector<MatrixXd>& c, int max_iterations = 50)
 // The same from `start` (a warm start: the mean before a few matrices changed), until the mean
 // log's norm is below `tolerance`.
 MatrixXd riemannianMean(const std::vector<MatrixXd>& c, const MatrixXd& start, double tolerance, int max_iterations = 50);
+// The same mean and each C's log map at it, in one pass: from `start` (the log-Euclidean mean is a
+// close one), the logs log(M^-½ C M^-½) of the iteration whose mean log J has ‖J‖ < tolerance are
+// the tangent vectors at that M, which is returned (one update before riemannianMean's, by less
+// than the tolerance): the training trials' tangent vectors cost no decomposition of their own.
+struct MeanAndLogs {
+  MatrixXd mean, whiten;  // M, M^-½
+  std::vector<MatrixXd> logs;
+  int iterations = 0;  // the decompositions of every C
+};
+MeanAndLogs riemannianMeanAndLogs(const std::vector<MatrixXd>& c, const MatrixXd& start, double tolerance = 1e-9,
+                                  int max_iterations = 50, const std::vector<MatrixXd>* logs_at_start = nullptr);
+// exp(mean of log C) from the logs of the C (the log-Euclidean mean; Arsigny et al. 2007)
+MatrixXd logEuclideanMean(const std::vector<MatrixXd>& logs);
 // The log map at the reference whose M^-½ is `whiten`, as a vector: upper triangle of
 // log(W C W), off-diagonal entries times √2 (pyriemann's TangentSpace).
 VectorXd tangentVector(const MatrixXd& whiten, const MatrixXd& c);
+// A symmetric matrix's upper triangle, off-diagonal entries times √2 (an isometry of the Frobenius norm)
+VectorXd upperVector(const MatrixXd& s);
 Eigen::Index tangentSize(Eigen::Index channels);
 // The squared affine-invariant distance between SPD matrices whose first's M^-½ is `whiten`.
 double riemannDistance2(const MatrixXd& whiten, const MatrixXd& c);

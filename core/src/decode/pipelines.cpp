@@ -212,24 +212,27 @@ class CspPipeline final : public PairPipeline {
     for (auto t : train)
       if (e.label[t] == a || e.label[t] == b) use.push_back(t);
     const std::vector<int> y = pairLabels(e, use, b);
+    const auto nc = static_cast<Eigen::Index>(e.channels.size());
     for (std::size_t k = 0; k < bands_.size(); ++k) {
       sos_.push_back(bandPass(e.fs, bands_[k].first, bands_[k].second));
-      const auto nc = static_cast<Eigen::Index>(e.channels.size());
-      MatrixXd c[2] = {MatrixXd::Zero(nc, nc), MatrixXd::Zero(nc, nc)};
-      int n[2] = {0, 0};
-      for (std::size_t i = 0; i < use.size(); ++i) {
-        c[y[i]] += cached(cache_, e, use[i], bandKey("normalised covariance", bands_[k], phase_), [&] {
-          const MatrixXd cov = covariance(bandWindow(e, use[i], sos_[k], phase_));
-          return MatrixXd(cov / cov.trace());
-        });
-        ++n[y[i]];
+      // each class's covariance: its trials' band-passed windows end to end, Ledoit-Wolf shrunk
+      // (MNE's CSP(reg='ledoit_wolf') on the concatenated epochs)
+      MatrixXd c[2];
+      for (int cls = 0; cls < 2; ++cls) {
+        MatrixXd sum = MatrixXd::Zero(nc, nc);
+        double fourth = 0, samples = 0;
+        for (std::size_t i = 0; i < use.size(); ++i) {
+          if (y[i] != cls) continue;
+          const MatrixXd m = moments(e, use[i], k);
+          sum += m.leftCols(nc);
+          fourth += m(0, nc);
+          samples += m(1, nc);
+        }
+        c[cls] = ledoitWolf(sum / samples, fourth, samples);
       }
-      c[0] /= n[0];
-      c[1] /= n[1];
       // C0 w = λ (C0 + C1) w: the extreme eigenvectors maximise the variance of one class
       // relative to the other.
-      const MatrixXd comp = c[0] + c[1] + 1e-9 * MatrixXd::Identity(nc, nc) * (c[0] + c[1]).trace();
-      Eigen::GeneralizedSelfAdjointEigenSolver<MatrixXd> es(c[0], comp);
+      Eigen::GeneralizedSelfAdjointEigenSolver<MatrixXd> es(c[0], c[0] + c[1]);
       const MatrixXd& v = es.eigenvectors();  // ascending eigenvalues
       pairs_ = std::min<int>(pairs_, static_cast<int>(nc / 2));
       MatrixXd w(2 * pairs_, nc);
@@ -249,12 +252,20 @@ class CspPipeline final : public PairPipeline {
   // every channel, for 2 x pairs signals instead of every channel).
   std::vector<VectorXd> featureVectors(const EpochSet& e, std::size_t t) const override {
     VectorXd f(static_cast<Eigen::Index>(bands_.size() * 2 * pairs_));
-    // every band's spatial filters in one product, then each row through its band's band-pass
-    const MatrixXd all = bandWindow(stacked_ * e.data[t], e.windowOffset(), e.windowSamples(), row_sos_, phase_);
+    const bool folds = cache_ && cache_->serves(e);  // a fold's trial: wᵀ (X Xᵀ / n) w from its moments
+    MatrixXd all;
+    if (!folds)  // every band's spatial filters in one product, then each row through its band's band-pass
+      all = bandWindow(stacked_ * e.data[t], e.windowOffset(), e.windowSamples(), row_sos_, phase_);
     Eigen::Index at = 0;
     for (std::size_t k = 0; k < bands_.size(); ++k) {
-      const auto z = all.middleRows(static_cast<Eigen::Index>(k) * 2 * pairs_, 2 * pairs_);
-      const VectorXd var = (z.array().square().rowwise().mean()).matrix();
+      VectorXd var(2 * pairs_);
+      if (folds) {
+        const MatrixXd m = moments(e, t, k);
+        const auto nc = m.rows();
+        var = (filters_[k] * m.leftCols(nc)).cwiseProduct(filters_[k]).rowwise().sum() / m(1, nc);
+      } else {
+        var = all.middleRows(static_cast<Eigen::Index>(k) * 2 * pairs_, 2 * pairs_).array().square().rowwise().mean().matrix();
+      }
       const double total = var.sum();
       for (Eigen::Index r = 0; r < var.size(); ++r) f(at++) = std::log(var(r) / total);
     }
@@ -296,6 +307,34 @@ class CspPipeline final : public PairPipeline {
   }
 
  private:
+  // A trial's band-passed window x (channels x n samples) in band k as [x xᵀ | Σ‖x_s‖⁴, n]: the
+  // sums the class covariances and their Ledoit-Wolf shrinkage need (nc x nc + 2; the fourth
+  // moment at (0, nc), n at (1, nc)).
+  MatrixXd moments(const EpochSet& e, std::size_t t, std::size_t k) const {
+    return cached(cache_, e, t, bandKey("csp moments", bands_[k], phase_), [&] {
+      const MatrixXd x = bandWindow(e, t, sos_[k], phase_);
+      const auto nc = x.rows();
+      MatrixXd m = MatrixXd::Zero(nc, nc + 2);
+      m.leftCols(nc).noalias() = x * x.transpose();
+      m(0, nc) = x.colwise().squaredNorm().array().square().sum();
+      m(1, nc) = static_cast<double>(x.cols());
+      return m;
+    });
+  }
+  // scikit-learn's ledoit_wolf(assume_centered=True) from S = Σ x xᵀ / n and Σ‖x‖⁴ over n samples:
+  // shrinkage min(β, δ) / δ with β = (Σ‖x‖⁴ / n - ‖S‖²) / (p n), δ = ‖S - μI‖² / p, μ = tr S / p
+  // (Ledoit and Wolf 2004); the band-passed signals' mean is taken as zero.
+  static MatrixXd ledoitWolf(const MatrixXd& s, double fourth, double n) {
+    const double p = static_cast<double>(s.rows()), mu = s.trace() / p;
+    MatrixXd centred = s;
+    centred.diagonal().array() -= mu;
+    const double delta = centred.squaredNorm() / p;
+    const double beta = std::min((fourth / n - s.squaredNorm()) / (p * n), delta);
+    const double shrink = delta > 0 ? std::max(beta, 0.0) / delta : 0.0;
+    MatrixXd c = (1 - shrink) * s;
+    c.diagonal().array() += shrink * mu;
+    return c;
+  }
   void stack() {
     stacked_.resize(static_cast<Eigen::Index>(filters_.size()) * 2 * pairs_, filters_.empty() ? 0 : filters_[0].cols());
     row_sos_.clear();
@@ -370,7 +409,7 @@ PipelineOptions optionsForPairs(const std::string& pipeline, const EpochSet& e, 
 std::unique_ptr<PairPipeline> makePipeline(const std::string& name, const PipelineOptions& o) {
   if (name == "paper") return std::make_unique<PaperPipeline>(o);
   const Phase phase = o.zero_phase ? Phase::kZeroPhase : Phase::kCausal;
-  if (name == "csp") return std::make_unique<CspPipeline>(std::vector<std::pair<double, double>>{{8.0, 30.0}}, 3, phase, o.cache);
+  if (name == "csp") return std::make_unique<CspPipeline>(std::vector<std::pair<double, double>>{{8.0, 30.0}}, 2, phase, o.cache);
   if (name == "fbcsp") {
     std::vector<std::pair<double, double>> bands;
     for (double f = 4; f < 40; f += 4) bands.emplace_back(f, f + 4);

@@ -34,14 +34,14 @@ class RiemannPipeline final : public PairPipeline {
   void fit(const EpochSet& e, const std::vector<std::size_t>& train, int a, int b) override {
     sos_ = bandPass(e.fs, band_.first, band_.second);
     const auto use = pairTrials(e, train, a, b);
-    std::vector<MatrixXd> covs;
-    for (auto t : use) covs.push_back(cov(e, t));
+    std::vector<MatrixXd> covs, logs;
+    for (auto t : use) {
+      covs.push_back(cov(e, t));
+      logs.push_back(cached(cache_, e, t, bandKey("covariance log", band_, phase_), [&] { return spdFunction(covs.back(), logOf); }));
+    }
     // the log-Euclidean mean as the reference point
-    MatrixXd logsum = MatrixXd::Zero(covs[0].rows(), covs[0].cols());
-    for (const auto& c : covs) logsum += spdFunction(c, logOf);
-    const MatrixXd ref = symmetricExp(logsum / static_cast<double>(covs.size()));
-    whiten_ = spdFunction(ref, invSqrtOf);
-    MatrixXd X(static_cast<Eigen::Index>(covs.size()), tangentSize(ref.rows()));
+    whiten_ = spdFunction(logEuclideanMean(logs), invSqrtOf);
+    MatrixXd X(static_cast<Eigen::Index>(covs.size()), tangentSize(whiten_.rows()));
     for (std::size_t i = 0; i < covs.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = tangentVector(whiten_, covs[i]).transpose();
     lda_ = fitLda(X, pairLabels(e, use, b), true);
   }
@@ -147,10 +147,40 @@ class TangentSpacePipeline final : public PairPipeline {
   }
 
  private:
+  static constexpr double kTolerance = 1e-6;
   static constexpr long kMaxDimension = 64;  // order x channels: the embedding's covariances stay small
   MatrixXd embeddedCovariance(const EpochSet& e, std::size_t t) const {
-    const std::string key = bandKey("oas", band_, phase_) + " order " + std::to_string(order_) + " lag " + std::to_string(lag_);
-    return cached(cache_, e, t, key, [&] { return oasCovariance(embedded(e, t)); });
+    return cached(cache_, e, t, embeddingKey(), [&] { return oasCovariance(embedded(e, t)); });
+  }
+  // The Riemannian mean of the trials `use` (covariances `covs`) and their logs at it. A fold of a
+  // cross-validation starts from the mean of all the session's trials (found once, whatever their
+  // class), where each trial's log is found once too: the first iteration costs no decomposition,
+  // and the fold's mean, a few trials away, is a few iterations away. The start changes where the
+  // iteration begins, not the mean it converges to (within the tolerance).
+  MeanAndLogs foldMean(const EpochSet& e, const std::vector<std::size_t>& use, const std::vector<MatrixXd>& covs) const {
+    if (!cache_ || !cache_->serves(e)) {
+      std::vector<MatrixXd> logs;
+      for (const auto& c : covs) logs.push_back(spdFunction(c, logOf));
+      return riemannianMeanAndLogs(covs, logEuclideanMean(logs));
+    }
+    const std::string key = embeddingKey();
+    const MatrixXd session = cached(cache_, e, e.size(), key + " session mean", [&] {
+      std::vector<MatrixXd> all, logs;
+      for (std::size_t t = 0; t < e.size(); ++t) {
+        all.push_back(embeddedCovariance(e, t));
+        logs.push_back(spdFunction(all.back(), logOf));
+      }
+      return riemannianMeanAndLogs(all, logEuclideanMean(logs)).mean;
+    });
+    const MatrixXd whiten = spdFunction(session, invSqrtOf);
+    std::vector<MatrixXd> at_session;
+    for (std::size_t i = 0; i < use.size(); ++i)
+      at_session.push_back(cached(cache_, e, use[i], key + " log at the session mean",
+                                  [&] { return MatrixXd(spdFunction(whiten * covs[i] * whiten, logOf)); }));
+    return riemannianMeanAndLogs(covs, session, kTolerance, 50, &at_session);
+  }
+  std::string embeddingKey() const {
+    return bandKey("oas", band_, phase_) + " order " + std::to_string(order_) + " lag " + std::to_string(lag_);
   }
   // The band-passed window, with its delayed copies.
   MatrixXd embedded(const EpochSet& e, std::size_t t) const {
@@ -167,9 +197,11 @@ class TangentSpacePipeline final : public PairPipeline {
   void fitWith(const EpochSet& e, const std::vector<std::size_t>& use, int b) {
     std::vector<MatrixXd> covs;
     for (auto t : use) covs.push_back(embeddedCovariance(e, t));
-    whiten_ = spdFunction(riemannianMean(covs), invSqrtOf);
+    // the training trials' tangent vectors are the mean's last logs
+    const MeanAndLogs m = foldMean(e, use, covs);
+    whiten_ = m.whiten;
     MatrixXd X(static_cast<Eigen::Index>(covs.size()), tangentSize(whiten_.rows()));
-    for (std::size_t i = 0; i < covs.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = tangentVector(whiten_, covs[i]).transpose();
+    for (std::size_t i = 0; i < covs.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = upperVector(m.logs[i]).transpose();
     lr_ = fitLogistic(X, pairLabels(e, use, b), options_);
   }
   // Order and lag by 3-fold CV inside the training trials (the outer folds never see them).
@@ -226,10 +258,13 @@ class MdmPipeline final : public PairPipeline {
   void fit(const EpochSet& e, const std::vector<std::size_t>& train, int a, int b) override {
     sos_ = bandPass(e.fs, band_.first, band_.second);
     for (int k = 0; k < 2; ++k) {
-      std::vector<MatrixXd> covs;
+      std::vector<MatrixXd> covs, logs;
       for (auto t : pairTrials(e, train, a, b))
-        if (e.label[t] == (k == 0 ? a : b)) covs.push_back(oas(e, t));
-      whiten_[k] = spdFunction(riemannianMean(covs), invSqrtOf);
+        if (e.label[t] == (k == 0 ? a : b)) {
+          covs.push_back(oas(e, t));
+          logs.push_back(cached(cache_, e, t, bandKey("oas log", band_, phase_), [&] { return spdFunction(covs.back(), logOf); }));
+        }
+      whiten_[k] = riemannianMeanAndLogs(covs, logEuclideanMean(logs)).whiten;
     }
   }
   // the squared distances to the two class means

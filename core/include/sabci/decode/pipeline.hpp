@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 #include <functional>
 #include <map>
+#include <mutex>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -45,16 +46,18 @@ struct SubEpochs {
 // kept while one cross-validation runs its folds over the same epochs: crossValidate makes one
 // and hands it to every fold's pipelines (PipelineOptions::cache). It serves the epochs it was made
 // for only; any other EpochSet (the online decoder's epoch, a final fit) is computed afresh, so a
-// model's numbers never depend on it. One cross-validation, one thread.
+// model's numbers never depend on it. One cross-validation; its folds may run on several threads.
 class TrialCache {
  public:
   explicit TrialCache(const EpochSet& e) : epochs_(&e) {}
   // compute() once per (trial, key) of the cache's epochs; every time for other epochs.
   Eigen::MatrixXd get(const EpochSet& e, std::size_t trial, const std::string& key,
                       const std::function<Eigen::MatrixXd()>& compute);
+  bool serves(const EpochSet& e) const { return &e == epochs_; }
 
  private:
   const EpochSet* epochs_;
+  std::mutex mutex_;
   std::map<std::pair<std::size_t, std::string>, Eigen::MatrixXd> values_;
 };
 
@@ -82,6 +85,9 @@ struct PipelineOptions {
   // r² cells) instead of the top cells of the training folds' r² map.
   std::map<std::pair<int, int>, std::vector<Feature>> chosen_features;
   std::shared_ptr<TrialCache> cache;  // set by crossValidate for its folds
+  // crossValidate: the folds on this many threads (>= 1). The numbers are the same for any count:
+  // each fold's fit and score depend on its trials only, and they are kept in fold order.
+  int jobs = 1;
 };
 
 // One pair's verdict on one epoch: how many sub-epochs voted for class b, the sum of the
