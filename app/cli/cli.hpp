@@ -106,6 +106,7 @@ Command decodeR2();
 Command decodeTrain();
 Command decodeReplay();
 Command decodeEvaluate();
+Command simulateDataset();
 Command sessionRun();
 Command sessionRecover();
 Command analysisP300();

@@ -1,6 +1,8 @@
 // sabci-cli evaluate (CLI.md, "EEG, training, sessions"): pipelines compared as MOABB compares
 // them, within session (decode/evaluation): a table, a plot, JSON.
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
@@ -10,9 +12,14 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
+#include <thread>
+#include <fstream>
 
 #include "cli.hpp"
+#include "interrupt_watcher.hpp"
+#include "sabci/common/paths.hpp"
 #include "sabci/decode/evaluation.hpp"
+#include "sabci/study/dataset_evaluation.hpp"
 
 namespace sabci::cli {
 namespace {
@@ -136,6 +143,137 @@ std::vector<std::size_t> allOf(std::size_t n) {
   return v;
 }
 
+// A merged dataset table (study::mergeSubjectResults) as evaluate's plot draws it: per pipeline
+// the subjects' accuracies and ROC-AUCs, mean ± SD across subjects.
+std::vector<decode::PipelineEvaluation> mergedEvaluations(const json& merged) {
+  std::vector<decode::PipelineEvaluation> ev;
+  for (const auto& [name, p] : merged.at("pipelines").items()) {
+    decode::PipelineEvaluation e;
+    e.pipeline = name;
+    auto read = [](const json& f, double& mean, double& sd, std::vector<double>& v) {
+      mean = f.at("mean").is_number() ? f["mean"].get<double>() : std::nan("");
+      sd = f.at("sd").is_number() ? f["sd"].get<double>() : std::nan("");
+      for (const auto& x : f.at("per_subject")) v.push_back(x.is_number() ? x.get<double>() : std::nan(""));
+    };
+    read(p.at("accuracy"), e.mean_accuracy, e.sd_accuracy, e.accuracy);
+    read(p.at("roc_auc"), e.mean_auc, e.sd_auc, e.auc);
+    ev.push_back(std::move(e));
+  }
+  return ev;
+}
+
+// The table of a dataset's evaluation (evaluate DATASET_DIR, evaluate merge): text, --json, --png.
+int showMerged(const Args& a, json merged, const std::string& heading, double chance) {
+  const auto ev = mergedEvaluations(merged);
+  if (const auto png = a.get("png"); png && !plot(ev, chance, *png)) return fail(a, kRuntime, "cannot write " + *png);
+  if (a.json()) {
+    std::cout << merged.dump(2) << "\n";
+    return kOk;
+  }
+  std::printf("%s\n", heading.c_str());
+  std::printf("%-10s %-17s %-17s %s\n", "pipeline", "accuracy", "ROC-AUC", "subjects");
+  for (const auto& e : ev) {
+    char acc[32] = "-", auc[32] = "-";
+    if (std::isfinite(e.mean_accuracy)) std::snprintf(acc, sizeof acc, "%.3f ± %.3f", e.mean_accuracy, e.sd_accuracy);
+    if (std::isfinite(e.mean_auc)) std::snprintf(auc, sizeof auc, "%.3f ± %.3f", e.mean_auc, e.sd_auc);
+    std::printf("%-10s %-17s %-17s %zu\n", e.pipeline.c_str(), acc, auc, e.accuracy.size());
+  }
+  return kOk;
+}
+
+std::string settingsText(const json& s) {
+  std::string t = s.value("kind", "?");
+  if (s.contains("folds"))
+    t += ", " + std::to_string(s["folds"].get<int>()) + "-fold stratified CV x " + std::to_string(s["repeats"].get<int>());
+  if (s.contains("calibration_runs")) t += ", calibration runs " + s["calibration_runs"].dump();
+  return t;
+}
+
+// evaluate DATASET_DIR: every subject of the folder (study::DatasetEvaluation), or its Slurm array.
+int runDataset(const Args& a, study::DatasetEvaluationConfig c, double chance) {
+  if (const auto list = a.get("subject")) {
+    std::stringstream ss(*list);
+    for (std::string one; std::getline(ss, one, ',');) {
+      if (one.rfind("sub-", 0) == 0) one = one.substr(4);
+      if (!one.empty()) c.subjects.push_back(one);
+    }
+  }
+  c.results = a.get("results") ? std::filesystem::path(*a.get("results"))
+                               : c.root / "derivatives" / "sabci-evaluation" / study::datasetProtocolName(c.protocol);
+  auto job = study::DatasetEvaluation::open(c);
+  if (!job) return fail(a, job.error());
+  if (const auto dir = a.get("slurm")) {
+    std::error_code ec;
+    std::filesystem::create_directories(std::filesystem::path(*dir) / "logs", ec);
+    const auto file = std::filesystem::path(*dir) / "evaluate.sbatch";
+    {
+      std::ofstream f(file);
+      f << study::slurmArrayScript(c, (*job)->subjects(), paths::executable(), *dir);
+      if (!f) return fail(a, kRuntime, "cannot write " + file.string());
+    }
+    std::filesystem::permissions(file, std::filesystem::perms::owner_exec | std::filesystem::perms::group_exec,
+                                 std::filesystem::perm_options::add, ec);
+    if (a.json()) {
+      std::cout << json{{"script", file.string()}, {"tasks", (*job)->subjects().size()}, {"subjects", (*job)->subjects()},
+                        {"results", c.results.string()}}
+                       .dump(2)
+                << "\n";
+    } else {
+      std::printf("%s: a job array of %zu tasks (one per subject), results to %s\n  sbatch %s\n  sabci-cli evaluate merge %s/sub-*.json\n",
+                  file.c_str(), (*job)->subjects().size(), c.results.c_str(), file.c_str(), c.results.c_str());
+    }
+    return kOk;
+  }
+  Result<study::DatasetEvaluationOutcome> out = makeError(ErrorCode::kAborted, "not run");
+  {
+    std::optional<StatusLine> line;
+    if (StatusLine::wanted(a)) line.emplace();
+    std::atomic<bool> finished{false};
+    std::thread shower;
+    if (line)
+      shower = std::thread([&] {
+        while (!finished) {
+          const auto p = (*job)->jobProgress();
+          line->show("evaluate: " + std::to_string(p.done) + " of " + std::to_string(p.total) + " subjects (" + p.step + ")");
+          std::this_thread::sleep_for(std::chrono::milliseconds(250));
+        }
+      });
+    InterruptWatcher watcher(**job, "evaluate");
+    out = (*job)->start();
+    finished = true;
+    if (shower.joinable()) shower.join();
+  }
+  if (!out) return fail(a, out.error());
+  std::vector<std::filesystem::path> files = out->written;
+  files.insert(files.end(), out->resumed.begin(), out->resumed.end());
+  if (files.empty()) return fail(a, kRuntime, "no subject evaluated: " + (out->failed.empty() ? std::string("aborted") : out->failed.front()));
+  auto merged = study::mergeSubjectResults(files);
+  if (!merged) return fail(a, merged.error());
+  (*merged)["results"] = c.results.string();
+  (*merged)["evaluated"] = out->written.size();
+  (*merged)["resumed"] = out->resumed.size();
+  (*merged)["failed"] = out->failed;
+  (*merged)["aborted"] = out->aborted;
+  (*merged)["wall_s"] = out->wall_s;
+  (*merged)["jobs"] = c.jobs;
+  char head[256];
+  std::snprintf(head, sizeof head, "%s, %zu subject(s) (%zu evaluated, %zu resumed) in %.1f s on %d thread(s); per subject in %s",
+                settingsText((*merged)["evaluation"]).c_str(), files.size(), out->written.size(), out->resumed.size(), out->wall_s,
+                c.jobs, c.results.c_str());
+  const int shown = showMerged(a, *merged, head, chance);
+  if (shown != kOk) return shown;
+  if (out->aborted) return fail(a, kRuntime, "interrupted: run it again to evaluate the remaining subjects");
+  if (!out->failed.empty()) return fail(a, kRuntime, std::to_string(out->failed.size()) + " subject(s) failed: " + out->failed.front());
+  return kOk;
+}
+
+int runMerge(const Args& a) {
+  std::vector<std::filesystem::path> files(a.positional().begin(), a.positional().end());
+  auto merged = study::mergeSubjectResults(files);
+  if (!merged) return fail(a, merged.error());
+  return showMerged(a, *merged, settingsText((*merged)["evaluation"]) + ", " + std::to_string(files.size()) + " subject(s)", 0.5);
+}
+
 int runEvaluate(const Args& a) {
   // sabci's own recordings and the usual cue codes need no map (as train); others name theirs
   const std::optional<std::string> events = a.get("events", decode::kDefaultEventMap);
@@ -170,11 +308,34 @@ int runEvaluate(const Args& a) {
     }
     if (calibration.empty()) throw UsageError("--calibration-runs: expected K,K,...");
   }
+  const bool gate = !a.has("no-artefact-gate");
+  if (a.positional().size() == 1 && study::isDatasetRoot(a.positional()[0])) {
+    study::DatasetEvaluationConfig c;
+    c.root = a.positional()[0];
+    c.pipelines = pipelines;
+    c.events = *events;
+    c.t0_s = w[0];
+    c.t1_s = w[1];
+    c.folds = folds;
+    c.repeats = repeats;
+    c.seed = static_cast<std::uint64_t>(a.number("seed", 0));
+    c.protocol = protocol == "transfer" ? study::DatasetProtocol::kTransfer
+                 : protocol == "cross-session" ? study::DatasetProtocol::kCrossSession
+                                               : study::DatasetProtocol::kWithinSession;
+    c.calibration_runs = calibration;
+    c.earlier_only = a.get("train-on", "others") == "earlier";
+    c.artefact_gate = gate;
+    c.zero_phase = zeroPhaseFilter(a);
+    c.jobs = static_cast<int>(a.number("jobs", 1));
+    // the chance level of the plot: sabci's three classes unless the map names two
+    return runDataset(a, c, events->find("REST") == std::string::npos ? 0.5 : 1.0 / 3);
+  }
+  for (const char* o : {"slurm", "results", "subject"})
+    if (a.has(o)) throw UsageError(std::string("--") + o + " is for a dataset folder (DATASET_DIR with sub-*/)");
   // each INPUT is a session; FILE+FILE joins the runs of one session
   std::vector<decode::EvaluationSession> sessions;
   // the artefact gate, as train applies it (docs/decoding.md): EEG channels only, the EOG
   // regression, the potato's rejected trials left out of each session before its folds
-  const bool gate = !a.has("no-artefact-gate");
   json rejected = json::object();
   for (const auto& input : a.positional()) {
     std::vector<std::string> files;
@@ -298,7 +459,7 @@ Command decodeEvaluate() {
   Command c;
   c.name = "evaluate";
   c.summary = "compare pipelines as MOABB does: within-session k-fold CV or across sessions (with transfer), accuracy and ROC-AUC";
-  c.usage = "INPUT... [--events MAP] --pipelines a,b,... [--protocol within-session|cross-session|transfer] [--calibration-runs K,...] [--train-on others|earlier] [--procrustes] [--window T0,T1] [--cv 5 --repeats 1 --seed 0] [--jobs N] [--filter zero-phase|causal] [--no-artefact-gate] [--json] [--png OUT.png]";
+  c.usage = "INPUT...|DATASET_DIR [--events MAP] --pipelines a,b,... [--protocol within-session|cross-session|transfer] [--calibration-runs K,...] [--train-on others|earlier] [--procrustes] [--window T0,T1] [--cv 5 --repeats 1 --seed 0] [--jobs N] [--filter zero-phase|causal] [--no-artefact-gate] [--subject S,...] [--results DIR] [--slurm DIR] [--quiet] [--json] [--png OUT.png]";
   c.options = {{"events", "MAP", "event label -> class (default: sabci's cues and the usual codes, as train)"},
                {"pipelines", "a,b,...", "the pipelines to compare"},
                {"protocol", "P", "within-session (default: k-fold CV in each session), cross-session (train on the other sessions, test on each) or transfer (the same, every session re-centred)"},
@@ -309,7 +470,11 @@ Command decodeEvaluate() {
                {"cv", "K", "folds per session (default 5, MOABB's)", Check::kCount},
                {"repeats", "N", "repeats of the k-fold split (default 1)", Check::kOrdinal},
                {"seed", "S", "seed of the splits (default 0: scikit-learn's random_state 0, 1, ... per repeat)", Check::kCount},
-               {"jobs", "N", "within-session: run the folds on N threads (default 1; the same numbers for any N)", Check::kOrdinal},
+               {"jobs", "N", "threads (default 1; the same numbers for any N): a dataset's subjects side by side, else the folds", Check::kOrdinal},
+               {"subject", "S,...", "a dataset: only these subjects (a Slurm task's one)"},
+               {"results", "DIR", "a dataset: the per-subject results (default DATASET_DIR/derivatives/sabci-evaluation/PROTOCOL); those there are not evaluated again"},
+               {"slurm", "DIR", "a dataset: write DIR/evaluate.sbatch, a Slurm job array of one task per subject, instead of evaluating"},
+               {"quiet", "", "no progress line"},
                kFilterOption,
                {"no-artefact-gate", "", "every channel, every trial (default: the gate as train applies it)"},
                {"json", "", "JSON output"},
@@ -318,6 +483,16 @@ Command decodeEvaluate() {
   c.maxPositional = -1;
   c.positionalInputs = true;
   c.run = runEvaluate;
+  Command merge;
+  merge.name = "merge";
+  merge.summary = "join the per-subject results of a dataset's evaluation (--jobs or a Slurm array) into its table and plot";
+  merge.usage = "RESULT.json... [--json] [--png OUT.png]";
+  merge.options = {{"json", "", "JSON output"}, {"png", "OUT.png", "a bar plot of the subjects' mean ± SD"}};
+  merge.minPositional = 1;
+  merge.maxPositional = -1;
+  merge.positionalInputs = true;
+  merge.run = runMerge;
+  c.subcommands = {merge};
   return c;
 }
 

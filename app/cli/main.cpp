@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   root.summary = "sabci's core from the command line: kinematics, robot, vision, EEG, training, sessions";
   root.options = {{"version", "", "print the version and exit"}};
   root.subcommands = {kinematicsIk(), kinematicsFk(), kinematicsWorkspace(), robotCommands(), eegCommands(), xdfCommands(),
-                      visionLocate(), visionRenderScene(), decodeR2(), decodeTrain(), decodeReplay(), decodeEvaluate(), sessionRun(), sessionRecover(), analysisP300(),
+                      visionLocate(), visionRenderScene(), decodeR2(), decodeTrain(), decodeReplay(), decodeEvaluate(), simulateDataset(), sessionRun(), sessionRecover(), analysisP300(),
                       analysisReport(), analysisTiming(), lslCommands()};
   std::vector<std::string> args(argv, argv + argc);
   args[0] = "sabci-cli";

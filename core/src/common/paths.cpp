@@ -14,13 +14,7 @@ bool looksLikeDataDir(const fs::path& p) {
   return fs::is_directory(p / "resources", ec) && fs::is_directory(p / "protocols", ec);
 }
 
-fs::path executableDir() {
-  char buf[4096];
-  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
-  if (n <= 0) return {};
-  buf[n] = '\0';
-  return fs::path(buf).parent_path();
-}
+fs::path executableDir() { return executable().parent_path(); }
 
 fs::path findDataDir() {
   if (const char* env = std::getenv("SABCI_DATA_DIR"); env && *env && looksLikeDataDir(env)) return env;
@@ -33,6 +27,14 @@ fs::path findDataDir() {
 }
 
 }  // namespace
+
+fs::path executable() {
+  char buf[4096];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return {};
+  buf[n] = '\0';
+  return fs::path(buf);
+}
 
 fs::path dataDir() {
   static const fs::path dir = findDataDir();

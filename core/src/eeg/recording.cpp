@@ -10,6 +10,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <mutex>
 #include <optional>
 #include <sstream>
 
@@ -163,10 +164,12 @@ namespace {
 // messages, not a library's. While the library runs both go to a scratch file whose lines are
 // then logged (info, module eeg, "libbiosig: ..."): the console's log shows them.
 // What matters is handled and said by sabci (an unset event-table rate: the signal's rate is used).
-// Loading is not done from several threads at once.
+// libbiosig is not thread-safe and the descriptors are the process's: one loading at a time (a
+// dataset's subjects load side by side, study::DatasetEvaluation), the others wait here; what
+// another thread writes meanwhile lands in the scratch file too and is logged.
 class LibraryOutput {
  public:
-  LibraryOutput() {
+  LibraryOutput() : lock_(mutex()) {
     std::fflush(stdout);
     std::fflush(stderr);
     scratch_ = std::tmpfile();
@@ -198,6 +201,11 @@ class LibraryOutput {
   LibraryOutput& operator=(const LibraryOutput&) = delete;
 
  private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;  // first: held from before the redirection until after the restore
   std::FILE* scratch_ = nullptr;
   int saved_out_ = -1, saved_err_ = -1;
 };

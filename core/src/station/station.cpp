@@ -30,7 +30,10 @@ Result<std::unique_ptr<Station>> Station::open(const rig::Rig& rig, time::Clock&
   if (!o.need_eeg) {
   } else if (rig.eeg.kind == rig::DeviceKind::kSim) {
     const std::string name = o.sim_profile.empty() ? rig.sim_profile : o.sim_profile;
-    auto p = std::make_unique<eeg::SimulatedParticipant>(eeg::loadProfileByName(name).forSession(o.session), rig.montage, 1000.0, o.seed);
+    // a profile's name (resources/participants/NAME.yaml) or a profile file (simulate-dataset's)
+    const bool file = name.size() > 5 && name.compare(name.size() - 5, 5, ".yaml") == 0;
+    const eeg::ParticipantProfile profile = file ? eeg::loadProfile(name) : eeg::loadProfileByName(name);
+    auto p = std::make_unique<eeg::SimulatedParticipant>(profile.forSession(o.session), rig.montage, 1000.0, o.seed);
     st->participant_ = p.get();
     st->eeg_description_ = "simulated participant (profile " + name + ")";
     st->eeg_ = std::move(p);

@@ -14,6 +14,10 @@ const char* jobKindName(JobKind k) {
       return "montage check";
     case JobKind::kTimingCheck:
       return "timing check";
+    case JobKind::kSimulatedDataset:
+      return "simulated dataset";
+    case JobKind::kDatasetEvaluation:
+      return "dataset evaluation";
   }
   return "job";
 }

@@ -14,5 +14,6 @@ std::filesystem::path defaultRig();     // resourcesDir()/rigs/sim.yaml
 // relative to base (e.g. the rig file's folder), else relative to resourcesDir().
 std::filesystem::path resolve(const std::string& path, const std::filesystem::path& base = {});
 std::string version();
+std::filesystem::path executable();  // the running program (/proc/self/exe)
 
 }  // namespace sabci::paths

@@ -22,7 +22,7 @@
 
 namespace sabci::study {
 
-enum class JobKind { kRun, kGeometryCheck, kTraining, kMontageCheck, kTimingCheck };
+enum class JobKind { kRun, kGeometryCheck, kTraining, kMontageCheck, kTimingCheck, kSimulatedDataset, kDatasetEvaluation };
 const char* jobKindName(JobKind k);
 
 // A snapshot for a progress bar: `done` of `total` steps (total 0: not known yet).
