@@ -87,6 +87,13 @@ target_link_libraries(fuzz_make_seeds PRIVATE sabci::core ${OpenCV_LIBS})
 target_compile_definitions(fuzz_make_seeds PRIVATE SABCI_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            SABCI_SHARED_EEG="${SABCI_SHARED_EEG_DIR}")
 
+# Issue 33: a dataset evaluated as a Slurm job array on a real single-node Slurm (Debian's
+# slurmctld, slurmd, munge; started by the script on loopback, stopped after) gives the table of
+# `evaluate --jobs`.
+add_test(NAME Slurm.AJobArrayGivesTheTableOfJobs COMMAND ${PROJECT_SOURCE_DIR}/scripts/slurm-evaluate --participants 3)
+set_tests_properties(Slurm.AJobArrayGivesTheTableOfJobs PROPERTIES ENVIRONMENT "SABCI_CLI=$<TARGET_FILE:sabci-cli>"
+                     PASS_REGULAR_EXPRESSION "the same table: yes" RUN_SERIAL TRUE)
+
 # The CLI is headless: it must not link any Qt library, whatever the build.
 add_test(NAME Cli.DoesNotLinkQt COMMAND sh -c "ldd '$<TARGET_FILE:sabci-cli>' | grep -i -q 'libqt' && exit 1 || exit 0")
 

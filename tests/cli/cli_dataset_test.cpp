@@ -141,3 +141,26 @@ TEST(CliDataset, BadInputIsRefusedNamingWhatIsWrong) {
   EXPECT_EQ(not_dataset.status, 2);
   fs::remove_all(d);
 }
+
+// Any BIDS-EEG dataset, not only sabci's: EEGMMIDB's S001 imagery runs laid out as BIDS
+// (sub-S001/eeg/..._run-N_eeg.edf) evaluate to the figures of the same runs given as one session.
+TEST(CliDataset, ABidsLayoutOfOtherRecordingsEvaluatesAsItsRunsDo) {
+  const fs::path root = fs::temp_directory_path() / ("sabci_bids_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root / "sub-S001/eeg");
+  std::ofstream(root / "dataset_description.json") << R"({"Name": "EEGMMIDB S001", "BIDSVersion": "1.8.0"})";
+  const std::string shared = SABCI_SHARED_EEG;
+  fs::create_symlink(shared + "/eegmmidb/S001R04.edf", root / "sub-S001/eeg/sub-S001_task-imagery_run-1_eeg.edf");
+  fs::create_symlink(shared + "/eegmmidb/S001R08.edf", root / "sub-S001/eeg/sub-S001_task-imagery_run-2_eeg.edf");
+  const CliRun d = runCli("evaluate " + root.string() + " --events T1=LHIM,T2=RHIM --pipelines ts-lr --repeats 10 --json --results " +
+                          (root / "results").string());
+  ASSERT_EQ(d.status, 0) << d.err;
+  const CliRun s = runCli("evaluate " + shared + "/eegmmidb/S001R04.edf+" + shared +
+                          "/eegmmidb/S001R08.edf --events T1=LHIM,T2=RHIM --pipelines ts-lr --repeats 10 --json");
+  ASSERT_EQ(s.status, 0) << s.err;
+  const json dj = json::parse(d.out), sj = json::parse(s.out);
+  EXPECT_EQ(dj["subjects"], json({"S001"}));
+  EXPECT_DOUBLE_EQ(dj["pipelines"]["ts-lr"]["accuracy"]["mean"].get<double>(), sj["pipelines"]["ts-lr"]["accuracy"]["mean"].get<double>());
+  EXPECT_DOUBLE_EQ(dj["pipelines"]["ts-lr"]["roc_auc"]["mean"].get<double>(), sj["pipelines"]["ts-lr"]["roc_auc"]["mean"].get<double>());
+  fs::remove_all(root);
+}
