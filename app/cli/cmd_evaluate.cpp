@@ -143,6 +143,14 @@ std::vector<std::size_t> allOf(std::size_t n) {
   return v;
 }
 
+// --jobs N, by default every core of the machine (the numbers are the same for any N)
+int jobsOf(const Args& a) {
+  const double cores = std::max(1u, std::thread::hardware_concurrency());
+  const int jobs = static_cast<int>(a.number("jobs", cores));
+  if (jobs < 1 || jobs > 256) throw UsageError("--jobs: expected 1..256 threads");
+  return jobs;
+}
+
 // A merged dataset table (study::mergeSubjectResults) as evaluate's plot draws it: per pipeline
 // the subjects' accuracies and ROC-AUCs, mean ± SD across subjects.
 std::vector<decode::PipelineEvaluation> mergedEvaluations(const json& merged) {
@@ -326,7 +334,7 @@ int runEvaluate(const Args& a) {
     c.earlier_only = a.get("train-on", "others") == "earlier";
     c.artefact_gate = gate;
     c.zero_phase = zeroPhaseFilter(a);
-    c.jobs = static_cast<int>(a.number("jobs", 1));
+    c.jobs = jobsOf(a);
     // the chance level of the plot: sabci's three classes unless the map names two
     return runDataset(a, c, events->find("REST") == std::string::npos ? 0.5 : 1.0 / 3);
   }
@@ -349,8 +357,7 @@ int runEvaluate(const Args& a) {
   }
   decode::PipelineOptions options;
   options.zero_phase = zeroPhaseFilter(a);
-  options.jobs = static_cast<int>(a.number("jobs", 1));
-  if (options.jobs < 1 || options.jobs > 256) throw UsageError("--jobs: expected 1..256 threads");
+  options.jobs = jobsOf(a);
   std::optional<StatusLine> line;  // the folds, as train shows them (a terminal, no --json or --quiet)
   if (StatusLine::wanted(a)) line.emplace();
   std::size_t classes = 0;
@@ -470,7 +477,7 @@ Command decodeEvaluate() {
                {"cv", "K", "folds per session (default 5, MOABB's)", Check::kCount},
                {"repeats", "N", "repeats of the k-fold split (default 1)", Check::kOrdinal},
                {"seed", "S", "seed of the splits (default 0: scikit-learn's random_state 0, 1, ... per repeat)", Check::kCount},
-               {"jobs", "N", "threads (default 1; the same numbers for any N): a dataset's subjects side by side, else the folds", Check::kOrdinal},
+               {"jobs", "N", "threads (default: the machine's cores; the same numbers for any N): a dataset's subjects side by side, else the folds", Check::kOrdinal},
                {"subject", "S,...", "a dataset: only these subjects (a Slurm task's one)"},
                {"results", "DIR", "a dataset: the per-subject results (default DATASET_DIR/derivatives/sabci-evaluation/PROTOCOL); those there are not evaluated again"},
                {"slurm", "DIR", "a dataset: write DIR/evaluate.sbatch, a Slurm job array of one task per subject, instead of evaluating"},

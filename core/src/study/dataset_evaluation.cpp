@@ -343,7 +343,7 @@ std::string slurmArrayScript(const DatasetEvaluationConfig& c, const std::vector
   std::string cal;
   for (int k : c.calibration_runs) cal += (cal.empty() ? "" : ",") + std::to_string(k);
   s += "exec " + quote(fs::absolute(cli).string()) + " evaluate " + quote(fs::absolute(c.root).string()) +
-       " --subject \"${subjects[$SLURM_ARRAY_TASK_ID]}\" --results " + quote(fs::absolute(c.results).string()) +
+       " --subject \"${subjects[$SLURM_ARRAY_TASK_ID]}\" --jobs 1 --results " + quote(fs::absolute(c.results).string()) +
        " --pipelines " + quote(pipes) + " --events " + quote(c.events) + " --protocol " + datasetProtocolName(c.protocol);
   char w[64];
   std::snprintf(w, sizeof w, "%.17g,%.17g", c.t0_s, c.t1_s);
