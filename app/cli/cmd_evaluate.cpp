@@ -43,10 +43,12 @@ void percentGrid(cv::Mat& img, int left, int right, const Row& y) {
 }
 
 // Grouped bars (accuracy, ROC-AUC) per pipeline with ±SD whiskers, the chance level dashed.
-bool plot(const std::vector<decode::PipelineEvaluation>& ev, double chance, const std::string& file) {
+// `what`: what the bars are (the folds of a session's CV, or a dataset's subjects).
+bool plot(const std::vector<decode::PipelineEvaluation>& ev, double chance, const std::string& file,
+          const std::string& what = "within-session CV", bool dots = false) {
   const int bar = 26, gap = 30, left = 56, top = 40, h = 260, bottom = 50;
   const int w = left + static_cast<int>(ev.size()) * (2 * bar + gap) + 20;
-  cv::Mat img(top + h + bottom, std::max(w, 360), CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::Mat img(top + h + bottom, std::max(w, 560), CV_8UC3, cv::Scalar(255, 255, 255));
   const auto font = cv::FONT_HERSHEY_SIMPLEX;
   const cv::Scalar ink(30, 30, 30), acc(180, 110, 40), auc(60, 140, 230);
   auto y = [&](double v) { return top + h - static_cast<int>(std::lround(std::clamp(v, 0.0, 1.0) * h)); };
@@ -59,6 +61,11 @@ bool plot(const std::vector<decode::PipelineEvaluation>& ev, double chance, cons
       if (!std::isfinite(m[k])) continue;
       const int x = x0 + k * bar;
       cv::rectangle(img, {x, y(m[k])}, {x + bar - 4, y(0)}, k ? auc : acc, cv::FILLED);
+      if (dots)  // each subject's figure, spread across the bar
+        for (std::size_t j = 0; const double v : k ? ev[i].auc : ev[i].accuracy) {
+          const int dx = static_cast<int>((j++ * 7) % static_cast<std::size_t>(bar - 8));
+          if (std::isfinite(v)) cv::circle(img, {x + 2 + dx, y(v)}, 2, cv::Scalar(150, 150, 150), cv::FILLED, cv::LINE_AA);
+        }
       const int c = x + (bar - 4) / 2;
       cv::line(img, {c, y(m[k] - s[k])}, {c, y(m[k] + s[k])}, ink);
       cv::line(img, {c - 4, y(m[k] + s[k])}, {c + 4, y(m[k] + s[k])}, ink);
@@ -66,8 +73,9 @@ bool plot(const std::vector<decode::PipelineEvaluation>& ev, double chance, cons
     }
     cv::putText(img, ev[i].pipeline, {x0, top + h + 18}, font, 0.4, ink, 1, cv::LINE_AA);
   }
-  cv::putText(img, "within-session CV: accuracy", {left, 18}, font, 0.45, acc, 1, cv::LINE_AA);
-  cv::putText(img, "ROC-AUC (mean +- SD over folds)", {left + 230, 18}, font, 0.45, auc, 1, cv::LINE_AA);
+  cv::putText(img, what + ": accuracy", {left, 18}, font, 0.45, acc, 1, cv::LINE_AA);
+  cv::putText(img, dots ? "ROC-AUC (mean +- SD, dots: each)" : "ROC-AUC (mean +- SD over folds)", {left + 230, 18}, font, 0.45,
+              auc, 1, cv::LINE_AA);
   cv::putText(img, "dashed: chance", {left, top + h + 40}, font, 0.35, ink, 1, cv::LINE_AA);
   return cv::imwrite(file, img);
 }
@@ -173,7 +181,8 @@ std::vector<decode::PipelineEvaluation> mergedEvaluations(const json& merged) {
 // The table of a dataset's evaluation (evaluate DATASET_DIR, evaluate merge): text, --json, --png.
 int showMerged(const Args& a, json merged, const std::string& heading, double chance) {
   const auto ev = mergedEvaluations(merged);
-  if (const auto png = a.get("png"); png && !plot(ev, chance, *png)) return fail(a, kRuntime, "cannot write " + *png);
+  if (const auto png = a.get("png"); png && !plot(ev, chance, *png, "subjects", true))
+    return fail(a, kRuntime, "cannot write " + *png);
   if (a.json()) {
     std::cout << merged.dump(2) << "\n";
     return kOk;

@@ -104,6 +104,23 @@ TEST(Decode, AccuracyFollowsTheSimulatedParticipantsSkill) {
   }
 }
 
+// Issue 33: the folds on several threads (PipelineOptions::jobs, evaluate --jobs) give the numbers
+// of one thread, fold by fold, whatever order the folds finish in (the trial cache shared).
+TEST(Decode, FoldsOnThreadsGiveTheNumbersOfOneThread) {
+  const EventMap map{{"LHIM", "LHIM"}, {"RHIM", "RHIM"}, {"REST", "REST"}};
+  const auto e = makeEpochs({simulatedRecording("skilled", 10, 4)}, map, 0.5, 4.0, 2.0);
+  ASSERT_TRUE(e.ok());
+  for (const char* pipeline : {"ts-lr", "csp", "mdm"}) {
+    PipelineOptions one, three;
+    three.jobs = 3;
+    const CvResult a = crossValidate(*e, pipeline, 5, 2, 0, one);
+    const CvResult b = crossValidate(*e, pipeline, 5, 2, 0, three);
+    ASSERT_EQ(a.fold_accuracy.size(), 10u) << pipeline;
+    EXPECT_EQ(a.fold_accuracy, b.fold_accuracy) << pipeline;
+    EXPECT_EQ(a.confusion, b.confusion) << pipeline;
+  }
+}
+
 // The folds scikit-learn 1.2's StratifiedKFold(k, shuffle=random_state is not None,
 // random_state) gives (test fold of each trial), printed by tests/reference/sklearn_folds.py.
 TEST(Decode, StratifiedFoldsAreScikitLearns) {

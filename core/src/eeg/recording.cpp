@@ -319,6 +319,14 @@ Result<Recording> loadRecording(const std::filesystem::path& file) {
   sclose(h);
   destructHDR(h);
   if (r.format == "BCI2000" && bci2000) addBci2000Events(r, bci2000_bytes, *bci2000);
+  if (r.events.empty()) {
+    const auto tsv = bidsEventsFile(file);
+    if (!tsv.empty() && std::filesystem::exists(tsv, ec)) {
+      auto ev = readBidsEvents(tsv, r.info.sampling_rate_hz);
+      if (!ev) return ev.error();
+      r.events = std::move(*ev);
+    }
+  }
   return r;
 }
 

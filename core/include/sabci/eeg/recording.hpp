@@ -26,7 +26,17 @@ struct Recording {
   float at(std::int64_t sample, std::size_t channel) const { return data[sample * info.channelCount() + channel]; }
 };
 
+// A BIDS recording whose file holds no events takes them from its `_events.tsv`
+// (bidsEventsFile), as other BIDS-EEG datasets keep them.
 Result<Recording> loadRecording(const std::filesystem::path& file);
+
+// The events.tsv beside a BIDS recording (<name>_eeg.edf -> <name>_events.tsv; empty when the
+// name is not a BIDS recording's).
+std::filesystem::path bidsEventsFile(const std::filesystem::path& recording);
+// A BIDS `_events.tsv`: onset and duration (n/a allowed) in seconds, the label from `trial_type`
+// (else `value`); rows labelled n/a skipped; at most 64 MiB and a million rows. Errors name
+// file:line: field.
+Result<std::vector<EegEvent>> readBidsEvents(const std::filesystem::path& tsv, double fs);
 
 // Which runs of a folder to take: BIDS task labels ("training") or task and run
 // ("goalcued_run-1"); empty: every run. A file given by name is always taken.
