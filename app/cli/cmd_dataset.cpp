@@ -1,12 +1,8 @@
 // sabci-cli simulate-dataset (CLI.md): a simulated dataset for evaluation at scale
 // (study::SimulatedDataset): N participants with spread, S sessions of R training runs each.
-#include <atomic>
-#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <optional>
-#include <thread>
 
 #include "cli.hpp"
 #include "interrupt_watcher.hpp"
@@ -29,22 +25,9 @@ int runSimulateDataset(const Args& a) {
   if (!job) return fail(a, job.error());
   Result<study::SimulatedDatasetOutcome> out = makeError(ErrorCode::kAborted, "not run");
   {
-    std::optional<StatusLine> line;
-    if (StatusLine::wanted(a)) line.emplace();
-    std::atomic<bool> finished{false};
-    std::thread shower;
-    if (line)
-      shower = std::thread([&] {
-        while (!finished) {
-          const auto p = (*job)->jobProgress();
-          line->show("simulate-dataset: run " + std::to_string(p.done) + " of " + std::to_string(p.total) + " (" + p.step + ")");
-          std::this_thread::sleep_for(std::chrono::milliseconds(250));
-        }
-      });
+    JobProgressLine progress(a, **job, "simulate-dataset", "runs");
     InterruptWatcher watcher(**job, "simulate-dataset");
     out = (*job)->start();
-    finished = true;
-    if (shower.joinable()) shower.join();
   }
   if (!out) return fail(a, out.error());
   if (a.json()) {

@@ -1,8 +1,6 @@
 // sabci-cli evaluate (CLI.md, "EEG, training, sessions"): pipelines compared as MOABB compares
 // them, within session (decode/evaluation): a table, a plot, JSON.
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
@@ -243,22 +241,9 @@ int runDataset(const Args& a, study::DatasetEvaluationConfig c, double chance) {
   }
   Result<study::DatasetEvaluationOutcome> out = makeError(ErrorCode::kAborted, "not run");
   {
-    std::optional<StatusLine> line;
-    if (StatusLine::wanted(a)) line.emplace();
-    std::atomic<bool> finished{false};
-    std::thread shower;
-    if (line)
-      shower = std::thread([&] {
-        while (!finished) {
-          const auto p = (*job)->jobProgress();
-          line->show("evaluate: " + std::to_string(p.done) + " of " + std::to_string(p.total) + " subjects (" + p.step + ")");
-          std::this_thread::sleep_for(std::chrono::milliseconds(250));
-        }
-      });
+    JobProgressLine progress(a, **job, "evaluate", "subjects");
     InterruptWatcher watcher(**job, "evaluate");
     out = (*job)->start();
-    finished = true;
-    if (shower.joinable()) shower.join();
   }
   if (!out) return fail(a, out.error());
   std::vector<std::filesystem::path> files = out->written;

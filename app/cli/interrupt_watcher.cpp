@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <csignal>
 
 namespace sabci::cli {
@@ -48,6 +49,23 @@ InterruptWatcher::~InterruptWatcher() {
   thread_.join();
   for (int fd : pipe_)
     if (fd >= 0) ::close(fd);
+}
+
+JobProgressLine::JobProgressLine(const Args& a, const study::Job& job, std::string what, std::string unit) {
+  if (!StatusLine::wanted(a)) return;
+  line_.emplace();
+  thread_ = std::thread([this, &job, what = std::move(what), unit = std::move(unit)] {
+    while (!finished_) {
+      const auto p = job.jobProgress();
+      line_->show(what + ": " + std::to_string(p.done) + " of " + std::to_string(p.total) + " " + unit + " (" + p.step + ")");
+      std::this_thread::sleep_for(std::chrono::milliseconds(250));
+    }
+  });
+}
+
+JobProgressLine::~JobProgressLine() {
+  finished_ = true;
+  if (thread_.joinable()) thread_.join();
 }
 
 }  // namespace sabci::cli
