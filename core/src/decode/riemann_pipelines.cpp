@@ -172,7 +172,7 @@ class TangentSpacePipeline final : public PairPipeline {
       }
       return riemannianMeanAndLogs(all, logEuclideanMean(logs)).mean;
     });
-    const MatrixXd whiten = spdFunction(session, invSqrtOf);
+    const MatrixXd whiten = cached(cache_, e, e.size(), key + " session whitening", [&] { return spdFunction(session, invSqrtOf); });
     std::vector<MatrixXd> at_session;
     for (std::size_t i = 0; i < use.size(); ++i)
       at_session.push_back(cached(cache_, e, use[i], key + " log at the session mean",
