@@ -1,10 +1,10 @@
 #!/usr/bin/python3
 """sabci-cli evaluate side by side with the MNE + scikit-learn references on the same folds
 (issue 33): for each pipeline with a Python counterpart (ts-lr: tests/reference/ts_lr_reference.py,
-csp: csp_lda_reference.py), both run with --repeats 1 and --repeats R in this one run, alternately,
+csp: csp_lda_reference.py, mdm: mdm_reference.py), both run with --repeats 1 and --repeats R in this one run, alternately,
 best of --runs; the time a repeat costs is (t(R) - t(1)) / (R - 1), start-up (reading, filtering)
 cancelling out. Prints a table and, with --json, the figures; exit 1 when a fold's accuracy differs
-from the reference's by more than `--max-differing` folds (ts-lr: the same model).
+from the reference's by more than `--max-differing` folds (ts-lr and mdm: the same models).
 
   bench/evaluate_vs_reference.py --cli build/default/app/cli/sabci-cli [--repeats 10] [--runs 3]
       [--data ../shared/data/eeg] [--session eegmmidb] [--jobs 1,2] [--json]
@@ -23,7 +23,8 @@ SESSIONS = {
     "eegmmidb-execution": ("eegmmidb/S001R03.edf+eegmmidb/S001R07.edf", "T1=LHIM,T2=RHIM"),
     "graz": ("graz/erds_sample.gdf", "769=LHIM,770=RHIM"),
 }
-PIPELINES = {"ts-lr": "ts_lr_reference.py", "csp": "csp_lda_reference.py"}
+PIPELINES = {"ts-lr": "ts_lr_reference.py", "csp": "csp_lda_reference.py", "mdm": "mdm_reference.py"}
+SAME_MODEL = {"ts-lr", "mdm"}  # the reference's model: its folds must agree (csp: MNE's, another)
 
 
 def timed(cmd):
@@ -42,7 +43,7 @@ def main():
     ap.add_argument("--session", default="eegmmidb", choices=sorted(SESSIONS))
     ap.add_argument("--repeats", type=int, default=10)
     ap.add_argument("--runs", type=int, default=3)
-    ap.add_argument("--pipelines", default="ts-lr,csp")
+    ap.add_argument("--pipelines", default="ts-lr,csp,mdm")
     ap.add_argument("--max-differing", type=int, default=3)
     ap.add_argument("--jobs", default="1,2", help="sabci's --jobs, each measured (default 1,2)")
     ap.add_argument("--json", action="store_true")
@@ -80,7 +81,7 @@ def main():
                    "accuracy": {"reference": ref["accuracy"]["mean"], "sabci": ours["accuracy"]["mean"]},
                    "roc_auc": {"reference": ref["roc_auc"]["mean"], "sabci": ours["roc_auc"]["mean"]},
                    "folds": len(ra), "folds_differing": differing}
-            if p == "ts-lr" and differing > a.max_differing:
+            if p in SAME_MODEL and differing > a.max_differing:
                 ok = False
             rows.append(row)
     if a.json:

@@ -27,7 +27,8 @@ file(GLOB_RECURSE SABCI_CORE_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/protocol/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/session/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/control/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/analysis/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lsl/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/study/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/study/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/linalg/*.cpp)
 list(FILTER SABCI_CORE_TEST_SOURCES EXCLUDE REGEX "/fuzz/make_seeds\\.cpp$")
 add_executable(sabci_core_tests ${SABCI_CORE_TEST_SOURCES})
 find_library(EDFLIB_LIBRARY edf REQUIRED)  # EDFlib: an independent BDF+/EDF+ writer for round trips
@@ -38,6 +39,14 @@ target_include_directories(sabci_core_tests PRIVATE ${PROJECT_SOURCE_DIR}/core/s
 target_compile_definitions(sabci_core_tests PRIVATE SABCI_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                           SABCI_SHARED_EEG="${SABCI_SHARED_EEG_DIR}")
 gtest_discover_tests(sabci_core_tests DISCOVERY_TIMEOUT 60)
+# the AVX2 kernel shares no symbol with the baseline program (core/src/linalg/avx2)
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+if(TARGET sabci_linalg_avx2)
+  add_test(NAME Linalg.TheAvx2KernelSharesNoSymbolWithTheProgram
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/linalg/check_isolated_kernel.py
+                   "$<TARGET_OBJECTS:sabci_linalg_avx2>")
+  set_tests_properties(Linalg.TheAvx2KernelSharesNoSymbolWithTheProgram PROPERTIES COMMAND_EXPAND_LISTS ON)
+endif()
 
 # CLI tests: run the real sabci-cli binary and check exit statuses and JSON (CLI.md).
 file(GLOB SABCI_CLI_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

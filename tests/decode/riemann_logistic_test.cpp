@@ -58,6 +58,37 @@ TEST(Riemann, TangentVectorIsTheLogMapAtTheReference) {
   EXPECT_NEAR(parts::tangentVector(power(ref, -0.5), ref).norm(), 0.0, 1e-10);
 }
 
+// The accelerated mean with linearised rounds (issue 33) against the plain fixed-point iteration
+// run to 1e-12: the same mean, and logs equal to the logs found by decomposition at it, both
+// within the tolerance, from a start as far as a cross-validation fold's (the mean of a superset).
+TEST(Riemann, TheLinearisedRoundsGiveTheMeanAndLogsOfThePlainIteration) {
+  std::mt19937_64 rng(11);
+  const int n = 24;
+  const MatrixXd centre = randomSpd(n, rng);
+  std::vector<MatrixXd> all;
+  for (int i = 0; i < 30; ++i) {
+    const MatrixXd h = power(centre, 0.5);
+    MatrixXd dev = randomSpd(n, rng);  // a spread like EEG trials' around their mean
+    all.push_back(h * power(dev, 1.5) * h);
+  }
+  const std::vector<MatrixXd> fold(all.begin(), all.begin() + 24);
+  const MatrixXd start = parts::riemannianMean(all, all[0], 1e-12, 200);
+  const double tol = 1e-6;
+  const parts::MeanAndLogs r = parts::riemannianMeanAndLogs(fold, start, tol);
+  const MatrixXd plain = parts::riemannianMean(fold, start, 1e-12, 200);
+  EXPECT_LT(std::sqrt(parts::riemannDistance2(power(plain, -0.5), r.mean)), tol);
+  EXPECT_LT((r.whiten - power(r.mean, -0.5)).norm() / r.whiten.norm(), 1e-10);
+  EXPECT_LT(r.decomposed, r.iterations) << "some rounds were linearised";
+  EXPECT_GE(r.decomposed, 1);
+  double worst = 0;
+  for (std::size_t i = 0; i < fold.size(); ++i) {
+    const MatrixXd exact = parts::spdFunction(r.whiten * fold[i] * r.whiten, [](double x) { return std::log(x); });
+    worst = std::max(worst, (r.logs[i] - exact).norm());
+  }
+  EXPECT_LT(worst, tol / 4);  // about a tenth of it, as the .cpp says
+  EXPECT_GT(worst, 0.0) << "linearised, not decomposed, in the last round";
+}
+
 TEST(Riemann, OasShrinksAsScikitLearnDoes) {
   // 2 channels, 4 samples: S = [[1, 0.5], [0.5, 1]] (1/n, centred); mu = 1, alpha = (1 + 0.25 + 0.25 + 1) / 4 = 0.625,
   // shrinkage = (0.625 + 1) / (5 (0.625 - 1/2)) = 2.6 -> 1: fully shrunk to mu I

@@ -44,11 +44,16 @@ def tangent_space(covs, m):
 _covs = {}
 
 
-def fold(x, y, train, test):
-    if id(x) not in _covs:  # each trial's covariance once per session, as before
+def covariances(x):
+    """each trial's OAS covariance, once per session"""
+    if id(x) not in _covs:
         _covs.clear()
         _covs[id(x)] = np.array([oas(e.T)[0] for e in x])
-    covs = _covs[id(x)]
+    return _covs[id(x)]
+
+
+def fold(x, y, train, test):
+    covs = covariances(x)
     m = riemannian_mean(covs[train])
     lr = LogisticRegression(C=1.0, max_iter=1000).fit(tangent_space(covs[train], m), y[train])
     z = tangent_space(covs[test], m)

@@ -1,11 +1,13 @@
 #include "pipeline_parts.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "model_fields.hpp"
+#include "sabci/linalg/spd.hpp"
 
 namespace sabci::decode {
 
@@ -146,17 +148,19 @@ MatrixXd oasCovariance(const MatrixXd& x) {
 }
 
 MatrixXd spdFunction(const MatrixXd& m, double (*f)(double)) {
-  Eigen::SelfAdjointEigenSolver<MatrixXd> es(m);
-  VectorXd d = es.eigenvalues();
+  VectorXd d;
+  MatrixXd u;
+  linalg::eigenSymmetric(m, d, u);
   for (Eigen::Index i = 0; i < d.size(); ++i) d(i) = f(std::max(d(i), 1e-12));
-  return es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
+  return linalg::fromEigen(u, d);
 }
 
 MatrixXd symmetricExp(const MatrixXd& m) {
-  Eigen::SelfAdjointEigenSolver<MatrixXd> es(m);
-  VectorXd d = es.eigenvalues();
+  VectorXd d;
+  MatrixXd u;
+  linalg::eigenSymmetric(m, d, u);
   for (Eigen::Index i = 0; i < d.size(); ++i) d(i) = std::exp(d(i));
-  return es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
+  return linalg::fromEigen(u, d);
 }
 
 namespace {
@@ -173,17 +177,15 @@ MatrixXd riemannianMean(const std::vector<MatrixXd>& c, int max_iterations) {
 namespace {
 // M^½ and M^-½ from one decomposition of M
 void halfAndWhiten(const MatrixXd& m, MatrixXd& half, MatrixXd& whiten) {
-  const Eigen::SelfAdjointEigenSolver<MatrixXd> es(m);
-  VectorXd d = es.eigenvalues().cwiseMax(1e-12).cwiseSqrt();
-  half.noalias() = es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
-  d = d.cwiseInverse();
-  whiten.noalias() = es.eigenvectors() * d.asDiagonal() * es.eigenvectors().transpose();
+  VectorXd d;
+  MatrixXd u;
+  linalg::eigenSymmetric(m, d, u);
+  d = d.cwiseMax(1e-12).cwiseSqrt();
+  half = linalg::fromEigen(u, d);
+  whiten = linalg::fromEigen(u, d.cwiseInverse());
 }
-// W C W, W symmetric, into `out` (`tmp` a buffer)
-void congruence(const MatrixXd& w, const MatrixXd& c, MatrixXd& tmp, MatrixXd& out) {
-  tmp.noalias() = w * c;
-  out.noalias() = tmp * w;
-}
+// W C W, W symmetric, into `out` (`tmp` unused: the kernel has its own)
+void congruence(const MatrixXd& w, const MatrixXd& c, MatrixXd& /*tmp*/, MatrixXd& out) { linalg::congruence(w, c, out); }
 }  // namespace
 
 MatrixXd riemannianMean(const std::vector<MatrixXd>& c, const MatrixXd& start, double tolerance, int max_iterations) {
@@ -197,74 +199,138 @@ MatrixXd riemannianMean(const std::vector<MatrixXd>& c, const MatrixXd& start, d
     }
     j /= static_cast<double>(c.size());
     m = half * symmetricExp(j) * half;
-    m = (m + m.transpose()) / 2;
+    m = MatrixXd((m + m.transpose()) / 2);  // evaluated first: m on both sides would alias
     if (j.norm() < tolerance) break;
   }
   return m;
 }
 
+namespace {
+// The eigendecomposition of one whitened C, W C W = U diag(w) Uᵀ, and its log: where a round of
+// the mean's iteration linearises from.
+struct Basis {
+  MatrixXd u, log;
+  VectorXd w;
+  MatrixXd f;  // log's divided differences at w, found when first linearised from
+};
+// log(W C W) as the decomposition `b` of it gives it, and that decomposition
+MatrixXd exactLog(const MatrixXd& whiten, const MatrixXd& c, Basis& b) {
+  MatrixXd y;
+  linalg::congruence(whiten, c, y);
+  linalg::eigenSymmetric(y, b.w, b.u);
+  VectorXd l = b.w;
+  for (Eigen::Index i = 0; i < l.size(); ++i) l(i) = std::log(std::max(l(i), 1e-12));
+  b.log = linalg::fromEigen(b.u, l);
+  b.f.resize(0, 0);
+  return b.log;
+}
+// log(W' C W') to first order from the basis b of A = W C W, W' = W + ΔW and E = ΔW W^-1: A' = A +
+// E A + A Eᵀ + O(ΔW²), and (Daleckii and Krein 1965) log(A + P) = log A + U (F ∘ (Uᵀ P U)) Uᵀ +
+// O(P²), F the divided differences of log at the eigenvalues w (F_kk = 1/w_k); Uᵀ P U = Ẽ D + D Ẽᵀ
+// for Ẽ = Uᵀ E U. Four products of n x n matrices in place of a decomposition.
+MatrixXd linearisedLog(Basis& b, const MatrixXd& e) {
+  const Eigen::Index n = b.w.size();
+  if (b.f.size() == 0) {
+    b.f.resize(n, n);
+    const VectorXd w = b.w.cwiseMax(1e-12), lw = w.array().log().matrix();
+    for (Eigen::Index k = 0; k < n; ++k)
+      for (Eigen::Index i = 0; i < n; ++i) {
+        const double r = (w(i) - w(k)) / w(k);  // log1p where the logs' difference would cancel
+        b.f(i, k) = std::abs(r) > 1e-2 ? (lw(i) - lw(k)) / (w(i) - w(k)) : std::abs(r) < 1e-8 ? (1 - r / 2) / w(k) : std::log1p(r) / (w(i) - w(k));
+      }
+  }
+  const MatrixXd et = linalg::inBasis(b.u, e);
+  MatrixXd q(n, n);
+  for (Eigen::Index k = 0; k < n; ++k)
+    for (Eigen::Index i = 0; i < n; ++i) q(i, k) = b.f(i, k) * (et(i, k) * b.w(k) + b.w(i) * et(k, i));
+  MatrixXd l = b.log + linalg::fromBasis(b.u, q);
+  return (l + l.transpose()) / 2;
+}
+}  // namespace
+
 MeanAndLogs riemannianMeanAndLogs(const std::vector<MatrixXd>& c, const MatrixXd& start, double tolerance, int max_iterations,
                                   const std::vector<MatrixXd>* logs_at_start) {
-  // The fixed-point iteration M <- M^½ exp(J) M^½ converges linearly (each step shrinks ‖J‖ about
-  // 6-fold on 64-channel EEG); Anderson acceleration (Walker and Ni 2011; depth kDepth, restarted
-  // when ‖J‖ grows) of it in the chart x = log(M0^-½ M M0^-½) at the start M0 needs half the
-  // iterations to the same tolerance, each costing two decompositions more than the n of the C.
+  // The fixed-point iteration M <- M^½ exp(J) M^½, J the mean of log(M^-½ C M^-½), converges
+  // linearly (each step shrinks ‖J‖ about 6-fold on 64-channel EEG). Two things make it cheap:
+  // - Anderson acceleration (Walker and Ni 2011; depth kDepth, restarted when ‖J‖ grows) in the
+  //   linear chart y = M0^-½ M M0^-½ - I at the start M0: a step 20-30-fold, each round costing
+  //   two decompositions (M^½ and exp J) besides the logs.
+  // - The logs of a round close to the last round that decomposed every C are that round's
+  //   linearised (linearisedLog: four products, not a decomposition). Its error is about
+  //   0.1 ‖E‖² (measured on EEGMMIDB and in tests/decode), ‖E‖ the relative change of M^-½
+  //   since; a round linearises when ‖E‖² <= tolerance, so the logs' error stays near a tenth
+  //   of the tolerance, under the mean's own. On 64-channel EEG a cross-validation fold
+  //   decomposes every C in two rounds of six (the first is the session mean's, cached).
   constexpr std::size_t kDepth = 4;
   MeanAndLogs r;
   r.mean = start;
   r.logs.resize(c.size());
   const Eigen::Index n = start.rows();
-  MatrixXd h0, w0, half, tmp, y;
+  const MatrixXd eye = MatrixXd::Identity(n, n);
+  MatrixXd h0, w0, half, y_plain;
   halfAndWhiten(start, h0, w0);
-  MatrixXd x = MatrixXd::Zero(n, n), x_prev, f_prev;
-  std::vector<VectorXd> dx, df;  // the last differences of the iterates and of their residuals
+  std::vector<Basis> basis(c.size());
+  bool have_basis = false;
+  MatrixXd basis_whiten, basis_half;
+  MatrixXd y = MatrixXd::Zero(n, n), y_prev, f_prev;
+  std::vector<VectorXd> dy, df;  // the last differences of the iterates and of their residuals
   double last = std::numeric_limits<double>::infinity();
   for (r.iterations = 1;; ++r.iterations) {
-    MatrixXd j = MatrixXd::Zero(n, n);
     if (r.iterations == 1) {
       half = h0;
       r.whiten = w0;
     } else {
       halfAndWhiten(r.mean, half, r.whiten);
     }
+    MatrixXd e;
+    bool linear = false;
+    if (have_basis) {
+      e = linalg::product(r.whiten - basis_whiten, basis_half);
+      linear = e.squaredNorm() <= tolerance;
+    }
+    MatrixXd j = MatrixXd::Zero(n, n);
     for (std::size_t i = 0; i < c.size(); ++i) {
-      if (r.iterations == 1 && logs_at_start) {
+      if (r.iterations == 1 && logs_at_start)
         r.logs[i] = (*logs_at_start)[i];
-      } else {
-        congruence(r.whiten, c[i], tmp, y);
-        r.logs[i] = spdFunction(y, logOf);
-      }
+      else
+        r.logs[i] = linear ? linearisedLog(basis[i], e) : exactLog(r.whiten, c[i], basis[i]);
       j += r.logs[i];
+    }
+    if (!linear && !(r.iterations == 1 && logs_at_start)) {
+      ++r.decomposed;
+      have_basis = true;
+      basis_whiten = r.whiten;
+      basis_half = half;
     }
     j /= static_cast<double>(c.size());
     const double norm = j.norm();
     if (norm < tolerance || r.iterations >= max_iterations) break;
-    if (norm > last) dx.clear(), df.clear();  // the accelerated step overshot: restart from here
+    if (norm > last) dy.clear(), df.clear();  // the accelerated step overshot: restart from here
     last = norm;
-    congruence(half, symmetricExp(j), tmp, y);  // the plain step's M, in the chart
-    congruence(w0, y, tmp, half);
-    const MatrixXd g = spdFunction((half + half.transpose()) / 2, logOf);
-    const MatrixXd f = g - x;
+    linalg::congruence(half, symmetricExp(j), y_plain);  // the plain step's M, in the chart
+    const MatrixXd g = linalg::congruence(w0, y_plain) - eye;
+    const MatrixXd f = g - y;
     if (r.iterations > 1) {
-      dx.emplace_back(Eigen::Map<const VectorXd>(MatrixXd(x - x_prev).data(), n * n));
+      dy.emplace_back(Eigen::Map<const VectorXd>(MatrixXd(y - y_prev).data(), n * n));
       df.emplace_back(Eigen::Map<const VectorXd>(MatrixXd(f - f_prev).data(), n * n));
-      if (dx.size() > kDepth) dx.erase(dx.begin()), df.erase(df.begin());
+      if (dy.size() > kDepth) dy.erase(dy.begin()), df.erase(df.begin());
     }
-    x_prev = x;
+    y_prev = y;
     f_prev = f;
-    if (dx.empty()) {
-      x = g;
-    } else {  // x + f - (ΔX + ΔF) γ, γ the least-squares fit of f by ΔF
+    MatrixXd next = g;
+    if (!dy.empty()) {  // y + f - (ΔY + ΔF) γ, γ the least-squares fit of f by ΔF
       MatrixXd DF(n * n, static_cast<Eigen::Index>(df.size()));
       for (std::size_t k = 0; k < df.size(); ++k) DF.col(static_cast<Eigen::Index>(k)) = df[k];
       const VectorXd gamma = DF.colPivHouseholderQr().solve(Eigen::Map<const VectorXd>(f.data(), n * n));
       VectorXd step = Eigen::Map<const VectorXd>(f.data(), n * n);
-      for (std::size_t k = 0; k < df.size(); ++k) step -= gamma(static_cast<Eigen::Index>(k)) * (dx[k] + df[k]);
-      x += Eigen::Map<const MatrixXd>(step.data(), n, n);
-      x = (x + x.transpose()) / 2;
+      for (std::size_t k = 0; k < df.size(); ++k) step -= gamma(static_cast<Eigen::Index>(k)) * (dy[k] + df[k]);
+      next = y + Eigen::Map<const MatrixXd>(step.data(), n, n);
+      next = MatrixXd((next + next.transpose()) / 2);
+      // an extrapolation out of the cone (I + y not positive definite): the plain step instead
+      if (Eigen::LLT<MatrixXd>(eye + next).info() != Eigen::Success) next = g, dy.clear(), df.clear();
     }
-    congruence(h0, symmetricExp(x), tmp, r.mean);
-    r.mean = (r.mean + r.mean.transpose()) / 2;
+    y = next;
+    linalg::congruence(h0, eye + y, r.mean);
   }
   return r;
 }
@@ -294,10 +360,10 @@ VectorXd upperVector(const MatrixXd& s) {
 double riemannDistance2(const MatrixXd& whiten, const MatrixXd& c) {
   MatrixXd tmp, y;
   congruence(whiten, c, tmp, y);
-  Eigen::SelfAdjointEigenSolver<MatrixXd> es(y, Eigen::EigenvaluesOnly);
+  const VectorXd values = linalg::eigenvaluesSymmetric(y);
   double d = 0;
-  for (Eigen::Index i = 0; i < es.eigenvalues().size(); ++i) {
-    const double l = std::log(std::max(es.eigenvalues()(i), 1e-12));
+  for (Eigen::Index i = 0; i < values.size(); ++i) {
+    const double l = std::log(std::max(values(i), 1e-12));
     d += l * l;
   }
   return d;

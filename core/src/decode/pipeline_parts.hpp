@@ -55,10 +55,13 @@ MatrixXd riemannianMean(const std::vector<MatrixXd>& c, const MatrixXd& start, d
 // close one), the logs log(M^-½ C M^-½) of the iteration whose mean log J has ‖J‖ < tolerance are
 // the tangent vectors at that M, which is returned (one update before riemannianMean's, by less
 // than the tolerance): the training trials' tangent vectors cost no decomposition of their own.
+// Rounds near the last that decomposed every C linearise the logs from it (error below a tenth of
+// the tolerance; see the .cpp).
 struct MeanAndLogs {
   MatrixXd mean, whiten;  // M, M^-½
   std::vector<MatrixXd> logs;
-  int iterations = 0;  // the decompositions of every C
+  int iterations = 0;  // its rounds
+  int decomposed = 0;  // the rounds that decomposed every C (the others' logs linearised, within the tolerance)
 };
 MeanAndLogs riemannianMeanAndLogs(const std::vector<MatrixXd>& c, const MatrixXd& start, double tolerance = 1e-9,
                                   int max_iterations = 50, const std::vector<MatrixXd>* logs_at_start = nullptr);
