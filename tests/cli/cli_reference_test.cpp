@@ -8,7 +8,9 @@
 // log map and solver): fold by fold it must agree with the reference, and the best sabci
 // pipeline must be at least as accurate and have at least its ROC-AUC. Issue 33 adds MNE's
 // CSP(n_components=4, reg='ledoit_wolf', log=True) + LDA (tests/reference/csp_lda_reference.py):
-// sabci's csp must reach its accuracy and ROC-AUC on every recording.
+// sabci's csp must reach its accuracy and ROC-AUC on every recording; and the minimum distance to
+// the class means (tests/reference/mdm_reference.py, numpy's eigh, the reference's own mean) is
+// sabci's mdm, fold by fold.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,8 +25,8 @@ namespace {
 
 const std::string kShared = SABCI_SHARED_EEG;
 // The pipelines the comparison runs (docs/decoding.md has all of them; acm is ts-lr on these
-// 64-channel sessions and only slower, fbcsp and mdm are behind on every one).
-const std::string kPipelines = "paper,csp,riemann,ts-lr,ts-en";
+// 64-channel sessions and only slower, fbcsp is behind on every one; mdm is compared as a model).
+const std::string kPipelines = "paper,csp,riemann,ts-lr,ts-en,mdm";
 
 struct Session {
   std::string input, events;
@@ -38,6 +40,29 @@ json reference(const Session& s, const std::string& script = "ts_lr_reference.py
   return r.status == 0 ? json::parse(r.out) : json();
 }
 
+void sameModel(const Session& s, const char* name, const json& ours, const json& ref) {
+  ASSERT_TRUE(ref.contains("roc_auc"));
+  const auto& ra = ref["accuracy"]["folds"];
+  const auto& ru = ref["roc_auc"]["folds"];
+  const auto& sa = ours["accuracy"]["per_fold"];
+  const auto& su = ours["roc_auc"]["per_fold"];
+  ASSERT_EQ(ra.size(), 50u);
+  ASSERT_EQ(sa.size(), 50u);
+  ASSERT_EQ(su.size(), 50u);
+  int same_acc = 0, same_auc = 0;
+  for (std::size_t f = 0; f < 50; ++f) {
+    same_acc += std::abs(ra[f].get<double>() - sa[f].get<double>()) < 1e-9;
+    same_auc += std::abs(ru[f].get<double>() - su[f].get<double>()) < 1e-9;
+  }
+  std::printf("%s: %s %.4f / %.4f, reference %.4f / %.4f; folds equal: accuracy %d/50, AUC %d/50\n", s.input.c_str(), name,
+              ours["accuracy"]["mean"].get<double>(), ours["roc_auc"]["mean"].get<double>(),
+              ref["accuracy"]["mean"].get<double>(), ref["roc_auc"]["mean"].get<double>(), same_acc, same_auc);
+  EXPECT_GE(same_acc, 47) << name << ": a trial may flip on a fold where its score lies at the boundary, not more";
+  EXPECT_GE(same_auc, 46) << name;
+  EXPECT_NEAR(ours["accuracy"]["mean"].get<double>(), ref["accuracy"]["mean"].get<double>(), 0.01) << name;
+  EXPECT_NEAR(ours["roc_auc"]["mean"].get<double>(), ref["roc_auc"]["mean"].get<double>(), 0.01) << name;
+}
+
 void compare(const Session& s) {
   SCOPED_TRACE(s.input);
   const json ref = reference(s);
@@ -47,27 +72,9 @@ void compare(const Session& s) {
   ASSERT_EQ(ev.status, 0) << ev.err;
   const json per = json::parse(ev.out).at("pipelines");
 
-  // ts-lr is the reference's model: the same 50 folds, the same scores up to the filters' edges
-  const json& ts = per.at("ts-lr");
-  const auto& ra = ref["accuracy"]["folds"];
-  const auto& ru = ref["roc_auc"]["folds"];
-  const auto& sa = ts["accuracy"]["per_fold"];
-  const auto& su = ts["roc_auc"]["per_fold"];
-  ASSERT_EQ(ra.size(), 50u);
-  ASSERT_EQ(sa.size(), 50u);
-  ASSERT_EQ(su.size(), 50u);
-  int same_acc = 0, same_auc = 0;
-  for (std::size_t f = 0; f < 50; ++f) {
-    same_acc += std::abs(ra[f].get<double>() - sa[f].get<double>()) < 1e-9;
-    same_auc += std::abs(ru[f].get<double>() - su[f].get<double>()) < 1e-9;
-  }
-  std::printf("%s: ts-lr %.4f / %.4f, reference %.4f / %.4f; folds equal: accuracy %d/50, AUC %d/50\n", s.input.c_str(),
-              ts["accuracy"]["mean"].get<double>(), ts["roc_auc"]["mean"].get<double>(),
-              ref["accuracy"]["mean"].get<double>(), ref["roc_auc"]["mean"].get<double>(), same_acc, same_auc);
-  EXPECT_GE(same_acc, 47) << "a trial may flip on a fold where its score lies at the boundary, not more";
-  EXPECT_GE(same_auc, 46);
-  EXPECT_NEAR(ts["accuracy"]["mean"].get<double>(), ref["accuracy"]["mean"].get<double>(), 0.01);
-  EXPECT_NEAR(ts["roc_auc"]["mean"].get<double>(), ref["roc_auc"]["mean"].get<double>(), 0.01);
+  // ts-lr and mdm are the references' models: the same 50 folds, the same scores up to the filters' edges
+  sameModel(s, "ts-lr", per.at("ts-lr"), ref);
+  sameModel(s, "mdm", per.at("mdm"), reference(s, "mdm_reference.py"));
 
   // the best sabci pipeline: at least the reference's accuracy and ROC-AUC
   std::string best;

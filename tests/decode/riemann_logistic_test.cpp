@@ -85,7 +85,7 @@ TEST(Riemann, TheLinearisedRoundsGiveTheMeanAndLogsOfThePlainIteration) {
     const MatrixXd exact = parts::spdFunction(r.whiten * fold[i] * r.whiten, [](double x) { return std::log(x); });
     worst = std::max(worst, (r.logs[i] - exact).norm());
   }
-  EXPECT_LT(worst, tol / 4);  // about a tenth of it, as the .cpp says
+  EXPECT_LT(worst, tol / 2);  // under half of it, as the .cpp says
   EXPECT_GT(worst, 0.0) << "linearised, not decomposed, in the last round";
 }
 

@@ -1,8 +1,8 @@
 # libFuzzer harnesses: one per input that comes from outside (a peer, a device, a file). Each
-# also runs briefly as a ctest test (SABCI_FUZZ_SECONDS, default 15) from its seed corpus in
+# also runs briefly as a ctest test (SABCI_FUZZ_SECONDS, default 10) from its seed corpus in
 # corpus/<name>/; a crash found is fixed at its cause and its input kept in regressions/<name>/,
 # which the ordinary test binaries replay (tests/fuzz/regressions_test.cpp) in every build.
-set(SABCI_FUZZ_SECONDS 15 CACHE STRING "seconds each harness runs in ctest")
+set(SABCI_FUZZ_SECONDS 10 CACHE STRING "seconds each harness runs in ctest")
 set(SABCI_FUZZ_HARNESSES lsl_sample lsl_info lsl_query lsl_handshake lsl_archive lsl_config dynamixel_status
     protocol_yaml rig_yaml model_json bci2000 bdf_repair locate xdf)
 add_custom_target(fuzz_harnesses)

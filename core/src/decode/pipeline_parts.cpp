@@ -246,6 +246,19 @@ MatrixXd linearisedLog(Basis& b, const MatrixXd& e) {
   MatrixXd l = b.log + linalg::fromBasis(b.u, q);
   return (l + l.transpose()) / 2;
 }
+// exp of a symmetric matrix: its Taylor series where ‖J‖ <= 0.1 (terms until one is below 1e-17
+// of the identity's norm), else by decomposition
+MatrixXd nearZeroExp(const MatrixXd& j) {
+  const double norm = j.norm();
+  if (norm > 0.1) return symmetricExp(j);
+  const Eigen::Index n = j.rows();
+  MatrixXd sum = MatrixXd::Identity(n, n), term = sum;
+  for (int k = 1; k <= 20 && term.norm() > 1e-17 * std::sqrt(static_cast<double>(n)); ++k) {
+    term = linalg::product(term, j) / k;
+    sum += term;
+  }
+  return (sum + sum.transpose()) / 2;
+}
 }  // namespace
 
 MeanAndLogs riemannianMeanAndLogs(const std::vector<MatrixXd>& c, const MatrixXd& start, double tolerance, int max_iterations,
@@ -258,9 +271,12 @@ MeanAndLogs riemannianMeanAndLogs(const std::vector<MatrixXd>& c, const MatrixXd
   // - The logs of a round close to the last round that decomposed every C are that round's
   //   linearised (linearisedLog: four products, not a decomposition). Its error is about
   //   0.1 ‖E‖² (measured on EEGMMIDB and in tests/decode), ‖E‖ the relative change of M^-½
-  //   since; a round linearises when ‖E‖² <= tolerance, so the logs' error stays near a tenth
-  //   of the tolerance, under the mean's own. On 64-channel EEG a cross-validation fold
-  //   decomposes every C in two rounds of six (the first is the session mean's, cached).
+  //   since; a round linearises when ‖E‖² <= 4 x tolerance, so the logs' error stays under
+  //   half the tolerance, the order of the mean's own (the iteration stops anywhere within
+  //   it). On 64-channel EEG a cross-validation fold's mean decomposes every C in two rounds
+  //   of six (the first is the session mean's, cached), a class's mean (mdm) in two of six.
+  // - Near the mean, exp J of the plain step is its Taylor series (‖J‖ <= 0.1: to 1e-16 in
+  //   at most 10 products), not a decomposition.
   constexpr std::size_t kDepth = 4;
   MeanAndLogs r;
   r.mean = start;
@@ -286,7 +302,7 @@ MeanAndLogs riemannianMeanAndLogs(const std::vector<MatrixXd>& c, const MatrixXd
     bool linear = false;
     if (have_basis) {
       e = linalg::product(r.whiten - basis_whiten, basis_half);
-      linear = e.squaredNorm() <= tolerance;
+      linear = e.squaredNorm() <= 4 * tolerance;
     }
     MatrixXd j = MatrixXd::Zero(n, n);
     for (std::size_t i = 0; i < c.size(); ++i) {
@@ -307,7 +323,7 @@ MeanAndLogs riemannianMeanAndLogs(const std::vector<MatrixXd>& c, const MatrixXd
     if (norm < tolerance || r.iterations >= max_iterations) break;
     if (norm > last) dy.clear(), df.clear();  // the accelerated step overshot: restart from here
     last = norm;
-    linalg::congruence(half, symmetricExp(j), y_plain);  // the plain step's M, in the chart
+    linalg::congruence(half, nearZeroExp(j), y_plain);  // the plain step's M, in the chart
     const MatrixXd g = linalg::congruence(w0, y_plain) - eye;
     const MatrixXd f = g - y;
     if (r.iterations > 1) {

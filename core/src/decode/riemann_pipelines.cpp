@@ -12,12 +12,14 @@
 //            δ²(C, M_a) - δ²(C, M_b), > 0 nearer b).
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include "model_fields.hpp"
 #include "pipeline_parts.hpp"
 #include "sabci/decode/classifier.hpp"
 #include "sabci/decode/logistic.hpp"
+#include "sabci/linalg/spd.hpp"
 
 namespace sabci::decode::parts {
 
@@ -27,6 +29,40 @@ double logOf(double x) { return std::log(x); }
 double invSqrtOf(double x) { return 1.0 / std::sqrt(x); }
 
 constexpr std::pair<double, double> kBand{8.0, 30.0};
+// ‖J‖ at which a cross-validation fold's Riemannian means stop (pyriemann and the references:
+// 1e-9): every fold's accuracy and AUC on the shared recordings is the same as at 1e-9.
+constexpr double kFoldTolerance = 1e-6;
+
+// The Riemannian mean of the trials `use` (covariances `covs`; `cov(t)` is any trial's, cached under
+// `key`) and their logs at it. A cross-validation fold's mean starts from the mean of all the
+// session's trials (found once, whatever their class), where each trial's log is found once too:
+// the first round costs no decomposition, and the fold's mean, a few trials away (or a class's, a
+// class away), is a few rounds away. The start changes where the iteration begins, not the mean it
+// converges to (within the tolerance): no label and no test trial reaches a fold's model. Without a
+// cache (a model trained once, or online), from the log-Euclidean mean of `covs`, to 1e-9.
+MeanAndLogs meanFromSession(const std::shared_ptr<TrialCache>& cache, const EpochSet& e, const std::string& key,
+                            const std::function<MatrixXd(std::size_t)>& cov, const std::vector<std::size_t>& use,
+                            const std::vector<MatrixXd>& covs) {
+  if (!cache || !cache->serves(e)) {
+    std::vector<MatrixXd> logs;
+    for (const auto& c : covs) logs.push_back(spdFunction(c, logOf));
+    return riemannianMeanAndLogs(covs, logEuclideanMean(logs));
+  }
+  const MatrixXd session = cached(cache, e, e.size(), key + " session mean", [&] {
+    std::vector<MatrixXd> all, logs;
+    for (std::size_t t = 0; t < e.size(); ++t) {
+      all.push_back(cov(t));
+      logs.push_back(spdFunction(all.back(), logOf));
+    }
+    return riemannianMeanAndLogs(all, logEuclideanMean(logs)).mean;
+  });
+  const MatrixXd whiten = cached(cache, e, e.size(), key + " session whitening", [&] { return spdFunction(session, invSqrtOf); });
+  std::vector<MatrixXd> at_session;
+  for (std::size_t i = 0; i < use.size(); ++i)
+    at_session.push_back(cached(cache, e, use[i], key + " log at the session mean",
+                                [&] { return spdFunction(linalg::congruence(whiten, covs[i]), logOf); }));
+  return riemannianMeanAndLogs(covs, session, kFoldTolerance, 50, &at_session);
+}
 
 class RiemannPipeline final : public PairPipeline {
  public:
@@ -147,37 +183,12 @@ class TangentSpacePipeline final : public PairPipeline {
   }
 
  private:
-  static constexpr double kTolerance = 1e-6;
   static constexpr long kMaxDimension = 64;  // order x channels: the embedding's covariances stay small
   MatrixXd embeddedCovariance(const EpochSet& e, std::size_t t) const {
     return cached(cache_, e, t, embeddingKey(), [&] { return oasCovariance(embedded(e, t)); });
   }
-  // The Riemannian mean of the trials `use` (covariances `covs`) and their logs at it. A fold of a
-  // cross-validation starts from the mean of all the session's trials (found once, whatever their
-  // class), where each trial's log is found once too: the first iteration costs no decomposition,
-  // and the fold's mean, a few trials away, is a few iterations away. The start changes where the
-  // iteration begins, not the mean it converges to (within the tolerance).
   MeanAndLogs foldMean(const EpochSet& e, const std::vector<std::size_t>& use, const std::vector<MatrixXd>& covs) const {
-    if (!cache_ || !cache_->serves(e)) {
-      std::vector<MatrixXd> logs;
-      for (const auto& c : covs) logs.push_back(spdFunction(c, logOf));
-      return riemannianMeanAndLogs(covs, logEuclideanMean(logs));
-    }
-    const std::string key = embeddingKey();
-    const MatrixXd session = cached(cache_, e, e.size(), key + " session mean", [&] {
-      std::vector<MatrixXd> all, logs;
-      for (std::size_t t = 0; t < e.size(); ++t) {
-        all.push_back(embeddedCovariance(e, t));
-        logs.push_back(spdFunction(all.back(), logOf));
-      }
-      return riemannianMeanAndLogs(all, logEuclideanMean(logs)).mean;
-    });
-    const MatrixXd whiten = cached(cache_, e, e.size(), key + " session whitening", [&] { return spdFunction(session, invSqrtOf); });
-    std::vector<MatrixXd> at_session;
-    for (std::size_t i = 0; i < use.size(); ++i)
-      at_session.push_back(cached(cache_, e, use[i], key + " log at the session mean",
-                                  [&] { return MatrixXd(spdFunction(whiten * covs[i] * whiten, logOf)); }));
-    return riemannianMeanAndLogs(covs, session, kTolerance, 50, &at_session);
+    return meanFromSession(cache_, e, embeddingKey(), [&](std::size_t t) { return embeddedCovariance(e, t); }, use, covs);
   }
   std::string embeddingKey() const {
     return bandKey("oas", band_, phase_) + " order " + std::to_string(order_) + " lag " + std::to_string(lag_);
@@ -258,13 +269,14 @@ class MdmPipeline final : public PairPipeline {
   void fit(const EpochSet& e, const std::vector<std::size_t>& train, int a, int b) override {
     sos_ = bandPass(e.fs, band_.first, band_.second);
     for (int k = 0; k < 2; ++k) {
-      std::vector<MatrixXd> covs, logs;
+      std::vector<MatrixXd> covs;
+      std::vector<std::size_t> use;
       for (auto t : pairTrials(e, train, a, b))
         if (e.label[t] == (k == 0 ? a : b)) {
+          use.push_back(t);
           covs.push_back(oas(e, t));
-          logs.push_back(cached(cache_, e, t, bandKey("oas log", band_, phase_), [&] { return spdFunction(covs.back(), logOf); }));
         }
-      whiten_[k] = riemannianMeanAndLogs(covs, logEuclideanMean(logs)).whiten;
+      whiten_[k] = meanFromSession(cache_, e, bandKey("oas", band_, phase_), [&](std::size_t t) { return oas(e, t); }, use, covs).whiten;
     }
   }
   // the squared distances to the two class means
