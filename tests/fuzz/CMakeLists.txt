@@ -4,7 +4,7 @@
 # which the ordinary test binaries replay (tests/fuzz/regressions_test.cpp) in every build.
 set(SABCI_FUZZ_SECONDS 10 CACHE STRING "seconds each harness runs in ctest")
 set(SABCI_FUZZ_HARNESSES lsl_sample lsl_info lsl_query lsl_handshake lsl_archive lsl_config dynamixel_status
-    protocol_yaml rig_yaml model_json bci2000 bdf_repair locate xdf)
+    protocol_yaml rig_yaml model_json bci2000 bdf_repair locate xdf events_tsv)
 add_custom_target(fuzz_harnesses)
 foreach(name ${SABCI_FUZZ_HARNESSES})
   add_executable(fuzz_${name} ${name}.cpp)

@@ -34,7 +34,15 @@ Result<std::vector<EegEvent>> readBidsEvents(const std::filesystem::path& tsv, d
   const auto size = std::filesystem::file_size(tsv, ec);
   if (ec) return makeError(ErrorCode::kIo, f + ": cannot read");
   if (size > kMaxBytes) return makeError(ErrorCode::kBadInput, f + ": larger than 64 MiB");
-  std::ifstream in(tsv);
+  std::ifstream in(tsv, std::ios::binary);
+  std::string text(static_cast<std::size_t>(size), '\0');
+  if (!in.read(text.data(), static_cast<std::streamsize>(size))) return makeError(ErrorCode::kIo, f + ": cannot read");
+  return parseBidsEvents(text, f, fs);
+}
+
+Result<std::vector<EegEvent>> parseBidsEvents(std::string_view text, const std::string& f, double fs) {
+  if (text.size() > kMaxBytes) return makeError(ErrorCode::kBadInput, f + ": larger than 64 MiB");
+  std::istringstream in{std::string(text)};
   std::string line;
   if (!std::getline(in, line)) return makeError(ErrorCode::kBadInput, f + ":1: no header");
   if (!line.empty() && line.back() == '\r') line.pop_back();

@@ -37,6 +37,8 @@ std::filesystem::path bidsEventsFile(const std::filesystem::path& recording);
 // (else `value`); rows labelled n/a skipped; at most 64 MiB and a million rows. Errors name
 // file:line: field.
 Result<std::vector<EegEvent>> readBidsEvents(const std::filesystem::path& tsv, double fs);
+// The same from the file's text, `name` naming it in errors (a fuzz harness feeds it bytes).
+Result<std::vector<EegEvent>> parseBidsEvents(std::string_view text, const std::string& name, double fs);
 
 // Which runs of a folder to take: BIDS task labels ("training") or task and run
 // ("goalcued_run-1"); empty: every run. A file given by name is always taken.
