@@ -54,8 +54,8 @@ void sameModel(const Session& s, const char* name, const json& ours, const json&
     same_acc += std::abs(ra[f].get<double>() - sa[f].get<double>()) < 1e-9;
     same_auc += std::abs(ru[f].get<double>() - su[f].get<double>()) < 1e-9;
   }
-  std::printf("%s: %s %.4f / %.4f, reference %.4f / %.4f; folds equal: accuracy %d/50, AUC %d/50\n", s.input.c_str(), name,
-              ours["accuracy"]["mean"].get<double>(), ours["roc_auc"]["mean"].get<double>(),
+  std::printf("%s: %s %.4f / %.4f, reference %.4f / %.4f; folds equal: accuracy %d/50, AUC %d/50\n", s.input.c_str(),
+              name, ours["accuracy"]["mean"].get<double>(), ours["roc_auc"]["mean"].get<double>(),
               ref["accuracy"]["mean"].get<double>(), ref["roc_auc"]["mean"].get<double>(), same_acc, same_auc);
   EXPECT_GE(same_acc, 47) << name << ": a trial may flip on a fold where its score lies at the boundary, not more";
   EXPECT_GE(same_auc, 46) << name;
@@ -89,12 +89,14 @@ void compare(const Session& s) {
   const json csp_ref = reference(s, "csp_lda_reference.py");
   ASSERT_TRUE(csp_ref.contains("roc_auc"));
   const json& csp = per.at("csp");
-  std::printf("%s: csp %.4f / %.4f, MNE CSP + LDA %.4f / %.4f\n", s.input.c_str(), csp["accuracy"]["mean"].get<double>(),
-              csp["roc_auc"]["mean"].get<double>(), csp_ref["accuracy"]["mean"].get<double>(),
-              csp_ref["roc_auc"]["mean"].get<double>());
+  std::printf("%s: csp %.4f / %.4f, MNE CSP + LDA %.4f / %.4f\n", s.input.c_str(),
+              csp["accuracy"]["mean"].get<double>(), csp["roc_auc"]["mean"].get<double>(),
+              csp_ref["accuracy"]["mean"].get<double>(), csp_ref["roc_auc"]["mean"].get<double>());
   // On a recording both decode at chance (`near_chance`: EEGMMIDB's executed movements), the two
   // means differ by the folds' noise: there, within two standard errors of the reference's
-  auto slack = [&](const char* m) { return s.near_chance ? 2 * csp_ref[m]["sd"].get<double>() / std::sqrt(50.0) : 1e-12; };
+  auto slack = [&](const char* m) {
+    return s.near_chance ? 2 * csp_ref[m]["sd"].get<double>() / std::sqrt(50.0) : 1e-12;
+  };
   EXPECT_GE(csp["accuracy"]["mean"].get<double>(), csp_ref["accuracy"]["mean"].get<double>() - slack("accuracy"));
   EXPECT_GE(csp["roc_auc"]["mean"].get<double>(), csp_ref["roc_auc"]["mean"].get<double>() - slack("roc_auc"));
 }

@@ -173,7 +173,7 @@ TEST(Logistic, TheElasticNetSolutionMeetsItsSubgradientConditions) {
 
 TEST(Cv, RocAucOnScikitLearnsExample) {
   EXPECT_DOUBLE_EQ(rocAuc({0.1, 0.4, 0.35, 0.8}, {0, 0, 1, 1}), 0.75);  // sklearn.metrics.roc_auc_score's docstring
-  EXPECT_DOUBLE_EQ(rocAuc({1, 1, 1, 1}, {0, 1, 0, 1}), 0.5);           // ties count a half
+  EXPECT_DOUBLE_EQ(rocAuc({1, 1, 1, 1}, {0, 1, 0, 1}), 0.5);            // ties count a half
   EXPECT_TRUE(std::isnan(rocAuc({1, 2}, {1, 1})));
   const auto [m, s] = meanSd({1, 2, 3, 4});
   EXPECT_DOUBLE_EQ(m, 2.5);

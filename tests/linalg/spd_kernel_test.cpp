@@ -60,7 +60,7 @@ TEST(Linalg, EigenvaluesOfAMatrixBuiltFromKnownOnes) {
   const int n = 64;
   const MatrixXd q = randomMatrix(n, rng).householderQr().householderQ();  // a random rotation
   VectorXd known = VectorXd::LinSpaced(n, -3, 3).array().exp();            // e^-3 .. e^3
-  known(10) = known(11);                                                    // and a double one
+  known(10) = known(11);                                                   // and a double one
   const MatrixXd a = q * known.asDiagonal() * q.transpose();
   for (const auto* k : runnableKernels()) {
     VectorXd w(n);

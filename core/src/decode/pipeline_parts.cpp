@@ -52,7 +52,8 @@ MatrixXd bandWindow(const MatrixXd& x, std::size_t off, std::size_t len, const d
   return buf.middleCols(static_cast<Eigen::Index>(off), static_cast<Eigen::Index>(len));
 }
 
-MatrixXd bandWindow(const MatrixXd& x, std::size_t off, std::size_t len, const std::vector<dsp::Sos>& per_row, Phase phase) {
+MatrixXd bandWindow(const MatrixXd& x, std::size_t off, std::size_t len, const std::vector<dsp::Sos>& per_row,
+                    Phase phase) {
   MatrixXd buf = x;  // sample-major, as above
   const auto ns = static_cast<std::size_t>(x.cols());
   if (phase == Phase::kZeroPhase) {
@@ -185,7 +186,9 @@ void halfAndWhiten(const MatrixXd& m, MatrixXd& half, MatrixXd& whiten) {
   whiten = linalg::fromEigen(u, d.cwiseInverse());
 }
 // W C W, W symmetric, into `out` (`tmp` unused: the kernel has its own)
-void congruence(const MatrixXd& w, const MatrixXd& c, MatrixXd& /*tmp*/, MatrixXd& out) { linalg::congruence(w, c, out); }
+void congruence(const MatrixXd& w, const MatrixXd& c, MatrixXd& /*tmp*/, MatrixXd& out) {
+  linalg::congruence(w, c, out);
+}
 }  // namespace
 
 MatrixXd riemannianMean(const std::vector<MatrixXd>& c, const MatrixXd& start, double tolerance, int max_iterations) {
@@ -236,7 +239,9 @@ MatrixXd linearisedLog(Basis& b, const MatrixXd& e) {
     for (Eigen::Index k = 0; k < n; ++k)
       for (Eigen::Index i = 0; i < n; ++i) {
         const double r = (w(i) - w(k)) / w(k);  // log1p where the logs' difference would cancel
-        b.f(i, k) = std::abs(r) > 1e-2 ? (lw(i) - lw(k)) / (w(i) - w(k)) : std::abs(r) < 1e-8 ? (1 - r / 2) / w(k) : std::log1p(r) / (w(i) - w(k));
+        b.f(i, k) = std::abs(r) > 1e-2   ? (lw(i) - lw(k)) / (w(i) - w(k))
+                    : std::abs(r) < 1e-8 ? (1 - r / 2) / w(k)
+                                         : std::log1p(r) / (w(i) - w(k));
       }
   }
   const MatrixXd et = linalg::inBasis(b.u, e);
@@ -261,8 +266,8 @@ MatrixXd nearZeroExp(const MatrixXd& j) {
 }
 }  // namespace
 
-MeanAndLogs riemannianMeanAndLogs(const std::vector<MatrixXd>& c, const MatrixXd& start, double tolerance, int max_iterations,
-                                  const std::vector<MatrixXd>* logs_at_start) {
+MeanAndLogs riemannianMeanAndLogs(const std::vector<MatrixXd>& c, const MatrixXd& start, double tolerance,
+                                  int max_iterations, const std::vector<MatrixXd>* logs_at_start) {
   // The fixed-point iteration M <- M^½ exp(J) M^½, J the mean of log(M^-½ C M^-½), converges
   // linearly (each step shrinks ‖J‖ about 6-fold on 64-channel EEG). Two things make it cheap:
   // - Anderson acceleration (Walker and Ni 2011; depth kDepth, restarted when ‖J‖ grows) in the

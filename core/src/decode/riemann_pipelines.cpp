@@ -56,7 +56,8 @@ MeanAndLogs meanFromSession(const std::shared_ptr<TrialCache>& cache, const Epoc
     }
     return riemannianMeanAndLogs(all, logEuclideanMean(logs)).mean;
   });
-  const MatrixXd whiten = cached(cache, e, e.size(), key + " session whitening", [&] { return spdFunction(session, invSqrtOf); });
+  const MatrixXd whiten =
+      cached(cache, e, e.size(), key + " session whitening", [&] { return spdFunction(session, invSqrtOf); });
   std::vector<MatrixXd> at_session;
   for (std::size_t i = 0; i < use.size(); ++i)
     at_session.push_back(cached(cache, e, use[i], key + " log at the session mean",
@@ -73,12 +74,14 @@ class RiemannPipeline final : public PairPipeline {
     std::vector<MatrixXd> covs, logs;
     for (auto t : use) {
       covs.push_back(cov(e, t));
-      logs.push_back(cached(cache_, e, t, bandKey("covariance log", band_, phase_), [&] { return spdFunction(covs.back(), logOf); }));
+      logs.push_back(cached(cache_, e, t, bandKey("covariance log", band_, phase_),
+                            [&] { return spdFunction(covs.back(), logOf); }));
     }
     // the log-Euclidean mean as the reference point
     whiten_ = spdFunction(logEuclideanMean(logs), invSqrtOf);
     MatrixXd X(static_cast<Eigen::Index>(covs.size()), tangentSize(whiten_.rows()));
-    for (std::size_t i = 0; i < covs.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = tangentVector(whiten_, covs[i]).transpose();
+    for (std::size_t i = 0; i < covs.size(); ++i)
+      X.row(static_cast<Eigen::Index>(i)) = tangentVector(whiten_, covs[i]).transpose();
     lda_ = fitLda(X, pairLabels(e, use, b), true);
   }
   std::vector<VectorXd> featureVectors(const EpochSet& e, std::size_t t) const override {
@@ -124,7 +127,8 @@ class RiemannPipeline final : public PairPipeline {
 // the epoch's margin, so the window's own samples stay the window's).
 class TangentSpacePipeline final : public PairPipeline {
  public:
-  TangentSpacePipeline(Phase phase, std::shared_ptr<TrialCache> cache, bool elastic_net, bool augmented, int order, int lag)
+  TangentSpacePipeline(Phase phase, std::shared_ptr<TrialCache> cache, bool elastic_net, bool augmented, int order,
+                       int lag)
       : phase_(phase), cache_(std::move(cache)), augmented_(augmented), fixed_order_(order), fixed_lag_(lag) {
     options_.l1_ratio = elastic_net ? 0.15 : 0.0;
   }
@@ -150,12 +154,14 @@ class TangentSpacePipeline final : public PairPipeline {
                         {"covariance", "oas"},
                         {"reference", "riemannian mean"},
                         {"reference_whitening", matrixJson(whiten_)},
-                        {"logistic", {{"w", std::vector<double>(lr_.w.data(), lr_.w.data() + lr_.w.size())},
-                                      {"b", lr_.b},
-                                      {"c", options_.c},
-                                      {"l1_ratio", options_.l1_ratio}}}};
+                        {"logistic",
+                         {{"w", std::vector<double>(lr_.w.data(), lr_.w.data() + lr_.w.size())},
+                          {"b", lr_.b},
+                          {"c", options_.c},
+                          {"l1_ratio", options_.l1_ratio}}}};
     if (augmented_)
-      j["embedding"] = {{"order", order_}, {"lag_samples", lag_}, {"chosen_by", fixed_order_ > 0 ? "given" : "nested 3-fold CV"}};
+      j["embedding"] = {
+          {"order", order_}, {"lag_samples", lag_}, {"chosen_by", fixed_order_ > 0 ? "given" : "nested 3-fold CV"}};
     return j;
   }
   void load(const nlohmann::json& p, const EpochSet& layout, const std::string& pf) override {
@@ -187,8 +193,10 @@ class TangentSpacePipeline final : public PairPipeline {
   MatrixXd embeddedCovariance(const EpochSet& e, std::size_t t) const {
     return cached(cache_, e, t, embeddingKey(), [&] { return oasCovariance(embedded(e, t)); });
   }
-  MeanAndLogs foldMean(const EpochSet& e, const std::vector<std::size_t>& use, const std::vector<MatrixXd>& covs) const {
-    return meanFromSession(cache_, e, embeddingKey(), [&](std::size_t t) { return embeddedCovariance(e, t); }, use, covs);
+  MeanAndLogs foldMean(const EpochSet& e, const std::vector<std::size_t>& use,
+                       const std::vector<MatrixXd>& covs) const {
+    return meanFromSession(
+        cache_, e, embeddingKey(), [&](std::size_t t) { return embeddedCovariance(e, t); }, use, covs);
   }
   std::string embeddingKey() const {
     return bandKey("oas", band_, phase_) + " order " + std::to_string(order_) + " lag " + std::to_string(lag_);
@@ -212,7 +220,8 @@ class TangentSpacePipeline final : public PairPipeline {
     const MeanAndLogs m = foldMean(e, use, covs);
     whiten_ = m.whiten;
     MatrixXd X(static_cast<Eigen::Index>(covs.size()), tangentSize(whiten_.rows()));
-    for (std::size_t i = 0; i < covs.size(); ++i) X.row(static_cast<Eigen::Index>(i)) = upperVector(m.logs[i]).transpose();
+    for (std::size_t i = 0; i < covs.size(); ++i)
+      X.row(static_cast<Eigen::Index>(i)) = upperVector(m.logs[i]).transpose();
     lr_ = fitLogistic(X, pairLabels(e, use, b), options_);
   }
   // Order and lag by 3-fold CV inside the training trials (the outer folds never see them).
@@ -276,7 +285,9 @@ class MdmPipeline final : public PairPipeline {
           use.push_back(t);
           covs.push_back(oas(e, t));
         }
-      whiten_[k] = meanFromSession(cache_, e, bandKey("oas", band_, phase_), [&](std::size_t t) { return oas(e, t); }, use, covs).whiten;
+      whiten_[k] = meanFromSession(
+                       cache_, e, bandKey("oas", band_, phase_), [&](std::size_t t) { return oas(e, t); }, use, covs)
+                       .whiten;
     }
   }
   // the squared distances to the two class means
@@ -306,7 +317,8 @@ class MdmPipeline final : public PairPipeline {
 
  private:
   MatrixXd oas(const EpochSet& e, std::size_t t) const {
-    return cached(cache_, e, t, bandKey("oas", band_, phase_), [&] { return oasCovariance(bandWindow(e, t, sos_, phase_)); });
+    return cached(cache_, e, t, bandKey("oas", band_, phase_),
+                  [&] { return oasCovariance(bandWindow(e, t, sos_, phase_)); });
   }
   Phase phase_;
   std::shared_ptr<TrialCache> cache_;

@@ -60,18 +60,20 @@ Result<std::vector<EegEvent>> parseBidsEvents(std::string_view text, const std::
   for (int n = 2; std::getline(in, line); ++n) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty()) continue;
-    if (out.size() >= kMaxRows) return makeError(ErrorCode::kBadInput, f + ":" + std::to_string(n) + ": more than a million events");
+    if (out.size() >= kMaxRows)
+      return makeError(ErrorCode::kBadInput, f + ":" + std::to_string(n) + ": more than a million events");
     const auto c = cells(line);
     if (c.size() != head.size())
-      return makeError(ErrorCode::kBadInput, f + ":" + std::to_string(n) + ": " + std::to_string(c.size()) + " columns, the header has " +
-                                                 std::to_string(head.size()));
+      return makeError(ErrorCode::kBadInput, f + ":" + std::to_string(n) + ": " + std::to_string(c.size()) +
+                                                 " columns, the header has " + std::to_string(head.size()));
     const auto o = parse::real(c[static_cast<std::size_t>(onset)], 0, 1e7);
     if (!o) return makeError(ErrorCode::kBadInput, f + ":" + std::to_string(n) + ": onset: not a time in seconds >= 0");
     EegEvent e;
     e.onset_s = *o;
     if (duration >= 0 && c[static_cast<std::size_t>(duration)] != "n/a") {
       const auto d = parse::real(c[static_cast<std::size_t>(duration)], 0, 1e7);
-      if (!d) return makeError(ErrorCode::kBadInput, f + ":" + std::to_string(n) + ": duration: not seconds >= 0 or n/a");
+      if (!d)
+        return makeError(ErrorCode::kBadInput, f + ":" + std::to_string(n) + ": duration: not seconds >= 0 or n/a");
       e.duration_s = *d;
     }
     e.label = c[static_cast<std::size_t>(label)];

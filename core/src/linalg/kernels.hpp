@@ -9,9 +9,9 @@ struct Kernel {
   void (*eigen)(long n, const double* a, double* values, double* vectors);
   void (*from_eigen)(long n, const double* u, const double* d, double* out);  // U diag(d) Uᵀ
   void (*congruence)(long n, const double* w, const double* c, double* out);  // W C W
-  void (*in_basis)(long n, const double* u, const double* x, double* out);     // Uᵀ X U
-  void (*from_basis)(long n, const double* u, const double* x, double* out);   // U X Uᵀ
-  void (*product)(long n, const double* a, const double* b, double* out);      // A B
+  void (*in_basis)(long n, const double* u, const double* x, double* out);    // Uᵀ X U
+  void (*from_basis)(long n, const double* u, const double* x, double* out);  // U X Uᵀ
+  void (*product)(long n, const double* a, const double* b, double* out);     // A B
 };
 
 namespace baseline {
