@@ -185,19 +185,15 @@ void halfAndWhiten(const MatrixXd& m, MatrixXd& half, MatrixXd& whiten) {
   half = linalg::fromEigen(u, d);
   whiten = linalg::fromEigen(u, d.cwiseInverse());
 }
-// W C W, W symmetric, into `out` (`tmp` unused: the kernel has its own)
-void congruence(const MatrixXd& w, const MatrixXd& c, MatrixXd& /*tmp*/, MatrixXd& out) {
-  linalg::congruence(w, c, out);
-}
 }  // namespace
 
 MatrixXd riemannianMean(const std::vector<MatrixXd>& c, const MatrixXd& start, double tolerance, int max_iterations) {
-  MatrixXd m = start, half, whiten, tmp, y;
+  MatrixXd m = start, half, whiten, y;
   for (int it = 0; it < max_iterations; ++it) {
     halfAndWhiten(m, half, whiten);
     MatrixXd j = MatrixXd::Zero(m.rows(), m.cols());
     for (const auto& x : c) {
-      congruence(whiten, x, tmp, y);
+      linalg::congruence(whiten, x, y);
       j += spdFunction(y, logOf);
     }
     j /= static_cast<double>(c.size());
@@ -365,8 +361,8 @@ MatrixXd logEuclideanMean(const std::vector<MatrixXd>& logs) {
 Eigen::Index tangentSize(Eigen::Index n) { return n * (n + 1) / 2; }
 
 VectorXd tangentVector(const MatrixXd& whiten, const MatrixXd& c) {
-  MatrixXd tmp, y;
-  congruence(whiten, c, tmp, y);
+  MatrixXd y;
+  linalg::congruence(whiten, c, y);
   return upperVector(spdFunction(y, logOf));
 }
 
@@ -379,8 +375,8 @@ VectorXd upperVector(const MatrixXd& s) {
 }
 
 double riemannDistance2(const MatrixXd& whiten, const MatrixXd& c) {
-  MatrixXd tmp, y;
-  congruence(whiten, c, tmp, y);
+  MatrixXd y;
+  linalg::congruence(whiten, c, y);
   const VectorXd values = linalg::eigenvaluesSymmetric(y);
   double d = 0;
   for (Eigen::Index i = 0; i < values.size(); ++i) {
